@@ -43,9 +43,10 @@ def _regenerate(args: argparse.Namespace) -> int:
 def _modes(args: argparse.Namespace) -> int:
     from modelgen.runtime import load_model
 
-    model = load_model(args.params, case=args.case)
+    model = load_model(args.params, model=args.model, case=args.case)
     freqs = model.natural_frequencies()
-    table3 = list(model.params.expected.get("natural_frequencies_hz", []))
+    # Table 3 is the 6DOF face gear's (reduced to 5DOF): the other models are not compared with it
+    table3 = list(model.params.expected.get("natural_frequencies_hz", [])) if model.name == "facegear" else []
     rows = []
     for i, f in enumerate(freqs):
         ref = table3[i] if i < len(table3) else None
@@ -55,12 +56,13 @@ def _modes(args: argparse.Namespace) -> int:
         print(json.dumps({"model": model.name, "case": model.case, "backend": model.backend.name,
                           "parameters": model.params.path, "modes": rows}, indent=2))
         return 0
-    print(f"Natural frequencies of {model.name} (linearised at k_0 and the mean arm; backend {model.backend.name})")
-    print(f"{'mode':>4}  {'model (Hz)':>11}  {'Table 3 (Hz)':>12}  {'rel. error':>10}")
+    print(f"Natural frequencies of {model.name} (linearised at the inputs' means; backend {model.backend.name})")
+    print(f"{'mode':>4}  {'model (Hz)':>11}  {'Table 3 (Hz)':>12}  {'rel. error':>10}"
+          + ("" if model.generated.mesh_unit == "m" else "   (nondimensional: per unit time)"))
     for row in rows:
         ref = "" if row["table3_hz"] is None else f"{row['table3_hz']:12.0f}"
         err = "" if row["relative_error"] is None else f"{100 * row['relative_error']:+9.3f}%"
-        print(f"{row['mode']:>4}  {row['frequency_hz']:11.1f}  {ref:>12}  {err:>10}")
+        print(f"{row['mode']:>4}  {row['frequency_hz']:11.5g}  {ref:>12}  {err:>10}")
     if table3:
         worst = max(abs(r["relative_error"]) for r in rows if r["relative_error"] is not None)
         print(f"largest deviation from Table 3: {100 * worst:.3f} %")
@@ -75,9 +77,9 @@ def _sweep(args: argparse.Namespace) -> int:
     from modelgen.sweeps import speeds_from_text, sweep
 
     speeds = speeds_from_text(args.rpm)
-    model = load_model(args.params, case=args.case)
+    model = load_model(args.params, model=args.model, case=args.case)
     total = len(speeds) * (2 if args.direction == "both" else 1)
-    with tqdm(total=total, unit="speed", desc=f"sweep {args.torque:g} N m", smoothing=0.1) as bar:
+    with tqdm(total=total, unit="speed", desc=f"sweep {model.drive['load']} = {args.torque:g}", smoothing=0.1) as bar:
         ds = sweep(model, speeds, args.torque, transient_periods=args.transient, record_periods=args.record,
                    direction=args.direction, workers=args.workers, store=args.out, scheduler=args.scheduler,
                    method=args.method, progress=bar.update)
@@ -93,22 +95,28 @@ def _simulate(args: argparse.Namespace) -> int:
     from modelgen.runtime import load_model
     from modelgen.simulate import run
 
-    model = load_model(args.params, case=args.case)
+    model = load_model(args.params, model=args.model, case=args.case)
     result = run(model, args.rpm, args.torque, transient_periods=args.transient, record_periods=args.record,
                  method=args.method, series_stride=1)
     if result.diverged:
         raise ModelgenError(f"the run diverged: {result.reason}")
     out = Path(args.out)
-    stem = f"simulate-{args.rpm:g}rpm-{args.torque:g}Nm-case{args.case}"
+    drive = model.drive
+    case = "" if model.case is None else f"-case{model.case}"
+    speed_tag = "rpm" if drive["speed_unit"] == "rpm" else drive["speed"]
+    load_tag = drive["load_unit"].replace(" ", "") if drive["load_unit"] != "1" else drive["load"]
+    stem = f"simulate-{args.rpm:g}{speed_tag}-{args.torque:g}{load_tag}{case}"
     png = run_panels(result, model.mesh_frequency(args.rpm), model.state_names, out / f"{stem}.png")
     names = [*model.state_names, "mesh_deflection", "mesh_force"]
     table = "time_s," + ",".join(names) + "\n" + "\n".join(
         f"{k * result.series_dt:.9e}," + ",".join(f"{v:.9e}" for v in row) for k, row in enumerate(result.series))
     write_atomic(out / f"{stem}.csv", table + "\n")
     rms, mean, mx, mn = result.delta
-    print(f"{args.rpm:g} rpm, {args.torque:g} N m, case {args.case}: delta rms {rms * 1e6:.3f} um, mean {mean * 1e6:.3f} um, "
-          f"range [{mn * 1e6:.3f}, {mx * 1e6:.3f}] um; separation in {result.separation_periods} and back-side "
-          f"contact in {result.backside_periods} of {args.record} periods")
+    scale, unit = (1e6, "um") if model.generated.mesh_unit == "m" else (1.0, model.generated.mesh_unit)
+    print(f"{drive['speed']} {args.rpm:g} {drive['speed_unit']}, {drive['load']} {args.torque:g} {drive['load_unit']}"
+          f"{'' if model.case is None else f', case {model.case}'}: {model.generated.mesh_coordinate} rms "
+          f"{rms * scale:.4g} {unit}, mean {mean * scale:.4g} {unit}, range [{mn * scale:.4g}, {mx * scale:.4g}] {unit}; "
+          f"separation in {result.separation_periods} and back-side contact in {result.backside_periods} of {args.record} periods")
     print(f"panels -> {png}\ntime series -> {out / (stem + '.csv')}")
     return 0
 
@@ -192,13 +200,16 @@ def parser() -> argparse.ArgumentParser:
     regen.set_defaults(run=_regenerate)
     modes = sub.add_parser("modes", help="natural frequencies beside the paper's Table 3")
     modes.add_argument("--params", help="parameter TOML file (default: the reference set)")
-    modes.add_argument("--case", type=_case, default=1, help="1, 2, 3 or unmodified (default 1)")
+    modes.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
+    modes.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
     modes.add_argument("--json", action="store_true", help="print JSON")
     modes.set_defaults(run=_modes)
 
     def common(p: argparse.ArgumentParser) -> None:
-        p.add_argument("--torque", type=float, required=True, help="pinion torque T_1, N m")
-        p.add_argument("--case", type=_case, default=1, help="1, 2, 3 or unmodified (default 1)")
+        p.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
+        p.add_argument("--torque", type=float, required=True, help="the run's load: pinion torque T_1 in N m for the "
+                       "face gear (the model's drive.load otherwise, e.g. F_m for spur)")
+        p.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
         p.add_argument("--params", help="parameter TOML file (default: the reference set)")
         p.add_argument("--transient", type=int, default=300, help="transient mesh periods (default 300)")
         p.add_argument("--record", type=int, default=100, help="recorded mesh periods (default 100)")
@@ -206,7 +217,8 @@ def parser() -> argparse.ArgumentParser:
 
     sw = sub.add_parser("sweep", help="speed sweep: Poincare sections and per-speed figures to NetCDF")
     common(sw)
-    sw.add_argument("--rpm", required=True, help="start:stop:count (e.g. 100:10000:991) or a,b,c")
+    sw.add_argument("--rpm", required=True, help="speeds, start:stop:count (e.g. 100:10000:991) or a,b,c: pinion rpm "
+                    "for the face gear, the model's drive.speed otherwise (Omega for spur)")
     sw.add_argument("--direction", default="independent", help="independent, up, down or both")
     sw.add_argument("--out", required=True, help="NetCDF file; an interrupted sweep resumes from it")
     sw.add_argument("--workers", type=int, help="local processes (default: all cores)")
@@ -216,7 +228,7 @@ def parser() -> argparse.ArgumentParser:
 
     sim = sub.add_parser("simulate", help="one speed: time series, phase portrait, spectrum")
     common(sim)
-    sim.add_argument("--rpm", type=float, required=True, help="pinion speed")
+    sim.add_argument("--rpm", type=float, required=True, help="speed: pinion rpm (face gear) or the model's drive.speed")
     sim.add_argument("--out", default="results", help="output folder (default: results)")
     sim.set_defaults(run=_simulate)
 

@@ -236,7 +236,7 @@ def reduce_to_mesh_coordinate(spec: ModelSpec, full: FullSystem) -> ReducedSyste
     reason = (
         f"The coordinates {', '.join(names)} carry no support stiffness (they are absent from V "
         f"but for the mesh term), so they enter the equations only through delta: eqs 17-18 replace "
-        f"them by delta, and the rigid-body rotation that leaves delta unchanged drops out."
+        f"them by delta, and any rigid-body motion that leaves delta unchanged drops out."
     )
     return finish(x, xd, Mr, Kr, psi, col, Fr, [0] * nr + [1], True, reason, names)
 
@@ -269,7 +269,7 @@ def derive(spec: ModelSpec) -> DerivedModel:
     red = reduce_to_mesh_coordinate(spec, full)  # eqs 8-16 -> eqs 19-25
     state = state_equation(spec, full, red)  # eqs 19-25 -> eqs 26-28
     described = {c.name: (c.description, c.unit) for c in spec.coordinates}
-    described[spec.mesh_coordinate_name] = (spec.mesh_coordinate_description, "m")
+    described[spec.mesh_coordinate_name] = (spec.mesh_coordinate_description, spec.mesh_coordinate_unit)
     rows = []
     for s in red.coordinates:
         desc, unit = described[s.name]

@@ -16,16 +16,14 @@ from modelgen.docs import derivation_markdown
 from modelgen.emit import EmittedModel, emit_model
 from modelgen.fileio import write_atomic
 from modelgen.modelfile.loader import load_model_file
-from modelgen.models.facegear import MODEL_FILE as FACEGEAR_FILE
 from modelgen.spec import ModelSpec
 
 log = logging.getLogger(__name__)
 
 MODELS_DIR = Path(__file__).resolve().parent / "models"
-# The shipped models, each from its model file
+# The shipped models, each from its model file: modelgen/models/NAME/model.toml
 SHIPPED_MODELS: dict[str, Callable[[], ModelSpec]] = {
-    "facegear": lambda: load_model_file(FACEGEAR_FILE),
-    "facegear8": lambda: load_model_file(MODELS_DIR / "facegear8" / "model.toml"),
+    path.parent.name: (lambda path=path: load_model_file(path)) for path in sorted(MODELS_DIR.glob("*/model.toml"))
 }
 
 

@@ -53,20 +53,20 @@ def _classes(ds: xr.Dataset) -> list:
     return [classify_motion(ds["poincare"].isel(rpm=k).values) for k in range(ds.sizes["rpm"])]
 
 
-def _harmonics(ds: xr.Dataset, teeth: int) -> np.ndarray:
+def _harmonics(ds: xr.Dataset, per_speed: float) -> np.ndarray:
     """(rpm, 8) amplitudes of mesh orders 1..8 of delta, from the sweep's series."""
     out = []
     for k, rpm in enumerate(ds["rpm"].values):
         x = ds["series"].isel(rpm=k, output=0).values
         x = x[np.isfinite(x)]
-        out.append(mesh_harmonics(x, float(ds["series_dt"].values[k]), teeth * rpm / 60.0) if len(x) > 16 else np.full(8, np.nan))
+        out.append(mesh_harmonics(x, float(ds["series_dt"].values[k]), per_speed * rpm) if len(x) > 16 else np.full(8, np.nan))
     return np.array(out)
 
 
-def _sub_mesh_share(ds: xr.Dataset, teeth: int, k: int) -> float:
+def _sub_mesh_share(ds: xr.Dataset, per_speed: float, k: int) -> float:
     x = ds["series"].isel(rpm=k, output=0).values
     x = x[np.isfinite(x)]
-    orders, amp = spectrum(x, float(ds["series_dt"].values[k]), teeth * float(ds["rpm"].values[k]) / 60.0)
+    orders, amp = spectrum(x, float(ds["series_dt"].values[k]), per_speed * float(ds["rpm"].values[k]))
     energy = amp**2
     return float(energy[(orders > 0) & (orders < 0.95)].sum() / max(energy[orders > 0].sum(), 1e-300))
 
@@ -78,7 +78,7 @@ def reproduce(out: Path, *, quick: bool = False, workers: int | None = None,
     out = Path(out)
     t0 = time.perf_counter()
     unmodified = load_model(case="unmodified")
-    teeth = unmodified.inputs.teeth
+    per_speed = unmodified.frequency_per_speed  # f_m per rpm: N_p / 60
     common = dict(transient_periods=grids.transient, record_periods=grids.record, workers=workers,
                   series=("delta",), samples_per_period=grids.samples_per_period)
     log(f"sweeps 100..10000 rpm ({len(grids.full_rpm)} speeds), unmodified, 10 and 600 N m")
@@ -96,12 +96,12 @@ def reproduce(out: Path, *, quick: bool = False, workers: int | None = None,
     figures = {}
     figures["fig06"] = bifurcation_map(light, out / "fig06-bifurcation-10Nm.png")
     figures["fig07"] = bifurcation_map(heavy, out / "fig07-bifurcation-600Nm.png")
-    h_light, h_heavy = _harmonics(light, teeth), _harmonics(heavy, teeth)
+    h_light, h_heavy = _harmonics(light, per_speed), _harmonics(heavy, per_speed)
     figures["fig08"] = _harmonic_map(light["rpm"].values, h_light, "10 N m", out / "fig08-harmonics-10Nm.png")
     figures["fig09"] = _harmonic_map(heavy["rpm"].values, h_heavy, "600 N m", out / "fig09-harmonics-600Nm.png")
     figures["fig10"] = _force_extremes(heavy, cases[3], out / "fig10-force-extremes.png")
     figures["fig11"] = _rms_mean(cases, out / "fig11-rms-mean-cases.png")
-    h_cases = {c: _harmonics(ds, teeth) for c, ds in cases.items()}
+    h_cases = {c: _harmonics(ds, per_speed) for c, ds in cases.items()}
     figures["fig12"] = _case_harmonics(grids.full_rpm, h_cases, out / "fig12-harmonics-cases.png")
     figures["fig13"] = _hysteresis(zoom, out / "fig13-rms-mean-up-down.png")
     figures["fig15"] = bifurcation_map(zoom, out / "fig15-bifurcation-zoom.png")
@@ -113,9 +113,9 @@ def reproduce(out: Path, *, quick: bool = False, workers: int | None = None,
     searches = {rpm: coexisting_attractors(case2, rpm, 600.0, starts, transient_periods=2 * grids.transient,
                                            record_periods=grids.record, workers=workers)
                 for rpm in (5651.0, 5781.0, 6585.0)}
-    figures["fig14"] = _coexisting(case2, searches, teeth, out / "fig14-coexisting.png")
+    figures["fig14"] = _coexisting(case2, searches, per_speed, out / "fig14-coexisting.png")
 
-    report = _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_cases, figures, teeth,
+    report = _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_cases, figures, per_speed,
                      time.perf_counter() - t0)
     path = out / "report.md"
     write_atomic(path, report)
@@ -205,7 +205,7 @@ def _hysteresis(zoom, path):
     return save_figure(fig, path)
 
 
-def _coexisting(model, searches, teeth, path):
+def _coexisting(model, searches, per_speed, path):
     fig, axes = plt.subplots(2, 3, figsize=(14, 7))
     for col, (rpm, found) in enumerate(searches.items()):
         for attractor in found[:2]:
@@ -214,7 +214,7 @@ def _coexisting(model, searches, teeth, path):
             label = f"{attractor.motion.kind}{'' if attractor.motion.period is None else ' ' + str(attractor.motion.period)} ({100 * attractor.share:.0f} %)"
             axes[0, col].plot(r.series[:, 4] * 1e6, r.series[:, 9], lw=0.6, label=label)
             axes[0, col].plot(r.poincare[:, 4] * 1e6, r.poincare[:, 9], "o", mfc="none", ms=5)
-            orders, amp = spectrum(r.series[:, 4], r.series_dt, teeth * rpm / 60.0)
+            orders, amp = spectrum(r.series[:, 4], r.series_dt, per_speed * rpm)
             axes[1, col].plot(orders, amp * 1e6, lw=0.8, label=label)
         axes[0, col].set_title(f"{rpm:g} rpm: {len(found)} attractor(s) found")
         axes[0, col].set_xlabel("δ (µm)")
@@ -268,7 +268,7 @@ def _verdict(ok: bool) -> str:
     return "**reproduced**" if ok else "**not reproduced**"
 
 
-def _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_cases, figures, teeth, seconds) -> str:
+def _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_cases, figures, per_speed, seconds) -> str:
     rpm = light["rpm"].values
     c_light, c_heavy = _classes(light), _classes(heavy)
     rows = []
@@ -287,14 +287,14 @@ def _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_case
     has_both = any(m.kind == "period-n" for m in classes_near) and any(m.kind == "chaotic" for m in classes_near)
     five = h_light[near][:, :5].sum(axis=1) / np.nansum(h_light[near], axis=1)
     rows.append(("Resonance near 3000 rpm (10 N m) with periodic and chaotic motion; harmonics 1-5 dominant",
-                 f"largest fluctuation at {peak:.0f} rpm (first mode 967 Hz meets the mesh frequency at {967 * 60 / teeth:.0f} rpm); "
+                 f"largest fluctuation at {peak:.0f} rpm (first mode 967 Hz meets the mesh frequency at {967 / per_speed:.0f} rpm); "
                  f"2700-3300 rpm: {_describe_classes(classes_near)}; orders 1-5 carry {100 * np.nanmedian(five):.0f} % of the order 1-8 amplitude",
                  abs(peak - 3000) < 300 and has_both and np.nanmedian(five) > 0.8))
 
     above = rpm > 6000
     classes_above = [m for m, b in zip(c_light, above) if b]
     non_periodic = sum(m.kind != "period-n" for m in classes_above)
-    sub = [_sub_mesh_share(light, teeth, k) for k in np.nonzero(above)[0]]
+    sub = [_sub_mesh_share(light, per_speed, k) for k in np.nonzero(above)[0]]
     rows.append(("Light load: chaos above 6000 rpm with frequencies below the mesh frequency",
                  f"{non_periodic} of {len(classes_above)} speeds non-periodic ({_describe_classes(classes_above)}); "
                  f"median share of sub-mesh spectral energy {100 * np.median(sub):.1f} %",

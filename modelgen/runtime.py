@@ -1,5 +1,8 @@
 """The Model users hold: the generated code of a model, compiled (or through CasADi), with its
-parameters and the inputs of one case. Reads generated/NAME; never imports sympy.
+parameters and inputs. Reads generated/NAME; never imports sympy.
+
+Where a model's values come from is what its model.json says: the face gear's parameter file (with
+its cases) for the face-gear models, the model file's declared defaults and series otherwise.
 """
 
 from __future__ import annotations
@@ -9,7 +12,7 @@ import json
 import math
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType as frozen
 from typing import Any
@@ -19,9 +22,11 @@ import numpy as np
 
 from modelgen import build
 from modelgen.errors import BuildError, GeneratedFilesError, ModelgenError, ParameterError
+from modelgen.model_values import DeclaredParameter, ModelParameters, evaluate_series, resolve
 from modelgen.models.facegear import NAME as FACEGEAR
-from modelgen.models.facegear.inputs import MeshInputs, check_case, mesh_inputs
+from modelgen.models.facegear.inputs import check_case, mesh_inputs
 from modelgen.models.facegear.parameters import FaceGearParameters, load_parameters, symbol_values
+from modelgen.series import FourierSeries
 from modelgen.resources import generated_dir
 
 
@@ -49,6 +54,10 @@ class GeneratedModel:
     mesh_coordinate: str
     c_source: str
     functions: Mapping[str, GeneratedFunction]
+    mesh_unit: str = "m"
+    declared: tuple[DeclaredParameter, ...] = ()
+    input_series: Mapping[str, Any] = field(default_factory=dict)  # name -> {mean, cos, sin} of declared inputs
+    drive: Mapping[str, Any] = field(default_factory=dict)
 
     @staticmethod
     def read(name: str, root: Path | None = None) -> "GeneratedModel":
@@ -67,6 +76,14 @@ class GeneratedModel:
             states=tuple(s["name"] for s in info["states"]), inputs=tuple(s["name"] for s in info["inputs"]),
             parameters=tuple(s["name"] for s in info["parameters"]), mesh_coordinate=info["mesh_coordinate"],
             c_source=info["c_source"], functions=functions,
+            mesh_unit=next((st.get("unit", "m") for st in info["states"] if st["name"] == info["mesh_coordinate"]), "m"),
+            declared=tuple(DeclaredParameter(q["name"], q["description"], q["unit"], q.get("sign", "real"),
+                                             q.get("default"), None if q.get("range") is None else tuple(q["range"]))
+                           for q in info["parameters"]),
+            input_series=frozen({q["name"]: q["series"] for q in info["inputs"] if q.get("series")}),
+            drive=frozen(info.get("drive") or {"speed": "rpm", "speed_unit": "rpm", "speed_description": "pinion speed",
+                                               "load": "T_1", "load_unit": "N m", "parameter_set": FACEGEAR,
+                                               "frequency_per_speed": None}),
         )
 
 
@@ -144,29 +161,46 @@ def _backend(generated: GeneratedModel, choice: str):
         return CasadiBackend(generated)
 
 
-def _check_speed(rpm: float) -> float:
-    if not (isinstance(rpm, (int, float, np.floating, np.integer)) and math.isfinite(rpm) and rpm > 0):
-        raise ParameterError(f"speed rpm = {rpm!r} is refused: it must be a finite number > 0 (pinion rpm)")
-    return float(rpm)
+def _check_number(value, what: str, rule: str = "a finite number", *, positive: bool = False) -> float:
+    ok = isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool) and math.isfinite(value)
+    if not ok or (positive and value <= 0):
+        raise ParameterError(f"{what} = {value!r} is refused: it must be {rule}")
+    return float(value)
 
 
-def _check_torque(torque: float) -> float:
-    if not (isinstance(torque, (int, float, np.floating, np.integer)) and math.isfinite(torque)):
-        raise ParameterError(f"torque = {torque!r} is refused: it must be a finite number (pinion torque T_1, N m)")
-    return float(torque)
+@dataclass(frozen=True)
+class Recipe:
+    """What rebuilds a Model in another process (workers, Dask): plain, picklable values."""
+
+    model: str
+    values: dict
+    sources: dict
+    path: str
+    case: object
+    backend: str
+    facegear: tuple = ()  # the face gear's [expected] and [operation] tables, and the model's own values
 
 
 class Model:
-    """A generated model with parameters and a case: right-hand side, Jacobian, inputs, modes."""
+    """A generated model with its parameter values and inputs: right-hand side, Jacobian, modes.
 
-    def __init__(self, generated: GeneratedModel, backend, params: FaceGearParameters, case: object, inputs: MeshInputs):
+    Runs are set by a speed (`rpm` in the API; the model's drive says its name and unit: the face
+    gear's pinion rpm, the spur pair's Omega) and a load (`torque`: the parameter drive.load).
+    """
+
+    def __init__(self, generated: GeneratedModel, backend, params, case: object,
+                 series: Mapping[str, FourierSeries], frequency_per_speed: float, base: Mapping[str, float],
+                 recipe: Recipe):
         self.generated = generated
         self.backend = backend
         self.params = params
         self.case = case
-        self.inputs = inputs
-        self._series = inputs.as_dict()
-        self._base = symbol_values(params, 0.0)
+        self._series = dict(series)
+        self.frequency_per_speed = frequency_per_speed
+        self._base = dict(base)
+        self._recipe = recipe
+        self._load = generated.drive["load"]
+        self._load_rule = next((d for d in generated.declared if d.name == self._load), None)
         self._highest: float | None = None
 
     # names
@@ -178,25 +212,41 @@ class Model:
     def state_names(self) -> tuple[str, ...]:
         return self.generated.states
 
+    @property
+    def drive(self) -> Mapping[str, Any]:
+        """speed, speed_unit, speed_description, load, load_unit of this model's runs."""
+        return self.generated.drive
+
+    def _speed(self, rpm: float) -> float:
+        d = self.generated.drive
+        return _check_number(rpm, f"speed {d['speed']}", f"a finite number > 0 ({d['speed_description']}, {d['speed_unit']})",
+                             positive=True)
+
     # inputs
     def mesh_frequency(self, rpm: float) -> float:
-        """f_m = N_p Omega / 60 in Hz."""
-        return self.inputs.teeth * _check_speed(rpm) / 60.0
+        """Mesh (excitation) frequency in Hz (per unit time): f_m = N_p Omega / 60 for the face gear."""
+        return self.frequency_per_speed * self._speed(rpm)
 
     def mesh_phase(self, t, rpm: float):
         return 2.0 * math.pi * self.mesh_frequency(rpm) * np.asarray(t, dtype=float)
 
+    def input(self, name: str, t, rpm: float):
+        """The input `name` at times t (a model's k_m, r_m, eta, ...)."""
+        if name not in self._series:
+            raise ParameterError(f"input '{name}' is unknown to model '{self.name}': known are {', '.join(self._series)}")
+        return self._series[name](self.mesh_phase(t, rpm))
+
     def mesh_stiffness(self, t, rpm: float):
         """k_m(t) in N/m for this case (eq 40, or k_0)."""
-        return self._series["k_m"](self.mesh_phase(t, rpm))
+        return self.input("k_m", t, rpm)
 
     def arm(self, t, rpm: float):
         """r_m(t) in m for this case (eq 36, or the mean arm)."""
-        return self._series["r_m"](self.mesh_phase(t, rpm))
+        return self.input("r_m", t, rpm)
 
     def excitation(self, t, rpm: float):
         """eta(t) = 1 + rho sin(2 pi f_m t) (eq 47)."""
-        return self._series["eta"](self.mesh_phase(t, rpm))
+        return self.input("eta", t, rpm)
 
     def input_series(self) -> tuple:
         """The FourierSeries of each input, in the generated code's input order."""
@@ -214,9 +264,8 @@ class Model:
         return self._highest
 
     def __reduce__(self):
-        """Rebuild in another process (workers, Dask) from the parameters and the case."""
-        return (_rebuild, (dict(self.params.values), dict(self.params.sources), dict(self.params.expected),
-                           dict(self.params.operation), self.params.path, self.case, self.backend.name))
+        """Rebuild in another process (workers, Dask) from the parameter values and the case."""
+        return (_rebuild, (self._recipe,))
 
     def input_vector(self, t: float, rpm: float) -> np.ndarray:
         theta = float(self.mesh_phase(t, rpm))
@@ -226,7 +275,13 @@ class Model:
         return np.array([self._series[n].mean for n in self.generated.inputs])
 
     def parameter_vector(self, torque: float) -> np.ndarray:
-        values = dict(self._base, T_1=_check_torque(torque))
+        d = self.generated.drive
+        what = f"load {d['load']} (torque)"
+        if self._load_rule is not None and self._load_rule.bounds is not None:
+            if not (isinstance(torque, (int, float, np.floating, np.integer)) and not isinstance(torque, bool)):
+                _check_number(torque, what)
+            self._load_rule.check(float(torque))
+        values = dict(self._base, **{self._load: _check_number(torque, what, f"a finite number ({d['load_unit']})")})
         return np.array([values[n] for n in self.generated.parameters])
 
     # dynamics
@@ -248,39 +303,79 @@ class Model:
         """({M}, K_lin, C_lin) at inputs u (default: k_0 and the mean arm)."""
         u = self.mean_input_vector() if u is None else np.asarray(u, dtype=float)
         p = self.parameter_vector(0.0)
-        return (self.backend("mass_matrix", u, p), self.backend("stiffness_matrix", u, p),
-                self.backend("damping_matrix", u, p))
+        return tuple(np.atleast_2d(self.backend(f"{m}_matrix", u, p)) for m in ("mass", "stiffness", "damping"))
 
     def natural_frequencies(self) -> np.ndarray:
-        """Undamped natural frequencies in Hz, ascending, of the system linearised at k_0, mean arm."""
+        """Undamped natural frequencies in Hz (per unit time), ascending, of the system linearised at
+        the inputs' means (k_0, the mean arm); a rigid-body mode (a free drivetrain rotation) is 0."""
         M, K, _ = self.linear_matrices()
         eigenvalues = np.linalg.eigvals(np.linalg.solve(M, K))
-        if np.max(np.abs(eigenvalues.imag)) > 1e-9 * np.max(np.abs(eigenvalues)) or np.min(eigenvalues.real) <= 0:
+        scale = np.max(np.abs(eigenvalues))
+        rigid = np.abs(eigenvalues) <= 1e-12 * scale
+        if np.max(np.abs(eigenvalues.imag)) > 1e-9 * scale or np.any((eigenvalues.real <= 0) & ~rigid):
             raise ModelgenError(f"the linearised system is not a stable undamped oscillator: eigenvalues {eigenvalues}")
-        return np.sort(np.sqrt(eigenvalues.real)) / (2.0 * math.pi)
+        return np.sort(np.sqrt(np.where(rigid, 0.0, eigenvalues.real))) / (2.0 * math.pi)
 
 
-def _rebuild(values, sources, expected, operation, path, case, backend) -> "Model":
-    params = FaceGearParameters(frozen(values), frozen(sources), frozen(expected), frozen(operation), path)
-    return load_model(params, case=case, backend=backend)
+def _rebuild(recipe: Recipe) -> "Model":
+    if recipe.facegear:
+        expected, operation, own = recipe.facegear
+        params = FaceGearParameters(frozen(recipe.values), frozen(recipe.sources), frozen(expected), frozen(operation), recipe.path)
+        return _facegear_model(GeneratedModel.read(recipe.model), params, recipe.case, own, recipe.backend)
+    params = ModelParameters(frozen(recipe.values), frozen(recipe.sources), recipe.path)
+    return load_model(params, model=recipe.model, backend=recipe.backend)
 
 
 def load_model(
-    params: str | Path | FaceGearParameters | None = None,
+    params: str | Path | FaceGearParameters | ModelParameters | None = None,
     *,
-    case: object = 1,
+    model: str = FACEGEAR,
+    case: object = None,
     overrides: Mapping[str, Any] | None = None,
     backend: str = "auto",
 ) -> Model:
-    """The face-gear model: `params` a TOML path (None: the reference set), `case` 1, 2, 3 or
-    'unmodified', `overrides` a dict of parameter names. Everything is checked before any build."""
-    check_case(case)
+    """A generated model ready to run: `model` a name in generated/ ('facegear', 'facegear8',
+    'spur', ...); `params` a TOML parameter file (None: the reference or declared defaults);
+    `overrides` a dict of parameter names. The face-gear models take `case` 1 (default), 2, 3 or
+    'unmodified'; the others have none. Everything is checked before any build."""
+    generated = GeneratedModel.read(model)
+    drive = generated.drive
+    if drive.get("parameter_set") == FACEGEAR:
+        case = check_case(1 if case is None else case)
+        return _facegear_model(generated, params, case, overrides, backend)
+    if case is not None:
+        raise ParameterError(f"case {case!r} is refused: model '{model}' has no cases (they are the face gear's)")
+    if isinstance(params, FaceGearParameters):
+        raise ParameterError(f"model '{model}' takes its declared parameters, not the face gear's")
+    if isinstance(params, ModelParameters):
+        if overrides:
+            raise ParameterError("overrides apply to a parameter file: pass a path or None with them")
+        resolved = params
+    else:
+        resolved = resolve(generated.declared, params, overrides, model=model)
+    series = {n: evaluate_series(generated.input_series[n], resolved.values) for n in generated.inputs}
+    recipe = Recipe(model, dict(resolved.values), dict(resolved.sources), resolved.path, None, backend)
+    return Model(generated, _backend(generated, backend), resolved, None, series,
+                 float(drive["frequency_per_speed"]), resolved.values, recipe)
+
+
+def _facegear_model(generated: GeneratedModel, params, case, overrides, backend) -> Model:
+    """A model whose values come from the face gear's parameter file; parameters the file does not
+    supply (the 8DOF drive's motor and load) take the model file's defaults, or overrides."""
+    overrides = dict(overrides or {})
+    declared_own = tuple(d for d in generated.declared if d.default is not None)
+    own = {k: overrides.pop(k) for k in list(overrides) if k in {d.name for d in declared_own}}
     if isinstance(params, FaceGearParameters):
         if overrides:
             raise ParameterError("overrides apply to a parameter file: pass a path or None with them")
         resolved = params
     else:
         resolved = load_parameters(params, overrides)
+    base = symbol_values(resolved, 0.0)
+    own_values = resolve(declared_own, None, own, model=generated.name)
+    base.update(own_values.values)
     inputs = mesh_inputs(resolved, case)
-    generated = GeneratedModel.read(FACEGEAR)
-    return Model(generated, _backend(generated, backend), resolved, case, inputs)
+    recipe = Recipe(generated.name, dict(resolved.values), dict(resolved.sources), resolved.path, case, backend,
+                    (dict(resolved.expected), dict(resolved.operation), own))
+    return Model(generated, _backend(generated, backend), resolved, case, inputs.as_dict(), inputs.teeth / 60.0,
+                 base, recipe)

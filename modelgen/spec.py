@@ -18,10 +18,48 @@ class Quantity:
     symbol: sp.Symbol
     description: str
     unit: str
+    default: float | None = None  # parameters: the value a run uses unless given another
+    bounds: tuple[float, float] | None = None  # parameters: the allowed closed range
+    series: "InputSeries | None" = None  # inputs: the input as a series in the mesh phase
 
     @property
     def name(self) -> str:
         return self.symbol.name
+
+    def text(self) -> str:
+        return f"{sp.srepr(self.symbol)}|{self.description}|{self.unit}|{self.default!r}|{self.bounds!r}|{self.series!r}"
+
+
+Term = float | str  # a number, or the name of a parameter
+
+
+@dataclass(frozen=True)
+class InputSeries:
+    """An input as mean + sum cos_r cos(r theta) + sin_r sin(r theta) in the mesh phase theta;
+    each coefficient a number or a parameter's name (the runtime evaluates it)."""
+
+    mean: Term
+    cos: tuple[Term, ...] = ()
+    sin: tuple[Term, ...] = ()
+
+
+@dataclass(frozen=True)
+class Drive:
+    """How a run's speed and load enter the model.
+
+    The mesh (excitation) frequency is f = frequency_per_speed * speed; a run's load sets the
+    parameter `load`. `parameter_set` names a model package whose parameter file supplies the
+    parameters and the inputs (the face gear's cases); without it, the model file's defaults and
+    input series do.
+    """
+
+    speed: str = "rpm"
+    speed_unit: str = "rpm"
+    speed_description: str = "pinion speed"
+    frequency_per_speed: float | None = None  # Hz per speed unit; None: from the parameter set
+    load: str = "T_1"
+    load_unit: str = "N m"
+    parameter_set: str | None = None
 
 
 @dataclass(frozen=True)
@@ -66,15 +104,17 @@ class ModelSpec:
     support_potential: sp.Expr
     mesh_coordinate: sp.Expr
     mesh_stiffness: sp.Expr  # an input function of time, k_m(t)
-    mesh_damping: sp.Symbol
+    mesh_damping: sp.Expr  # c_m, a parameter or an expression of parameters
     nonlinearity: Backlash | None
     virtual_work: sp.Expr  # of the external torques: its gradient is F_ex (eq 12)
-    rayleigh: tuple[sp.Symbol, sp.Symbol]  # alpha, beta of eq 25
+    rayleigh: tuple[sp.Expr, sp.Expr]  # alpha, beta of eq 25 (zeros: no proportional damping)
     nondimensional_frequency: sp.Symbol  # varpi of tau = varpi t (eq 26)
     parameters: tuple[Quantity, ...]  # order = order of the generated parameter vector p
     inputs: tuple[tuple[sp.Expr, Quantity], ...]  # (input function of time, its plain symbol)
     mesh_coordinate_name: str = "delta"
     mesh_coordinate_description: str = "displacement along the line of action (eq 4)"
+    mesh_coordinate_unit: str = "m"
+    drive: Drive = Drive()
 
     def canonical_text(self) -> str:
         """A stable text of everything the derivation reads, for the hash of generated code."""
@@ -87,8 +127,9 @@ class ModelSpec:
             "none" if self.nonlinearity is None else sp.srepr(self.nonlinearity.half_backlash),
             sp.srepr(self.virtual_work), *map(sp.srepr, self.rayleigh),
             sp.srepr(self.nondimensional_frequency),
-            *(sp.srepr(q.symbol) + q.description + q.unit for q in self.parameters),
-            *(sp.srepr(f) + sp.srepr(q.symbol) + q.description + q.unit for f, q in self.inputs),
-            self.mesh_coordinate_name, self.mesh_coordinate_description,
+            *(q.text() for q in self.parameters),
+            *(sp.srepr(f) + q.text() for f, q in self.inputs),
+            self.mesh_coordinate_name, self.mesh_coordinate_description, self.mesh_coordinate_unit,
+            repr(self.drive),
         ]
         return "\n".join(parts)

@@ -382,7 +382,7 @@ def _dataset(model, speeds, X0, chains, results, settings, fingerprint) -> xr.Da
         dataset = xr.concat(blocks, dim=xr.DataArray(list(chains), dims="direction", name="direction"))
     else:
         dataset = blocks[0]
-    _describe(dataset)
+    _describe(dataset, model)
     dataset.attrs.update(_attributes(model, X0, settings, fingerprint))
     return dataset
 
@@ -401,7 +401,7 @@ def _series_variables(model: Model, rows: list[RunResult], outputs: list[str]) -
     }
 
 
-def _describe(ds: xr.Dataset) -> None:
+def _describe(ds: xr.Dataset, model: Model) -> None:
     units = {"poincare": "SI (m, m/s)", "final_state": "SI (m, m/s)", "delta": "m", "force": "N"}
     ds["poincare"].attrs.update(long_name="state at the end of each recorded mesh period (Poincare section)", units=units["poincare"])
     ds["final_state"].attrs.update(long_name="state at the end of the run", units=units["final_state"])
@@ -411,7 +411,8 @@ def _describe(ds: xr.Dataset) -> None:
     ds["separation_periods"].attrs["long_name"] = "recorded periods with tooth separation (|delta| <= B)"
     ds["backside_periods"].attrs["long_name"] = "recorded periods with back-side contact (delta < -B)"
     ds["diverged"].attrs["long_name"] = "the run became non-finite or left the bound"
-    ds["rpm"].attrs.update(long_name="pinion speed", units="rpm")
+    drive = model.drive  # the speed coordinate keeps the name rpm; its meaning is the model's
+    ds["rpm"].attrs.update(long_name=f"{drive['speed_description']} ({drive['speed']})", units=drive["speed_unit"])
     if "series" in ds:
         ds["series"].attrs["long_name"] = "sampled outputs over the recorded periods (sample k at k * series_dt)"
         ds["series_dt"].attrs.update(long_name="time between series samples", units="s")
@@ -421,7 +422,8 @@ def _attributes(model: Model, X0, settings, fingerprint) -> dict:
     attrs = {
         "title": f"modelgen speed sweep of {model.generated.title}",
         "model": model.name, "model_input_hash": model.generated.input_hash, "case": str(model.case),
-        "torque_Nm": settings["torque"], "direction": settings["direction"], "method": settings["method"],
+        "torque_Nm": settings["torque"], "load_parameter": model.drive["load"], "load_unit": model.drive["load_unit"],
+        "direction": settings["direction"], "method": settings["method"],
         "transient_periods": settings["transient_periods"], "record_periods": settings["record_periods"],
         "divergence_bound": settings["bound"], "samples_per_period": settings["samples_per_period"],
         "initial_state": X0, "step_rule": json.dumps(_step_rule()), "modelgen_version": __version__,

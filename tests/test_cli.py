@@ -80,3 +80,17 @@ def test_tca_command_prints_the_path_arm_and_series_and_writes_fig_3(tmp_path, c
     assert "arm_harmonic_amplitudes = [" in out and "arm_harmonic_cos_amplitudes = [" in out
     for name in ("fig3a-contact-modified.png", "fig3b-arm-modified.png"):
         assert (tmp_path / name).read_bytes()[:4] == b"\x89PNG"
+
+
+def test_sweep_and_simulate_take_any_generated_model(tmp_path):
+    import xarray as xr
+
+    out = tmp_path / "spur.nc"
+    assert main(["sweep", "--model", "spur", "--rpm", "0.8:1.0:5", "--torque", "0.1", "--transient", "50",
+                 "--record", "10", "--out", str(out), "--workers", "1"]) == 0
+    with xr.open_dataset(out) as ds:
+        assert ds["rpm"].attrs["long_name"].endswith("(Omega)") and ds.attrs["load_parameter"] == "F_m"
+        assert ds.sizes["rpm"] == 5 and not ds["diverged"].any()
+    assert main(["simulate", "--model", "spur", "--rpm", "0.85", "--torque", "0.1", "--transient", "50",
+                 "--record", "10", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "simulate-0.85Omega-0.1F_m.csv").exists()

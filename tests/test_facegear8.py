@@ -53,3 +53,20 @@ def test_stiff_shafts_give_the_6dof_frequencies_plus_two_shaft_modes(models):
     assert errors[-1] < 1e-4 and errors[0] > errors[1] > errors[2]
     # the two extra modes are the shafts': they grow like sqrt(k), tenfold per hundredfold k
     assert shaft[2] / shaft[1] == pytest.approx([10.0, 10.0], rel=0.02)
+
+
+def test_the_8dof_drive_runs_like_any_model():
+    import modelgen
+
+    model = modelgen.load_model(model="facegear8", case=3, overrides={"J_1": 4e-4, "half_backlash": 60e-6})
+    assert model.params["half_backlash"] == 60e-6  # the face gear's parameter file took this one
+    values = dict(zip(model.generated.parameters, model.parameter_vector(10.0)))
+    assert values["J_1"] == 4e-4 and values["k_t2"] == 1.047e5 and values["T_1"] == 10.0 and values["B"] == 60e-6
+    f = model.natural_frequencies()
+    assert f[0] == 0.0 and len(f) == 8  # the drivetrain's free rotation, then seven modes
+    ds = modelgen.sweep(model, [1000.0, 2000.0, 3000.0], 10.0, transient_periods=20, record_periods=4, workers=2)
+    serial = modelgen.sweep(model, [1000.0, 2000.0, 3000.0], 10.0, transient_periods=20, record_periods=4, workers=1)
+    assert not ds["diverged"].any()
+    np.testing.assert_array_equal(ds["poincare"].values, serial["poincare"].values)  # rebuilt in workers alike
+    with pytest.raises(modelgen.ParameterError, match=r"parameter 'J_1' = -1.0 is refused"):
+        modelgen.load_model(model="facegear8", overrides={"J_1": -1.0})

@@ -141,13 +141,13 @@ def test_bad_speed_is_refused(reference_model, rpm):
 
 
 def test_bad_torque_and_state_are_refused(reference_model):
-    with pytest.raises(ParameterError, match="torque = nan is refused"):
+    with pytest.raises(ParameterError, match=r"load T_1 \(torque\) = nan is refused"):
         reference_model.rhs(0.0, np.zeros(10), 3000, float("nan"))
     with pytest.raises(ParameterError, match=r"state X has shape \(9,\): it must be \(10,\), ordered x_p, y_p"):
         reference_model.rhs(0.0, np.zeros(9), 3000, 10.0)
 
 
-@pytest.mark.parametrize("case", [0, 4, "modified", True, None])
+@pytest.mark.parametrize("case", [0, 4, "modified", True])
 def test_unknown_case_is_refused_before_any_work(case):
     with pytest.raises(ParameterError, match=r"case .* is unknown: choose one of 1, 2, 3 or 'unmodified'"):
         modelgen.load_model(case=case)

@@ -135,7 +135,7 @@ def test_runs_on_a_dask_local_cluster(model):
         ({"rpm": []}, "non-empty"),
         ({"direction": "sideways"}, "direction 'sideways' is unknown"),
         ({"workers": 0}, "workers = 0 is refused"),
-        ({"torque": float("nan")}, "torque = nan is refused"),
+        ({"torque": float("nan")}, r"\(torque\) = nan is refused"),
         ({"record_periods": 0}, "record_periods = 0 is refused"),
         ({"bound": -1.0}, "bound = -1.0 is refused"),
     ],

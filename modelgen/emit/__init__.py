@@ -5,6 +5,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 from pathlib import Path
@@ -67,6 +68,10 @@ def input_hash(model: DerivedModel) -> str:
     return h.hexdigest()
 
 
+def _sign(symbol: sp.Symbol) -> str:
+    return "positive" if symbol.is_positive else "nonnegative" if symbol.is_nonnegative else "real"
+
+
 def manifest(model: DerivedModel, digest: str, functions: tuple[MatrixFunction, ...]) -> dict:
     """What the runtime needs to call the generated code without sympy: names, orders, shapes."""
     spec = model.spec
@@ -80,9 +85,13 @@ def manifest(model: DerivedModel, digest: str, functions: tuple[MatrixFunction, 
         "reduced": model.reduced.reduced,
         "reduction": model.reduced.reason,
         "states": [{"name": n, "description": d, "unit": u} for n, d, u in model.state_descriptions],
-        "inputs": [{"name": q.name, "description": q.description, "unit": q.unit} for q in model.inputs],
-        "parameters": [{"name": q.name, "description": q.description, "unit": q.unit} for q in model.parameters],
+        "inputs": [{"name": q.name, "description": q.description, "unit": q.unit, "sign": _sign(q.symbol),
+                    "series": None if q.series is None else dataclasses.asdict(q.series)} for q in model.inputs],
+        "parameters": [{"name": q.name, "description": q.description, "unit": q.unit, "sign": _sign(q.symbol),
+                        "default": q.default, "range": None if q.bounds is None else list(q.bounds)}
+                       for q in model.parameters],
         "mesh_coordinate": spec.mesh_coordinate_name,
+        "drive": dataclasses.asdict(spec.drive),
         "c_source": f"{spec.name}.c",
         "functions": [
             {"name": f.name, "c_symbol": f"{spec.name}_{f.name}", "arguments": list(f.arguments),

@@ -2,14 +2,20 @@
 `parse_expression`; every key is checked, and a malformed file is refused with the key and why.
 
 Sections: [model] name, title, source; [coordinates.NAME] description, unit; [parameters.NAME]
-description, unit, sign ("positive", "nonnegative" or "real"); [inputs.NAME] the same (time-varying
-inputs, supplied to the generated code); [energy] kinetic, potential (velocities as dot(q)); [mesh]
-coordinate, stiffness (an input), damping, nonlinearity ("backlash" or "none"), half_backlash;
-[forces] virtual_work; [damping] rayleigh = [alpha, beta]; [time] nondimensional_frequency.
+description, unit, sign ("positive", "nonnegative" or "real"), default, range = [low, high];
+[inputs.NAME] description, unit, sign and the input's series in the mesh phase: mean, cos = [...],
+sin = [...] (numbers or parameter names); [energy] kinetic, potential (velocities as dot(q));
+[mesh] coordinate, coordinate_name, coordinate_description, coordinate_unit, stiffness (an input),
+damping, nonlinearity ("backlash" or "none"), half_backlash; [forces] virtual_work; [damping]
+rayleigh = [alpha, beta] (optional); [time] nondimensional_frequency; [drive] speed, speed_unit,
+speed_description, frequency_per_speed (Hz per unit of speed: a number or an expression of
+numbers), load (the parameter a run's load sets), load_unit, parameter_set ("facegear": the face
+gear's parameter file supplies the values and the inputs by case).
 """
 
 from __future__ import annotations
 
+import math
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -18,20 +24,25 @@ import sympy as sp
 
 from modelgen.errors import ParameterError
 from modelgen.modelfile.expressions import ExpressionError, parse_expression
-from modelgen.spec import Backlash, Coordinate, ModelSpec, Quantity
+from modelgen.spec import Backlash, Coordinate, Drive, InputSeries, ModelSpec, Quantity
 
 SECTIONS = {
     "model": {"name", "title", "source"},
     "coordinates": None, "parameters": None, "inputs": None,
     "energy": {"kinetic", "potential"},
-    "mesh": {"coordinate", "coordinate_name", "coordinate_description", "stiffness", "damping", "nonlinearity", "half_backlash"},
+    "mesh": {"coordinate", "coordinate_name", "coordinate_description", "coordinate_unit", "stiffness", "damping",
+             "nonlinearity", "half_backlash"},
     "forces": {"virtual_work"},
     "damping": {"rayleigh"},
     "time": {"nondimensional_frequency"},
+    "drive": {"speed", "speed_unit", "speed_description", "frequency_per_speed", "load", "load_unit", "parameter_set"},
 }
+PARAMETER_SETS = ("facegear",)  # model packages whose parameter files can supply a model's values
 SIGNS = {"positive": {"real": True, "positive": True}, "nonnegative": {"real": True, "nonnegative": True},
          "real": {"real": True}}
-ENTRY_KEYS = {"description", "unit", "sign"}
+ENTRY_KEYS = {"coordinates": {"description", "unit", "sign"},
+              "parameters": {"description", "unit", "sign", "default", "range"},
+              "inputs": {"description", "unit", "sign", "mean", "cos", "sin"}}
 
 
 def _table(data: dict, section: str, path: Path) -> dict:
@@ -47,8 +58,10 @@ def _entries(data: dict, section: str, path: Path, *, sign_default: str | None) 
         if not name.isidentifier() or name.startswith("_"):
             raise ParameterError(f"model file {path}: [{section}] name '{name}' is refused: names are identifiers "
                                  "that do not start with an underscore")
-        if not isinstance(entry, dict) or not set(entry) <= ENTRY_KEYS or "description" not in entry or "unit" not in entry:
-            raise ParameterError(f"model file {path}: [{section}.{name}] needs description and unit (and may have sign)")
+        allowed = ENTRY_KEYS[section]
+        if not isinstance(entry, dict) or not set(entry) <= allowed or "description" not in entry or "unit" not in entry:
+            optional = ", ".join(sorted(allowed - {"description", "unit"}))
+            raise ParameterError(f"model file {path}: [{section}.{name}] needs description and unit (and may have {optional})")
         sign = entry.get("sign", sign_default)
         if sign not in SIGNS:
             raise ParameterError(f"model file {path}: [{section}.{name}] sign {sign!r} is unknown: choose {', '.join(SIGNS)}")
@@ -85,12 +98,17 @@ def load_model_file(path: str | Path) -> ModelSpec:
     parameters = []
     for name, entry in _entries(data, "parameters", path, sign_default="real"):
         symbol = sp.Symbol(name, **SIGNS[entry["sign"]])
-        parameters.append(Quantity(symbol, entry["description"], entry["unit"]))
+        bounds = _bounds(entry, f"model file {path}: [parameters.{name}]")
+        default = _default(entry, bounds, f"model file {path}: [parameters.{name}]")
+        parameters.append(Quantity(symbol, entry["description"], entry["unit"], default, bounds))
         names[name] = symbol
+    drive = _drive(data, path, {q.name for q in parameters})
     inputs = []
     for name, entry in _entries(data, "inputs", path, sign_default="real"):
         function = sp.Function(name, **SIGNS[entry["sign"]])(t)
-        inputs.append((function, Quantity(sp.Symbol(name, **SIGNS[entry["sign"]]), entry["description"], entry["unit"])))
+        series = _series(entry, f"model file {path}: [inputs.{name}]", {q.name for q in parameters}, drive)
+        inputs.append((function, Quantity(sp.Symbol(name, **SIGNS[entry["sign"]]), entry["description"],
+                                          entry["unit"], series=series)))
         names[name] = function
     coordinate_functions = {c.function for c in coordinates}
 
@@ -118,26 +136,121 @@ def load_model_file(path: str | Path) -> ModelSpec:
     nonlinearity = mesh.get("nonlinearity", "none")
     if nonlinearity not in ("backlash", "none"):
         raise ParameterError(f"model file {path}, [mesh] nonlinearity {nonlinearity!r} is unknown: choose backlash or none")
-    rayleigh = _table(data, "damping", path).get("rayleigh")
-    if not (isinstance(rayleigh, list) and len(rayleigh) == 2):
+    rayleigh = data.get("damping", {}).get("rayleigh", ["0", "0"])
+    if not (isinstance(rayleigh, list) and len(rayleigh) == 2 and all(isinstance(r, str) for r in rayleigh)):
         raise ParameterError(f"model file {path}, [damping] rayleigh: give two parameter names [alpha, beta]")
     rayleigh_symbols = tuple(
         parse_expression(r, names, where=f"model file {path}, [damping] rayleigh") for r in rayleigh)
     for value in rayleigh_symbols:
-        if not isinstance(value, sp.Symbol):
+        if not (isinstance(value, sp.Symbol) or value == 0):
             raise ExpressionError(f"model file {path}, [damping] rayleigh: must name two parameters")
-    varpi_name = _table(data, "time", path).get("nondimensional_frequency", "varpi")
+    varpi_name = data.get("time", {}).get("nondimensional_frequency", "varpi")
     if not isinstance(varpi_name, str) or not varpi_name.isidentifier():
         raise ParameterError(f"model file {path}, [time] nondimensional_frequency: must be a name")
     return ModelSpec(
         name=str(model.get("name", "")), title=str(model.get("title", "")), source=str(model.get("source", "")),
         time=t, coordinates=tuple(coordinates),
         kinetic_energy=expr("energy", "kinetic"), support_potential=expr("energy", "potential"),
-        mesh_coordinate=expr("mesh", "coordinate"), mesh_stiffness=stiffness, mesh_damping=symbol("mesh", "damping"),
+        mesh_coordinate=expr("mesh", "coordinate"), mesh_stiffness=stiffness, mesh_damping=expr("mesh", "damping"),
         nonlinearity=Backlash(symbol("mesh", "half_backlash")) if nonlinearity == "backlash" else None,
         virtual_work=expr("forces", "virtual_work"), rayleigh=rayleigh_symbols,
         nondimensional_frequency=sp.Symbol(varpi_name, real=True, positive=True),
         parameters=tuple(parameters), inputs=tuple(inputs),
         mesh_coordinate_name=str(mesh.get("coordinate_name", "delta")),
         mesh_coordinate_description=str(mesh.get("coordinate_description", "displacement along the line of action (eq 4)")),
+        mesh_coordinate_unit=str(mesh.get("coordinate_unit", "m")), drive=drive,
     )
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _bounds(entry: dict, where: str) -> tuple[float, float] | None:
+    bounds = entry.get("range")
+    if bounds is None:
+        return None
+    if not (isinstance(bounds, list) and len(bounds) == 2
+            and all(isinstance(b, (int, float)) and not isinstance(b, bool) and not math.isnan(b) for b in bounds)
+            and bounds[0] <= bounds[1]):
+        raise ParameterError(f"{where}: range must be [low, high], two numbers with low <= high (inf allowed)")
+    return float(bounds[0]), float(bounds[1])
+
+
+def _default(entry: dict, bounds: tuple[float, float] | None, where: str) -> float | None:
+    if "default" not in entry:
+        return None
+    value = entry["default"]
+    if not _number(value):
+        raise ParameterError(f"{where}: default {value!r} must be a finite number")
+    sign = entry["sign"]
+    if (sign == "positive" and value <= 0) or (sign == "nonnegative" and value < 0):
+        raise ParameterError(f"{where}: default {value!r} contradicts its sign '{sign}'")
+    if bounds is not None and not bounds[0] <= value <= bounds[1]:
+        raise ParameterError(f"{where}: default {value!r} is outside its range [{bounds[0]}, {bounds[1]}]")
+    return float(value)
+
+
+def _series(entry: dict, where: str, parameters: set[str], drive: Drive) -> InputSeries | None:
+    given = {"mean", "cos", "sin"} & set(entry)
+    if not given:
+        if drive.parameter_set is None:
+            raise ParameterError(f"{where}: needs its series (mean, and cos = [...], sin = [...]) since no "
+                                 "[drive] parameter_set supplies the inputs")
+        return None
+    if drive.parameter_set is not None:
+        raise ParameterError(f"{where}: the inputs come from [drive] parameter_set = '{drive.parameter_set}', "
+                             "so a series here would be ignored: remove mean/cos/sin")
+
+    def term(value: Any, key: str) -> float | str:
+        if _number(value):
+            return float(value)
+        if isinstance(value, str) and value in parameters and value != drive.load:
+            return value
+        if isinstance(value, str) and value == drive.load:
+            raise ParameterError(f"{where}: {key} names the load '{value}', which a run sets: the inputs "
+                                 "are tabulated once, so they may not depend on it (put it in the energies)")
+        raise ParameterError(f"{where}: {key} {value!r} must be a finite number or the name of a [parameters] entry")
+
+    for key in ("cos", "sin"):
+        if not isinstance(entry.get(key, []), list):
+            raise ParameterError(f"{where}: {key} must be a list of coefficients")
+    if "mean" not in entry:
+        raise ParameterError(f"{where}: a series needs its mean")
+    return InputSeries(term(entry["mean"], "mean"), tuple(term(v, f"cos[{i}]") for i, v in enumerate(entry.get("cos", []))),
+                       tuple(term(v, f"sin[{i}]") for i, v in enumerate(entry.get("sin", []))))
+
+
+def _drive(data: dict, path: Path, parameters: set[str]) -> Drive:
+    table = data.get("drive", {})
+    where = f"model file {path}, [drive]"
+    if not isinstance(table, dict):
+        raise ParameterError(f"{where} must be a table")
+    strings = {k: table[k] for k in ("speed", "speed_unit", "speed_description", "load", "load_unit", "parameter_set") if k in table}
+    for key, value in strings.items():
+        if not isinstance(value, str):
+            raise ParameterError(f"{where} {key} must be a string")
+    parameter_set = strings.get("parameter_set")
+    if parameter_set is not None and parameter_set not in PARAMETER_SETS:
+        raise ParameterError(f"{where} parameter_set {parameter_set!r} is unknown: choose {', '.join(PARAMETER_SETS)}")
+    load = strings.get("load", "T_1")
+    if load not in parameters:
+        raise ParameterError(f"{where} load '{load}' must name one of the [parameters] (a run's load sets it)")
+    frequency = table.get("frequency_per_speed")
+    if frequency is None:
+        if parameter_set is None:
+            raise ParameterError(f"{where} needs frequency_per_speed (Hz of mesh frequency per unit of speed)")
+        value = None
+    else:
+        text = str(frequency) if _number(frequency) else frequency
+        if not isinstance(text, str):
+            raise ParameterError(f"{where} frequency_per_speed must be a number or an expression of numbers")
+        parsed = parse_expression(text, {"pi": sp.pi}, where=f"{where} frequency_per_speed")
+        value = float(parsed) if parsed.is_number and parsed.is_real else math.nan
+        if not (math.isfinite(value) and value > 0):
+            raise ParameterError(f"{where} frequency_per_speed = {frequency!r} must be a finite number > 0")
+    defaults = Drive()
+    return Drive(speed=strings.get("speed", defaults.speed), speed_unit=strings.get("speed_unit", defaults.speed_unit),
+                 speed_description=strings.get("speed_description", defaults.speed_description),
+                 frequency_per_speed=value, load=load, load_unit=strings.get("load_unit", defaults.load_unit),
+                 parameter_set=parameter_set)

@@ -89,13 +89,47 @@ def test_hostile_model_file_names_the_section_and_the_reason(tmp_path, monkeypat
         ('sign = "nonnegative" }', 'sign = "imaginary" }', "sign 'imaginary' is unknown"),
         ('stiffness = "k_m"', 'stiffness = "k_px"', "stiffness: must name one of the"),
         ('name = "facegear"', 'name = "face gear"', "name must be an identifier"),
-        ('damping = "c_m"', 'damping = "c_m + 1"', "must name one parameter"),
+        ('half_backlash = "B"', 'half_backlash = "B + 1"', "must name one parameter"),
+        ('parameter_set = "facegear"', 'parameter_set = "bevel"', "parameter_set 'bevel' is unknown"),
+        ('load = "T_1"', 'load = "torque"', "load 'torque' must name one of the"),
+        ('m_p = { description = "pinion mass", unit = "kg", sign = "positive" }',
+         'm_p = { description = "pinion mass", unit = "kg", sign = "positive", default = -1.0 }', "contradicts its sign"),
+        ('m_p = { description = "pinion mass", unit = "kg", sign = "positive" }',
+         'm_p = { description = "pinion mass", unit = "kg", sign = "positive", default = 5.0, range = [0.1, 2.0] }',
+         r"outside its range \[0.1, 2.0\]"),
+        ('m_p = { description = "pinion mass", unit = "kg", sign = "positive" }',
+         'm_p = { description = "pinion mass", unit = "kg", sign = "positive", range = [2.0, 1.0] }', "low <= high"),
+        ('k_m = { description', 'k_m = { mean = 1.0, description', "the inputs come from"),
         ('x_p = { description = "pinion translation x", unit = "m" }', 'x_p = { description = "pinion translation x" }', r"\[coordinates.x_p\] needs description and unit"),
     ],
 )
 def test_malformed_model_files_are_refused(tmp_path, old, new, message):
     with pytest.raises(ParameterError, match=message):
         load_model_file(_edited(tmp_path, old, new))
+
+
+SPUR = FACEGEAR.parent.parent / "spur" / "model.toml"
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ('mean = 0.0, cos = [1.0] }', 'mean = "F_m", cos = [1.0] }', "names the load 'F_m'"),
+        ('mean = 0.0, cos = [1.0] }', 'mean = 0.0, cos = ["F_x"] }', r"cos\[0\] 'F_x' must be a finite number or the name"),
+        ('mean = 0.0, cos = [1.0] }', 'cos = [1.0] }', "a series needs its mean"),
+        (', mean = 1.0 }', ' }', "needs its series"),
+        ('frequency_per_speed = "1/(2*pi)"', 'frequency_per_speed = "-1"', "must be a finite number > 0"),
+        ('frequency_per_speed = "1/(2*pi)"', 'frequency_per_speed = "zeta"', "is not declared"),
+        ('frequency_per_speed = "1/(2*pi)"', '', "needs frequency_per_speed"),
+    ],
+)
+def test_malformed_declared_models_are_refused(tmp_path, old, new, message):
+    text = SPUR.read_text()
+    assert old in text
+    path = tmp_path / "model.toml"
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(ParameterError, match=message):
+        load_model_file(path)
 
 
 def test_regenerate_a_model_file_into_its_folder(tmp_path):

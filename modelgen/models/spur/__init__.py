@@ -1,0 +1,1 @@
+"""A 1DOF spur-gear pair with backlash, nondimensional (model.toml): the validation model."""
