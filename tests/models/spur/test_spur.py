@@ -68,3 +68,16 @@ def test_spur_refuses_what_it_does_not_have():
         spur.mesh_frequency(-1.0)
     with pytest.raises(ParameterError, match=r"parameter 'F_m' = 500.0 is refused"):
         modelgen.run(spur, 1.0, 500.0)
+
+
+def test_analysis_takes_the_spur_pair(spur):
+    from modelgen.analysis import coexisting_attractors, lyapunov
+
+    # inside the window two period-1 attractors coexist: the in-mesh one and the contact-loss one
+    starts = [[1.1 + a, v] for a in (-0.3, 0.0, 0.3) for v in (-0.3, 0.0, 0.3)]
+    found = coexisting_attractors(spur, 0.85, 0.1, starts)
+    assert [(a.motion.kind, a.motion.period) for a in found] == [("period-n", 1)] * 2
+    assert sum(len(a.members) for a in found) == 9
+    # in mesh the pair is the linear oscillator, whose Lyapunov exponents are both -zeta
+    estimate = lyapunov(spur, 1.3, 0.1, initial_state=[1.1, 0.0], periods=1000).per_second
+    assert estimate == pytest.approx(-0.05, rel=2e-2)  # the two-trajectory estimate converges like 1/periods
