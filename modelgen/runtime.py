@@ -112,6 +112,10 @@ class CBackend:
         self.run_rk4.restype = ctypes.c_int
         v, L, d = ctypes.c_void_p, ctypes.c_long, ctypes.c_double
         self.run_rk4.argtypes = [v, v, v, L, d, L, L, d, v, v, v, v, v, L]
+        # int flow(X0, coef, H, omega, p, steps, n_periods, X_final, Phi, counts)
+        self.flow = self._lib[f"{generated.name}_flow"]
+        self.flow.restype = ctypes.c_int
+        self.flow.argtypes = [v, v, L, d, v, L, L, v, v, v]
 
     def __call__(self, name: str, *args: np.ndarray) -> np.ndarray:
         cfn, shape = self._functions[name]

@@ -1,0 +1,248 @@
+"""Pseudo-arclength continuation in speed of periodic orbits, through folds, with the
+bifurcations on the branch located to a speed tolerance and branch switching at a period doubling.
+
+Unknowns (X, speed), equation P^n(X; speed) - X = 0 (the Poincaré map over n mesh periods from the
+generated C with its variational equations; d/d speed by central differences). Variables are
+scaled (X by the starting orbit's size, the speed by the requested range), and every corrected
+point is checked by its Floquet multipliers: a turning point of the speed is a fold (the ends of
+a jump window), a multiplier through -1 a period doubling, a complex pair through the unit circle
+a Neimark-Sacker bifurcation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from modelgen.analysis.floquet import crossing, is_stable, multipliers
+from modelgen.analysis.shooting import PeriodicOrbit, shoot, state_scale
+from modelgen.errors import ModelgenError, ParameterError
+from modelgen.flow import flow
+from modelgen.runtime import Model
+from modelgen.simulate import run, steps_per_period
+
+
+@dataclass(frozen=True)
+class Bifurcation:
+    kind: str  # "fold", "period-doubling" or "neimark-sacker"
+    rpm: float  # located to the tolerance
+    state: np.ndarray
+    multipliers: np.ndarray
+    period: int  # of the branch it lies on
+
+
+@dataclass(frozen=True)
+class Branch:
+    """Corrected points of one branch, in order of arclength."""
+
+    period: int
+    rpm: np.ndarray  # (points,)
+    states: np.ndarray  # (points, n): on the Poincaré section
+    multipliers: np.ndarray  # (points, n), largest modulus first
+    stable: np.ndarray  # (points,) bool
+    bifurcations: tuple[Bifurcation, ...] = field(default=())
+    steps: int = 0
+    stopped: str = ""  # why continuation ended
+
+
+@dataclass
+class _Point:
+    y: np.ndarray  # scaled (X / xs, speed / ss)
+    tangent: np.ndarray
+    monodromy: np.ndarray
+    mu: np.ndarray
+
+
+class _Problem:
+    def __init__(self, model: Model, torque: float, period: int, steps: int, xs: np.ndarray, ss: float):
+        self.model, self.torque, self.period, self.steps, self.xs, self.ss = model, torque, period, steps, xs, ss
+
+    def unscale(self, y: np.ndarray) -> tuple[np.ndarray, float]:
+        return y[:-1] * self.xs, float(y[-1] * self.ss)
+
+    def evaluate(self, y: np.ndarray):
+        """G (scaled), its Jacobian [G_X | G_s] (scaled) and the monodromy."""
+        X, s = self.unscale(y)
+        if not s > 0:
+            raise ModelgenError(f"continuation reached a speed {s:g} <= 0")
+        F = flow(self.model, s, self.torque, X, periods=self.period, steps=self.steps)
+        ds = 1e-6 * s
+        plus = flow(self.model, s + ds, self.torque, X, periods=self.period, steps=self.steps).state
+        minus = flow(self.model, s - ds, self.torque, X, periods=self.period, steps=self.steps).state
+        G = (F.state - X) / self.xs
+        n = len(X)
+        J = np.empty((n, n + 1))
+        J[:, :n] = (F.monodromy - np.eye(n)) * self.xs[None, :] / self.xs[:, None]
+        J[:, n] = (plus - minus) / (2 * ds) * self.ss / self.xs
+        return G, J, F.monodromy
+
+    def tangent(self, J: np.ndarray, previous: np.ndarray | None) -> np.ndarray:
+        t = np.linalg.svd(J)[2][-1]
+        if previous is None:
+            return t if t[-1] >= 0 else -t
+        return t if t @ previous >= 0 else -t
+
+    def correct(self, y0: np.ndarray, t0: np.ndarray, step: float, tol: float, max_iterations: int = 16):
+        """Damped Newton on [G(y) = 0, t0 . (y - y0) = step] from the predictor y0 + step t0. The
+        fixed-step flow is piecewise smooth (stage points crossing |delta| = B), so a full Newton
+        step can overshoot onto another piece: steps that raise the residual are halved."""
+        def residual(y, G):
+            return max(np.max(np.abs(G)), abs(t0 @ (y - y0) - step))
+
+        y = y0 + step * t0
+        G, J, M = self.evaluate(y)
+        r = residual(y, G)
+        for iteration in range(max_iterations):
+            if r < tol and iteration > 0:
+                return y, J, M, iteration
+            update = np.linalg.solve(np.vstack([J, t0]), -np.concatenate([G, [t0 @ (y - y0) - step]]))
+            for _ in range(10):
+                trial = y + update
+                Gt, Jt, Mt = self.evaluate(trial)
+                rt = residual(trial, Gt)
+                if rt < r or rt < tol:
+                    break
+                update *= 0.5
+            else:
+                break
+            y, G, J, M, r = trial, Gt, Jt, Mt, rt
+        if r < tol:
+            return y, J, M, max_iterations
+        raise ModelgenError(f"corrector did not converge (residual {r:.1e})")
+
+
+def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, float], *,
+                   step: float = 0.01, max_step: float = 0.05, min_step: float = 1e-6, max_points: int = 2000,
+                   tol: float = 1e-9, speed_tol: float | None = None, direction: int = 1,
+                   steps: int | None = None) -> Branch:
+    """Continue `start` (from `shoot`) in speed across `rpm_range` (the model's speed), in the
+    direction of increasing (+1) or decreasing (-1) speed, through folds; locate each bifurcation
+    to `speed_tol` (default 1e-4 of the range). Steps are in arclength of the scaled variables."""
+    lo, hi = sorted(float(r) for r in rpm_range)
+    if not (lo > 0 and lo < hi):
+        raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")
+    if not lo <= start.rpm <= hi:
+        raise ParameterError(f"the start orbit's speed {start.rpm:g} is outside rpm_range [{lo:g}, {hi:g}]")
+    if direction not in (1, -1):
+        raise ParameterError(f"direction {direction!r} is refused: +1 (speed up) or -1 (speed down)")
+    speed_tol = 1e-4 * (hi - lo) if speed_tol is None else float(speed_tol)
+    steps = steps or max(start.steps, steps_per_period(model, lo))
+    orbit = start if steps == start.steps else shoot(model, start.rpm, start.torque, start.state,
+                                                     period=start.period, steps=steps)
+    problem = _Problem(model, start.torque, start.period, steps, orbit_scale(model, orbit), hi - lo)
+    y = np.concatenate([orbit.state / problem.xs, [orbit.rpm / problem.ss]])
+    _, J, M = problem.evaluate(y)
+    t = problem.tangent(J, None) * direction
+    points = [_Point(y, t, M, multipliers(M))]
+    events: list[Bifurcation] = []
+    stopped = f"reached {max_points} points"
+    h = step
+    while len(points) < max_points:
+        here = points[-1]
+        try:
+            y_new, J, M, iterations = problem.correct(here.y, here.tangent, h, tol)
+        except (ModelgenError, np.linalg.LinAlgError):
+            h *= 0.5
+            if h < min_step:
+                stopped = f"the corrector failed at step {h:.2e} near speed {problem.unscale(here.y)[1]:g}"
+                break
+            continue
+        t_new = problem.tangent(J, here.tangent)
+        point = _Point(y_new, t_new, M, multipliers(M))
+        events += _locate(problem, here, point, speed_tol, tol)
+        points.append(point)
+        speed = problem.unscale(y_new)[1]
+        if not lo <= speed <= hi:
+            stopped = f"left the range at speed {speed:g}"
+            break
+        h = min(max_step, h * 1.5) if iterations <= 3 else h * (0.7 if iterations > 6 else 1.0)
+    X = np.array([problem.unscale(p.y)[0] for p in points])
+    speeds = np.array([problem.unscale(p.y)[1] for p in points])
+    mus = np.array([p.mu for p in points])
+    return Branch(start.period, speeds, X, mus, np.array([is_stable(m) for m in mus]), tuple(events), steps, stopped)
+
+
+def orbit_scale(model: Model, orbit: PeriodicOrbit) -> np.ndarray:
+    """A size per coordinate: its largest |value| over the orbit (never below 1e-3 of the largest
+    of its half: displacements, velocities), so that every coordinate counts alike in arclength."""
+    r = run(model, orbit.rpm, orbit.torque, transient_periods=0, record_periods=orbit.period,
+            initial_state=orbit.state, steps=orbit.steps, series_stride=1)
+    n = len(orbit.state)
+    return state_scale(np.max(np.abs(r.series[:, :n]), axis=0))
+
+
+def _locate(problem: _Problem, a: _Point, b: _Point, speed_tol: float, tol: float) -> list[Bifurcation]:
+    """Bifurcations between two consecutive points, each located by bisection in arclength."""
+    found = []
+    if np.sign(a.tangent[-1]) != np.sign(b.tangent[-1]):
+        found.append(("fold", lambda p: p.tangent[-1]))
+    kind = crossing(a.mu, b.mu)
+    if kind == "period-doubling":
+        found.append((kind, lambda p: np.linalg.det(p.monodromy + np.eye(len(p.monodromy)))))
+    elif kind == "neimark-sacker":
+        found.append((kind, lambda p: _complex_radius(p.mu) - 1.0))
+    elif kind == "fold" and not any(k == "fold" for k, _ in found):
+        found.append(("fold", lambda p: np.linalg.det(p.monodromy - np.eye(len(p.monodromy)))))
+    events = []
+    for kind, test in found:
+        left, right = a, b
+        f_left = test(left)
+        for _ in range(60):
+            s_left, s_right = problem.unscale(left.y)[1], problem.unscale(right.y)[1]
+            if abs(s_right - s_left) < speed_tol and (kind != "fold" or np.linalg.norm(right.y - left.y) < 1e-3):
+                break
+            if kind == "fold" and abs(s_right - s_left) < speed_tol * 1e-3:
+                break
+            distance = float(left.tangent @ (right.y - left.y))
+            try:
+                y, J, M, _ = problem.correct(left.y, left.tangent, 0.5 * distance, tol)
+            except (ModelgenError, np.linalg.LinAlgError):
+                break
+            middle = _Point(y, problem.tangent(J, left.tangent), M, multipliers(M))
+            if np.sign(test(middle)) == np.sign(f_left):
+                left, f_left = middle, test(middle)
+            else:
+                right = middle
+        pick = left if abs(test(left)) <= abs(test(right)) else right
+        X, s = problem.unscale(pick.y)
+        if kind == "fold":  # the turning point: the extreme speed of the bracket
+            speeds = [problem.unscale(p.y)[1] for p in (left, right)]
+            s = max(speeds) if a.tangent[-1] > 0 else min(speeds)
+        events.append(Bifurcation(kind, float(s), X, pick.mu, problem.period))
+    return events
+
+
+def _complex_radius(mu: np.ndarray) -> float:
+    complex_ = mu[np.abs(mu.imag) > 1e-12]
+    return float(np.max(np.abs(complex_))) if len(complex_) else 0.0
+
+
+def switch_at_period_doubling(model: Model, event: Bifurcation, torque: float, *,
+                              steps: int | None = None) -> PeriodicOrbit:
+    """The period-2n orbit born at a period doubling: shooting on P^2n from the period-n orbit
+    displaced along the eigenvector of the multiplier -1, a little to either side of the
+    bifurcation speed (the new orbit's distance grows like the square root of the offset)."""
+    if event.kind != "period-doubling":
+        raise ParameterError(f"branch switching needs a period-doubling point, not a {event.kind}")
+    mu, vectors = np.linalg.eig(_monodromy_at(model, event, torque, steps))
+    v = np.real(vectors[:, np.argmin(np.abs(mu + 1.0))])
+    scale = state_scale(event.state)
+    v = v / np.max(np.abs(v / scale))
+    for offset in (1e-3, 3e-3, 1e-2):
+        for speed in (event.rpm * (1 - offset), event.rpm * (1 + offset)):
+            for amplitude in (0.01, 0.03, 0.1, 0.3):
+                for sign in (1.0, -1.0):
+                    try:
+                        orbit = shoot(model, speed, torque, event.state + sign * amplitude * v,
+                                      period=2 * event.period, steps=steps)
+                    except ModelgenError:
+                        continue
+                    half = flow(model, speed, torque, orbit.state, periods=event.period, steps=orbit.steps).state
+                    if np.max(np.abs(half - orbit.state) / scale) > 1e-4:  # its two section points differ
+                        return orbit
+    raise ModelgenError(f"no period-{2 * event.period} orbit was found next to the period doubling at {event.rpm:g}")
+
+
+def _monodromy_at(model: Model, event: Bifurcation, torque: float, steps: int | None) -> np.ndarray:
+    return flow(model, event.rpm, torque, event.state, periods=event.period, steps=steps).monodromy
