@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from modelgen.errors import ModelgenError
+from modelgen.errors import ModelgenError, ParameterError
 from modelgen.fileio import write_atomic
 from modelgen.resources import generated_dir
 
@@ -169,6 +169,64 @@ def _tca(args: argparse.Namespace) -> int:
     return 0
 
 
+def _continue(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from modelgen.continuation import section_deflections, trace
+    from modelgen.plots import continuation_map
+    from modelgen.runtime import load_model
+
+    parts = args.rpm.split(":")
+    try:
+        lo, hi = float(parts[0]), float(parts[1])
+        if len(parts) != 2:
+            raise ValueError
+    except (ValueError, IndexError):
+        raise ParameterError(f"--rpm {args.rpm!r} is refused: give low:high (e.g. 5500:7500)") from None
+    model = load_model(args.params, model=args.model, case=args.case)
+    out = Path(args.out)
+    with tqdm(total=2 * args.points, unit="speed", desc="sweep up and down", smoothing=0.1) as bar:
+        traced = trace(model, args.torque, (lo, hi), sweep_points=args.points, transient_periods=args.transient,
+                       record_periods=args.record, speed_tol=args.speed_tol, workers=args.workers, progress=bar.update)
+    drive = model.drive
+    width = max((b.period for b in traced.branches), default=1)
+    rows = [",".join(["branch", "period", "point", "speed", "stable", "max_abs_multiplier"]
+                     + [f"section{j}_{model.generated.mesh_coordinate}" for j in range(width)] + list(model.state_names))]
+    drawn = []
+    for i, b in enumerate(traced.branches):
+        deflection = section_deflections(model, b, args.torque)
+        drawn.append((b.rpm, deflection, b.stable, b.period))
+        for k in range(len(b.rpm)):
+            sections = list(deflection[k]) + [float("nan")] * (width - b.period)
+            rows.append(",".join([str(i), str(b.period), str(k), f"{b.rpm[k]:.10g}", str(int(b.stable[k])),
+                                  f"{abs(b.multipliers[k][0]):.8g}"] + [f"{v:.9e}" for v in sections]
+                                 + [f"{v:.9e}" for v in b.states[k]]))
+    write_atomic(out / "branches.csv", "\n".join(rows) + "\n")
+    events = traced.bifurcations
+    lines = ["kind,period,speed,max_abs_multiplier,multipliers"]
+    marks = []
+    u0 = model.inputs_at_phase([0.0])[0]
+    p = model.parameter_vector(args.torque)
+    for e in events:
+        d = float(np.ravel(model.backend("mesh_deflection", e.state, u0, p))[0])
+        marks.append((e.kind, e.rpm, d))
+        mus = " ".join(f"{m.real:.6g}{m.imag:+.6g}j" for m in e.multipliers[:4])
+        lines.append(f"{e.kind},{e.period},{e.rpm:.10g},{abs(e.multipliers[0]):.8g},{mus}")
+    write_atomic(out / "bifurcations.csv", "\n".join(lines) + "\n")
+    write_atomic(out / "sweep.nc", traced.sweep.to_netcdf(None, engine="scipy"))
+    png = continuation_map(traced.sweep, drawn, marks, out / "continuation.png")
+    print(f"{len(traced.branches)} branch(es), {sum(len(b.rpm) for b in traced.branches)} orbits; "
+          f"{len(events)} bifurcation(s):")
+    for kind, speed, d in marks:
+        print(f"  {kind:16s} at {drive['speed']} = {speed:.6g} {drive['speed_unit']}")
+    for i, b in enumerate(traced.branches):
+        print(f"  branch {i}: period-{b.period}, {b.rpm.min():.6g}..{b.rpm.max():.6g}, {int(b.stable.sum())} of "
+              f"{len(b.rpm)} orbits stable; {b.stopped}")
+    print(f"branches -> {out / 'branches.csv'}\nbifurcations -> {out / 'bifurcations.csv'}\n"
+          f"sweeps -> {out / 'sweep.nc'}\nfigure -> {png}")
+    return 0
+
+
 def _reproduce(args: argparse.Namespace) -> int:
     from modelgen.reproduce import reproduce
 
@@ -238,6 +296,20 @@ def parser() -> argparse.ArgumentParser:
     tca.add_argument("--params", help="parameter TOML file (default: the reference set)")
     tca.add_argument("--out", default="results/tca", help="folder for the Fig 3a/3b analogs")
     tca.set_defaults(run=_tca)
+
+    con = sub.add_parser("continue", help="periodic orbits continued in speed: branches, folds, period doublings")
+    con.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
+    con.add_argument("--torque", type=float, required=True, help="the run's load (pinion torque T_1 in N m for the face gear)")
+    con.add_argument("--rpm", required=True, help="speed range low:high (e.g. 5500:7500)")
+    con.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
+    con.add_argument("--params", help="parameter TOML file (default: the reference set)")
+    con.add_argument("--points", type=int, default=101, help="speeds of the up and down sweeps drawn under the branches")
+    con.add_argument("--transient", type=int, default=300, help="transient mesh periods of the sweeps (default 300)")
+    con.add_argument("--record", type=int, default=32, help="recorded mesh periods of the sweeps (default 32)")
+    con.add_argument("--speed-tol", type=float, help="tolerance of the located bifurcation speeds (default 1e-4 of the range)")
+    con.add_argument("--workers", type=int, help="local processes for the sweeps (default: all cores)")
+    con.add_argument("--out", default="results/continue", help="output folder (default results/continue)")
+    con.set_defaults(run=_continue)
 
     rep = sub.add_parser("reproduce", help="the paper's Figs 6-15 from this model, and report.md")
     rep.add_argument("--quick", action="store_true", help="coarser speed grids and fewer periods (minutes)")

@@ -152,15 +152,24 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
         point = _Point(y_new, t_new, M, multipliers(M))
         events += _locate(problem, here, point, speed_tol, tol)
         points.append(point)
-        speed = problem.unscale(y_new)[1]
+        X_new, speed = problem.unscale(y_new)
         if not lo <= speed <= hi:
             stopped = f"left the range at speed {speed:g}"
+            break
+        if problem.period % 2 == 0 and _halved(problem, X_new, speed):
+            stopped = f"merged into the period-{problem.period // 2} orbit at speed {speed:g} (a period doubling)"
             break
         h = min(max_step, h * 1.5) if iterations <= 3 else h * (0.7 if iterations > 6 else 1.0)
     X = np.array([problem.unscale(p.y)[0] for p in points])
     speeds = np.array([problem.unscale(p.y)[1] for p in points])
     mus = np.array([p.mu for p in points])
     return Branch(start.period, speeds, X, mus, np.array([is_stable(m) for m in mus]), tuple(events), steps, stopped)
+
+
+def _halved(problem: _Problem, X: np.ndarray, speed: float) -> bool:
+    """Whether a period-2n orbit has become the period-n one (its two section points met)."""
+    half = flow(problem.model, speed, problem.torque, X, periods=problem.period // 2, steps=problem.steps).state
+    return bool(np.max(np.abs(half - X) / problem.xs) < 1e-5)
 
 
 def orbit_scale(model: Model, orbit: PeriodicOrbit) -> np.ndarray:
@@ -246,3 +255,89 @@ def switch_at_period_doubling(model: Model, event: Bifurcation, torque: float, *
 
 def _monodromy_at(model: Model, event: Bifurcation, torque: float, steps: int | None) -> np.ndarray:
     return flow(model, event.rpm, torque, event.state, periods=event.period, steps=steps).monodromy
+
+
+@dataclass(frozen=True)
+class Traced:
+    """What `trace` finds over a speed range: the up and down sweeps, and the branches from them."""
+
+    sweep: object  # xarray.Dataset of the up and down sweeps
+    branches: tuple[Branch, ...]
+
+    @property
+    def bifurcations(self) -> list[Bifurcation]:
+        return sorted((e for b in self.branches for e in b.bifurcations), key=lambda e: e.rpm)
+
+
+def trace(model: Model, torque: float, rpm_range: tuple[float, float], *, sweep_points: int = 101,
+          transient_periods: int = 300, record_periods: int = 32, speed_tol: float | None = None,
+          max_points: int = 2000, workers: int | None = None, progress=None) -> Traced:
+    """Sweep the range up and down; continue the period-1 orbit from the up sweep's first speed
+    (upwards) and from the down sweep's first speed (downwards) where that is another branch; switch
+    onto the period-2 branch at each period doubling and continue it across the range."""
+    from modelgen.sweeps import sweep
+
+    lo, hi = sorted(float(r) for r in rpm_range)
+    if not (lo > 0 and lo < hi):
+        raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")
+    if isinstance(sweep_points, bool) or not isinstance(sweep_points, int) or sweep_points < 2:
+        raise ParameterError(f"sweep_points = {sweep_points!r} is refused: it must be an integer >= 2")
+    speeds = np.linspace(lo, hi, sweep_points)
+    ds = sweep(model, speeds, torque, direction="both", transient_periods=transient_periods,
+               record_periods=record_periods, workers=workers, progress=progress)
+    branches: list[Branch] = []
+    for direction, index in (("up", 0), ("down", -1)):
+        start_state = ds["final_state"].sel(direction=direction).values[index]
+        speed = float(speeds[index])
+        try:
+            orbit = shoot(model, speed, torque, start_state)
+        except ModelgenError:
+            continue  # no period-1 orbit there (the sweep is not periodic at that end)
+        if any(_on_branch(b, orbit) for b in branches):
+            continue
+        branches.append(continue_orbit(model, orbit, (lo, hi), direction=1 if direction == "up" else -1,
+                                       speed_tol=speed_tol, max_points=max_points))
+    for branch in list(branches):
+        for event in branch.bifurcations:
+            if event.kind != "period-doubling":
+                continue
+            try:
+                doubled = switch_at_period_doubling(model, event, torque, steps=branch.steps)
+            except ModelgenError:
+                continue
+            if any(_on_branch(b, doubled) for b in branches):
+                continue
+            for direction in (1, -1):
+                part = continue_orbit(model, doubled, (lo, hi), direction=direction, speed_tol=speed_tol,
+                                      max_points=max_points, steps=branch.steps)
+                branches.append(part)
+    return Traced(ds, tuple(branches))
+
+
+def _on_branch(branch: Branch, orbit: PeriodicOrbit, tol: float = 1e-3) -> bool:
+    """Whether the branch passes through the orbit: at every place where the branch crosses the
+    orbit's speed, the state interpolated there is compared (a folded branch crosses it more than once)."""
+    if branch.period != orbit.period or len(branch.rpm) < 2:
+        return False
+    scale = state_scale(orbit.state)
+    s = branch.rpm - orbit.rpm
+    for k in np.nonzero((s[:-1] <= 0) != (s[1:] <= 0) | (s[:-1] == 0))[0]:
+        w = 0.0 if s[k + 1] == s[k] else -s[k] / (s[k + 1] - s[k])
+        state = (1 - w) * branch.states[k] + w * branch.states[k + 1]
+        if np.max(np.abs(state - orbit.state) / scale) < tol:
+            return True
+    return False
+
+
+def section_deflections(model: Model, branch: Branch, torque: float) -> np.ndarray:
+    """The mesh deflection at each of the n Poincaré points of every orbit of a period-n branch,
+    shape (points, n): what a bifurcation map shows for that orbit."""
+    u0 = model.inputs_at_phase([0.0])[0]
+    p = model.parameter_vector(torque)
+    out = np.empty((len(branch.rpm), branch.period))
+    for k, (speed, X) in enumerate(zip(branch.rpm, branch.states)):
+        for j in range(branch.period):
+            out[k, j] = float(np.ravel(model.backend("mesh_deflection", X, u0, p))[0])
+            if j + 1 < branch.period:
+                X = flow(model, float(speed), torque, X, steps=branch.steps).state
+    return out

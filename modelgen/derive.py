@@ -69,6 +69,9 @@ class StateEquation:
     jacobian: Matrix
     A_tau: Matrix
     B_tau: Matrix
+    # (rhs, jacobian) with f(delta) forced to each branch of the backlash (Backlash.MODES), for
+    # integrators that locate the crossings of |delta| = B; empty without a nonlinearity
+    modes: tuple[tuple[Matrix, Matrix], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -260,7 +263,16 @@ def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> Sta
     A[n:, n:] = -Minv * red.damping / w
     B = sp.zeros(2 * n, n)
     B[n:, :] = Minv / w**2
-    return StateEquation(state=X, mesh_force=mesh, rhs=rhs, jacobian=Matrix(rhs.jacobian(X)), A_tau=Matrix(A), B_tau=Matrix(B))
+    modes = []
+    if spec.nonlinearity is not None:  # the right-hand side on each side of the backlash, smooth beyond it
+        delta_s = sp.Symbol("delta", real=True)
+        for branch in spec.nonlinearity.branches(delta_s):
+            forced = full.mesh_force.xreplace({spec.nonlinearity(delta_s): branch}).xreplace({
+                delta_s: red.mesh_coordinate, sp.Symbol("delta_dot", real=True): red.mesh_velocity})
+            side = Matrix([*xd, *(Minv * (red.force - red.mesh_column * forced - red.damping * xd - red.stiffness * x))])
+            modes.append((side, Matrix(side.jacobian(X))))
+    return StateEquation(state=X, mesh_force=mesh, rhs=rhs, jacobian=Matrix(rhs.jacobian(X)), A_tau=Matrix(A),
+                         B_tau=Matrix(B), modes=tuple(modes))
 
 
 def derive(spec: ModelSpec) -> DerivedModel:

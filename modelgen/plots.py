@@ -29,25 +29,85 @@ def save_figure(fig, path: Path) -> Path:
     return Path(path)
 
 
-def bifurcation_map(ds: xr.Dataset, path: Path, state: str = "delta") -> Path:
-    """Poincaré points of `state` against speed; up and down sweeps in red and blue."""
-    fig, ax = plt.subplots(figsize=(9, 4.8))
+def _mesh_scale(ds: xr.Dataset) -> tuple[float, str]:
+    unit = ds.attrs.get("mesh_unit", "m")
+    return (1e6, "µm") if unit == "m" else (1.0, unit)
+
+
+def _speed_label(ds: xr.Dataset) -> str:
+    attrs = ds["rpm"].attrs
+    unit = attrs.get("units", "rpm")
+    return attrs.get("long_name", "pinion speed") + ("" if unit == "1" else f" ({unit})")
+
+
+def _map(ax, ds: xr.Dataset, state: str, *, alpha: float = 0.8) -> list[str]:
+    scale, _ = _mesh_scale(ds)
     directions = list(ds["direction"].values) if "direction" in ds.dims else [ds.attrs.get("direction", "independent")]
     for direction in directions:
         block = ds.sel(direction=direction) if "direction" in ds.dims else ds
-        points = block["poincare"].sel(state=state).values * 1e6  # (rpm, period), in um
+        points = block["poincare"].sel(state=state).values * scale  # (rpm, period)
         rpm = np.repeat(block["rpm"].values[:, None], points.shape[1], axis=1)
-        ax.plot(rpm.ravel(), points.ravel(), ".", ms=1.5, color=COLORS.get(str(direction), "k"), alpha=0.8,
+        ax.plot(rpm.ravel(), points.ravel(), ".", ms=1.5, color=COLORS.get(str(direction), "k"), alpha=alpha,
                 label=f"{direction} sweep" if len(directions) > 1 else None, rasterized=True)
         bad = block["diverged"].values
         if bad.any():
             ax.plot(block["rpm"].values[bad], np.zeros(bad.sum()), "x", color="tab:orange", label="diverged")
-    ax.set_xlabel("pinion speed (rpm)")
-    ax.set_ylabel(f"Poincaré {state} (µm)")
-    ax.set_title(f"Bifurcation map, {ds.attrs.get('torque_Nm', '?')} N m, case {ds.attrs.get('case', '?')}")
+    return directions
+
+
+def _title(ds: xr.Dataset, what: str) -> str:
+    unit = ds.attrs.get("load_unit", "N m")
+    load = f"{ds.attrs.get('load_parameter', 'T_1')} = {ds.attrs.get('torque_Nm', '?')}" + ("" if unit == "1" else f" {unit}")
+    case = ds.attrs.get("case", "None")
+    return f"{what}, {ds.attrs.get('model', '')} {load}" + ("" if case == "None" else f", case {case}")
+
+
+def bifurcation_map(ds: xr.Dataset, path: Path, state: str = "delta") -> Path:
+    """Poincaré points of `state` against speed; up and down sweeps in red and blue."""
+    fig, ax = plt.subplots(figsize=(9, 4.8))
+    directions = _map(ax, ds, state)
+    ax.set_xlabel(_speed_label(ds))
+    ax.set_ylabel(f"Poincaré {state} ({_mesh_scale(ds)[1]})")
+    ax.set_title(_title(ds, "Bifurcation map"))
     ax.grid(alpha=0.3)
     if len(directions) > 1 or ds["diverged"].values.any():
         ax.legend(markerscale=6, loc="best")
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def continuation_map(ds: xr.Dataset, branches: list[tuple[np.ndarray, np.ndarray, np.ndarray, int]],
+                     bifurcations: list[tuple[str, float, float]], path: Path, state: str = "delta") -> Path:
+    """The sweep's bifurcation map with the continued branches over it: each branch as (speed,
+    deflections (points, n), stable, period), stable solid and unstable dashed; folds, period
+    doublings and Neimark-Sacker points (kind, speed, deflection) marked."""
+    scale, unit = _mesh_scale(ds)
+    fig, ax = plt.subplots(figsize=(9, 5.2))
+    _map(ax, ds, state, alpha=0.35)
+    colours = {1: "k", 2: "tab:green", 4: "tab:purple"}
+    for speed, deflection, stable, period in branches:
+        runs = np.split(np.arange(len(speed)), np.nonzero(np.diff(stable.astype(int)))[0] + 1)
+        for j in range(deflection.shape[1]):
+            y = deflection[:, j] * scale
+            for run in runs:
+                idx = np.r_[run[0] - 1, run] if run[0] > 0 else run  # join to the previous run
+                flag = bool(stable[run[0]])
+                ax.plot(speed[idx], y[idx], "-" if flag else "--", color=colours.get(period, "tab:gray"), lw=1.3,
+                        label=f"period-{period} {'stable' if flag else 'unstable'}")
+    markers = {"fold": ("o", "tab:orange"), "period-doubling": ("s", "tab:purple"), "neimark-sacker": ("^", "tab:cyan")}
+    for kind, speed, deflection in bifurcations:
+        marker, colour = markers[kind]
+        ax.plot([speed], [deflection * scale], marker, color=colour, ms=7, mfc="none", mew=1.6)
+    for kind, (marker, colour) in markers.items():
+        if any(b[0] == kind for b in bifurcations):
+            ax.plot([], [], marker, color=colour, mfc="none", mew=1.6, label=kind)
+    ax.set_xlabel(_speed_label(ds))
+    ax.set_ylabel(f"Poincaré {state} ({unit})")
+    ax.set_title(_title(ds, "Continuation over the sweep"))
+    ax.grid(alpha=0.3)
+    handles, labels = ax.get_legend_handles_labels()
+    unique = dict(zip(labels, handles))
+    ax.legend(unique.values(), unique.keys(), markerscale=1.5, loc="best", fontsize=8)
     fig.tight_layout()
     return save_figure(fig, path)
 

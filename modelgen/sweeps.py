@@ -412,7 +412,8 @@ def _describe(ds: xr.Dataset, model: Model) -> None:
     ds["backside_periods"].attrs["long_name"] = "recorded periods with back-side contact (delta < -B)"
     ds["diverged"].attrs["long_name"] = "the run became non-finite or left the bound"
     drive = model.drive  # the speed coordinate keeps the name rpm; its meaning is the model's
-    ds["rpm"].attrs.update(long_name=f"{drive['speed_description']} ({drive['speed']})", units=drive["speed_unit"])
+    name = drive["speed_description"] + ("" if drive["speed"] == drive["speed_unit"] else f" ({drive['speed']})")
+    ds["rpm"].attrs.update(long_name=name, units=drive["speed_unit"])
     if "series" in ds:
         ds["series"].attrs["long_name"] = "sampled outputs over the recorded periods (sample k at k * series_dt)"
         ds["series_dt"].attrs.update(long_name="time between series samples", units="s")
@@ -427,7 +428,7 @@ def _attributes(model: Model, X0, settings, fingerprint) -> dict:
         "transient_periods": settings["transient_periods"], "record_periods": settings["record_periods"],
         "divergence_bound": settings["bound"], "samples_per_period": settings["samples_per_period"],
         "initial_state": X0, "step_rule": json.dumps(_step_rule()), "modelgen_version": __version__,
-        "parameter_file": model.params.path, "fingerprint": fingerprint,
+        "parameter_file": model.params.path, "fingerprint": fingerprint, "mesh_unit": model.generated.mesh_unit,
     }
     for key, value in model.params.values.items():
         attrs[f"param_{key}"] = value if isinstance(value, (int, float)) and not isinstance(value, bool) else json.dumps(value)

@@ -55,6 +55,20 @@ def model_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
 
 
 
+def mode_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
+    """C-only: the right-hand side and Jacobian on each side of the backlash (smooth beyond it),
+    which the generated flow integrates between located crossings of |delta| = B."""
+    if model.spec.nonlinearity is None:
+        return ()
+    out = []
+    for mode, (rhs, jac) in zip(model.spec.nonlinearity.MODES, model.state.modes):
+        out.append(MatrixFunction(f"rhs_{mode}", f"dX/dt with f(delta) of the {mode} side", ("X", "u", "p"), "dX",
+                                  sp.ImmutableMatrix(rhs), internal=True))
+        out.append(MatrixFunction(f"jacobian_{mode}", f"d(dX/dt)/dX with f(delta) of the {mode} side", ("X", "u", "p"),
+                                  "J", sp.ImmutableMatrix(jac), internal=True))
+    return tuple(out)
+
+
 def input_hash(model: DerivedModel) -> str:
     """sha256 of what the generated files come from: the spec, the templates, the generator's source."""
     h = hashlib.sha256()
@@ -107,7 +121,7 @@ def emit_model(model: DerivedModel, derivation_markdown: str) -> EmittedModel:
     functions = model_functions(model)
     info = manifest(model, digest, functions)
     files = [
-        (f"{model.spec.name}.c", emit_c(model, functions, digest).encode()),
+        (f"{model.spec.name}.c", emit_c(model, functions + mode_functions(model), digest).encode()),
         ("model.json", (json.dumps(info, indent=2, sort_keys=True) + "\n").encode()),
         ("derivation.md", derivation_markdown.encode()),
     ]

@@ -25,6 +25,7 @@ class MatrixFunction:
     arguments: tuple[str, ...]  # a subset of ("X", "u", "p"), in this order
     output: str
     matrix: sp.ImmutableMatrix
+    internal: bool = False  # only the static C variant, for the generated integrators
 
     @property
     def hoisted(self) -> bool:
@@ -192,7 +193,8 @@ def emit_c(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest: s
         parameters=[{"index": i, "name": q.name, "description": q.description, "unit": q.unit} for i, q in enumerate(model.parameters)],
         constants=_body(constants_fn, names, printer),
         n_constants=len(constants),
-        functions=[dict(_body(fn, names, printer), fast=fast.get(fn.name)) for fn in functions],
+        functions=[dict(_body(fn, names, printer), fast=fast.get(fn.name), internal=fn.internal) for fn in functions],
+        modes=[f.name.split("_", 1)[1] for f in functions if f.internal and f.name.startswith("rhs_")],
         n_states=len(states),
         n_inputs=len(model.inputs),
         n_parameters=len(model.parameters),
