@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from modelgen.runtime import Model
+from modelgen.simulate import steps_per_period
 from modelgen.series import FourierSeries
 
 UNIT_CIRCLE_TOL = 1e-9
@@ -98,14 +99,17 @@ class StabilityChart:
         return self.radius > 1.0 + 1e-9
 
 
-def parametric_chart(model: Model, speeds, variation, *, stiffness_input: str = "k_m", steps: int = 256) -> StabilityChart:
+def parametric_chart(model: Model, speeds, variation, *, stiffness_input: str = "k_m",
+                     steps: int | None = None) -> StabilityChart:
     """The gear's parametric-instability chart: the model linearised about delta (no backlash), its
     mesh stiffness k(theta) = k_0 + e (k_m(theta) - k_0) for each factor e of `variation`, the
-    other inputs as in the model; Floquet multipliers over one mesh period at each speed."""
+    other inputs as in the model; Floquet multipliers over one mesh period at each speed. RK4 steps
+    per mesh period: the sweep's rule at the lowest speed (enough for every higher one)."""
     speeds = np.asarray(speeds, dtype=float).reshape(-1)
     variation = np.asarray(variation, dtype=float).reshape(-1)
     for s in speeds:
         model.mesh_frequency(float(s))  # refuses a bad speed
+    steps = steps_per_period(model, float(np.min(speeds))) if steps is None else int(steps)
     names = model.generated.inputs
     if stiffness_input not in names:
         raise ValueError(f"input '{stiffness_input}' is not one of the model's inputs {names}")

@@ -1,0 +1,80 @@
+"""The flow over whole mesh periods and its monodromy matrix from the variational equations in the
+generated C. The monodromy is the derivative of the computed map (central differences agree); at
+orbits that cross |delta| = B the agreement improves with the step, so the continuous backlash
+force needs no saltation matrix (one would leave an O(1) difference)."""
+
+import numpy as np
+import pytest
+
+import modelgen
+from modelgen.errors import ParameterError
+from modelgen.analysis.shooting import state_scale
+from modelgen.flow import flow
+
+
+def fd_monodromy(model, rpm, torque, X, *, steps=None, eps=1e-6):
+    scale = state_scale(X)
+    columns = []
+    for i in range(len(X)):
+        e = np.zeros(len(X))
+        e[i] = eps * scale[i]
+        plus = flow(model, rpm, torque, X + e, steps=steps).state
+        minus = flow(model, rpm, torque, X - e, steps=steps).state
+        columns.append((plus - minus) / (2 * e[i]))
+    return np.stack(columns, axis=1), scale
+
+
+def mismatch(model, rpm, torque, X, steps=None):
+    F = flow(model, rpm, torque, X, steps=steps)
+    FD, scale = fd_monodromy(model, rpm, torque, X, steps=steps)
+    S = np.diag(scale)
+    scaled = np.linalg.solve(S, F.monodromy) @ S
+    return float(np.max(np.abs(np.linalg.solve(S, FD - F.monodromy) @ S)) / np.max(np.abs(scaled))), F.split_steps
+
+
+@pytest.fixture(scope="module")
+def spur_impacting():
+    m = modelgen.load_model(model="spur", overrides={"F_a": 0.3})
+    r = modelgen.run(m, 0.5, 0.1, transient_periods=300, record_periods=2, initial_state=[1.1, 0.0])
+    assert r.backside_periods == 2  # double-sided impacts: four crossings of |delta| = B a period
+    return m, r.final_state
+
+
+def test_in_mesh_the_multipliers_are_the_damped_oscillators():
+    m = modelgen.load_model(model="spur")
+    X = modelgen.run(m, 1.3, 0.1, initial_state=[1.1, 0.0]).final_state
+    F = flow(m, 1.3, 0.1, X)
+    assert F.split_steps == 0
+    T = 2 * np.pi / 1.3
+    np.testing.assert_allclose(np.abs(np.linalg.eigvals(F.monodromy)), np.exp(-0.05 * T), rtol=1e-6)
+    assert mismatch(m, 1.3, 0.1, X)[0] < 1e-7
+
+
+def test_monodromy_matches_finite_differences_across_impacts(spur_impacting):
+    m, X = spur_impacting
+    error, splits = mismatch(m, 0.5, 0.1, X)
+    assert splits == 4 and error < 1e-5
+
+
+def test_no_saltation_is_needed_the_difference_vanishes_with_the_step(spur_impacting):
+    m, X = spur_impacting
+    coarse, fine = mismatch(m, 0.5, 0.1, X, steps=160)[0], mismatch(m, 0.5, 0.1, X, steps=640)[0]
+    assert fine < coarse / 8 and fine < 1e-7
+
+
+def test_face_gear_monodromy_with_impacts_matches_finite_differences():
+    m = modelgen.load_model(case=1)
+    X = modelgen.run(m, 3000.0, 10.0, transient_periods=300, record_periods=2).final_state
+    coarse, splits = mismatch(m, 3000.0, 10.0, X, steps=400)
+    fine = mismatch(m, 3000.0, 10.0, X, steps=1600)[0]
+    assert splits > 0 and fine < 1e-7 and fine < coarse / 8
+
+
+def test_flow_refuses_bad_arguments():
+    m = modelgen.load_model(model="spur")
+    with pytest.raises(ParameterError, match="the state must be 2 finite numbers ordered delta, delta_dot"):
+        flow(m, 1.0, 0.1, [1.0])
+    with pytest.raises(ParameterError, match="periods = 0 is refused"):
+        flow(m, 1.0, 0.1, [1.0, 0.0], periods=0)
+    with pytest.raises(ParameterError, match="speed Omega = 0.0 is refused"):
+        flow(m, 0.0, 0.1, [1.0, 0.0])
