@@ -227,6 +227,33 @@ def _continue(args: argparse.Namespace) -> int:
     return 0
 
 
+def _chart(args: argparse.Namespace) -> int:
+    from modelgen.analysis.floquet import parametric_chart
+    from modelgen.plots import stability_chart
+    from modelgen.runtime import load_model
+    from modelgen.sweeps import speeds_from_text
+
+    model = load_model(args.params, model=args.model, case=args.case)
+    speeds = speeds_from_text(args.rpm)
+    variation = speeds_from_text(args.variation) if ":" in args.variation or "," in args.variation else np.array([float(args.variation)])
+    chart = parametric_chart(model, speeds, variation, stiffness_input=args.input)
+    out = Path(args.out)
+    lines = ["variation," + ",".join(f"{s:.10g}" for s in speeds)]
+    lines += [f"{e:.10g}," + ",".join(f"{r:.10g}" for r in row) for e, row in zip(variation, chart.radius)]
+    write_atomic(out / "stability-chart.csv", "\n".join(lines) + "\n")
+    png = stability_chart(chart, model.drive, out / "stability-chart.png")
+    unstable = chart.unstable
+    print(f"{int(unstable.sum())} of {unstable.size} (variation, speed) points parametrically unstable "
+          f"(spectral radius > 1); largest radius {chart.radius.max():.4g}")
+    for e, row in zip(variation, unstable):
+        if row.any():
+            runs = np.split(np.nonzero(row)[0], np.nonzero(np.diff(np.nonzero(row)[0]) > 1)[0] + 1)
+            spans = [f"{speeds[r[0]]:g}" if len(r) == 1 else f"{speeds[r[0]]:g}-{speeds[r[-1]]:g}" for r in runs]
+            print(f"  variation {e:g}: unstable at {'; '.join(spans)}")
+    print(f"chart -> {png}\nradii -> {out / 'stability-chart.csv'}")
+    return 0
+
+
 def _reproduce(args: argparse.Namespace) -> int:
     from modelgen.reproduce import reproduce
 
@@ -310,6 +337,16 @@ def parser() -> argparse.ArgumentParser:
     con.add_argument("--workers", type=int, help="local processes for the sweeps (default: all cores)")
     con.add_argument("--out", default="results/continue", help="output folder (default results/continue)")
     con.set_defaults(run=_continue)
+
+    chart = sub.add_parser("chart", help="parametric-instability chart of the linear time-varying model (Floquet)")
+    chart.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
+    chart.add_argument("--case", type=_case, help="face gear: unmodified or 3 (a varying mesh stiffness), 1, 2")
+    chart.add_argument("--params", help="parameter TOML file (default: the reference set)")
+    chart.add_argument("--rpm", required=True, help="speeds, start:stop:count or a,b,c")
+    chart.add_argument("--variation", default="0:3:31", help="factors on the mesh stiffness's variation, start:stop:count (default 0:3:31)")
+    chart.add_argument("--input", default="k_m", help="the mesh-stiffness input whose variation is scaled (default k_m)")
+    chart.add_argument("--out", default="results/chart", help="output folder (default results/chart)")
+    chart.set_defaults(run=_chart)
 
     rep = sub.add_parser("reproduce", help="the paper's Figs 6-15 from this model, and report.md")
     rep.add_argument("--quick", action="store_true", help="coarser speed grids and fewer periods (minutes)")

@@ -112,6 +112,23 @@ def continuation_map(ds: xr.Dataset, branches: list[tuple[np.ndarray, np.ndarray
     return save_figure(fig, path)
 
 
+def stability_chart(chart, drive, path: Path) -> Path:
+    """Spectral radius of the linear time-varying model over (speed, variation); the unstable region
+    (radius > 1) shaded, its boundary drawn."""
+    fig, ax = plt.subplots(figsize=(8, 4.8))
+    radius = np.log10(np.maximum(chart.radius, 1e-12))
+    mesh = ax.pcolormesh(chart.speeds, chart.variation, radius, shading="nearest", cmap="RdBu_r", vmin=-0.05, vmax=0.05)
+    if chart.unstable.any() and (~chart.unstable).any() and len(chart.variation) > 1 and len(chart.speeds) > 1:
+        ax.contour(chart.speeds, chart.variation, chart.radius, levels=[1.0], colors="w", linewidths=1.2)
+    fig.colorbar(mesh, ax=ax, label="log10 spectral radius (> 0: unstable; clipped)", extend="both")
+    unit = drive["speed_unit"]
+    ax.set_xlabel(drive["speed_description"] + ("" if unit == "1" else f" ({unit})"))
+    ax.set_ylabel("mesh-stiffness variation (1: the model's)")
+    ax.set_title("Parametric instability (Floquet multipliers of the linear time-varying model)")
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
 def run_panels(result: RunResult, mesh_frequency: float, state_names: tuple[str, ...], path: Path,
                periods_shown: int = 5) -> Path:
     """Time series, phase portrait (with Poincaré points) and spectrum of delta for one run."""

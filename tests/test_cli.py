@@ -114,3 +114,13 @@ def test_continue_refuses_a_bad_range(tmp_path, capsys):
     assert main(["continue", "--torque", "600", "--rpm", "5500", "--out", str(tmp_path)]) == 2
     assert "--rpm '5500' is refused: give low:high" in capsys.readouterr().err
     assert not any(tmp_path.iterdir())  # refused before any work
+
+
+def test_chart_writes_the_parametric_instability_chart(tmp_path, capsys):
+    assert main(["chart", "--case", "unmodified", "--rpm", "5900,6000,6100", "--variation", "0,1,2",
+                 "--out", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out
+    assert "variation 2: unstable at 6000" in printed and "variation 1:" not in printed
+    rows = (tmp_path / "stability-chart.csv").read_text().splitlines()
+    assert rows[0] == "variation,5900,6000,6100" and len(rows) == 4
+    assert (tmp_path / "stability-chart.png").read_bytes()[:4] == b"\x89PNG"
