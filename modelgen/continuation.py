@@ -150,6 +150,13 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
             continue
         t_new = problem.tangent(J, here.tangent)
         point = _Point(y_new, t_new, M, multipliers(M))
+        if np.sign(here.tangent[-1]) != np.sign(t_new[-1]) and crossing(here.mu, point.mu) is None \
+                and _unstable_count(here.mu) == _unstable_count(point.mu):
+            # the speed turned with no multiplier through the unit circle: not a fold but a corner
+            # the corrector could not pass (where the orbit grazes |delta| = B), or a jump back
+            stopped = (f"turned back at speed {problem.unscale(y_new)[1]:g} with no multiplier through +1 "
+                       "(a corner of the branch, such as grazing of |delta| = B)")
+            break
         events += _locate(problem, here, point, speed_tol, tol)
         points.append(point)
         X_new, speed = problem.unscale(y_new)
@@ -164,6 +171,10 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
     speeds = np.array([problem.unscale(p.y)[1] for p in points])
     mus = np.array([p.mu for p in points])
     return Branch(start.period, speeds, X, mus, np.array([is_stable(m) for m in mus]), tuple(events), steps, stopped)
+
+
+def _unstable_count(mu: np.ndarray) -> int:
+    return int(np.sum(np.abs(mu) > 1.0 + 1e-9))
 
 
 def _halved(problem: _Problem, X: np.ndarray, speed: float) -> bool:
@@ -293,7 +304,7 @@ def trace(model: Model, torque: float, rpm_range: tuple[float, float], *, sweep_
             orbit = shoot(model, speed, torque, start_state)
         except ModelgenError:
             continue  # no period-1 orbit there (the sweep is not periodic at that end)
-        if any(_on_branch(b, orbit) for b in branches):
+        if any(_on_branch(model, b, orbit) for b in branches):
             continue
         branches.append(continue_orbit(model, orbit, (lo, hi), direction=1 if direction == "up" else -1,
                                        speed_tol=speed_tol, max_points=max_points))
@@ -305,7 +316,7 @@ def trace(model: Model, torque: float, rpm_range: tuple[float, float], *, sweep_
                 doubled = switch_at_period_doubling(model, event, torque, steps=branch.steps)
             except ModelgenError:
                 continue
-            if any(_on_branch(b, doubled) for b in branches):
+            if any(_on_branch(model, b, doubled) for b in branches):
                 continue
             for direction in (1, -1):
                 part = continue_orbit(model, doubled, (lo, hi), direction=direction, speed_tol=speed_tol,
@@ -314,30 +325,20 @@ def trace(model: Model, torque: float, rpm_range: tuple[float, float], *, sweep_
     return Traced(ds, tuple(branches))
 
 
-def _on_branch(branch: Branch, orbit: PeriodicOrbit, tol: float = 1e-3) -> bool:
-    """Whether the branch passes through the orbit: at every place where the branch crosses the
-    orbit's speed, the state interpolated there is compared (a folded branch crosses it more than once)."""
+def _on_branch(model: Model, branch: Branch, orbit: PeriodicOrbit, tol: float = 1e-3) -> bool:
+    """Whether the branch passes through the orbit (through any of its n section points): at every
+    place where the branch crosses the orbit's speed, the state interpolated there is compared (a
+    folded branch crosses it more than once)."""
     if branch.period != orbit.period or len(branch.rpm) < 2:
         return False
     scale = state_scale(orbit.state)
+    sections = [orbit.state]
+    for _ in range(orbit.period - 1):
+        sections.append(flow(model, orbit.rpm, orbit.torque, sections[-1], steps=orbit.steps).state)
     s = branch.rpm - orbit.rpm
     for k in np.nonzero((s[:-1] <= 0) != (s[1:] <= 0) | (s[:-1] == 0))[0]:
         w = 0.0 if s[k + 1] == s[k] else -s[k] / (s[k + 1] - s[k])
         state = (1 - w) * branch.states[k] + w * branch.states[k + 1]
-        if np.max(np.abs(state - orbit.state) / scale) < tol:
+        if any(np.max(np.abs(state - x) / scale) < tol for x in sections):
             return True
     return False
-
-
-def section_deflections(model: Model, branch: Branch, torque: float) -> np.ndarray:
-    """The mesh deflection at each of the n Poincaré points of every orbit of a period-n branch,
-    shape (points, n): what a bifurcation map shows for that orbit."""
-    u0 = model.inputs_at_phase([0.0])[0]
-    p = model.parameter_vector(torque)
-    out = np.empty((len(branch.rpm), branch.period))
-    for k, (speed, X) in enumerate(zip(branch.rpm, branch.states)):
-        for j in range(branch.period):
-            out[k, j] = float(np.ravel(model.backend("mesh_deflection", X, u0, p))[0])
-            if j + 1 < branch.period:
-                X = flow(model, float(speed), torque, X, steps=branch.steps).state
-    return out
