@@ -342,3 +342,17 @@ def _on_branch(model: Model, branch: Branch, orbit: PeriodicOrbit, tol: float = 
         if any(np.max(np.abs(state - x) / scale) < tol for x in sections):
             return True
     return False
+
+
+def section_deflections(model: Model, branch: Branch, torque: float) -> np.ndarray:
+    """The mesh deflection at each of the n Poincaré points of every orbit of a period-n branch,
+    shape (points, n): what a bifurcation map shows for that orbit."""
+    u0 = model.inputs_at_phase([0.0])[0]
+    p = model.parameter_vector(torque)
+    out = np.empty((len(branch.rpm), branch.period))
+    for k, (speed, X) in enumerate(zip(branch.rpm, branch.states)):
+        for j in range(branch.period):
+            out[k, j] = float(np.ravel(model.backend("mesh_deflection", X, u0, p))[0])
+            if j + 1 < branch.period:
+                X = flow(model, float(speed), torque, X, steps=branch.steps).state
+    return out

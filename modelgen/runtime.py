@@ -346,6 +346,10 @@ def load_model(
     drive = generated.drive
     if drive.get("parameter_set") == FACEGEAR:
         case = check_case(1 if case is None else case)
+        allowed = drive.get("cases")
+        if allowed is not None and case not in allowed:
+            raise ParameterError(f"case {case!r} is refused for model '{model}': it allows "
+                                 f"{', '.join(map(repr, allowed))} (its model file says why)")
         return _facegear_model(generated, params, case, overrides, backend)
     if case is not None:
         raise ParameterError(f"case {case!r} is refused: model '{model}' has no cases (they are the face gear's)")

@@ -60,6 +60,7 @@ class Drive:
     load: str = "T_1"
     load_unit: str = "N m"
     parameter_set: str | None = None
+    cases: tuple | None = None  # the parameter set's cases this model allows (None: all)
 
 
 @dataclass(frozen=True)

@@ -46,7 +46,7 @@ def test_stiff_shafts_give_the_6dof_frequencies_plus_two_shaft_modes(models):
     reference = _frequencies(six, six_values, u)
     errors, shaft = [], []
     for k in (1e7, 1e9, 1e11):
-        f = _frequencies(eight, dict(base, J_1=J1, J_2=J2, k_t1=k, k_t2=k), u)
+        f = _frequencies(eight, dict(base, J_1=J1, J_2=J2, k_t1=k, k_t2=k, k_c=0.0), u)  # free rotation
         assert abs(f[0]) < 1e-3 * f[-1]  # the drivetrain's rigid rotation
         errors.append(np.max(np.abs(f[1:6] / reference - 1)))
         shaft.append(f[6:])
@@ -57,16 +57,24 @@ def test_stiff_shafts_give_the_6dof_frequencies_plus_two_shaft_modes(models):
 
 def test_the_8dof_drive_runs_like_any_model():
     import modelgen
+    from modelgen.analysis.shooting import shoot
 
-    model = modelgen.load_model(model="facegear8", case=3, overrides={"J_1": 4e-4, "half_backlash": 60e-6})
+    model = modelgen.load_model(model="facegear8", case="unmodified", overrides={"J_1": 4e-4, "half_backlash": 60e-6})
     assert model.params["half_backlash"] == 60e-6  # the face gear's parameter file took this one
     values = dict(zip(model.generated.parameters, model.parameter_vector(10.0)))
     assert values["J_1"] == 4e-4 and values["k_t2"] == 1.047e5 and values["T_1"] == 10.0 and values["B"] == 60e-6
     f = model.natural_frequencies()
-    assert f[0] == 0.0 and len(f) == 8  # the drivetrain's free rotation, then seven modes
+    assert len(f) == 8 and 5 < f[0] < 30  # the speed controller's mode, far below the gear modes
     ds = modelgen.sweep(model, [1000.0, 2000.0, 3000.0], 10.0, transient_periods=20, record_periods=4, workers=2)
     serial = modelgen.sweep(model, [1000.0, 2000.0, 3000.0], 10.0, transient_periods=20, record_periods=4, workers=1)
     assert not ds["diverged"].any()
     np.testing.assert_array_equal(ds["poincare"].values, serial["poincare"].values)  # rebuilt in workers alike
+    # shooting finds its periodic orbit (the controller leaves no free rotation to drift)
+    heavy = modelgen.load_model(model="facegear8")
+    r = modelgen.run(heavy, 6000.0, 600.0, transient_periods=3000, record_periods=1)
+    orbit = shoot(heavy, 6000.0, 600.0, r.final_state)
+    assert orbit.stable and np.max(np.abs(orbit.state - r.final_state)) < 1e-6 * np.max(np.abs(orbit.state))
     with pytest.raises(modelgen.ParameterError, match=r"parameter 'J_1' = -1.0 is refused"):
         modelgen.load_model(model="facegear8", overrides={"J_1": -1.0})
+    with pytest.raises(modelgen.ParameterError, match="case 2 is refused for model 'facegear8': it allows 1, 'unmodified'"):
+        modelgen.load_model(model="facegear8", case=2)

@@ -35,9 +35,10 @@ SECTIONS = {
     "forces": {"virtual_work"},
     "damping": {"rayleigh"},
     "time": {"nondimensional_frequency"},
-    "drive": {"speed", "speed_unit", "speed_description", "frequency_per_speed", "load", "load_unit", "parameter_set"},
+    "drive": {"speed", "speed_unit", "speed_description", "frequency_per_speed", "load", "load_unit", "parameter_set",
+              "cases"},
 }
-PARAMETER_SETS = ("facegear",)  # model packages whose parameter files can supply a model's values
+PARAMETER_SETS = {"facegear": (1, 2, 3, "unmodified")}  # parameter files that can supply a model's values, their cases
 SIGNS = {"positive": {"real": True, "positive": True}, "nonnegative": {"real": True, "nonnegative": True},
          "real": {"real": True}}
 ENTRY_KEYS = {"coordinates": {"description", "unit", "sign"},
@@ -249,8 +250,15 @@ def _drive(data: dict, path: Path, parameters: set[str]) -> Drive:
         value = float(parsed) if parsed.is_number and parsed.is_real else math.nan
         if not (math.isfinite(value) and value > 0):
             raise ParameterError(f"{where} frequency_per_speed = {frequency!r} must be a finite number > 0")
+    cases = table.get("cases")
+    if cases is not None:
+        known = PARAMETER_SETS.get(parameter_set or "", ())
+        if not (isinstance(cases, list) and cases and all(c in known and not isinstance(c, bool) for c in cases)):
+            raise ParameterError(f"{where} cases {cases!r}: a non-empty list of the parameter set's cases "
+                                 f"({', '.join(map(repr, known)) or 'none without a parameter_set'})")
+        cases = tuple(cases)
     defaults = Drive()
-    return Drive(speed=strings.get("speed", defaults.speed), speed_unit=strings.get("speed_unit", defaults.speed_unit),
+    return Drive(cases=cases, speed=strings.get("speed", defaults.speed), speed_unit=strings.get("speed_unit", defaults.speed_unit),
                  speed_description=strings.get("speed_description", defaults.speed_description),
                  frequency_per_speed=value, load=load, load_unit=strings.get("load_unit", defaults.load_unit),
                  parameter_set=parameter_set)

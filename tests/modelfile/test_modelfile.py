@@ -137,3 +137,11 @@ def test_regenerate_a_model_file_into_its_folder(tmp_path):
 
     assert main(["regenerate", "--model", str(FACEGEAR), "--out", str(tmp_path)]) == 0
     assert (tmp_path / "facegear" / "facegear.c").read_bytes() == (generated_dir() / "facegear" / "facegear.c").read_bytes()
+
+
+def test_drive_cases_must_be_the_parameter_sets(tmp_path):
+    text = (FACEGEAR.parent.parent / "facegear8" / "model.toml").read_text()
+    path = tmp_path / "model.toml"
+    path.write_text(text.replace('cases = [1, "unmodified"]', 'cases = [1, 4]'))
+    with pytest.raises(ParameterError, match=r"cases \[1, 4\]: a non-empty list of the parameter set's cases"):
+        load_model_file(path)
