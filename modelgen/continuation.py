@@ -6,7 +6,7 @@ generated C with its variational equations; d/d speed by central differences). V
 scaled (X by the starting orbit's size, the speed by the requested range), and every corrected
 point is checked by its Floquet multipliers: a turning point of the speed is a fold (the ends of
 a jump window), a multiplier through -1 a period doubling, a complex pair through the unit circle
-a Neimark-Sacker bifurcation.
+a Neimark-Sacker bifurcation, a multiplier through +1 where the speed does not turn a branch point.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from modelgen.simulate import run, steps_per_period
 
 @dataclass(frozen=True)
 class Bifurcation:
-    kind: str  # "fold", "period-doubling" or "neimark-sacker"
+    kind: str  # "fold", "period-doubling", "neimark-sacker" or "branch-point"
     rpm: float  # located to the tolerance
     state: np.ndarray
     multipliers: np.ndarray
@@ -203,16 +203,19 @@ def _locate(problem: _Problem, a: _Point, b: _Point, speed_tol: float, tol: floa
     elif kind == "neimark-sacker":
         found.append((kind, lambda p: _complex_radius(p.mu) - 1.0))
     elif kind == "fold" and not any(k == "fold" for k, _ in found):
-        found.append(("fold", lambda p: np.linalg.det(p.monodromy - np.eye(len(p.monodromy)))))
+        # a real multiplier through +1 where the speed does not turn: a branch point (pitchfork,
+        # transcritical), where another branch crosses this one
+        found.append(("branch-point", lambda p: np.linalg.det(p.monodromy - np.eye(len(p.monodromy)))))
     events = []
     for kind, test in found:
         left, right = a, b
         f_left = test(left)
         for _ in range(60):
             s_left, s_right = problem.unscale(left.y)[1], problem.unscale(right.y)[1]
-            if abs(s_right - s_left) < speed_tol and (kind != "fold" or np.linalg.norm(right.y - left.y) < 1e-3):
-                break
-            if kind == "fold" and abs(s_right - s_left) < speed_tol * 1e-3:
+            if kind == "fold":  # near a turning point the speed varies like the square of the arclength
+                if problem.ss * float(np.sum((right.y - left.y) ** 2)) < speed_tol:
+                    break
+            elif abs(s_right - s_left) < speed_tol:
                 break
             distance = float(left.tangent @ (right.y - left.y))
             try:

@@ -94,7 +94,8 @@ def continuation_map(ds: xr.Dataset, branches: list[tuple[np.ndarray, np.ndarray
                 flag = bool(stable[run[0]])
                 ax.plot(speed[idx], y[idx], "-" if flag else "--", color=colours.get(period, "tab:gray"), lw=1.3,
                         label=f"period-{period} {'stable' if flag else 'unstable'}")
-    markers = {"fold": ("o", "tab:orange"), "period-doubling": ("s", "tab:purple"), "neimark-sacker": ("^", "tab:cyan")}
+    markers = {"fold": ("o", "tab:orange"), "period-doubling": ("s", "tab:purple"), "neimark-sacker": ("^", "tab:cyan"),
+               "branch-point": ("D", "tab:brown")}
     for kind, speed, deflection in bifurcations:
         marker, colour = markers[kind]
         ax.plot([speed], [deflection * scale], marker, color=colour, ms=7, mfc="none", mew=1.6)

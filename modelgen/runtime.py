@@ -280,12 +280,10 @@ class Model:
 
     def parameter_vector(self, torque: float) -> np.ndarray:
         d = self.generated.drive
-        what = f"load {d['load']} (torque)"
-        if self._load_rule is not None and self._load_rule.bounds is not None:
-            if not (isinstance(torque, (int, float, np.floating, np.integer)) and not isinstance(torque, bool)):
-                _check_number(torque, what)
-            self._load_rule.check(float(torque))
-        values = dict(self._base, **{self._load: _check_number(torque, what, f"a finite number ({d['load_unit']})")})
+        load = _check_number(torque, f"load {d['load']} (torque)", f"a finite number ({d['load_unit']})")
+        if self._load_rule is not None:  # a declared load: its sign and range too
+            self._load_rule.check(load)
+        values = dict(self._base, **{self._load: load})
         return np.array([values[n] for n in self.generated.parameters])
 
     # dynamics
