@@ -49,12 +49,12 @@ def derivation_markdown(model: DerivedModel) -> str:
     add(eq("\\mathbf{q}", q, "1"))
     add(eq("T", full.kinetic_energy, "2"))
     add(eq("V", full.potential_energy, "3"))
-    add("with the mesh coordinate, the displacement along the line of action,\n")
+    add(f"with the mesh coordinate, the {spec.mesh_coordinate_description},\n")
     add(eq("\\delta", full.mesh_coordinate, "4"))
     add("\n## 2. Lagrange's equations (eqs 5-16)\n")
     add(eq("\\Gamma = \\frac{\\partial \\delta}{\\partial \\mathbf{q}}", full.gamma, "6"))
     add("Lagrange's equations (eq 7), with the mesh dissipation $D = \\tfrac12 c_m (\\Gamma \\dot{\\mathbf q})^2$ "
-        "and the generalised forces of the torques' virtual work, read (left side minus $Q_i$, linear mesh):\n")
+        "and the generalised forces of the external loads' virtual work, read (left side minus $Q_i$, linear mesh):\n")
     for c, e in zip(spec.coordinates, full.lagrange_equations):
         add(f"$$\n{tex(sp.Symbol(c.name))}:\\quad {tex(e)} = 0\n$$\n")
     add("They split exactly (the derivation checks the residual is zero) into "
