@@ -62,7 +62,8 @@ def _modes(args: argparse.Namespace) -> int:
     for row in rows:
         ref = "" if row["table3_hz"] is None else f"{row['table3_hz']:12.0f}"
         err = "" if row["relative_error"] is None else f"{100 * row['relative_error']:+9.3f}%"
-        print(f"{row['mode']:>4}  {row['frequency_hz']:11.5g}  {ref:>12}  {err:>10}")
+        value = f"{row['frequency_hz']:11.1f}" if model.generated.mesh_unit == "m" else f"{row['frequency_hz']:11.5g}"
+        print(f"{row['mode']:>4}  {value}  {ref:>12}  {err:>10}")
     if table3:
         worst = max(abs(r["relative_error"]) for r in rows if r["relative_error"] is not None)
         print(f"largest deviation from Table 3: {100 * worst:.3f} %")
