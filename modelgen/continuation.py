@@ -84,9 +84,9 @@ class _Problem:
         return t if t @ previous >= 0 else -t
 
     def correct(self, y0: np.ndarray, t0: np.ndarray, step: float, tol: float, max_iterations: int = 16):
-        """Damped Newton on [G(y) = 0, t0 . (y - y0) = step] from the predictor y0 + step t0. The
-        fixed-step flow is piecewise smooth (stage points crossing |delta| = B), so a full Newton
-        step can overshoot onto another piece: steps that raise the residual are halved."""
+        """Damped Newton on [G(y) = 0, t0 . (y - y0) = step] from the predictor y0 + step t0. Near
+        an orbit that grazes |delta| = B the map is not smooth and a full Newton step can overshoot:
+        steps that raise the residual are halved."""
         def residual(y, G):
             return max(np.max(np.abs(G)), abs(t0 @ (y - y0) - step))
 
@@ -150,8 +150,7 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
             continue
         t_new = problem.tangent(J, here.tangent)
         point = _Point(y_new, t_new, M, multipliers(M))
-        if np.sign(here.tangent[-1]) != np.sign(t_new[-1]) and crossing(here.mu, point.mu) is None \
-                and _unstable_count(here.mu) == _unstable_count(point.mu):
+        if np.sign(here.tangent[-1]) != np.sign(t_new[-1]) and crossing(here.mu, point.mu) is None:
             # the speed turned with no multiplier through the unit circle: not a fold but a corner
             # the corrector could not pass (where the orbit grazes |delta| = B), or a jump back
             stopped = (f"turned back at speed {problem.unscale(y_new)[1]:g} with no multiplier through +1 "
@@ -171,10 +170,6 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
     speeds = np.array([problem.unscale(p.y)[1] for p in points])
     mus = np.array([p.mu for p in points])
     return Branch(start.period, speeds, X, mus, np.array([is_stable(m) for m in mus]), tuple(events), steps, stopped)
-
-
-def _unstable_count(mu: np.ndarray) -> int:
-    return int(np.sum(np.abs(mu) > 1.0 + 1e-9))
 
 
 def _halved(problem: _Problem, X: np.ndarray, speed: float) -> bool:
