@@ -236,7 +236,9 @@ def _chart(args: argparse.Namespace) -> int:
 
     model = load_model(args.params, model=args.model, case=args.case)
     speeds = speeds_from_text(args.rpm)
-    variation = speeds_from_text(args.variation) if ":" in args.variation or "," in args.variation else np.array([float(args.variation)])
+    variation = speeds_from_text(args.variation, "--variation")
+    if np.any(variation < 0) or not np.all(np.isfinite(variation)):
+        raise ParameterError(f"--variation {args.variation!r} is refused: the factors must be finite and >= 0")
     chart = parametric_chart(model, speeds, variation, stiffness_input=args.input)
     out = Path(args.out)
     lines = ["variation," + ",".join(f"{s:.10g}" for s in speeds)]

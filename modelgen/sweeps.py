@@ -436,8 +436,8 @@ def _attributes(model: Model, X0, settings, fingerprint) -> dict:
     return attrs
 
 
-def speeds_from_text(text: str) -> np.ndarray:
-    """'start:stop:count' (inclusive, like numpy.linspace) or a comma-separated list of speeds."""
+def speeds_from_text(text: str, option: str = "--rpm") -> np.ndarray:
+    """'start:stop:count' (inclusive, like numpy.linspace) or a comma-separated list of numbers."""
     try:
         if ":" in text:
             start, stop, count = text.split(":")
@@ -446,7 +446,7 @@ def speeds_from_text(text: str) -> np.ndarray:
             return np.linspace(float(start), float(stop), int(float(count)))
         return np.array([float(x) for x in text.split(",")])
     except ValueError:
-        raise ParameterError(f"--rpm {text!r} is refused: give start:stop:count (e.g. 100:10000:991) or a list a,b,c") from None
+        raise ParameterError(f"{option} {text!r} is refused: give start:stop:count (e.g. 100:10000:991) or a list a,b,c") from None
 
 
 

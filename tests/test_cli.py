@@ -124,3 +124,10 @@ def test_chart_writes_the_parametric_instability_chart(tmp_path, capsys):
     rows = (tmp_path / "stability-chart.csv").read_text().splitlines()
     assert rows[0] == "variation,5900,6000,6100" and len(rows) == 4
     assert (tmp_path / "stability-chart.png").read_bytes()[:4] == b"\x89PNG"
+
+
+@pytest.mark.parametrize(("variation", "message"), [("0:2", "--variation '0:2' is refused: give start:stop:count"),
+                                                    ("-1,1", "the factors must be finite and >= 0")])
+def test_chart_refuses_bad_variation(tmp_path, capsys, variation, message):
+    assert main(["chart", "--rpm", "6000", "--variation", variation, "--out", str(tmp_path)]) == 2
+    assert message in capsys.readouterr().err
