@@ -4,6 +4,8 @@ import json
 import subprocess
 import sys
 
+import pytest
+
 from modelgen.cli import main
 
 
