@@ -131,5 +131,5 @@ def test_chart_writes_the_parametric_instability_chart(tmp_path, capsys):
 @pytest.mark.parametrize(("variation", "message"), [("0:2", "--variation '0:2' is refused: give start:stop:count"),
                                                     ("-1,1", "the factors must be finite and >= 0")])
 def test_chart_refuses_bad_variation(tmp_path, capsys, variation, message):
-    assert main(["chart", "--rpm", "6000", "--variation", variation, "--out", str(tmp_path)]) == 2
+    assert main(["chart", "--rpm", "6000", f"--variation={variation}", "--out", str(tmp_path)]) == 2
     assert message in capsys.readouterr().err
