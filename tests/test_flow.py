@@ -78,3 +78,19 @@ def test_flow_refuses_bad_arguments():
         flow(m, 1.0, 0.1, [1.0, 0.0], periods=0)
     with pytest.raises(ParameterError, match="speed Omega = 0.0 is refused"):
         flow(m, 0.0, 0.1, [1.0, 0.0])
+
+
+@pytest.mark.parametrize(("side", "overrides", "load", "X0"), [
+    ("above", {}, 0.1, [1.1, 0.0]),                       # in mesh: delta > b
+    ("gap", {"b": 50.0, "F_a": 0.02}, 0.0, [0.0, 0.0]),   # free flight inside the backlash
+    ("below", {}, -0.5, [-1.5, 0.0]),                     # back-side contact: delta < -b
+])
+def test_each_sides_generated_rhs_is_the_models_on_that_side(side, overrides, load, X0):
+    # the flow integrates the per-side functions (rhs_above/gap/below), the sweep kernel the
+    # piecewise rhs: where the orbit stays on one side the two runs agree to rounding
+    m = modelgen.load_model(model="spur", overrides=overrides)
+    X = modelgen.run(m, 1.3, load, transient_periods=200, record_periods=1, initial_state=X0).final_state
+    F = flow(m, 1.3, load, X, periods=3)
+    assert F.split_steps == 0
+    r = modelgen.run(m, 1.3, load, transient_periods=0, record_periods=3, initial_state=X, steps=F.steps)
+    np.testing.assert_allclose(F.state, r.final_state, rtol=1e-12, atol=1e-14)
