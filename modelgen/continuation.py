@@ -21,6 +21,7 @@ from modelgen.errors import ModelgenError, ParameterError
 from modelgen.flow import flow
 from modelgen.runtime import Model
 from modelgen.simulate import run, steps_per_period
+from modelgen.sweeps import sweep
 
 
 @dataclass(frozen=True)
@@ -284,8 +285,6 @@ def trace(model: Model, torque: float, rpm_range: tuple[float, float], *, sweep_
     """Sweep the range up and down; continue the period-1 orbit from the up sweep's first speed
     (upwards) and from the down sweep's first speed (downwards) where that is another branch; switch
     onto the period-2 branch at each period doubling and continue it across the range."""
-    from modelgen.sweeps import sweep
-
     lo, hi = sorted(float(r) for r in rpm_range)
     if not (lo > 0 and lo < hi):
         raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")

@@ -2,6 +2,8 @@
 unknown names, missing values and values outside their sign or range are refused by name."""
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from modelgen.errors import ParameterError
 from modelgen.model_values import DeclaredParameter, evaluate_series, resolve
@@ -47,3 +49,14 @@ def test_series_coefficients_name_parameters():
     s = evaluate_series({"mean": "k", "cos": [0.5, "F"], "sin": []}, {"k": 3.0, "F": 2.0})
     assert (s.mean, s.cos, s.sin) == (3.0, (0.5, 2.0), ())
     assert s(0.0) == pytest.approx(5.5)
+
+
+@given(st.floats(allow_nan=True, allow_infinity=True))
+def test_a_value_is_taken_exactly_when_its_sign_and_range_allow_it(value):
+    ok = value == value and 0.0 <= value <= 1.0  # nonnegative and in [0, 1]
+    try:
+        p = resolve(DECLARED, None, {"k": 1.0, "zeta": value}, model="m")
+    except ParameterError as exc:
+        assert not ok and "parameter 'zeta'" in str(exc)
+    else:
+        assert ok and p.values["zeta"] == value
