@@ -5,17 +5,22 @@ Floquet analysis.
 Phi' = J Phi with the generated Jacobian, each step that crosses |delta| = B split at the crossing,
 so that the computed map is smooth like the true flow and Phi is its exact derivative. The sweep
 kernel (`NAME_run_rk4`) does not split steps: it is the fast path for attractors, this the
-accurate one for Newton's method.
+accurate one for Newton's method. `method="cvodes"` takes CasADi's CVODES on the generated CasADi
+Functions instead, Phi from its forward sensitivities: the independent check of the C, and the
+path where no compiler is available.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from functools import lru_cache
 
+import casadi
 import numpy as np
 
 from modelgen.errors import ModelgenError, ParameterError
-from modelgen.runtime import CBackend, Model
+from modelgen.runtime import CasadiBackend, CBackend, Model
 from modelgen.simulate import steps_per_period
 
 
@@ -41,10 +46,15 @@ def input_coefficients(model: Model) -> tuple[np.ndarray, int]:
     return np.ascontiguousarray(coef), H
 
 
-def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps: int | None = None) -> Flow:
-    """The state after `periods` mesh periods from X0, and the derivative of that map."""
-    if not isinstance(model.backend, CBackend):
-        raise ModelgenError("the flow with its derivative runs in the compiled C, which is not available here")
+def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps: int | None = None,
+         method: str | None = None) -> Flow:
+    """The state after `periods` mesh periods from X0, and the derivative of that map; `method`
+    "rk4" (the generated C; the default where it is built) or "cvodes"."""
+    method = method or ("rk4" if isinstance(model.backend, CBackend) else "cvodes")
+    if method not in ("rk4", "cvodes"):
+        raise ParameterError(f"method {method!r} is unknown: choose rk4 or cvodes")
+    if method == "rk4" and not isinstance(model.backend, CBackend):
+        raise ModelgenError("method 'rk4' runs in the compiled C, which is not available here: use method='cvodes'")
     n = len(model.state_names)
     X0 = np.ascontiguousarray(X0, dtype=float).reshape(-1)
     if X0.shape != (n,) or not np.all(np.isfinite(X0)):
@@ -56,6 +66,8 @@ def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps
         raise ParameterError(f"steps = {steps} is refused: a mesh period needs at least 2 steps")
     omega = 2.0 * np.pi * model.mesh_frequency(rpm)
     p = model.parameter_vector(torque)
+    if method == "cvodes":
+        return _flow_cvodes(model, X0, p, omega, int(periods), steps)
     coef, H = input_coefficients(model)
     X, Phi, counts = np.empty(n), np.empty((n, n)), np.zeros(1, dtype=np.int64)
     code = model.backend.flow(X0.ctypes.data, coef.ctypes.data, H, omega, p.ctypes.data, steps, int(periods),
@@ -63,3 +75,29 @@ def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps
     if code:
         raise ModelgenError(f"the flow became non-finite at speed {rpm:g} from the given state")
     return Flow(X, Phi, steps, int(counts[0]))
+
+
+@lru_cache(maxsize=16)
+def _cvodes_flow_function(model: Model, periods: int, rtol: float, atol: float) -> casadi.Function:
+    """(x0, p) -> (xf, d xf / d x0) over `periods` mesh periods, in the mesh phase (as simulate's)."""
+    rhs = CasadiBackend(model.generated).function("rhs")
+    n = len(model.state_names)
+    X = casadi.SX.sym("X", n)
+    theta = casadi.SX.sym("theta")
+    P = casadi.SX.sym("P", len(model.generated.parameters) + 1)
+    u = casadi.vertcat(*(series.symbolic(theta, casadi.cos, casadi.sin) for series in model.input_series()))
+    dae = {"x": X, "p": P, "t": theta, "ode": rhs(X, u, P[:-1]) / P[-1]}
+    opts = {"reltol": rtol, "abstol": atol, "max_num_steps": 10**6, "disable_internal_warnings": True}
+    integrator = casadi.integrator("flow", "cvodes", dae, 0.0, 2.0 * math.pi * periods, opts)
+    x0, p = casadi.MX.sym("x0", n), casadi.MX.sym("p", P.shape[0])
+    xf = integrator(x0=x0, p=p)["xf"]
+    return casadi.Function("flow", [x0, p], [xf, casadi.jacobian(xf, x0)])
+
+
+def _flow_cvodes(model: Model, X0: np.ndarray, p: np.ndarray, omega: float, periods: int, steps: int | None,
+                 rtol: float = 1e-12, atol: float = 1e-16) -> Flow:
+    try:
+        xf, jac = _cvodes_flow_function(model, periods, rtol, atol)(X0, np.r_[p, omega])
+    except RuntimeError as exc:
+        raise ModelgenError(f"CVODES failed on the flow: {str(exc).splitlines()[-1][:200]}") from None
+    return Flow(np.asarray(xf).reshape(-1), np.asarray(jac), int(steps or 0), 0)

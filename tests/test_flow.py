@@ -94,3 +94,31 @@ def test_each_sides_generated_rhs_is_the_models_on_that_side(side, overrides, lo
     assert F.split_steps == 0
     r = modelgen.run(m, 1.3, load, transient_periods=0, record_periods=3, initial_state=X, steps=F.steps)
     np.testing.assert_allclose(F.state, r.final_state, rtol=1e-12, atol=1e-14)
+
+
+@pytest.mark.parametrize(("name", "kwargs", "rpm", "load", "X0", "rtol"), [
+    ("spur", {"overrides": {"F_a": 0.3}}, 0.5, 0.1, [1.1, 0.0], 1e-7),   # double-sided impacts
+    ("facegear", {"case": 2}, 6000.0, 600.0, None, 1e-7),                # in mesh, time-varying arm
+    ("facegear", {"case": 1}, 3000.0, 10.0, None, 1e-5),                 # impacts
+])
+def test_monodromy_equals_cvodes_sensitivities(name, kwargs, rpm, load, X0, rtol):
+    # an independent evaluation: CasADi's CVODES on the generated CasADi Functions, the monodromy from
+    # its forward sensitivities (no variational equation of ours, no step splitting)
+    m = modelgen.load_model(model=name, **kwargs)
+    X = modelgen.run(m, rpm, load, transient_periods=300, record_periods=2, initial_state=X0).final_state
+    ours = flow(m, rpm, load, X, steps=4 * modelgen.simulate.steps_per_period(m, rpm))
+    reference = flow(m, rpm, load, X, method="cvodes")
+    S = np.diag(state_scale(X))
+    scaled = lambda M: np.linalg.solve(S, M) @ S  # noqa: E731
+    assert np.max(np.abs(scaled(ours.monodromy - reference.monodromy))) < rtol * np.max(np.abs(scaled(reference.monodromy)))
+    assert np.max(np.abs(ours.state - reference.state) / state_scale(X)) < 100 * rtol
+
+
+def test_shooting_without_a_compiler_goes_through_cvodes():
+    from modelgen.analysis.shooting import shoot
+
+    c, cas = modelgen.load_model(model="spur", backend="c"), modelgen.load_model(model="spur", backend="casadi")
+    a = shoot(c, 1.3, 0.1, [1.1, 0.0], steps=640)
+    b = shoot(cas, 1.3, 0.1, [1.1, 0.0])
+    np.testing.assert_allclose(b.state, a.state, rtol=1e-8)
+    np.testing.assert_allclose(np.abs(b.multipliers), np.abs(a.multipliers), rtol=1e-8)
