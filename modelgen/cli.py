@@ -218,8 +218,9 @@ def _continue(args: argparse.Namespace) -> int:
     png = continuation_map(traced.sweep, drawn, marks, out / "continuation.png")
     print(f"{len(traced.branches)} branch(es), {sum(len(b.rpm) for b in traced.branches)} orbits; "
           f"{len(events)} bifurcation(s):")
+    unit = "" if drive["speed_unit"] == "1" else f" {drive['speed_unit']}"
     for kind, speed, d in marks:
-        print(f"  {kind:16s} at {drive['speed']} = {speed:.6g} {drive['speed_unit']}")
+        print(f"  {kind:16s} at {drive['speed']} = {speed:.6g}{unit}")
     for i, b in enumerate(traced.branches):
         print(f"  branch {i}: period-{b.period}, {b.rpm.min():.6g}..{b.rpm.max():.6g}, {int(b.stable.sum())} of "
               f"{len(b.rpm)} orbits stable; {b.stopped}")
