@@ -21,7 +21,10 @@ import xarray as xr  # noqa: E402
 from modelgen.analysis import (  # noqa: E402
     classify_motion, coexisting_attractors, impact_class, jump_windows, mesh_harmonics, spectrum,
 )
+from modelgen.analysis.shooting import shoot  # noqa: E402
 from modelgen.calibration import CALIBRATION_FILE  # noqa: E402
+from modelgen.continuation import Branch, continue_orbit  # noqa: E402
+from modelgen.errors import ModelgenError  # noqa: E402
 from modelgen.fileio import write_atomic  # noqa: E402
 from modelgen.plots import bifurcation_map, save_figure  # noqa: E402
 from modelgen.runtime import load_model  # noqa: E402
@@ -115,11 +118,32 @@ def reproduce(out: Path, *, quick: bool = False, workers: int | None = None,
                 for rpm in (5651.0, 5781.0, 6585.0)}
     figures["fig14"] = _coexisting(case2, searches, per_speed, out / "fig14-coexisting.png")
 
+    log("continuation of the period-1 orbit 5500..7500 rpm, case 2, 600 N m")
+    branch = _continuation(case2, zoom)
+
     report = _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_cases, figures, per_speed,
-                     time.perf_counter() - t0)
+                     time.perf_counter() - t0, branch)
     path = out / "report.md"
     write_atomic(path, report)
     return path
+
+
+def _continuation(model, zoom: xr.Dataset) -> Branch | str:
+    """The period-1 branch from the up sweep's first attractor across the zoom range, or why not."""
+    speeds = zoom["rpm"].values
+    try:
+        orbit = shoot(model, float(speeds[0]), 600.0, zoom.sel(direction="up")["final_state"].values[0])
+        return continue_orbit(model, orbit, (float(speeds[0]), float(speeds[-1])))
+    except ModelgenError as exc:
+        return f"no period-1 orbit to continue from {speeds[0]:.0f} rpm ({exc})"
+
+
+def _branch_text(branch: Branch | str) -> str:
+    if isinstance(branch, str):
+        return branch
+    events = ", ".join(f"{e.kind} at {e.rpm:.1f} rpm" for e in branch.bifurcations) or "no bifurcation"
+    return (f"continuation: {len(branch.rpm)} period-1 orbits {branch.rpm.min():.0f}-{branch.rpm.max():.0f} rpm, "
+            f"{int(branch.stable.sum())} stable (largest |multiplier| {np.max(np.abs(branch.multipliers[:, 0])):.3f}); {events}")
 
 
 # ---- figures ----------------------------------------------------------------------------------
@@ -268,7 +292,8 @@ def _verdict(ok: bool) -> str:
     return "**reproduced**" if ok else "**not reproduced**"
 
 
-def _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_cases, figures, per_speed, seconds) -> str:
+def _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_cases, figures, per_speed, seconds,
+            branch: Branch | str) -> str:
     rpm = light["rpm"].values
     c_light, c_heavy = _classes(light), _classes(heavy)
     rows = []
@@ -312,7 +337,8 @@ def _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_case
     in_paper = [w for w in windows if w.start_rpm < 5750 and w.end_rpm > 5600]
     single = [str(v) for v in impacts.sel(direction="up").values[(zoom["rpm"].values > 5600) & (zoom["rpm"].values < 5750)]]
     rows.append(("Jump window near 5631-5701 rpm (case 2, 600 N m) with single-sided impact",
-                 f"hysteresis windows: {text}; impacts 5600-5750 rpm (up): {', '.join(sorted(set(single))) or 'n/a'}",
+                 f"hysteresis windows: {text}; impacts 5600-5750 rpm (up): {', '.join(sorted(set(single))) or 'n/a'}; "
+                 f"{_branch_text(branch)}",
                  bool(in_paper) and "single-sided impact" in single))
 
     coexist = []
@@ -329,7 +355,11 @@ def _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_case
         for k in range(1, len(periods)):
             if periods[k - 1] and periods[k] and periods[k] == 2 * periods[k - 1]:
                 doublings.append(f"{block['rpm'].values[k]:.0f} rpm ({direction}, P{periods[k - 1]} -> P{periods[k]})")
-    rows.append(("Period doubling near 5762, 6545, 6947, 7068 rpm", ", ".join(doublings) or "none found", bool(doublings)))
+    found_pd = [] if isinstance(branch, str) else [e for e in branch.bifurcations if e.kind == "period-doubling"]
+    rows.append(("Period doubling near 5762, 6545, 6947, 7068 rpm",
+                 (", ".join(doublings) or "none found in the sweeps") + "; continuation of the period-1 branch: "
+                 + (", ".join(f"{e.rpm:.1f} rpm" for e in found_pd) or "no multiplier through -1"),
+                 bool(doublings) or bool(found_pd)))
 
     onsets = []
     block = zoom.sel(direction="up")

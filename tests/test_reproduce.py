@@ -16,3 +16,5 @@ def test_reproduce_quick_writes_every_figure_and_the_report(tmp_path, capsys):
     assert len(rows) == 9  # one row per claim of Sect. 3
     assert all("reproduced**" in row for row in rows)  # each with a verdict
     assert "## Calibration" in report and "combinations" in report  # the search and its outcome
+    # the jump and period-doubling claims carry the continuation's verdict beside the sweeps'
+    assert "continuation: " in report and "continuation of the period-1 branch: " in report
