@@ -13,6 +13,7 @@ The finished sweep is written to PATH (NetCDF) and the partial folder removed.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import io
 import json
@@ -279,6 +280,9 @@ def _fingerprint(model: Model, speeds: np.ndarray, X0: np.ndarray, settings: dic
     values = {k: (list(v) if isinstance(v, tuple) else v) for k, v in model.params.values.items()}
     text = json.dumps({
         "format": FORMAT, "model": model.generated.input_hash, "case": str(model.case), "parameters": values,
+        # what the generated code receives, whatever supplied it (the 8DOF drive's own values too)
+        "p": model.parameter_vector(settings["torque"]).tolist(),
+        "inputs": [dataclasses.asdict(s) for s in model.input_series()],
         "rpm": speeds.tolist(), "initial_state": X0.tolist(), "steps": _step_rule(), **settings,
     }, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()

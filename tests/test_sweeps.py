@@ -170,3 +170,16 @@ def test_time_series_of_chosen_outputs_on_request(model, tmp_path):
         assert ds["series_dt"].values[k] == pytest.approx(r.series_dt)
     with pytest.raises(ParameterError, match="series output 'torque' is unknown"):
         sweep(model, speeds, 600.0, series=("torque",))
+
+
+def test_the_store_fingerprint_sees_every_value_the_code_receives():
+    # the 8DOF drive's own parameters are not in the face gear's parameter set: the fingerprint
+    # still tells them apart, so a store is never resumed under another J_1
+    from modelgen.sweeps import _fingerprint
+
+    a = modelgen.load_model(model="facegear8")
+    b = modelgen.load_model(model="facegear8", overrides={"J_1": 4e-4})
+    settings = {"torque": 10.0, "transient_periods": 10, "record_periods": 2}
+    speeds, X0 = np.array([1000.0]), np.zeros(16)
+    assert _fingerprint(a, speeds, X0, settings) != _fingerprint(b, speeds, X0, settings)
+    assert _fingerprint(a, speeds, X0, settings) == _fingerprint(modelgen.load_model(model="facegear8"), speeds, X0, settings)
