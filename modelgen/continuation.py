@@ -26,7 +26,7 @@ from modelgen.sweeps import sweep
 
 @dataclass(frozen=True)
 class Bifurcation:
-    kind: str  # "fold", "period-doubling", "neimark-sacker" or "branch-point"
+    kind: str  # "fold", "period-doubling", "neimark-sacker", "branch-point" or "corner" (non-smooth turn)
     rpm: float  # located to the tolerance
     state: np.ndarray
     multipliers: np.ndarray
@@ -138,6 +138,7 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
     points = [_Point(y, t, M, multipliers(M))]
     events: list[Bifurcation] = []
     stopped = f"reached {max_points} points"
+    corner: tuple[int, Bifurcation, int] | None = None  # a corner not yet passed: (points, event, events) before it
     h = step
     while len(points) < max_points:
         here = points[-1]
@@ -152,12 +153,20 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
         t_new = problem.tangent(J, here.tangent)
         point = _Point(y_new, t_new, M, multipliers(M))
         if np.sign(here.tangent[-1]) != np.sign(t_new[-1]) and crossing(here.mu, point.mu) is None:
-            # the speed turned with no multiplier through the unit circle: not a fold but a corner
-            # the corrector could not pass (where the orbit grazes |delta| = B), or a jump back
-            stopped = (f"turned back at speed {problem.unscale(y_new)[1]:g} with no multiplier through +1 "
-                       "(a corner of the branch, such as grazing of |delta| = B)")
+            # the speed turned with no multiplier through the unit circle: a corner, where the orbit
+            # grazes |delta| = B. Kept as a non-smooth fold once the branch goes on beyond it; if
+            # the branch comes back along itself instead, the corner could not be passed.
+            if corner is not None:  # the branch went on beyond the previous one: it was passed
+                events.append(corner[1])
+            X_c, s_c = problem.unscale(here.y)
+            corner = (len(points), Bifurcation("corner", s_c, X_c, here.mu, problem.period), len(events))
+        else:
+            events += _locate(problem, here, point, speed_tol, tol)
+        if corner is not None and _retraces(points[:corner[0]], y_new):
+            stopped = (f"came back along itself after a corner at speed {corner[1].rpm:g}, which it could not "
+                       "pass (such as grazing of |delta| = B)")
+            points, events, corner = points[:corner[0]], events[:corner[2]], None
             break
-        events += _locate(problem, here, point, speed_tol, tol)
         points.append(point)
         X_new, speed = problem.unscale(y_new)
         if not lo <= speed <= hi:
@@ -167,10 +176,23 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
             stopped = f"merged into the period-{problem.period // 2} orbit at speed {speed:g} (a period doubling)"
             break
         h = min(max_step, h * 1.5) if iterations <= 3 else h * (0.7 if iterations > 6 else 1.0)
+    if corner is not None:
+        events.append(corner[1])
     X = np.array([problem.unscale(p.y)[0] for p in points])
     speeds = np.array([problem.unscale(p.y)[1] for p in points])
     mus = np.array([p.mu for p in points])
     return Branch(start.period, speeds, X, mus, np.array([is_stable(m) for m in mus]), tuple(events), steps, stopped)
+
+
+def _retraces(points: list, y: np.ndarray, tol: float = 1e-4) -> bool:
+    """Whether the scaled point y lies on the branch already traced (interpolated at its speed)."""
+    ys = np.array([p.y for p in points])
+    s = ys[:, -1] - y[-1]
+    for k in np.nonzero((s[:-1] <= 0) != (s[1:] <= 0))[0]:
+        w = -s[k] / (s[k + 1] - s[k])
+        if np.max(np.abs((1 - w) * ys[k, :-1] + w * ys[k + 1, :-1] - y[:-1])) < tol:
+            return True
+    return False
 
 
 def _halved(problem: _Problem, X: np.ndarray, speed: float) -> bool:

@@ -95,7 +95,7 @@ def continuation_map(ds: xr.Dataset, branches: list[tuple[np.ndarray, np.ndarray
                 ax.plot(speed[idx], y[idx], "-" if flag else "--", color=colours.get(period, "tab:gray"), lw=1.3,
                         label=f"period-{period} {'stable' if flag else 'unstable'}")
     markers = {"fold": ("o", "tab:orange"), "period-doubling": ("s", "tab:purple"), "neimark-sacker": ("^", "tab:cyan"),
-               "branch-point": ("D", "tab:brown")}
+               "branch-point": ("D", "tab:brown"), "corner": ("v", "tab:red")}
     for kind, speed, deflection in bifurcations:
         marker, colour = markers[kind]
         ax.plot([speed], [deflection * scale], marker, color=colour, ms=7, mfc="none", mew=1.6)

@@ -75,3 +75,15 @@ def test_continuation_refuses_bad_ranges(spur):
         continue_orbit(spur, orbit, (0.0, 1.2))
     with pytest.raises(ParameterError, match="direction 2 is refused"):
         continue_orbit(spur, orbit, (0.5, 1.2), direction=2)
+
+
+def test_a_grazing_corner_it_cannot_pass_ends_the_branch_and_is_said():
+    # face gear, 10 N m: the in-mesh period-1 orbit grazes delta = B near 2910 rpm, where the sweeps'
+    # impacting region begins; the branch turns there and comes back along itself
+    m = modelgen.load_model(case=2)
+    start = modelgen.run(m, 2850.0, 10.0, transient_periods=1500, record_periods=1).final_state
+    branch = continue_orbit(m, shoot(m, 2850.0, 10.0, start), (2850.0, 2950.0), max_points=400)
+    assert branch.stopped.startswith("came back along itself after a corner at speed 29")
+    assert 2900 < branch.rpm.max() < 2915 and branch.stable.all()
+    assert not [e for e in branch.bifurcations if e.kind == "fold"]  # no false fold
+    assert np.all(np.diff(branch.rpm) > 0)  # the retraced part is dropped
