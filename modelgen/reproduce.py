@@ -143,7 +143,7 @@ def _branch_text(branch: Branch | str) -> str:
         return branch
     events = ", ".join(f"{e.kind} at {e.rpm:.1f} rpm" for e in branch.bifurcations) or "no bifurcation"
     return (f"continuation: {len(branch.rpm)} period-1 orbits {branch.rpm.min():.0f}-{branch.rpm.max():.0f} rpm, "
-            f"{int(branch.stable.sum())} stable (largest |multiplier| {np.max(np.abs(branch.multipliers[:, 0])):.3f}); {events}")
+            f"{int(branch.stable.sum())} stable (largest multiplier modulus {np.max(np.abs(branch.multipliers[:, 0])):.3f}); {events}")
 
 
 # ---- figures ----------------------------------------------------------------------------------
