@@ -20,8 +20,8 @@ import casadi
 import numpy as np
 
 from modelgen.errors import ModelgenError, ParameterError
-from modelgen.runtime import CasadiBackend, CBackend, Model
-from modelgen.simulate import steps_per_period
+from modelgen.runtime import CBackend, Model
+from modelgen.simulate import phase_dae, steps_per_period
 
 
 @dataclass(frozen=True)
@@ -79,17 +79,12 @@ def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps
 
 @lru_cache(maxsize=16)
 def _cvodes_flow_function(model: Model, periods: int, rtol: float, atol: float) -> casadi.Function:
-    """(x0, p) -> (xf, d xf / d x0) over `periods` mesh periods, in the mesh phase (as simulate's)."""
-    rhs = CasadiBackend(model.generated).function("rhs")
+    """(x0, P) -> (xf, d xf / d x0) over `periods` mesh periods, in the mesh phase (`phase_dae`)."""
+    dae = phase_dae(model)
     n = len(model.state_names)
-    X = casadi.SX.sym("X", n)
-    theta = casadi.SX.sym("theta")
-    P = casadi.SX.sym("P", len(model.generated.parameters) + 1)
-    u = casadi.vertcat(*(series.symbolic(theta, casadi.cos, casadi.sin) for series in model.input_series()))
-    dae = {"x": X, "p": P, "t": theta, "ode": rhs(X, u, P[:-1]) / P[-1]}
     opts = {"reltol": rtol, "abstol": atol, "max_num_steps": 10**6, "disable_internal_warnings": True}
     integrator = casadi.integrator("flow", "cvodes", dae, 0.0, 2.0 * math.pi * periods, opts)
-    x0, p = casadi.MX.sym("x0", n), casadi.MX.sym("p", P.shape[0])
+    x0, p = casadi.MX.sym("x0", n), casadi.MX.sym("p", dae["p"].shape[0])
     xf = integrator(x0=x0, p=p)["xf"]
     return casadi.Function("flow", [x0, p], [xf, casadi.jacobian(xf, x0)])
 

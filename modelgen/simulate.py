@@ -141,18 +141,22 @@ def run(model: Model, rpm: float, torque: float, *, transient_periods: int = 300
     )
 
 
-@lru_cache(maxsize=32)
-def _cvodes_integrators(model: Model, n_transient: int, n_record: int, samples_per_period: int, rtol: float, atol: float):
-    """CVODES in the mesh phase: dX/dtheta = g(X, u(theta), p) / omega, omega = 2 pi f_m a parameter."""
-    cas = CasadiBackend(model.generated)
-    rhs = cas.function("rhs")
-    n = len(model.state_names)
-    X = casadi.SX.sym("X", n)
+def phase_dae(model: Model) -> dict:
+    """The state equation in the mesh phase theta for CasADi's integrators: dX/dtheta =
+    g(X, u(theta), p) / omega, the parameters P = [p, omega], omega = 2 pi f_m."""
+    rhs = CasadiBackend(model.generated).function("rhs")
+    X = casadi.SX.sym("X", len(model.state_names))
     theta = casadi.SX.sym("theta")
     P = casadi.SX.sym("P", len(model.generated.parameters) + 1)
     u = casadi.vertcat(*(series.symbolic(theta, casadi.cos, casadi.sin) for series in model.input_series()))
-    ode = rhs(X, u, P[:-1]) / P[-1]
-    dae = {"x": X, "p": P, "t": theta, "ode": ode}
+    return {"x": X, "p": P, "t": theta, "ode": rhs(X, u, P[:-1]) / P[-1]}
+
+
+@lru_cache(maxsize=32)
+def _cvodes_integrators(model: Model, n_transient: int, n_record: int, samples_per_period: int, rtol: float, atol: float):
+    """CVODES in the mesh phase (`phase_dae`)."""
+    cas = CasadiBackend(model.generated)
+    dae = phase_dae(model)
     opts = {"reltol": rtol, "abstol": atol, "max_num_steps": 10**8}
     two_pi = 2.0 * math.pi
     transient = casadi.integrator("transient", "cvodes", dae, 0.0, [two_pi * n_transient], opts) if n_transient else None
