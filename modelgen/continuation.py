@@ -184,15 +184,21 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
     return Branch(start.period, speeds, X, mus, np.array([is_stable(m) for m in mus]), tuple(events), steps, stopped)
 
 
+def _through(speeds: np.ndarray, states: np.ndarray, speed: float) -> list[np.ndarray]:
+    """The states a traced branch passes at `speed`, one per crossing (a folded branch crosses a
+    speed more than once), linearly interpolated."""
+    d = speeds - speed
+    out = []
+    for k in np.nonzero((d[:-1] <= 0) != (d[1:] <= 0))[0]:
+        w = -d[k] / (d[k + 1] - d[k])
+        out.append((1 - w) * states[k] + w * states[k + 1])
+    return out
+
+
 def _retraces(points: list, y: np.ndarray, tol: float = 1e-4) -> bool:
-    """Whether the scaled point y lies on the branch already traced (interpolated at its speed)."""
+    """Whether the scaled point y lies on the branch already traced."""
     ys = np.array([p.y for p in points])
-    s = ys[:, -1] - y[-1]
-    for k in np.nonzero((s[:-1] <= 0) != (s[1:] <= 0))[0]:
-        w = -s[k] / (s[k + 1] - s[k])
-        if np.max(np.abs((1 - w) * ys[k, :-1] + w * ys[k + 1, :-1] - y[:-1])) < tol:
-            return True
-    return False
+    return any(np.max(np.abs(x - y[:-1])) < tol for x in _through(ys[:, -1], ys[:, :-1], y[-1]))
 
 
 def _halved(problem: _Problem, X: np.ndarray, speed: float) -> bool:
@@ -345,22 +351,15 @@ def trace(model: Model, torque: float, rpm_range: tuple[float, float], *, sweep_
 
 
 def _on_branch(model: Model, branch: Branch, orbit: PeriodicOrbit, tol: float = 1e-3) -> bool:
-    """Whether the branch passes through the orbit (through any of its n section points): at every
-    place where the branch crosses the orbit's speed, the state interpolated there is compared (a
-    folded branch crosses it more than once)."""
+    """Whether the branch passes through the orbit (through any of its n section points)."""
     if branch.period != orbit.period or len(branch.rpm) < 2:
         return False
     scale = state_scale(orbit.state)
     sections = [orbit.state]
     for _ in range(orbit.period - 1):
         sections.append(flow(model, orbit.rpm, orbit.torque, sections[-1], steps=orbit.steps).state)
-    s = branch.rpm - orbit.rpm
-    for k in np.nonzero((s[:-1] <= 0) != (s[1:] <= 0) | (s[:-1] == 0))[0]:
-        w = 0.0 if s[k + 1] == s[k] else -s[k] / (s[k + 1] - s[k])
-        state = (1 - w) * branch.states[k] + w * branch.states[k + 1]
-        if any(np.max(np.abs(state - x) / scale) < tol for x in sections):
-            return True
-    return False
+    return any(np.max(np.abs(state - x) / scale) < tol
+               for state in _through(branch.rpm, branch.states, orbit.rpm) for x in sections)
 
 
 def section_deflections(model: Model, branch: Branch, torque: float) -> np.ndarray:
