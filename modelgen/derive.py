@@ -288,7 +288,7 @@ def derive(spec: ModelSpec) -> DerivedModel:
         rows.append((s.name, desc, unit))
     for s in red.coordinates:
         desc, unit = described[s.name]
-        rows.append((s.name + "_dot", f"rate of {s.name}", unit + "/s"))
+        rows.append((s.name + "_dot", f"rate of {s.name}", "1" if unit == "1" else unit + "/s"))  # nondimensional: per unit time
     return DerivedModel(
         spec=spec, full=full, reduced=red, state=state, parameters=spec.parameters,
         inputs=tuple(qty for _, qty in spec.inputs), state_descriptions=tuple(rows),
