@@ -1,0 +1,166 @@
+"""The dynamic factor: how far the linear steady state unloads the mesh, against speed, by source.
+
+While the teeth stay in contact the model is linear and periodic, X' = A(t) X + b(t), so its
+steady state is the periodic solution X(0) = (I - Phi)^-1 g of one period's monodromy Phi and
+particular solution g. The dynamic factor at a speed is
+
+    DF = (delta_static - min_t delta(t)) / (delta_static - B),
+
+the largest dynamic unloading of the mesh over its static elastic deflection. The teeth separate
+when DF reaches 1, whatever the backlash B, and touch the back flank when DF reaches
+1 + 2 B / (delta_static - B): B only decides what follows the separation. Each time-varying input
+is taken alone (the others at their means) and all together, so each band of impacts of a sweep
+can be traced to its source: a load fluctuation, a time-varying arm, a time-varying stiffness.
+Where the linear system itself is unstable (a parametric resonance) no such steady state is
+approached and the teeth separate whatever DF says; `radius` flags it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from modelgen.analysis.resonance import contact_system, half_backlash
+from modelgen.errors import ModelgenError, ParameterError
+from modelgen.runtime import Model
+from modelgen.simulate import steps_per_period
+
+ALL = "all"
+
+
+@dataclass(frozen=True)
+class DynamicFactorMap:
+    """DF and the linear system's spectral radius over (source, speed)."""
+
+    speeds: np.ndarray
+    sources: tuple[str, ...]  # "all", then each time-varying input alone
+    factor: np.ndarray  # (sources, speeds)
+    radius: np.ndarray  # (sources, speeds): spectral radius of the linear monodromy; >= 1 unstable
+    static_deflection: float  # delta at rest under the mean load (m, or the model's unit)
+    half_backlash: float
+
+    @property
+    def separation_level(self) -> float:
+        return 1.0
+
+    @property
+    def backside_level(self) -> float:
+        """DF at which the mesh reaches the back flank: 1 + 2B / (|delta_static| - B)."""
+        return 1.0 + 2.0 * self.half_backlash / (abs(self.static_deflection) - self.half_backlash)
+
+    def reaching(self, level: float, source: str = ALL) -> np.ndarray:
+        """Speeds where DF of `source` rises through `level` with speed (linear between grid
+        points); a speed where the linear system is unstable counts as beyond any level."""
+        k = self.sources.index(source)
+        f = np.where(self.radius[k] >= 1.0, np.inf, self.factor[k])
+        out = []
+        for j in range(1, len(self.speeds)):
+            a, b = f[j - 1], f[j]
+            if a < level <= b:
+                s0, s1 = self.speeds[j - 1], self.speeds[j]
+                out.append(s1 if not math.isfinite(b) else s0 + (level - a) / (b - a) * (s1 - s0))
+        if len(f) and f[0] >= level:
+            out.insert(0, float(self.speeds[0]))
+        return np.array(out)
+
+    def above(self, level: float, source: str = ALL) -> np.ndarray:
+        """Mask of speeds where DF of `source` is at or beyond `level` (or the system unstable)."""
+        k = self.sources.index(source)
+        return (self.factor[k] >= level) | (self.radius[k] >= 1.0)
+
+
+def _batch_rk4(table: np.ndarray, omega: np.ndarray, steps: int, Y: np.ndarray, visit=None) -> np.ndarray:
+    """One period of Y' = (table(theta) / omega) Y in the mesh phase for a batch of speeds, calling
+    visit(j, Y) at the start of each step j. table: (2 steps, m, m) at the half-step phases;
+    Y: (speeds, m, k)."""
+    h = 2.0 * math.pi / steps
+    scale = (h / omega)[:, None, None]
+    for j in range(steps):
+        if visit is not None:
+            visit(j, Y)
+        A0, A1 = table[2 * j], table[2 * j + 1]
+        A2 = table[2 * j + 2] if j + 1 < steps else table[0]
+        K1 = np.einsum("ij,sjk->sik", A0, Y)
+        K2 = np.einsum("ij,sjk->sik", A1, Y + 0.5 * scale * K1)
+        K3 = np.einsum("ij,sjk->sik", A1, Y + 0.5 * scale * K2)
+        K4 = np.einsum("ij,sjk->sik", A2, Y + scale * K3)
+        Y = Y + scale / 6.0 * (K1 + 2.0 * K2 + 2.0 * K3 + K4)
+    return Y
+
+
+def _deflection_rows(model: Model, U: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """delta = c . X + d at each row of inputs U (the mesh deflection is affine in X)."""
+    n = len(model.state_names)
+    eye = np.eye(n)
+    c, d = np.empty((len(U), n)), np.empty(len(U))
+    for k, u in enumerate(U):
+        d[k] = float(np.ravel(model.backend("mesh_deflection", np.zeros(n), u, p))[0])
+        c[k] = [float(np.ravel(model.backend("mesh_deflection", e, u, p))[0]) - d[k] for e in eye]
+    return c, d
+
+
+def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, ...] | None = None) -> DynamicFactorMap:
+    """DF against speed for all time-varying inputs together and each alone (or `sources`: input
+    names and/or "all"). RK4 steps per mesh period: the sweep's rule, rounded up to a power of two
+    so that neighbouring speeds share one integration."""
+    speeds = np.sort(np.asarray(rpm, dtype=float).reshape(-1))
+    if speeds.size == 0:
+        raise ParameterError("rpm must be a non-empty sequence of speeds")
+    for s in speeds:
+        model.mesh_frequency(float(s))  # refuses a bad speed
+    p = model.parameter_vector(torque)
+    names = model.generated.inputs
+    varying = tuple(n for n, s in zip(names, model.input_series()) if not s.is_constant)
+    sources = (ALL, *varying) if sources is None else tuple(sources)
+    for s in sources:
+        if s != ALL and s not in varying:
+            raise ParameterError(f"source {s!r} is not a time-varying input of model '{model.name}': "
+                                 f"choose from {', '.join((ALL, *varying))}")
+    B = half_backlash(model, p)
+    mean = model.mean_input_vector()
+    A0, b0 = contact_system(model, mean, p)
+    X_static = np.linalg.lstsq(A0, -b0, rcond=None)[0]  # a rigid-body mode (if any) leaves delta alone
+    c0, d0 = _deflection_rows(model, mean[None, :], p)
+    delta_static = float(c0[0] @ X_static + d0[0])
+    if abs(delta_static) - B <= 1e-9 * max(B, abs(delta_static)):
+        raise ModelgenError(f"at {model.drive['load']} = {torque:g} the static mesh deflection {delta_static:.4g} lies in the "
+                            f"backlash (|delta| <= B = {B:.4g}): the teeth are not loaded, so there is no dynamic factor")
+    sign = 1.0 if delta_static > 0 else -1.0
+    elastic = sign * delta_static - B
+    n = len(model.state_names)
+    factor = np.full((len(sources), len(speeds)), np.nan)
+    radius = np.full((len(sources), len(speeds)), np.nan)
+    rule = np.array([steps_per_period(model, float(s)) for s in speeds])
+    buckets = 2 ** np.ceil(np.log2(rule)).astype(int)
+    omega_all = 2.0 * math.pi * np.array([model.mesh_frequency(float(s)) for s in speeds])
+    for steps in np.unique(buckets):
+        where = np.nonzero(buckets == steps)[0]
+        theta = np.pi * np.arange(2 * steps) / steps
+        U_all = model.inputs_at_phase(theta)
+        omega = omega_all[where]
+        for k, source in enumerate(sources):
+            U = U_all.copy() if source == ALL else np.repeat(mean[None, :], len(theta), axis=0)
+            if source != ALL:
+                i = names.index(source)
+                U[:, i] = U_all[:, i]
+            table = np.zeros((len(theta), n + 1, n + 1))
+            for r, u in enumerate(U):
+                A, b = contact_system(model, u, p)
+                table[r, :n, :n], table[r, :n, n] = A, b
+            Y = _batch_rk4(table, omega, int(steps), np.broadcast_to(np.eye(n + 1), (len(where), n + 1, n + 1)).copy())
+            Phi, g = Y[:, :n, :n], Y[:, :n, n]
+            radius[k, where] = np.max(np.abs(np.linalg.eigvals(Phi)), axis=-1)
+            X0 = np.linalg.solve(np.eye(n)[None] - Phi, g[..., None])[..., 0]
+            # the periodic solution at each step start, and delta there
+            c, d = _deflection_rows(model, U[::2], p)
+            start = np.concatenate([X0, np.ones((len(where), 1))], axis=1)[..., None]
+            lowest = np.full(len(where), np.inf)
+
+            def unloading(j, Yv, c=c, d=d, lowest=lowest):
+                np.minimum(lowest, sign * (np.einsum("i,si->s", c[j], Yv[:, :n, 0]) + d[j]), out=lowest)
+
+            _batch_rk4(table, omega, int(steps), start, unloading)
+            factor[k, where] = (sign * delta_static - lowest) / elastic
+    return DynamicFactorMap(speeds, sources, factor, radius, delta_static, B)

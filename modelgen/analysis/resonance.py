@@ -1,0 +1,166 @@
+"""Where a drive can resonate: its modes with their share of strain energy in the mesh and their
+damping, and the Campbell diagram's crossings of mesh orders with those modes.
+
+A mode that stores no strain energy in the mesh spring is not excited by anything the mesh does
+(load fluctuation, arm, stiffness variation), whatever its frequency; one that stores little is
+barely damped by the mesh damping. The share is the eigenvalue sensitivity
+k dlambda/dk / lambda (lambda = omega^2, k the mesh stiffness), which for a conservative system is
+exactly (mesh strain energy) / (total strain energy) of the mode; it needs only the generated
+Jacobian, in contact and in the backlash gap (where the mesh spring is absent).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from modelgen.errors import ModelgenError
+from modelgen.runtime import Model
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One undamped mode of the system linearised in mesh contact at the inputs' means."""
+
+    number: int  # 1-based, ascending frequency
+    frequency: float  # Hz (per unit time for a nondimensional model)
+    mesh_participation: float  # share of the mode's strain energy in the mesh spring, 0..1 (nan: rigid mode)
+    damping_ratio: float  # modal damping ratio w^T (M^-1 C) v / (2 omega w^T v) (nan: rigid mode)
+    shape: np.ndarray  # right eigenvector over the position coordinates, largest entry 1
+
+
+@dataclass(frozen=True)
+class Crossing:
+    """A mesh order meeting a resonance on the Campbell diagram: order * f_m(speed) = frequency."""
+
+    speed: float
+    order: int  # n of n f_m
+    kind: str  # "direct" (n f_m = f_i), "parametric" (n f_m = 2 f_i), "combination" (n f_m = f_i + f_j)
+    modes: tuple[int, ...]  # mode numbers
+    frequency: float  # the resonance frequency met: f_i, 2 f_i or f_i + f_j
+    weight: float  # mesh participation of the mode(s) times the relative amplitude of harmonic n
+
+
+def contact_state(model: Model, u: np.ndarray, p: np.ndarray, depth: float = 2.0) -> np.ndarray:
+    """A state with the mesh in contact (mesh deflection `depth` B, or 1 unit if B = 0), others as
+    small as can be: the least-norm X with mesh_deflection(X) = target (the deflection is linear in X)."""
+    n = len(model.state_names)
+    B = half_backlash(model, p)
+    grad = np.array([float(np.ravel(model.backend("mesh_deflection", e, u, p))[0]) for e in np.eye(n)])
+    grad -= float(np.ravel(model.backend("mesh_deflection", np.zeros(n), u, p))[0])
+    if not np.any(grad):
+        raise ModelgenError(f"model '{model.name}': the mesh deflection does not depend on the state")
+    target = depth * B if B > 0 else 1.0
+    return grad * (target / float(grad @ grad))
+
+
+def half_backlash(model: Model, p: np.ndarray) -> float:
+    return float(np.ravel(model.backend("half_backlash", p))[0])
+
+
+def contact_system(model: Model, u: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(A, b) of X' = A X + b in mesh contact (delta > B) at inputs u: the rhs there is affine."""
+    X = contact_state(model, u, p)
+    A = np.atleast_2d(model.backend("jacobian", X, u, p))
+    b = np.ravel(model.backend("rhs", X, u, p)) - A @ X
+    return A, b
+
+
+def modes(model: Model) -> tuple[Mode, ...]:
+    """The modes at the inputs' means, with mesh participation and modal damping ratio."""
+    u = model.mean_input_vector()
+    p = model.parameter_vector(0.0)
+    n = len(model.state_names) // 2
+    A_contact, _ = contact_system(model, u, p)
+    B = half_backlash(model, p)
+    stiffness = -A_contact[n:, :n]  # M^-1 K
+    damping = -A_contact[n:, n:]  # M^-1 C
+    if B > 0:
+        A_gap = np.atleast_2d(model.backend("jacobian", np.zeros(2 * n), u, p))
+        mesh = -(A_contact - A_gap)[n:, :n]  # M^-1 K_mesh: the mesh spring's part
+    else:  # no gap to take the mesh spring away in: the share is not measurable this way
+        mesh = np.full_like(stiffness, np.nan)
+    lam, left, right = scipy.linalg.eig(stiffness, left=True, right=True)
+    order = np.argsort(lam.real)
+    scale = np.max(np.abs(lam))
+    out = []
+    for number, i in enumerate(order, start=1):
+        w, v, value = left[:, i], right[:, i], lam[i].real
+        norm = w.conj() @ v
+        rigid = abs(value) <= 1e-12 * scale
+        share = math.nan if rigid else float(((w.conj() @ mesh @ v) / norm).real / value)
+        omega = math.sqrt(max(value, 0.0))
+        zeta = math.nan if rigid else float(((w.conj() @ damping @ v) / norm).real / (2.0 * omega))
+        shape = v.real / v.real[np.argmax(np.abs(v.real))]
+        out.append(Mode(number, omega / (2.0 * math.pi), share, zeta, shape))
+    return tuple(out)
+
+
+def _harmonic_amplitudes(model: Model) -> np.ndarray:
+    """(inputs, H) amplitude of harmonic n of each input relative to its mean (absolute if the
+    mean is 0): what an input's n-th harmonic brings to the mesh."""
+    series = model.input_series()
+    H = max((s.harmonics for s in series if not s.is_constant), default=0)
+    out = np.zeros((len(series), H))
+    for i, s in enumerate(series):
+        for r in range(1, s.harmonics + 1):
+            c = s.cos[r - 1] if r <= len(s.cos) else 0.0
+            d = s.sin[r - 1] if r <= len(s.sin) else 0.0
+            out[i, r - 1] = math.hypot(c, d) / (abs(s.mean) if s.mean else 1.0)
+    return out
+
+
+def parametric_inputs(model: Model) -> np.ndarray:
+    """Which inputs change the linear system's matrix (and so can excite it parametrically), as
+    opposed to inputs that only force it (a load fluctuation)."""
+    u = model.mean_input_vector()
+    p = model.parameter_vector(0.0)
+    X = contact_state(model, u, p)
+    J0 = np.atleast_2d(model.backend("jacobian", X, u, p))
+    flags = []
+    for i in range(len(u)):
+        v = u.copy()
+        v[i] = u[i] * 1.01 if u[i] else 0.01
+        J = np.atleast_2d(model.backend("jacobian", X, v, p))
+        flags.append(bool(np.max(np.abs(J - J0)) > 1e-12 * np.max(np.abs(J0))))
+    return np.array(flags, dtype=bool)
+
+
+def campbell_crossings(model: Model, speed_range: tuple[float, float], *, found: tuple[Mode, ...] | None = None) -> tuple[Crossing, ...]:
+    """Every crossing of a mesh order n = 1 .. H (H the highest harmonic of any time-varying input)
+    with a natural frequency (direct), twice one (principal parametric) or a sum of two
+    (combination), at speeds in `speed_range`, sorted by speed. The weight of a direct crossing is
+    the mode's mesh participation times the largest relative amplitude of harmonic n of any input;
+    of a parametric or combination one, the participation(s) times that of the inputs that change
+    the system's matrix (parametric_inputs). Zero-weight crossings are kept (the table says so)."""
+    lo, hi = sorted(float(s) for s in speed_range)
+    model.mesh_frequency(lo), model.mesh_frequency(hi)  # refuses bad speeds
+    found = modes(model) if found is None else found
+    live = [m for m in found if m.frequency > 0]
+    amp = _harmonic_amplitudes(model)
+    H = amp.shape[1]
+    forcing = amp.max(axis=0) if H else np.zeros(0)
+    param = parametric_inputs(model)
+    parametric = amp[param].max(axis=0) if H and param.any() else np.zeros(H)
+    per_speed = model.frequency_per_speed
+    out = []
+
+    def add(order, kind, mode_numbers, freq, weight):
+        speed = freq / (order * per_speed)
+        if lo <= speed <= hi:
+            out.append(Crossing(float(speed), order, kind, mode_numbers, float(freq), float(weight)))
+
+    share = {m.number: (0.0 if math.isnan(m.mesh_participation) else max(m.mesh_participation, 0.0)) for m in live}
+    for n in range(1, H + 1):
+        for m in live:
+            add(n, "direct", (m.number,), m.frequency, share[m.number] * forcing[n - 1])
+            add(n, "parametric", (m.number,), 2.0 * m.frequency, share[m.number] * parametric[n - 1])
+        for a in range(len(live)):
+            for b in range(a + 1, len(live)):
+                i, j = live[a], live[b]
+                add(n, "combination", (i.number, j.number), i.frequency + j.frequency,
+                    math.sqrt(share[i.number] * share[j.number]) * parametric[n - 1])
+    return tuple(sorted(out, key=lambda c: (c.speed, c.order)))

@@ -1,0 +1,75 @@
+"""The dynamic-factor map: the linear steady state's unloading of the mesh, against sweeps."""
+
+import numpy as np
+import pytest
+
+import modelgen
+from modelgen.analysis.dynamic_factor import dynamic_factor_map
+from modelgen.errors import ModelgenError, ParameterError
+from modelgen.sweeps import sweep
+
+
+def _first_separation(ds) -> float:
+    separated = ds["separation_periods"].values > 0
+    return float(ds["rpm"].values[np.argmax(separated)]) if separated.any() else np.nan
+
+
+@pytest.mark.parametrize("model_args, speeds, load", [
+    # the spur pair below its resonance: F_a / F_m = 0.2, zeta 0.05
+    (dict(model="spur"), np.linspace(0.80, 0.95, 31), 0.1),
+    # the unmodified face gear at 600 N m, where its stiffness harmonics first unload the mesh
+    (dict(case="unmodified"), np.arange(5200.0, 5351.0, 10.0), 600.0),
+])
+def test_separation_starts_where_the_dynamic_factor_reaches_one(model_args, speeds, load):
+    model = modelgen.load_model(backend="c", **model_args)
+    df = dynamic_factor_map(model, speeds, load)
+    onsets = df.reaching(1.0)
+    assert len(onsets) >= 1
+    ds = sweep(model, speeds, load, direction="up", transient_periods=300, record_periods=20, workers=1)
+    first = _first_separation(ds)
+    step = speeds[1] - speeds[0]
+    # the sweep's first separating speed is the first grid speed at or beyond DF = 1
+    assert onsets[0] <= first < onsets[0] + step + 1e-9
+    # and below it the sweep's response is the linear one: DF < 1 there
+    assert np.all(df.factor[0][speeds < first] < 1.0)
+
+
+def test_linear_steady_state_is_the_swept_response_in_contact():
+    """Below separation the model is linear: the sweep's min delta is the map's unloading."""
+    model = modelgen.load_model(case="unmodified", backend="c")
+    speeds = np.array([4000.0, 6000.0])
+    df = dynamic_factor_map(model, speeds, 600.0)
+    ds = sweep(model, speeds, 600.0, transient_periods=800, record_periods=10, workers=1)
+    predicted = df.static_deflection - df.factor[0] * (df.static_deflection - df.half_backlash)
+    assert np.all(ds["separation_periods"].values == 0)
+    # the sweep samples at step starts, as the map does; equal to the transient's decay and the steps
+    assert np.allclose(ds["delta_min"].values, predicted, rtol=2e-4)
+
+
+def test_under_eq_47_the_dynamic_factor_does_not_depend_on_the_load():
+    model = modelgen.load_model(case=2, backend="c")
+    speeds = np.array([3000.0, 6500.0])
+    light, heavy = (dynamic_factor_map(model, speeds, t) for t in (10.0, 600.0))
+    assert np.allclose(light.factor, heavy.factor, rtol=1e-9)
+    assert heavy.static_deflection - heavy.half_backlash == pytest.approx(
+        60 * (light.static_deflection - light.half_backlash), rel=1e-9)
+
+
+def test_sources_are_each_input_alone_and_all_together():
+    model = modelgen.load_model(case=1, backend="c")  # only eta varies: its own map is the whole one
+    df = dynamic_factor_map(model, np.array([2500.0, 3050.0]), 600.0)
+    assert df.sources == ("all", "eta")
+    assert np.allclose(df.factor[0], df.factor[1], rtol=1e-12)
+    # load ratio 0.2 near the first mode's resonance: the fluctuation alone separates the teeth
+    assert df.factor[0][1] > 1 > df.factor[0][0]
+    assert df.backside_level == pytest.approx(1 + 2 * df.half_backlash / (df.static_deflection - df.half_backlash))
+
+
+def test_bad_requests_are_refused():
+    model = modelgen.load_model(case=1, backend="c")
+    with pytest.raises(ParameterError, match="k_m"):
+        dynamic_factor_map(model, [3000.0], 600.0, sources=("k_m",))  # constant in case 1
+    with pytest.raises(ParameterError):
+        dynamic_factor_map(model, [-1.0], 600.0)
+    with pytest.raises(ModelgenError, match="backlash"):
+        dynamic_factor_map(model, [3000.0], 0.0)
