@@ -41,32 +41,128 @@ def _regenerate(args: argparse.Namespace) -> int:
 
 
 def _modes(args: argparse.Namespace) -> int:
+    from modelgen.analysis.resonance import modes
     from modelgen.runtime import load_model
 
     model = load_model(args.params, model=args.model, case=args.case)
-    freqs = model.natural_frequencies()
+    found = modes(model)
     # Table 3 is the 6DOF face gear's (reduced to 5DOF): the other models are not compared with it
     table3 = list(model.params.expected.get("natural_frequencies_hz", [])) if model.name == "facegear" else []
     rows = []
-    for i, f in enumerate(freqs):
+    for i, m in enumerate(found):
         ref = table3[i] if i < len(table3) else None
-        rows.append({"mode": i + 1, "frequency_hz": float(f), "table3_hz": ref,
-                     "relative_error": None if ref is None else float((f - ref) / ref)})
+        rows.append({"mode": m.number, "frequency_hz": float(m.frequency), "table3_hz": ref,
+                     "relative_error": None if ref is None else float((m.frequency - ref) / ref),
+                     "mesh_participation": None if np.isnan(m.mesh_participation) else float(m.mesh_participation),
+                     "damping_ratio": None if np.isnan(m.damping_ratio) else float(m.damping_ratio)})
     if args.json:
         print(json.dumps({"model": model.name, "case": model.case, "backend": model.backend.name,
                           "parameters": model.params.path, "modes": rows}, indent=2))
         return 0
-    print(f"Natural frequencies of {model.name} (linearised at the inputs' means; backend {model.backend.name})")
-    print(f"{'mode':>4}  {'model (Hz)':>11}  {'Table 3 (Hz)':>12}  {'rel. error':>10}"
-          + ("" if model.generated.mesh_unit == "m" else "   (nondimensional: per unit time)"))
+    physical = model.generated.mesh_unit == "m"
+    print(f"Natural frequencies of {model.name} (linearised in mesh contact at the inputs' means; backend {model.backend.name})")
+    ref_head = f"  {'Table 3 (Hz)':>12}  {'rel. error':>10}" if table3 else ""
+    print(f"{'mode':>4}  {'model (Hz)' if physical else 'frequency':>11}{ref_head}  {'mesh strain':>11}  {'damping':>8}"
+          + ("" if physical else "   (nondimensional: per unit time)"))
     for row in rows:
-        ref = "" if row["table3_hz"] is None else f"{row['table3_hz']:12.0f}"
-        err = "" if row["relative_error"] is None else f"{100 * row['relative_error']:+9.3f}%"
-        value = f"{row['frequency_hz']:11.1f}" if model.generated.mesh_unit == "m" else f"{row['frequency_hz']:11.5g}"
-        print(f"{row['mode']:>4}  {value}  {ref:>12}  {err:>10}")
+        value = f"{row['frequency_hz']:11.1f}" if physical else f"{row['frequency_hz']:11.5g}"
+        ref = ""
+        if table3:
+            ref = "" if row["table3_hz"] is None else f"{row['table3_hz']:12.0f}"
+            err = "" if row["relative_error"] is None else f"{100 * row['relative_error']:+9.3f}%"
+            ref = f"  {ref:>12}  {err:>10}"
+        share = row["mesh_participation"]
+        share = "rigid" if share is None else f"{100 * (share if abs(share) > 1e-12 else 0.0):10.2f}%"
+        zeta = "" if row["damping_ratio"] is None else f"{100 * row['damping_ratio']:7.3f}%"
+        print(f"{row['mode']:>4}  {value}{ref}  {share:>11}  {zeta:>8}")
     if table3:
         worst = max(abs(r["relative_error"]) for r in rows if r["relative_error"] is not None)
         print(f"largest deviation from Table 3: {100 * worst:.3f} %")
+    print("mesh strain: the mode's share of strain energy in the mesh spring; damping: modal damping ratio")
+    return 0
+
+
+def _speed_range(text: str) -> tuple[float, float]:
+    parts = text.split(":")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        lo, hi = float(parts[0]), float(parts[1])
+        if not (0 < lo < hi) or not np.isfinite(hi):
+            raise ValueError
+    except ValueError:
+        raise ParameterError(f"--rpm {text!r} is refused: give low:high with 0 < low < high (e.g. 100:10000)") from None
+    return lo, hi
+
+
+def _campbell(args: argparse.Namespace) -> int:
+    from modelgen.analysis.dynamic_factor import dynamic_factor_map
+    from modelgen.analysis.resonance import campbell_crossings, modes
+    from modelgen.models.facegear.paper import CLAIMED_SPEEDS
+    from modelgen.plots import campbell_diagram
+    from modelgen.runtime import load_model
+
+    model = load_model(args.params, model=args.model, case=args.case)
+    facegear = model.case is not None
+    drive = model.drive
+    found = modes(model)
+    if args.rpm:
+        lo, hi = _speed_range(args.rpm)
+    elif facegear:
+        lo, hi = (float(v) for v in model.params.operation.get("speed_range_rpm", (100.0, 10000.0)))
+    else:  # up to 1.5 times the speed at which the mesh frequency meets the highest mode
+        lo, hi = 0.0, 1.5 * found[-1].frequency / model.frequency_per_speed
+        lo = hi / 200.0
+    crossings = campbell_crossings(model, (lo, hi), found=found)
+    torque = args.torque
+    if torque is None:
+        declared = next((d for d in model.generated.declared if d.name == drive["load"]), None)
+        torque = max(model.params.operation.get("pinion_torques", [600.0])) if facegear else (
+            None if declared is None else declared.default)
+    df = None
+    if torque is not None:
+        if args.points < 2:
+            raise ParameterError(f"--points {args.points} is refused: it must be at least 2")
+        df = dynamic_factor_map(model, np.linspace(lo, hi, args.points), float(torque))
+    marks = tuple((c.rpm, f"{c.rpm:g}") for c in CLAIMED_SPEEDS) if facegear else ()
+    out = Path(args.out)
+    orders = max((c.order for c in crossings), default=1)
+    png = campbell_diagram(found, crossings, drive, model.frequency_per_speed, (lo, hi), out / "campbell.png",
+                           orders=orders, dynamic_factor=df, marks=marks)
+    unit = drive["speed_unit"]
+    lines = [f"speed_{unit.replace(' ', '')},order,kind,modes,frequency,weight"]
+    lines += [f"{c.speed:.8g},{c.order},{c.kind},{' '.join(map(str, c.modes))},{c.frequency:.8g},{c.weight:.6g}" for c in crossings]
+    write_atomic(out / "crossings.csv", "\n".join(lines) + "\n")
+    if df is not None:
+        head = ",".join(f"DF_{s},radius_{s}" for s in df.sources)
+        rows = [f"{s:.8g}," + ",".join(f"{df.factor[k, j]:.6g},{df.radius[k, j]:.8g}" for k in range(len(df.sources)))
+                for j, s in enumerate(df.speeds)]
+        write_atomic(out / "dynamic-factor.csv", f"speed_{unit.replace(' ', '')},{head}\n" + "\n".join(rows) + "\n")
+    case = "" if model.case is None else f", case {model.case}"
+    print(f"Campbell diagram of {model.name}{case}, {drive['speed']} {lo:g}..{hi:g} {unit}: {len(crossings)} crossings "
+          f"(mesh orders 1..{orders})")
+    weightless = [c for c in crossings if c.weight <= 1e-12]
+    print(f"{'speed':>10}  {'order':>5}  {'kind':<11}  {'modes':<6}  {'frequency':>10}  {'weight':>9}")
+    for c in crossings:
+        if c.weight <= 1e-12:
+            continue
+        print(f"{c.speed:10.5g}  {c.order:5d}  {c.kind:<11}  {' '.join(map(str, c.modes)):<6}  {c.frequency:10.5g}  {c.weight:9.3g}")
+    if weightless:
+        print(f"(and {len(weightless)} crossings of weight 0, in crossings.csv: modes without mesh strain, or no parametric input)")
+    if facegear:
+        print("the paper's speeds (marked):")
+        for claim in CLAIMED_SPEEDS:
+            near = min(crossings, key=lambda c: abs(c.speed - claim.rpm) if c.weight > 1e-12 else np.inf, default=None)
+            hint = "" if near is None else (f"; nearest weighted crossing {near.speed:.0f} ({near.kind}, order {near.order}, "
+                                            f"mode {' + '.join(map(str, near.modes))}, {100 * (near.speed / claim.rpm - 1):+.1f} %)")
+            print(f"  {claim.rpm:6.0f} rpm {claim.figure}: {claim.what}{hint}")
+    if df is not None:
+        for level, what in ((df.separation_level, "teeth separate"), (df.backside_level, "back-side contact")):
+            for k, source in enumerate(df.sources):
+                speeds = df.reaching(level, source)
+                print(f"DF of {source if source != 'all' else 'all inputs'} reaches {level:.3g} ({what}) at: "
+                      + (", ".join(f"{s:.5g}" for s in speeds) or "no speed in the range"))
+    print(f"figure -> {png}\ncrossings -> {out / 'crossings.csv'}" + ("" if df is None else f"\ndynamic factor -> {out / 'dynamic-factor.csv'}"))
     return 0
 
 
@@ -293,6 +389,18 @@ def parser() -> argparse.ArgumentParser:
     modes.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
     modes.add_argument("--json", action="store_true", help="print JSON")
     modes.set_defaults(run=_modes)
+
+    camp = sub.add_parser("campbell", help="Campbell diagram (modes, mesh orders, parametric resonances) and dynamic factor")
+    camp.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
+    camp.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
+    camp.add_argument("--params", help="parameter TOML file (default: the reference set)")
+    camp.add_argument("--rpm", help="speed range low:high (default: the face gear's 100:10000 rpm; else up to 1.5x "
+                      "the speed where the mesh frequency meets the highest mode)")
+    camp.add_argument("--torque", type=float, help="load of the dynamic-factor map (default: 600 N m for the face gear, "
+                      "the load's declared default otherwise)")
+    camp.add_argument("--points", type=int, default=400, help="speeds of the dynamic-factor map (default 400)")
+    camp.add_argument("--out", default="results/campbell", help="output folder (default results/campbell)")
+    camp.set_defaults(run=_campbell)
 
     def common(p: argparse.ArgumentParser) -> None:
         p.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")

@@ -210,3 +210,69 @@ def arm_of_meshing_force(result, fit, path: Path) -> Path:
         ax.grid(alpha=0.3)
     fig.tight_layout()
     return save_figure(fig, path)
+
+
+def campbell_diagram(found, crossings, drive, frequency_per_speed: float, speed_range, path: Path, *, orders: int,
+                     dynamic_factor=None, marks: tuple[tuple[float, str], ...] = ()) -> Path:
+    """The Campbell diagram: natural frequencies (line width by mesh participation), mesh orders
+    n f_m, the crossings (direct, parametric, combination) sized by weight; below it, the dynamic
+    factor by source with the separation and back-side levels; `marks` (speed, label) drawn on both."""
+    lo, hi = speed_range
+    rows = 2 if dynamic_factor is not None else 1
+    fig, axes = plt.subplots(rows, 1, figsize=(11, 8.5 if rows == 2 else 5.5), sharex=True, squeeze=False,
+                             gridspec_kw={"height_ratios": [3, 2][:rows]})
+    ax = axes[0, 0]
+    unit = drive["speed_unit"]
+    speed_label = drive["speed_description"] + ("" if unit == "1" else f" ({unit})")
+    freq_unit = "Hz" if unit != "1" else "per unit time"
+    per_speed = frequency_per_speed
+    top = max(max(c.frequency for c in crossings) if crossings else 0.0, max(m.frequency for m in found)) * 1.08
+    speeds = np.array([lo, hi])
+    for n in range(1, orders + 1):
+        ax.plot(speeds, n * per_speed * speeds, "-", color="0.55", lw=0.8)
+        end = min(hi, top / (n * per_speed))
+        ax.annotate(f"{n}×", (end, n * per_speed * end), fontsize=8, color="0.4", xytext=(2, -8), textcoords="offset points")
+    for m in found:
+        share = 0.0 if np.isnan(m.mesh_participation) else max(m.mesh_participation, 0.0)
+        ax.axhline(m.frequency, color="tab:blue", lw=0.6 + 3.0 * share, alpha=0.35 + 0.65 * share)
+        ax.annotate(f"mode {m.number}: {m.frequency:.4g} {freq_unit}, mesh {100 * share:.1f} %, ζ {100 * m.damping_ratio:.2f} %",
+                    (lo, m.frequency), fontsize=7, color="tab:blue", xytext=(2, 2), textcoords="offset points")
+    styles = {"direct": ("o", "tab:red"), "parametric": ("s", "tab:green"), "combination": ("D", "tab:purple")}
+    heaviest = max((c.weight for c in crossings), default=0.0) or 1.0
+    for kind, (marker, color) in styles.items():
+        chosen = [c for c in crossings if c.kind == kind]
+        if chosen:
+            ax.scatter([c.speed for c in chosen], [c.frequency for c in chosen], s=[8 + 160 * c.weight / heaviest for c in chosen],
+                       marker=marker, facecolors="none", edgecolors=color, label=f"{kind} (n f_m = "
+                       + {"direct": "f_i", "parametric": "2 f_i", "combination": "f_i + f_j"}[kind] + ")")
+    ax.set_ylim(0, top)
+    ax.set_ylabel(f"frequency ({freq_unit})")
+    ax.set_title("Campbell diagram: markers sized by mesh participation × input harmonic")
+    ax.legend(loc="upper left", fontsize=8, bbox_to_anchor=(0.0, 0.93))
+    if dynamic_factor is not None:
+        bx = axes[1, 0]
+        df = dynamic_factor
+        for k, source in enumerate(df.sources):
+            bx.semilogy(df.speeds, np.maximum(df.factor[k], 1e-3), lw=1.6 if source == "all" else 0.9,
+                        color="k" if source == "all" else None, label="all inputs" if source == "all" else f"{source} alone")
+            unstable = df.radius[k] >= 1.0
+            if unstable.any():
+                bx.plot(df.speeds[unstable], np.full(unstable.sum(), 1.5e-3), "|", color="tab:orange",
+                        label="linear system unstable" if k == 0 else None)
+        bx.axhline(df.separation_level, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
+        bx.axhline(df.backside_level, color="tab:purple", ls=":", lw=1, label=f"back-side contact (DF = {df.backside_level:.2f})")
+        bx.set_ylim(1e-3, max(10.0, 1.5 * float(np.nanmax(df.factor))))
+        bx.set_ylabel("dynamic factor (linear, 1)")
+        bx.legend(loc="lower right", fontsize=7, ncol=2)
+    for a in axes[:, 0]:
+        for speed, label in marks:
+            if lo <= speed <= hi:
+                a.axvline(speed, color="tab:orange", lw=0.7, alpha=0.7)
+        a.grid(alpha=0.3)
+    for speed, label in marks:
+        if lo <= speed <= hi:
+            axes[0, 0].annotate(label, (speed, top), rotation=90, fontsize=6, color="tab:orange", va="top", ha="right")
+    axes[-1, 0].set_xlim(lo, hi)
+    axes[-1, 0].set_xlabel(speed_label)
+    fig.tight_layout()
+    return save_figure(fig, path)

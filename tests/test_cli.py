@@ -25,6 +25,34 @@ def test_modes_json(capsys):
     assert all(abs(m["relative_error"]) < 0.01 for m in data["modes"])
 
 
+def test_modes_reports_mesh_participation_and_damping(capsys):
+    assert main(["modes", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    shares = [m["mesh_participation"] for m in data["modes"]]
+    assert abs(shares[1]) < 1e-9 and abs(shares[3]) < 1e-9 and sum(shares) == pytest.approx(1.0, abs=1e-9)
+    assert all(0.005 < m["damping_ratio"] < 0.05 for m in data["modes"])
+    assert main(["modes", "--model", "spur"]) == 0
+    out = capsys.readouterr().out
+    assert "Table 3" not in out and "100.00%" in out
+
+
+def test_campbell_writes_the_diagram_crossings_and_dynamic_factor(tmp_path, capsys):
+    assert main(["campbell", "--case", "unmodified", "--rpm", "2000:7000", "--points", "12", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert (tmp_path / "campbell.png").stat().st_size > 10_000
+    rows = (tmp_path / "crossings.csv").read_text().splitlines()
+    assert rows[0] == "speed_rpm,order,kind,modes,frequency,weight"
+    speeds = [float(r.split(",")[0]) for r in rows[1:]]
+    assert speeds == sorted(speeds) and 2000 <= speeds[0] and speeds[-1] <= 7000
+    assert "3053.2      1  direct       1" in out  # the first mode's primary resonance, 60 f_1 / N_p
+    assert "6585 rpm Fig 14(3)" in out and "DF of all inputs reaches 1" in out
+    assert len((tmp_path / "dynamic-factor.csv").read_text().splitlines()) == 13
+    assert main(["campbell", "--model", "spur", "--points", "8", "--out", str(tmp_path / "spur")]) == 0
+    assert "Fig" not in capsys.readouterr().out
+    assert main(["campbell", "--rpm", "7000:2000", "--out", str(tmp_path)]) == 2
+    assert "--rpm '7000:2000' is refused" in capsys.readouterr().err
+
+
 def test_bad_parameter_file_is_one_line_and_exit_code_2(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("[system]\nm_p = -1.0\n")

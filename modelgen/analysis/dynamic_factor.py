@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from modelgen.analysis.resonance import contact_system, half_backlash
+from modelgen.analysis.resonance import contact_state, contact_system, half_backlash
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.runtime import Model
 from modelgen.simulate import steps_per_period
@@ -90,15 +90,27 @@ def _batch_rk4(table: np.ndarray, omega: np.ndarray, steps: int, Y: np.ndarray, 
     return Y
 
 
-def _deflection_rows(model: Model, U: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """delta = c . X + d at each row of inputs U (the mesh deflection is affine in X)."""
+def _deflection_at(model: Model, u: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, float]:
+    """(c, d) of delta = c . X + d at inputs u (the mesh deflection is affine in X)."""
     n = len(model.state_names)
-    eye = np.eye(n)
-    c, d = np.empty((len(U), n)), np.empty(len(U))
-    for k, u in enumerate(U):
-        d[k] = float(np.ravel(model.backend("mesh_deflection", np.zeros(n), u, p))[0])
-        c[k] = [float(np.ravel(model.backend("mesh_deflection", e, u, p))[0]) - d[k] for e in eye]
-    return c, d
+    d = float(np.ravel(model.backend("mesh_deflection", np.zeros(n), u, p))[0])
+    return np.array([float(np.ravel(model.backend("mesh_deflection", e, u, p))[0]) - d for e in np.eye(n)]), d
+
+
+def _deflection_rows(model: Model, U: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(c, d) at each row of U; computed once if no input moves the deflection's coefficients."""
+    mean = U.mean(axis=0)
+    c0, d0 = _deflection_at(model, mean, p)
+    moved = False
+    for i in range(U.shape[1]):
+        v = mean.copy()
+        v[i] = v[i] * 1.01 if v[i] else 0.01
+        c, d = _deflection_at(model, v, p)
+        moved |= not (np.allclose(c, c0, rtol=1e-13, atol=0) and d == d0)
+    if not moved:
+        return np.broadcast_to(c0, (len(U), len(c0))), np.full(len(U), d0)
+    rows = [_deflection_at(model, u, p) for u in U]
+    return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
 
 
 def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, ...] | None = None) -> DynamicFactorMap:
@@ -120,10 +132,11 @@ def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, 
                                  f"choose from {', '.join((ALL, *varying))}")
     B = half_backlash(model, p)
     mean = model.mean_input_vector()
-    A0, b0 = contact_system(model, mean, p)
+    X_contact = contact_state(model, mean, p, depth=3.0)
+    A0, b0 = contact_system(model, mean, p, X_contact)
     X_static = np.linalg.lstsq(A0, -b0, rcond=None)[0]  # a rigid-body mode (if any) leaves delta alone
-    c0, d0 = _deflection_rows(model, mean[None, :], p)
-    delta_static = float(c0[0] @ X_static + d0[0])
+    c0, d0 = _deflection_at(model, mean, p)
+    delta_static = float(c0 @ X_static + d0)
     if abs(delta_static) - B <= 1e-9 * max(B, abs(delta_static)):
         raise ModelgenError(f"at {model.drive['load']} = {torque:g} the static mesh deflection {delta_static:.4g} lies in the "
                             f"backlash (|delta| <= B = {B:.4g}): the teeth are not loaded, so there is no dynamic factor")
@@ -147,7 +160,7 @@ def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, 
                 U[:, i] = U_all[:, i]
             table = np.zeros((len(theta), n + 1, n + 1))
             for r, u in enumerate(U):
-                A, b = contact_system(model, u, p)
+                A, b = contact_system(model, u, p, X_contact)
                 table[r, :n, :n], table[r, :n, n] = A, b
             Y = _batch_rk4(table, omega, int(steps), np.broadcast_to(np.eye(n + 1), (len(where), n + 1, n + 1)).copy())
             Phi, g = Y[:, :n, :n], Y[:, :n, n]

@@ -49,21 +49,24 @@ def contact_state(model: Model, u: np.ndarray, p: np.ndarray, depth: float = 2.0
     small as can be: the least-norm X with mesh_deflection(X) = target (the deflection is linear in X)."""
     n = len(model.state_names)
     B = half_backlash(model, p)
-    grad = np.array([float(np.ravel(model.backend("mesh_deflection", e, u, p))[0]) for e in np.eye(n)])
-    grad -= float(np.ravel(model.backend("mesh_deflection", np.zeros(n), u, p))[0])
+    at_rest = float(np.ravel(model.backend("mesh_deflection", np.zeros(n), u, p))[0])
+    grad = np.array([float(np.ravel(model.backend("mesh_deflection", e, u, p))[0]) for e in np.eye(n)]) - at_rest
     if not np.any(grad):
         raise ModelgenError(f"model '{model.name}': the mesh deflection does not depend on the state")
     target = depth * B if B > 0 else 1.0
-    return grad * (target / float(grad @ grad))
+    return grad * ((target - at_rest) / float(grad @ grad))
 
 
 def half_backlash(model: Model, p: np.ndarray) -> float:
     return float(np.ravel(model.backend("half_backlash", p))[0])
 
 
-def contact_system(model: Model, u: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(A, b) of X' = A X + b in mesh contact (delta > B) at inputs u: the rhs there is affine."""
-    X = contact_state(model, u, p)
+def contact_system(model: Model, u: np.ndarray, p: np.ndarray, X: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(A, b) of X' = A X + b in mesh contact (delta > B) at inputs u: the rhs there is affine.
+    X: a state to take them at (default: contact_state); used only if the mesh is in contact there."""
+    B = half_backlash(model, p)
+    if X is None or not float(np.ravel(model.backend("mesh_deflection", X, u, p))[0]) > 1.5 * B:
+        X = contact_state(model, u, p)
     A = np.atleast_2d(model.backend("jacobian", X, u, p))
     b = np.ravel(model.backend("rhs", X, u, p)) - A @ X
     return A, b
