@@ -76,6 +76,40 @@ def bifurcation_map(ds: xr.Dataset, path: Path, state: str = "delta") -> Path:
     return save_figure(fig, path)
 
 
+def map_with_dynamic_factor(ds: xr.Dataset, dynamic_factor, path: Path, *, state: str = "delta",
+                            marks: tuple[tuple[float, str], ...] = ()) -> Path:
+    """A bifurcation map with, beneath it on the same speed axis, the dynamic factor by source and
+    its separation and back-side levels: each band of impacts beside the source that unloads the mesh."""
+    fig, (ax, bx) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+    directions = _map(ax, ds, state)
+    ax.set_ylabel(f"Poincaré {state} ({_mesh_scale(ds)[1]})")
+    ax.set_title(_title(ds, "Bifurcation map") + ", with the linear dynamic factor")
+    if len(directions) > 1:
+        ax.legend(markerscale=6, loc="best", fontsize=8)
+    df = dynamic_factor
+    for k, source in enumerate(df.sources):
+        bx.plot(df.speeds, df.factor[k], lw=1.6 if source == "all" else 0.9, color="k" if source == "all" else None,
+                label="all inputs" if source == "all" else f"{source} alone")
+    bx.axhline(df.separation_level, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
+    bx.axhline(df.backside_level, color="tab:purple", ls=":", lw=1, label=f"back-side contact ({df.backside_level:.2f})")
+    bx.set_ylabel("dynamic factor (1)")
+    bx.set_xlabel(_speed_label(ds))
+    bx.legend(fontsize=7, ncol=3, loc="best")
+    lo, hi = float(ds["rpm"].min()), float(ds["rpm"].max())
+    for a in (ax, bx):
+        for speed, label in marks:
+            if lo <= speed <= hi:
+                a.axvline(speed, color="tab:orange", lw=0.7, alpha=0.6)
+        a.grid(alpha=0.3)
+    for speed, label in marks:
+        if lo <= speed <= hi:
+            ax.annotate(label, (speed, 1.0), xycoords=("data", "axes fraction"), rotation=90, fontsize=6,
+                        color="tab:orange", va="top", ha="right")
+    bx.set_xlim(lo, hi)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
 def continuation_map(ds: xr.Dataset, branches: list[tuple[np.ndarray, np.ndarray, np.ndarray, int]],
                      bifurcations: list[tuple[str, float, float]], path: Path, state: str = "delta") -> Path:
     """The sweep's bifurcation map with the continued branches over it: each branch as (speed,

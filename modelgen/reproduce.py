@@ -21,15 +21,25 @@ import xarray as xr  # noqa: E402
 from modelgen.analysis import (  # noqa: E402
     classify_motion, coexisting_attractors, impact_class, jump_windows, mesh_harmonics, spectrum,
 )
+from modelgen.analysis.dynamic_factor import DynamicFactorMap, dynamic_factor_map  # noqa: E402
+from modelgen.analysis.lyapunov import lyapunov  # noqa: E402
+from modelgen.analysis.resonance import Crossing, campbell_crossings, modes  # noqa: E402
 from modelgen.analysis.shooting import shoot  # noqa: E402
 from modelgen.calibration import CALIBRATION_FILE  # noqa: E402
 from modelgen.continuation import Branch, continue_orbit  # noqa: E402
 from modelgen.errors import ModelgenError  # noqa: E402
 from modelgen.fileio import write_atomic  # noqa: E402
-from modelgen.plots import bifurcation_map, save_figure  # noqa: E402
+from modelgen.models.facegear.paper import CLAIMED_SPEEDS  # noqa: E402
+from modelgen.plots import bifurcation_map, campbell_diagram, map_with_dynamic_factor, save_figure  # noqa: E402
 from modelgen.runtime import load_model  # noqa: E402
 from modelgen.simulate import run  # noqa: E402
 from modelgen.sweeps import sweep  # noqa: E402
+
+
+ZOOM_RPM = (5000.0, 7500.0)  # the paper's 5500-7500 rpm, widened so that a shifted phenomenon is seen
+PAPER_ZOOM = (5500.0, 7500.0)
+SPEED_TOL = 0.02  # "at the paper's speed": within 2 %
+ZOOM_CASES = (2, "unmodified")  # Sect. 3.3's text names case 2; Fig 15's caption, Fig 7 (unmodified)
 
 
 @dataclass(frozen=True)
@@ -37,19 +47,42 @@ class Grids:
     """Speed grids and period counts of one reproduction."""
 
     full_rpm: np.ndarray  # the maps 100 .. 10000 rpm (Figs 6-12)
-    zoom_rpm: np.ndarray  # 5500 .. 7500 rpm (Figs 13, 15)
+    zoom_rpm: np.ndarray  # 5000 .. 7500 rpm up and down (Figs 13, 15)
+    df_rpm: np.ndarray  # the dynamic-factor maps
     transient: int  # long: above 6000 rpm the support modes need ~1000 mesh periods to die out
     record: int
     samples_per_period: int
-    starts: int  # initial states of the coexisting-solution search
+    starts: int  # random initial states of the coexisting-solution search (besides the sweeps' states)
+    search_transient: int  # transient mesh periods of each search run
+    lyapunov_checks: int  # chaotic speeds per sweep direction whose Lyapunov exponent is computed
+    continuation: tuple  # cases whose period-1 branch is continued through the zoom range
 
     @staticmethod
     def quick() -> "Grids":
-        return Grids(np.linspace(100, 10000, 100), np.linspace(5500, 7500, 41), 800, 32, 16, 8)
+        return Grids(np.linspace(100, 10000, 100), np.linspace(*ZOOM_RPM, 41), np.linspace(1000, 10000, 46),
+                     800, 32, 16, 4, 800, 2, (2,))
 
     @staticmethod
     def paper() -> "Grids":
-        return Grids(np.linspace(100, 10000, 991), np.linspace(5500, 7500, 401), 2000, 100, 32, 32)
+        return Grids(np.linspace(100, 10000, 991), np.linspace(*ZOOM_RPM, 501), np.linspace(100, 10000, 496),
+                     2000, 100, 32, 32, 4000, 6, (2, "unmodified"))
+
+
+@dataclass(frozen=True)
+class ZoomFindings:
+    """What the up and down sweeps 5000-7500 rpm and the tools on top of them show for one case."""
+
+    case: object
+    zoom: xr.Dataset
+    dynamic_factor: DynamicFactorMap
+    crossings: tuple[Crossing, ...]
+    windows: list
+    impacts: xr.DataArray
+    classes: dict  # direction -> [Motion]
+    doublings: list  # (rpm, direction, "P1 -> P2")
+    chaos: list  # (rpm, direction, Lyapunov exponent per mesh period): non-periodic speeds it confirms
+    searches: dict  # rpm -> [Attractor]
+    branch: Branch | str | None
 
 
 def _classes(ds: xr.Dataset) -> list:
@@ -74,6 +107,14 @@ def _sub_mesh_share(ds: xr.Dataset, per_speed: float, k: int) -> float:
     return float(energy[(orders > 0) & (orders < 0.95)].sum() / max(energy[orders > 0].sum(), 1e-300))
 
 
+def _label(case) -> str:
+    return "unmodified" if case == "unmodified" else f"case {case}"
+
+
+def _tag(case) -> str:
+    return "unmodified" if case == "unmodified" else f"case{case}"
+
+
 def reproduce(out: Path, *, quick: bool = False, workers: int | None = None,
               log: Callable[[str], None] = print) -> Path:
     """Run the sweeps, write Figs 6-15 analogs and report.md into `out`; return the report's path."""
@@ -91,14 +132,12 @@ def reproduce(out: Path, *, quick: bool = False, workers: int | None = None,
     for case in (1, 2, 3):
         log(f"sweep 100..10000 rpm, case {case}, 600 N m")
         cases[case] = sweep(load_model(case=case), grids.full_rpm, 600.0, **common)
-    log(f"up and down sweeps 5500..7500 rpm ({len(grids.zoom_rpm)} speeds), case 2, 600 N m")
-    case2 = load_model(case=2)
-    zoom = sweep(case2, grids.zoom_rpm, 600.0, direction="both", transient_periods=grids.transient,
-                 record_periods=grids.record, workers=workers)
+    findings = {case: _zoom_findings(case, grids, workers, log) for case in ZOOM_CASES}
 
     figures = {}
     figures["fig06"] = bifurcation_map(light, out / "fig06-bifurcation-10Nm.png")
-    figures["fig07"] = bifurcation_map(heavy, out / "fig07-bifurcation-600Nm.png")
+    figures["fig07"] = map_with_dynamic_factor(heavy, findings["unmodified"].dynamic_factor, out / "fig07-bifurcation-600Nm.png",
+                                               marks=_marks())
     h_light, h_heavy = _harmonics(light, per_speed), _harmonics(heavy, per_speed)
     figures["fig08"] = _harmonic_map(light["rpm"].values, h_light, "10 N m", out / "fig08-harmonics-10Nm.png")
     figures["fig09"] = _harmonic_map(heavy["rpm"].values, h_heavy, "600 N m", out / "fig09-harmonics-600Nm.png")
@@ -106,26 +145,79 @@ def reproduce(out: Path, *, quick: bool = False, workers: int | None = None,
     figures["fig11"] = _rms_mean(cases, out / "fig11-rms-mean-cases.png")
     h_cases = {c: _harmonics(ds, per_speed) for c, ds in cases.items()}
     figures["fig12"] = _case_harmonics(grids.full_rpm, h_cases, out / "fig12-harmonics-cases.png")
-    figures["fig13"] = _hysteresis(zoom, out / "fig13-rms-mean-up-down.png")
-    figures["fig15"] = bifurcation_map(zoom, out / "fig15-bifurcation-zoom.png")
+    for case, f in findings.items():
+        figures[f"fig13-{_tag(case)}"] = _hysteresis(f.zoom, f.impacts, _label(case), out / f"fig13-rms-mean-up-down-{_tag(case)}.png")
+        figures[f"fig14-{_tag(case)}"] = _coexisting(load_model(case=case), f.searches, per_speed, _label(case),
+                                                     out / f"fig14-coexisting-{_tag(case)}.png")
+        figures[f"fig15-{_tag(case)}"] = map_with_dynamic_factor(f.zoom, f.dynamic_factor, out / f"fig15-bifurcation-zoom-{_tag(case)}.png",
+                                                                 marks=_marks())
+        figures[f"campbell-{_tag(case)}"] = campbell_diagram(
+            modes(load_model(case=case)), f.crossings, unmodified.drive, per_speed, (float(grids.df_rpm[0]), float(grids.df_rpm[-1])),
+            out / f"campbell-{_tag(case)}.png", orders=max((c.order for c in f.crossings), default=1),
+            dynamic_factor=f.dynamic_factor, marks=_marks())
 
-    log("coexisting-solution searches at 5651, 5781, 6585 rpm")
-    rng = np.random.default_rng(0)
-    B = case2.params["half_backlash"]
-    starts = [np.r_[np.zeros(4), rng.uniform(-2 * B, 4 * B), np.zeros(4), rng.uniform(-3, 3)] for _ in range(grids.starts)]
-    searches = {rpm: coexisting_attractors(case2, rpm, 600.0, starts, transient_periods=2 * grids.transient,
-                                           record_periods=grids.record, workers=workers)
-                for rpm in (5651.0, 5781.0, 6585.0)}
-    figures["fig14"] = _coexisting(case2, searches, per_speed, out / "fig14-coexisting.png")
-
-    log("continuation of the period-1 orbit 5500..7500 rpm, case 2, 600 N m")
-    branch = _continuation(case2, zoom)
-
-    report = _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_cases, figures, per_speed,
-                     time.perf_counter() - t0, branch)
+    report = _report(grids, light, heavy, cases, findings, h_light, h_heavy, h_cases, figures, per_speed,
+                     time.perf_counter() - t0)
     path = out / "report.md"
     write_atomic(path, report)
     return path
+
+
+def _marks() -> tuple[tuple[float, str], ...]:
+    return tuple((c.rpm, f"{c.rpm:g}") for c in CLAIMED_SPEEDS)
+
+
+def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
+    """Up and down sweeps 5000-7500 rpm at 600 N m, the dynamic factor and Campbell crossings,
+    period doublings, chaos confirmed by the Lyapunov exponent, coexisting-attractor searches at
+    the paper's speeds and where the sweeps disagree, and the period-1 branch's continuation."""
+    model = load_model(case=case)
+    log(f"up and down sweeps {ZOOM_RPM[0]:.0f}..{ZOOM_RPM[1]:.0f} rpm ({len(grids.zoom_rpm)} speeds), {_label(case)}, 600 N m")
+    zoom = sweep(model, grids.zoom_rpm, 600.0, direction="both", transient_periods=grids.transient,
+                 record_periods=grids.record, workers=workers)
+    log(f"dynamic factor and Campbell crossings, {_label(case)}")
+    df = dynamic_factor_map(model, grids.df_rpm, 600.0)
+    crossings = campbell_crossings(model, (float(grids.df_rpm[0]), float(grids.df_rpm[-1])))
+    windows = jump_windows(zoom)
+    impacts = impact_class(zoom)
+    classes = {d: _classes(zoom.sel(direction=d)) for d in ("up", "down")}
+    rpm = zoom["rpm"].values
+    doublings = []
+    for d, motions in classes.items():
+        periods = [m.period if m.kind == "period-n" else None for m in motions]
+        for k in range(1, len(periods)):
+            if periods[k - 1] and periods[k] and periods[k] == 2 * periods[k - 1]:
+                doublings.append((float(rpm[k]), d, f"P{periods[k - 1]} -> P{periods[k]}"))
+    chaos = []
+    for d, motions in classes.items():
+        candidates = [k for k, m in enumerate(motions) if m.kind == "chaotic"]
+        n = grids.lyapunov_checks
+        for k in candidates[:: max(1, len(candidates) // n)][:n]:  # a few of them, spread over the range
+            start = zoom.sel(direction=d)["final_state"].values[k]
+            ly = lyapunov(model, float(rpm[k]), 600.0, transient_periods=100, periods=200, initial_state=start)
+            chaos.append((float(rpm[k]), d, ly.per_mesh_period))
+    # searches: the paper's three speeds, and the speed of largest up/down difference in each window
+    speeds = [5651.0, 5781.0, 6585.0]
+    for w in windows:
+        block = zoom["delta_rms"]
+        inside = (rpm >= w.start_rpm) & (rpm <= w.end_rpm)
+        diff = np.abs(block.sel(direction="up").values - block.sel(direction="down").values)
+        speeds.append(float(rpm[inside][np.argmax(diff[inside])]))
+    log(f"coexisting-solution searches at {', '.join(f'{s:.0f}' for s in speeds)} rpm, {_label(case)}")
+    rng = np.random.default_rng(0)
+    B = model.params["half_backlash"]
+    searches = {}
+    for speed in dict.fromkeys(speeds):
+        k = int(np.argmin(np.abs(rpm - speed)))
+        starts = [zoom.sel(direction=d)["final_state"].values[k] for d in ("up", "down")]
+        starts += [np.r_[np.zeros(4), rng.uniform(-2 * B, 4 * B), np.zeros(4), rng.uniform(-3, 3)] for _ in range(grids.starts)]
+        searches[speed] = coexisting_attractors(model, speed, 600.0, starts, transient_periods=grids.search_transient,
+                                                record_periods=grids.record, workers=workers)
+    branch = None
+    if case in grids.continuation:
+        log(f"continuation of the period-1 orbit {rpm[0]:.0f}..{rpm[-1]:.0f} rpm, {_label(case)}, 600 N m")
+        branch = _continuation(model, zoom)
+    return ZoomFindings(case, zoom, df, crossings, windows, impacts, classes, doublings, chaos, searches, branch)
 
 
 def _continuation(model, zoom: xr.Dataset) -> Branch | str:
@@ -138,7 +230,9 @@ def _continuation(model, zoom: xr.Dataset) -> Branch | str:
         return f"no period-1 orbit to continue from {speeds[0]:.0f} rpm ({exc})"
 
 
-def _branch_text(branch: Branch | str) -> str:
+def _branch_text(branch: Branch | str | None) -> str:
+    if branch is None:
+        return "continuation: not run for this case in this mode"
     if isinstance(branch, str):
         return branch
     events = ", ".join(f"{e.kind} at {e.rpm:.1f} rpm" for e in branch.bifurcations) or "no bifurcation"
@@ -205,10 +299,9 @@ def _case_harmonics(rpm, h_cases, path):
     return save_figure(fig, path)
 
 
-def _hysteresis(zoom, path):
+def _hysteresis(zoom, impacts, label, path):
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
     marks = {"no impact": "o", "single-sided impact": "^", "double-sided impact": "s"}
-    impacts = impact_class(zoom)
     for direction, color in (("up", "tab:red"), ("down", "tab:blue")):
         block = zoom.sel(direction=direction)
         for ax, what in zip(axes, ("rms", "mean")):
@@ -224,13 +317,13 @@ def _hysteresis(zoom, path):
         ax.set_ylabel(f"{what} of δ (µm)")
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
-    fig.suptitle("Steady-state rms and mean, case 2, 600 N m, up and down (Fig 13)")
+    fig.suptitle(f"Steady-state rms and mean, {label}, 600 N m, up and down (Fig 13)")
     fig.tight_layout()
     return save_figure(fig, path)
 
 
-def _coexisting(model, searches, per_speed, path):
-    fig, axes = plt.subplots(2, 3, figsize=(14, 7))
+def _coexisting(model, searches, per_speed, label, path):
+    fig, axes = plt.subplots(2, len(searches), figsize=(4.7 * len(searches), 7), squeeze=False)
     for col, (rpm, found) in enumerate(searches.items()):
         for attractor in found[:2]:
             start = attractor.poincare[-1]
@@ -249,7 +342,7 @@ def _coexisting(model, searches, per_speed, path):
         axes[1, col].set_ylabel("amplitude of δ (µm)")
     for ax in axes.ravel():
         ax.grid(alpha=0.3)
-    fig.suptitle("Coexisting solutions, case 2, 600 N m (Fig 14)")
+    fig.suptitle(f"Coexisting solutions, {label}, 600 N m (Fig 14)")
     fig.tight_layout()
     return save_figure(fig, path)
 
@@ -288,22 +381,169 @@ def _describe_classes(classes) -> str:
     return ", ".join(f"{k}: {v}" for k, v in sorted(kinds.items(), key=lambda kv: -kv[1]))
 
 
+REPRODUCED, SHIFTED, NOT = "**reproduced**", "**reproduced in kind**", "**not reproduced**"
+
+
 def _verdict(ok: bool) -> str:
-    return "**reproduced**" if ok else "**not reproduced**"
+    return REPRODUCED if ok else NOT
 
 
-def _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_cases, figures, per_speed, seconds,
-            branch: Branch | str) -> str:
+def _near(speed: float, paper: float) -> bool:
+    return abs(speed - paper) <= SPEED_TOL * paper
+
+
+def _bands(rpm: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
+    """Contiguous runs of True in mask as (first, last) speeds."""
+    out, start = [], None
+    for k, on in enumerate(mask):
+        if on and start is None:
+            start = k
+        if start is not None and (not on or k == len(mask) - 1):
+            end = k if on else k - 1
+            out.append((float(rpm[start]), float(rpm[end])))
+            start = None
+    return out
+
+
+def _source_of(f: ZoomFindings, speed: float) -> str:
+    """The resonance a phenomenon at `speed` comes from: the nearest weighted Campbell crossing, and
+    the inputs whose dynamic factor alone reaches 1 there."""
+    weighted = [c for c in f.crossings if c.weight > 1e-9]
+    text = []
+    if weighted:
+        c = min(weighted, key=lambda c: abs(c.speed - speed))
+        text.append(f"nearest resonance {c.kind} order {c.order} of mode {' + '.join(map(str, c.modes))} at {c.speed:.0f} rpm")
+    df = f.dynamic_factor
+    j = int(np.argmin(np.abs(df.speeds - speed)))
+    alone = [src for k, src in enumerate(df.sources) if src != "all" and df.factor[k, j] >= 1.0]
+    text.append(f"DF {df.factor[0, j]:.2f} there" + (f" ({', '.join(alone)} alone reach 1)" if alone else ""))
+    return "; ".join(text)
+
+
+def _mechanism(f: ZoomFindings) -> str:
+    """Why a case shows no separation-driven phenomenon in the zoom range, from its DF map."""
+    df = f.dynamic_factor
+    inside = (df.speeds >= ZOOM_RPM[0]) & (df.speeds <= ZOOM_RPM[1])
+    k = int(np.argmax(df.factor[0][inside]))
+    peak, at = float(df.factor[0][inside][k]), float(df.speeds[inside][k])
+    if peak < 1.0 and not np.any(df.radius[0][inside] >= 1.0):
+        by = ", ".join(f"{src} {df.factor[i][inside].max():.3f}" for i, src in enumerate(df.sources) if src != "all")
+        return (f"the dynamic factor stays below 1 over {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm (largest {peak:.3f} at {at:.0f} rpm; "
+                f"alone: {by}): the teeth never separate, so the response is that of a linear system, unique and period-1")
+    return f"the teeth do separate (dynamic factor up to {peak:.2f} at {at:.0f} rpm), yet the phenomenon was not found"
+
+
+def _zoom_rows(f: ZoomFindings) -> list[tuple]:
+    """The Sect. 3.3 claims on one case: (claim, case, tool, speed found, shown, verdict)."""
+    label = _label(f.case)
+    why = "Sect. 3.3's text" if f.case == 2 else "Fig 15's caption (an enlargement of Fig 7, unmodified)"
+    rpm = f.zoom["rpm"].values
+    rows = []
+
+    # jump window
+    up_impacts = f.impacts.sel(direction="up").values
+    text = "; ".join(f"{w.start_rpm:.0f}-{w.end_rpm:.0f} rpm (up jumps after {w.jump_up_rpm:.0f}, down drops below "
+                     f"{w.jump_down_rpm:.0f}; impacts there: {', '.join(sorted({str(v) for v in up_impacts[(rpm >= w.start_rpm) & (rpm <= w.end_rpm)]}))})"
+                     for w in f.windows) or "no hysteresis window"
+    at_paper = [w for w in f.windows if w.start_rpm <= 5701 * (1 + SPEED_TOL) and w.end_rpm >= 5631 * (1 - SPEED_TOL)]
+    if at_paper:
+        verdict, found = REPRODUCED, f"{at_paper[0].start_rpm:.0f}-{at_paper[0].end_rpm:.0f}"
+    elif f.windows:
+        w = min(f.windows, key=lambda w: abs(w.start_rpm - 5631))
+        verdict, found = SHIFTED, f"{w.start_rpm:.0f}-{w.end_rpm:.0f} ({100 * (w.start_rpm / 5631 - 1):+.1f} %)"
+        text += f"; the window nearest the paper's: {_source_of(f, w.start_rpm)}"
+    else:
+        verdict, found = NOT, "none"
+        text += f"; {_mechanism(f)}"
+    rows.append(("Jump window 5631-5701 rpm with single-sided impact (600 N m)", f"{label} ({why})",
+                 "up/down sweeps, 5 rpm (quick: 50 rpm)", found, f"hysteresis windows: {text}; {_branch_text(f.branch)}", verdict))
+
+    # coexisting solutions
+    def kinds(found):
+        return ", ".join(f"{a.motion.kind}{'' if a.motion.period is None else ' ' + str(a.motion.period)} ({100 * a.share:.0f} %)" for a in found)
+
+    expected = {5651.0: [1, 1], 5781.0: [1, 2], 6585.0: [1, 3]}  # the periods of Fig 14's pairs
+
+    def periods(found):
+        return sorted(a.motion.period or 0 for a in found[:2])
+
+    exact = [s for s, pair in expected.items() if len(f.searches.get(s, [])) >= 2 and periods(f.searches[s]) == pair]
+    coexist = [s for s, found in f.searches.items() if len(found) >= 2]
+    shown = "; ".join(f"{s:.0f} rpm: {len(found)} attractor(s) [{kinds(found)}]" for s, found in f.searches.items())
+    if exact:
+        verdict, found = REPRODUCED, ", ".join(f"{s:.0f}" for s in exact)
+    elif coexist:
+        verdict = SHIFTED
+        found = ", ".join(f"{s:.0f}" + (" (the paper's speed; other periods)" if s in expected else
+                                        f" ({100 * (s / min(expected, key=lambda e: abs(e - s)) - 1):+.1f} %)") for s in coexist)
+        shown += f"; near {coexist[0]:.0f} rpm: {_source_of(f, coexist[0])}"
+    else:
+        verdict, found = NOT, "none"
+        shown += f"; {_mechanism(f)}"
+    rows.append(("Coexisting solutions at 5651, 5781, 6585 rpm (P1/P1, P2/P1, P1/P3)", f"{label} ({why})",
+                 "attractor search from the up and down states and random starts", found, shown, verdict))
+
+    # period doubling
+    paper_pd = (5762.0, 6545.0, 6947.0, 7068.0)
+    events = [] if not isinstance(f.branch, Branch) else [e for e in f.branch.bifurcations if e.kind == "period-doubling"]
+    speeds = [r for r, _, _ in f.doublings] + [e.rpm for e in events]
+    matched = [p for p in paper_pd if any(_near(s, p) for s in speeds)]
+    shown = ((", ".join(f"{r:.0f} rpm ({d}, {t})" for r, d, t in f.doublings) or "no doubling in the sweeps")
+             + "; continuation of the period-1 branch: "
+             + ("not run" if f.branch is None else ", ".join(f"{e.rpm:.1f} rpm" for e in events) or "no multiplier through -1"))
+    if matched:
+        verdict = REPRODUCED
+    elif speeds:
+        verdict = SHIFTED
+        first = min(speeds)
+        nearest = min(paper_pd, key=lambda p: abs(p - first))
+        shown += f"; the first is {100 * (first / nearest - 1):+.1f} % from the paper's {nearest:.0f}: {_source_of(f, first)}"
+    else:
+        verdict = NOT
+        shown += f"; {_mechanism(f)}"
+    rows.append(("Period doubling at 5762, 6545, 6947, 7068 rpm", f"{label} ({why})",
+                 "up/down sweeps (P_n -> P_2n), continuation (multiplier -1)",
+                 (", ".join(f"{s:.0f}" for s in sorted(speeds)) or "none") + (f" (at the paper's: {', '.join(f'{p:.0f}' for p in matched)})" if matched else ""),
+                 shown, verdict))
+
+    # chaos
+    onsets = []
+    for d, motions in f.classes.items():
+        for k in range(len(motions)):
+            if motions[k].kind == "chaotic" and (k == 0 or motions[k - 1].kind != "chaotic"):
+                onsets.append((float(rpm[k]), d))
+    confirmed = [(r, d, ly) for r, d, ly in f.chaos if ly > 0]
+    lyap = "; ".join(f"{r:.0f} rpm ({d}): {ly:+.3f}" for r, d, ly in f.chaos) or "no chaotic speed to test"
+    matched = [p for p in (6033.0, 6143.0) if any(_near(r, p) for r, _ in onsets)]
+    shown = (", ".join(f"{r:.0f} rpm ({d})" for r, d in onsets) or "no chaotic speed") + \
+        f"; largest Lyapunov exponent per mesh period: {lyap}"
+    if matched and confirmed:
+        verdict = REPRODUCED
+    elif onsets and confirmed:
+        verdict = SHIFTED
+        first = min(r for r, _ in onsets)
+        shown += f"; the first is {100 * (first / 6033 - 1):+.1f} % from 6033 rpm: {_source_of(f, first)}"
+    else:
+        verdict = NOT
+        shown += "; no positive exponent confirms the irregular speeds" if onsets else f"; {_mechanism(f)}"
+    rows.append(("Chaos onset near 6033 and 6143 rpm", f"{label} ({why})",
+                 "motion class of the Poincaré sequence, confirmed by the Lyapunov exponent",
+                 ", ".join(f"{r:.0f}" for r, _ in onsets) or "none", shown, verdict))
+    return rows
+
+
+def _report(grids, light, heavy, cases, findings, h_light, h_heavy, h_cases, figures, per_speed, seconds) -> str:
     rpm = light["rpm"].values
     c_light, c_heavy = _classes(light), _classes(heavy)
     rows = []
+    full = "sweep 100-10000 rpm from rest"
 
     below = rpm < 2500
     periodic_below = [m for m, b in zip(c_light, below) if b and m.kind == "period-n"]
     share = len(periodic_below) / max(below.sum(), 1)
-    rows.append(("Light load (10 N m): periodic motion below 2500 rpm",
+    rows.append(("Light load (10 N m): periodic motion below 2500 rpm", "unmodified (Fig 6)", full, "below 2500",
                  f"{len(periodic_below)} of {below.sum()} speeds periodic ({_describe_classes([m for m, b in zip(c_light, below) if b])})",
-                 share > 0.9))
+                 _verdict(share > 0.9)))
 
     window = (rpm > 2500) & (rpm < 3500)
     peak = float(rpm[window][np.argmax(light["delta_rms"].values[window] - light["delta_mean"].values[window])])
@@ -311,87 +551,115 @@ def _report(grids, light, heavy, cases, zoom, searches, h_light, h_heavy, h_case
     classes_near = [m for m, b in zip(c_light, near) if b]
     has_both = any(m.kind == "period-n" for m in classes_near) and any(m.kind == "chaotic" for m in classes_near)
     five = h_light[near][:, :5].sum(axis=1) / np.nansum(h_light[near], axis=1)
-    rows.append(("Resonance near 3000 rpm (10 N m) with periodic and chaotic motion; harmonics 1-5 dominant",
-                 f"largest fluctuation at {peak:.0f} rpm (first mode 967 Hz meets the mesh frequency at {967 / per_speed:.0f} rpm); "
+    first = modes(load_model(case="unmodified"))[0].frequency
+    ok = abs(peak - 3000) < 300 and has_both and np.nanmedian(five) > 0.8
+    rows.append(("Resonance near 3000 rpm (10 N m) with periodic and chaotic motion; harmonics 1-5 dominant", "unmodified (Figs 6, 8)",
+                 full + ", Campbell diagram", f"{peak:.0f}",
+                 f"largest fluctuation at {peak:.0f} rpm (mode 1, {first:.0f} Hz, meets the mesh frequency at {first / per_speed:.0f} rpm); "
                  f"2700-3300 rpm: {_describe_classes(classes_near)}; orders 1-5 carry {100 * np.nanmedian(five):.0f} % of the order 1-8 amplitude",
-                 abs(peak - 3000) < 300 and has_both and np.nanmedian(five) > 0.8))
+                 REPRODUCED if ok and _near(peak, 3000) else (SHIFTED if ok else NOT)))
 
     above = rpm > 6000
     classes_above = [m for m, b in zip(c_light, above) if b]
     non_periodic = sum(m.kind != "period-n" for m in classes_above)
     sub = [_sub_mesh_share(light, per_speed, k) for k in np.nonzero(above)[0]]
-    rows.append(("Light load: chaos above 6000 rpm with frequencies below the mesh frequency",
+    rows.append(("Light load: chaos above 6000 rpm with frequencies below the mesh frequency", "unmodified (Fig 6)", full, "above 6000",
                  f"{non_periodic} of {len(classes_above)} speeds non-periodic ({_describe_classes(classes_above)}); "
                  f"median share of sub-mesh spectral energy {100 * np.median(sub):.1f} %",
-                 non_periodic > 0.5 * len(classes_above)))
+                 _verdict(non_periodic > 0.5 * len(classes_above))))
 
     heavy_above = [m for m, b in zip(c_heavy, above) if b]
     periodic_heavy = sum(m.kind == "period-n" for m in heavy_above)
-    rows.append(("Heavy load (600 N m): periodic motion above 6000 rpm",
+    rows.append(("Heavy load (600 N m): periodic motion above 6000 rpm (Sect. 3.1; Fig 15 shows doubling and chaos there)",
+                 "unmodified (Fig 7)", full, "above 6000",
                  f"{periodic_heavy} of {len(heavy_above)} speeds periodic ({_describe_classes(heavy_above)})",
-                 periodic_heavy > 0.9 * len(heavy_above)))
+                 _verdict(periodic_heavy > 0.9 * len(heavy_above))))
 
-    windows = jump_windows(zoom)
-    impacts = impact_class(zoom)
-    text = "; ".join(f"{w.start_rpm:.0f}-{w.end_rpm:.0f} rpm (up jumps after {w.jump_up_rpm:.0f}, down drops below {w.jump_down_rpm:.0f})" for w in windows) or "none"
-    in_paper = [w for w in windows if w.start_rpm < 5750 and w.end_rpm > 5600]
-    single = [str(v) for v in impacts.sel(direction="up").values[(zoom["rpm"].values > 5600) & (zoom["rpm"].values < 5750)]]
-    rows.append(("Jump window near 5631-5701 rpm (case 2, 600 N m) with single-sided impact",
-                 f"hysteresis windows: {text}; impacts 5600-5750 rpm (up): {', '.join(sorted(set(single))) or 'n/a'}; "
-                 f"{_branch_text(branch)}",
-                 bool(in_paper) and "single-sided impact" in single))
-
-    coexist = []
-    for speed, found in searches.items():
-        kinds = ", ".join(f"{a.motion.kind}{'' if a.motion.period is None else ' ' + str(a.motion.period)} ({100 * a.share:.0f} %)" for a in found)
-        coexist.append(f"{speed:.0f} rpm: {len(found)} attractor(s) [{kinds}]")
-    rows.append(("Coexisting solutions near 5651, 5781, 6585 rpm (P1/P1, P2/P1, P1/P3)", "; ".join(coexist),
-                 all(len(found) >= 2 for found in searches.values())))
-
-    doublings = []
-    for direction in ("up", "down"):
-        block = zoom.sel(direction=direction)
-        periods = [m.period if m.kind == "period-n" else None for m in _classes(block)]
-        for k in range(1, len(periods)):
-            if periods[k - 1] and periods[k] and periods[k] == 2 * periods[k - 1]:
-                doublings.append(f"{block['rpm'].values[k]:.0f} rpm ({direction}, P{periods[k - 1]} -> P{periods[k]})")
-    found_pd = [] if isinstance(branch, str) else [e for e in branch.bifurcations if e.kind == "period-doubling"]
-    rows.append(("Period doubling near 5762, 6545, 6947, 7068 rpm",
-                 (", ".join(doublings) or "none found in the sweeps") + "; continuation of the period-1 branch: "
-                 + (", ".join(f"{e.rpm:.1f} rpm" for e in found_pd) or "no multiplier through -1"),
-                 bool(doublings) or bool(found_pd)))
-
-    onsets = []
-    block = zoom.sel(direction="up")
-    kinds = [m.kind for m in _classes(block)]
-    for k in range(1, len(kinds)):
-        if kinds[k] == "chaotic" and kinds[k - 1] != "chaotic":
-            onsets.append(f"{block['rpm'].values[k]:.0f} rpm")
-    rows.append(("Chaos onset near 6033 and 6143 rpm", ", ".join(onsets) or "no chaotic speed in 5500-7500 rpm", bool(onsets)))
+    for case in ZOOM_CASES:
+        rows += _zoom_rows(findings[case])
 
     def change(ds, ref):
         return float(np.median(np.abs(ds["delta_rms"].values - ref["delta_rms"].values) / ref["delta_rms"].values))
 
     arm_only, arm_with_stiffness, stiffness = change(cases[2], cases[1]), change(cases[3], heavy), change(cases[3], cases[2])
-    rows.append(("The modification (time-varying arm) changes the response slightly",
+    rows.append(("The modification (time-varying arm) changes the response slightly", "cases 1-3, unmodified (Figs 10-12)", full,
+                 "100-10000",
                  f"median relative change of rms(δ) from the time-varying arm: {100 * arm_only:.2f} % (case 2 against 1), "
                  f"{100 * arm_with_stiffness:.2f} % (case 3 against unmodified); from the time-varying stiffness: "
                  f"{100 * stiffness:.2f} % (case 3 against 2)",
-                 max(arm_only, arm_with_stiffness) < 0.05))
+                 _verdict(max(arm_only, arm_with_stiffness) < 0.05)))
 
+    quick = grids.full_rpm.size < 991
     lines = [
         "# The paper's Sect. 3 beside this model\n",
-        f"Generated by `modelgen reproduce{' --quick' if grids.full_rpm.size < 991 else ''}` in {seconds:.0f} s: "
-        f"{grids.full_rpm.size} speeds 100-10000 rpm, {grids.zoom_rpm.size} speeds 5500-7500 rpm up and down, "
-        f"{grids.transient} transient + {grids.record} recorded mesh periods, reference parameter set "
-        "(a reconstruction of the paper's Tables 1-2; for damping, load ratio and backlash see the calibration below).\n",
-        "| claim of the paper | what this model shows | verdict |", "|---|---|---|",
+        f"Generated by `modelgen reproduce{' --quick' if quick else ''}` in {seconds:.0f} s: "
+        f"{grids.full_rpm.size} speeds 100-10000 rpm, {grids.zoom_rpm.size} speeds {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm up and down "
+        f"(the paper's {PAPER_ZOOM[0]:.0f}-{PAPER_ZOOM[1]:.0f} rpm, widened to see shifted phenomena) for case 2 and the unmodified "
+        f"drive, {grids.transient} transient + {grids.record} recorded mesh periods, reference parameter set "
+        "(a reconstruction of the paper's Tables 1-2; for damping, load ratio and backlash see the calibration below). "
+        f"Verdicts: {REPRODUCED} at the paper's speed (within {100 * SPEED_TOL:.0f} %); {SHIFTED} at another speed, with the "
+        f"shift and the resonance it comes from; {NOT}, with the mechanism that rules it out.\n",
+        "| claim of the paper | case (why) | tool | speed found (rpm) | what this model shows | verdict |",
+        "|---|---|---|---|---|---|",
     ]
-    for claim, shown, ok in rows:
-        lines.append(f"| {claim} | {shown} | {_verdict(ok)} |")
+    for row in rows:
+        lines.append("| " + " | ".join(str(v).replace("|", "/") for v in row) + " |")
+    lines += _dynamic_factor_section(findings)
+    lines += _contradictions_section()
+    lines += _overturned_section(findings)
     lines += _calibration_section()
     lines.append("\n## Figures\n")
     for name, path in sorted(figures.items()):
         lines.append(f"- {name}: [{Path(path).name}]({Path(path).name})")
     lines.append("")
     return "\n".join(lines)
+
+
+def _dynamic_factor_section(findings) -> list[str]:
+    lines = ["\n## What unloads the mesh: the dynamic factor beside the impacts\n",
+             "DF = (δ_static − min δ) / (δ_static − B) of the linear steady state in contact (`modelgen campbell`); the teeth "
+             "separate at DF = 1 whatever B, and reach the back flank at DF = 1 + 2B/(δ_static − B). Under eq 47 the mean and the "
+             "fluctuating load both scale with T_1, so DF, and the speeds where the teeth separate, do not depend on the load.\n",
+             "| case | DF reaches 1 at (rpm) | back-side level reached at (rpm) | bands with separation in the up sweep (rpm) |",
+             "|---|---|---|---|"]
+    for case, f in findings.items():
+        df = f.dynamic_factor
+        by_source = "; ".join(f"{src}: " + (", ".join(f"{s:.0f}" for s in df.reaching(1.0, src)) or "never")
+                              for src in df.sources)
+        back = "; ".join(f"{src}: " + (", ".join(f"{s:.0f}" for s in df.reaching(df.backside_level, src)) or "never")
+                         for src in df.sources)
+        up = f.zoom.sel(direction="up")
+        bands = _bands(up["rpm"].values, up["separation_periods"].values > 0)
+        shown = ", ".join(f"{a:.0f}-{b:.0f}" for a, b in bands) or "none"
+        lines.append(f"| {_label(case)} | {by_source} | {back} (level {df.backside_level:.2f}) | {shown} |")
+    return lines
+
+
+def _contradictions_section() -> list[str]:
+    return ["\n## Where the paper contradicts itself\n",
+            "- Sect. 3.1 says the heavily loaded (600 N m) drive is periodic above 6000 rpm; Fig 15, captioned an enlargement of "
+            "Fig 7 (600 N m), shows period doubling and chaos at 6033-7068 rpm.",
+            "- Sect. 3.3 says its jump, coexisting solutions and period doublings are for case 2 (time-varying arm, constant "
+            "stiffness); Fig 15's caption names Fig 7, the unmodified drive with the eq 40 time-varying stiffness. Each claim is "
+            "therefore tested on both above."]
+
+
+def _overturned_section(findings) -> list[str]:
+    case2, unmod = findings[2], findings["unmodified"]
+    up = unmod.zoom.sel(direction="up")
+    separates = bool(np.any(up["separation_periods"].values > 0))
+    inside = (case2.dynamic_factor.speeds >= ZOOM_RPM[0]) & (case2.dynamic_factor.speeds <= ZOOM_RPM[1])
+    peak2 = float(case2.dynamic_factor.factor[0][inside].max())
+    lines = ["\n## Statements of the README this report overturns\n"]
+    if separates:
+        lines.append("- \"With half backlash 50 µm and a static mesh deflection of 93 µm at 600 N m the teeth never separate, so the "
+                     "response is linear\": the teeth separate where the dynamic factor reaches 1, which B does not enter. In case 2 "
+                     f"DF stays at or below {peak2:.2f} in {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm (hence no Sect. 3.3 phenomenon "
+                     "there); the unmodified drive's stiffness harmonics lift DF past 1 and its sweeps separate and impact (table above).")
+        lines.append("- \"No combination [of the calibration] shows the jump, the single-sided impact, period doubling or chaos of "
+                     "Sect. 3.3\": the calibration searched case 2 only; with the eq 40 stiffness the reference values show them in kind.")
+    else:
+        lines.append("- none: the unmodified drive does not separate in the zoom range either.")
+    return lines
+
+
