@@ -4,10 +4,10 @@ Floquet analysis.
 `flow` runs the generated C (`NAME_flow`): RK4 on the state and the variational equation
 Phi' = J Phi with the generated Jacobian, each step that crosses |delta| = B split at the crossing,
 so that the computed map is smooth like the true flow and Phi is its exact derivative. The sweep
-kernel (`NAME_run_rk4`) does not split steps: it is the fast path for attractors, this the
-accurate one for Newton's method. `method="cvodes"` takes CasADi's CVODES on the generated CasADi
-Functions instead, Phi from its forward sensitivities: the independent check of the C, and the
-path where no compiler is available.
+kernel (`NAME_run_rk4`) does not split steps unless asked (`run(..., locate_impacts=True)`, the
+same split step in C): it is the fast path for attractors, this the one for Newton's method.
+`method="cvodes"` takes CasADi's CVODES on the generated CasADi Functions instead, Phi from its
+forward sensitivities: the independent check of the C, and the path where no compiler is available.
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ import numpy as np
 
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.runtime import CBackend, Model
-from modelgen.simulate import phase_dae, steps_per_period
+from modelgen.simulate import input_coefficients, phase_dae, steps_per_period
 
 
 @dataclass(frozen=True)
@@ -32,18 +32,6 @@ class Flow:
     monodromy: np.ndarray
     steps: int  # RK4 steps per mesh period (before splitting)
     split_steps: int  # steps split at a backlash boundary
-
-
-def input_coefficients(model: Model) -> tuple[np.ndarray, int]:
-    """Per input [mean, cos_1 .. cos_H, sin_1 .. sin_H], H the most harmonics of any input."""
-    series = model.input_series()
-    H = max((s.harmonics for s in series), default=0)
-    coef = np.zeros((max(len(series), 1), 1 + 2 * H))
-    for i, s in enumerate(series):
-        coef[i, 0] = s.mean
-        coef[i, 1:1 + len(s.cos)] = s.cos
-        coef[i, 1 + H:1 + H + len(s.sin)] = s.sin
-    return np.ascontiguousarray(coef), H
 
 
 def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps: int | None = None,

@@ -112,6 +112,11 @@ class CBackend:
         self.run_rk4.restype = ctypes.c_int
         v, L, d = ctypes.c_void_p, ctypes.c_long, ctypes.c_double
         self.run_rk4.argtypes = [v, v, v, L, d, L, L, d, v, v, v, v, v, L]
+        # int run_rk4_located(X0, u_table, p, coef, H, steps, h, n_transient, n_record, bound, X_final, poincare,
+        #                     stats, counts, series, stride): the same run, steps split at crossings of +-B
+        self.run_rk4_located = self._lib[f"{generated.name}_run_rk4_located"]
+        self.run_rk4_located.restype = ctypes.c_int
+        self.run_rk4_located.argtypes = [v, v, v, v, L, L, d, L, L, d, v, v, v, v, v, L]
         # int flow(X0, coef, H, omega, p, steps, n_periods, X_final, Phi, counts)
         self.flow = self._lib[f"{generated.name}_flow"]
         self.flow.restype = ctypes.c_int

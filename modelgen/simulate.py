@@ -3,7 +3,9 @@
 Two methods:
   "rk4"     fixed-step Runge-Kutta 4 with an integer number of steps per mesh period, the whole run
             inside one call of the generated C (`NAME_run_rk4`); the inputs are tabulated once at
-            the stage phases, which do not depend on the speed.
+            the stage phases, which do not depend on the speed. With `locate_impacts=True`
+            (`NAME_run_rk4_located`) every step in which delta crosses +-B is split at the crossing,
+            as in the flow, so RK4 keeps its order through impacts instead of dropping to first.
   "cvodes"  CasADi's adaptive CVODES (BDF) on the same CasADi Functions, in the mesh phase
             theta = 2 pi f_m t, sampled at the same phases; the reference the default is checked by.
 """
@@ -48,6 +50,8 @@ class RunResult:
     reason: str = ""
     series: np.ndarray | None = field(default=None, repr=False)  # (samples, n_states + 2)
     series_dt: float = 0.0
+    locate_impacts: bool = False  # steps were split at the crossings of +-B
+    split_steps: int = 0  # crossings of +-B located in the recorded periods (locate_impacts only)
 
 
 def steps_per_period(model: Model, rpm: float, *, per_natural_period: float = STEPS_PER_NATURAL_PERIOD,
@@ -72,7 +76,24 @@ def stage_table(model: Model, steps: int) -> np.ndarray:
     return table
 
 
-def check_run(model: Model, rpm, torque, transient_periods, record_periods, initial_state, method) -> np.ndarray:
+@lru_cache(maxsize=64)
+def input_coefficients(model: Model) -> tuple[np.ndarray, int]:
+    """Per input [mean, cos_1 .. cos_H, sin_1 .. sin_H] (read-only), H the most harmonics of any
+    input: what the generated code evaluates the inputs from between table points."""
+    series = model.input_series()
+    H = max((s.harmonics for s in series), default=0)
+    coef = np.zeros((max(len(series), 1), 1 + 2 * H))
+    for i, s in enumerate(series):
+        coef[i, 0] = s.mean
+        coef[i, 1:1 + len(s.cos)] = s.cos
+        coef[i, 1 + H:1 + H + len(s.sin)] = s.sin
+    coef = np.ascontiguousarray(coef)
+    coef.flags.writeable = False
+    return coef, H
+
+
+def check_run(model: Model, rpm, torque, transient_periods, record_periods, initial_state, method, *,
+              locate_impacts: bool = False) -> np.ndarray:
     """Refuse bad run arguments before any work; return the initial state (zeros by default)."""
     model.mesh_frequency(rpm)  # refuses a bad speed
     model.parameter_vector(torque)  # refuses a bad torque
@@ -81,6 +102,11 @@ def check_run(model: Model, rpm, torque, transient_periods, record_periods, init
             raise ParameterError(f"{name} = {value!r} is refused: it must be an integer >= {0 if name[0] == 't' else 1}")
     if method not in METHODS:
         raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
+    if not isinstance(locate_impacts, (bool, np.bool_)):
+        raise ParameterError(f"locate_impacts = {locate_impacts!r} is refused: it must be True or False")
+    if locate_impacts and method != "rk4":
+        raise ParameterError(f"locate_impacts applies to method 'rk4' (the fixed-step kernel), not {method!r}, "
+                             "which adapts its step by itself")
     n = len(model.state_names)
     X0 = np.zeros(n) if initial_state is None else np.array(initial_state, dtype=float).reshape(-1)
     if X0.shape != (n,) or not np.all(np.isfinite(X0)):
@@ -88,9 +114,10 @@ def check_run(model: Model, rpm, torque, transient_periods, record_periods, init
     return X0
 
 
-def _diverged(rpm, torque, method, steps, poincare, final, reason) -> RunResult:
+def _diverged(rpm, torque, method, steps, poincare, final, reason, locate_impacts=False) -> RunResult:
     nan4 = (math.nan,) * 4
-    return RunResult(float(rpm), float(torque), method, steps, poincare, final, nan4, nan4, 0, 0, True, reason)
+    return RunResult(float(rpm), float(torque), method, steps, poincare, final, nan4, nan4, 0, 0, True, reason,
+                     locate_impacts=bool(locate_impacts))
 
 
 def _figures(total: np.ndarray, count: int) -> tuple[float, float, float, float]:
@@ -100,9 +127,15 @@ def _figures(total: np.ndarray, count: int) -> tuple[float, float, float, float]
 
 def run(model: Model, rpm: float, torque: float, *, transient_periods: int = 300, record_periods: int = 100,
         initial_state=None, method: str = "rk4", steps: int | None = None, series_stride: int | None = None,
-        bound: float = DIVERGENCE_BOUND) -> RunResult:
-    """Integrate one speed from `initial_state` (zeros by default) and record its steady state."""
-    X0 = check_run(model, rpm, torque, transient_periods, record_periods, initial_state, method)
+        bound: float = DIVERGENCE_BOUND, locate_impacts: bool = False) -> RunResult:
+    """Integrate one speed from `initial_state` (zeros by default) and record its steady state.
+
+    locate_impacts: split every RK4 step where delta crosses +-B, at the crossing (the flow's
+    steps), so that impacting responses converge like impact-free ones; about as fast where
+    nothing crosses. False (the default) is the plain kernel, whose results it keeps bit for bit.
+    """
+    X0 = check_run(model, rpm, torque, transient_periods, record_periods, initial_state, method,
+                   locate_impacts=locate_impacts)
     steps = steps_per_period(model, rpm) if steps is None else int(steps)
     if steps < 2:
         raise ParameterError(f"steps = {steps} is refused: a mesh period needs at least 2 steps")
@@ -118,14 +151,17 @@ def run(model: Model, rpm: float, torque: float, *, transient_periods: int = 300
     X_final = np.empty(n)
     poincare = np.full((record_periods, n), np.nan)
     stats = np.empty(8)
-    counts = np.zeros(3, dtype=np.int64)
+    counts = np.zeros(4, dtype=np.int64)  # the plain kernel fills the first 3
     stride = int(series_stride) if series_stride else 0
     series = np.full(((record_periods * steps + stride - 1) // stride if stride else 1, n + 2), np.nan)
-    code = backend.run_rk4(
-        X0.ctypes.data, table.ctypes.data, p.ctypes.data, steps, h, int(transient_periods), int(record_periods),
-        float(bound), X_final.ctypes.data, poincare.ctypes.data, stats.ctypes.data, counts.ctypes.data,
-        series.ctypes.data if stride else None, stride or 1,
-    )
+    outputs = (steps, h, int(transient_periods), int(record_periods), float(bound), X_final.ctypes.data,
+               poincare.ctypes.data, stats.ctypes.data, counts.ctypes.data, series.ctypes.data if stride else None,
+               stride or 1)
+    if locate_impacts:
+        coef, H = input_coefficients(model)
+        code = backend.run_rk4_located(X0.ctypes.data, table.ctypes.data, p.ctypes.data, coef.ctypes.data, H, *outputs)
+    else:
+        code = backend.run_rk4(X0.ctypes.data, table.ctypes.data, p.ctypes.data, *outputs)
     samples = record_periods * steps
     reason = ""
     if code == 1:
@@ -133,11 +169,12 @@ def run(model: Model, rpm: float, torque: float, *, transient_periods: int = 300
     elif code == 2:
         reason = f"|state| exceeded {bound:g} in mesh period {counts[2]}"
     if code:
-        return _diverged(rpm, torque, "rk4", steps, poincare, X_final, reason)
+        return _diverged(rpm, torque, "rk4", steps, poincare, X_final, reason, locate_impacts)
     return RunResult(
         float(rpm), float(torque), "rk4", steps, poincare, X_final, _figures(stats[:4], samples),
         _figures(stats[4:], samples), int(counts[0]), int(counts[1]),
         series=series if stride else None, series_dt=h * stride if stride else 0.0,
+        locate_impacts=bool(locate_impacts), split_steps=int(counts[3]),
     )
 
 
