@@ -64,16 +64,18 @@ def _init_worker(model: Model) -> None:
 
 
 def _run_task(task: _Task, torque: float, transient: int, record: int, method: str, bound: float,
-              samples_per_period: int, model: Model | None = None) -> RunResult:
+              samples_per_period: int, locate_impacts: bool = False, model: Model | None = None) -> RunResult:
     model = model if model is not None else _worker_model
     stride = max(1, steps_per_period(model, task.rpm) // samples_per_period) if samples_per_period else None
     return run(model, task.rpm, torque, transient_periods=transient, record_periods=record,
-               initial_state=np.array(task.initial_state), method=method, bound=bound, series_stride=stride)
+               initial_state=np.array(task.initial_state), method=method, bound=bound, series_stride=stride,
+               locate_impacts=locate_impacts)
 
 
 # ---- checking the arguments -------------------------------------------------------------------
 
-def _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method, bound):
+def _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method, bound,
+           locate_impacts=False):
     speeds = np.asarray(rpm, dtype=float).reshape(-1) if not isinstance(rpm, str) else None
     if speeds is None or speeds.size == 0:
         raise ParameterError("rpm must be a non-empty sequence of speeds (pinion rpm)")
@@ -88,7 +90,8 @@ def _check(model, rpm, torque, transient_periods, record_periods, direction, ini
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ParameterError(f"workers = {workers!r} is refused: it must be an integer >= 1 (or None for all cores)")
     # the checks of one run refuse a bad torque, period count, method or initial state before any work
-    X0 = check_run(model, float(speeds[0]), torque, transient_periods, record_periods, initial_state, method)
+    X0 = check_run(model, float(speeds[0]), torque, transient_periods, record_periods, initial_state, method,
+                   locate_impacts=locate_impacts)
     return np.sort(speeds), X0
 
 
@@ -107,6 +110,7 @@ def sweep(
     store: str | os.PathLike | None = None,
     scheduler: str | None = None,
     method: str = "rk4",
+    locate_impacts: bool = False,
     bound: float = DIVERGENCE_BOUND,
     series: Sequence[str] = (),
     samples_per_period: int = 32,
@@ -116,16 +120,20 @@ def sweep(
 
     workers: local processes (None: all cores); scheduler: "tcp://host:port" of a Dask cluster,
     which then runs the speeds instead; store: a NetCDF path to save to and resume from;
+    locate_impacts: with method "rk4", split every step where delta crosses +-B at the crossing
+    (see `modelgen.simulate.run`); part of the store's fingerprint, so a store never mixes the two;
     bound: a speed whose |state| grows past it (m, m/s) is marked diverged and the sweep goes on;
     series: outputs to keep as time series over the recorded periods (state names, "mesh_deflection",
     "mesh_force"), about `samples_per_period` samples per mesh period, in a variable `series`;
     progress: called with the number of speeds newly finished (tqdm's `update` fits).
     """
-    speeds, X0 = _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method, bound)
+    speeds, X0 = _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method,
+                        bound, locate_impacts)
     outputs = _series_outputs(model, series, samples_per_period)
     torque = float(torque)
     settings = dict(torque=torque, transient_periods=int(transient_periods), record_periods=int(record_periods),
-                    direction=direction, method=method, bound=float(bound), series=list(outputs),
+                    direction=direction, method=method, locate_impacts=bool(locate_impacts), bound=float(bound),
+                    series=list(outputs),
                     samples_per_period=int(samples_per_period) if outputs else 0)
     fingerprint = _fingerprint(model, speeds, X0, settings)
     store_path = Path(store) if store is not None else None
@@ -191,7 +199,7 @@ def _execute(model, speeds, X0, chains, done, settings, workers, scheduler, part
         return [_Task(name, i, float(speeds[i]), tuple(carried[name]))]
 
     args = (settings["torque"], settings["transient_periods"], settings["record_periods"], settings["method"],
-            settings["bound"], settings["samples_per_period"])
+            settings["bound"], settings["samples_per_period"], settings["locate_impacts"])
     with _Executor(model, workers, scheduler) as executor:
         in_flight = {}
         # independent speeds: slowest (lowest rpm, most steps per period) first, for balance
@@ -320,7 +328,8 @@ class _Partial:
                     force=tuple(map(float, data["force"])), separation_periods=int(data["separation_periods"]),
                     backside_periods=int(data["backside_periods"]), diverged=bool(data["diverged"]),
                     reason=str(data["reason"]), series=data["series"] if data["series"].size else None,
-                    series_dt=float(data["series_dt"]),
+                    series_dt=float(data["series_dt"]), locate_impacts=bool(data["locate_impacts"]),
+                    split_steps=int(data["split_steps"]),
                 )
         return done
 
@@ -330,7 +339,8 @@ class _Partial:
                  steps_per_period=r.steps_per_period, poincare=r.poincare, final_state=r.final_state,
                  delta=np.array(r.delta), force=np.array(r.force), separation_periods=r.separation_periods,
                  backside_periods=r.backside_periods, diverged=r.diverged, reason=r.reason,
-                 series=r.series if r.series is not None else np.empty(0), series_dt=r.series_dt)
+                 series=r.series if r.series is not None else np.empty(0), series_dt=r.series_dt,
+                 locate_impacts=r.locate_impacts, split_steps=r.split_steps)
         write_atomic(self.root / f"{task.chain}-{task.index:06d}.npz", buffer.getvalue())
 
     def remove(self) -> None:
@@ -429,6 +439,7 @@ def _attributes(model: Model, X0, settings, fingerprint) -> dict:
         "model": model.name, "model_input_hash": model.generated.input_hash, "case": str(model.case),
         "torque_Nm": settings["torque"], "load_parameter": model.drive["load"], "load_unit": model.drive["load_unit"],
         "direction": settings["direction"], "method": settings["method"],
+        "locate_impacts": int(settings["locate_impacts"]),  # 1: steps split at the crossings of +-B (NetCDF has no bool)
         "transient_periods": settings["transient_periods"], "record_periods": settings["record_periods"],
         "divergence_bound": settings["bound"], "samples_per_period": settings["samples_per_period"],
         "initial_state": X0, "step_rule": json.dumps(_step_rule()), "modelgen_version": __version__,
@@ -456,12 +467,14 @@ def speeds_from_text(text: str, option: str = "--rpm") -> np.ndarray:
 
 def sweep_states(model: Model, rpm: float, torque: float, initial_states: Sequence, *,
                  transient_periods: int = 300, record_periods: int = 100, workers: int | None = None,
-                 scheduler: str | None = None, method: str = "rk4", bound: float = DIVERGENCE_BOUND) -> list[RunResult]:
+                 scheduler: str | None = None, method: str = "rk4", bound: float = DIVERGENCE_BOUND,
+                 locate_impacts: bool = False) -> list[RunResult]:
     """One speed from many initial states, run like the speeds of an independent sweep."""
-    states = [check_run(model, rpm, torque, transient_periods, record_periods, x, method) for x in initial_states]
+    states = [check_run(model, rpm, torque, transient_periods, record_periods, x, method, locate_impacts=locate_impacts)
+              for x in initial_states]
     if not states:
         raise ParameterError("initial_states must hold at least one state")
-    args = (float(torque), int(transient_periods), int(record_periods), method, float(bound), 0)
+    args = (float(torque), int(transient_periods), int(record_periods), method, float(bound), 0, bool(locate_impacts))
     results: dict[int, RunResult] = {}
     with _Executor(model, workers, scheduler) as executor:
         in_flight = {executor.submit(_Task("independent", i, float(rpm), tuple(x)), args): i for i, x in enumerate(states)}
