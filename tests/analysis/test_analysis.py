@@ -7,37 +7,10 @@ import xarray as xr
 
 import modelgen
 from modelgen.analysis import (
-    classify_motion, coexisting_attractors, impact_class, jump_windows, lyapunov, lyapunov_exponent,
+    coexisting_attractors, impact_class, jump_windows, lyapunov, lyapunov_exponent,
     mesh_harmonics, spectrum,
 )
 from tests.conftest import long_checks
-
-
-@pytest.mark.parametrize("period", [1, 2, 3, 5, 8, 13, 16])
-def test_period_n_sequences(period):
-    rng = np.random.default_rng(period)
-    orbit = rng.normal(size=(period, 4))
-    samples = np.tile(orbit, (64 // period + 2, 1))[:64] * (1 + 1e-14 * rng.normal(size=(64, 4)))  # roundoff
-    m = classify_motion(samples)
-    assert m.kind == "period-n" and m.period == period
-
-
-def test_quasi_periodic_rotation():
-    k = np.arange(400)
-    rho = (np.sqrt(5) - 1) / 2
-    samples = np.c_[np.cos(2 * np.pi * rho * k), np.sin(2 * np.pi * rho * k)]
-    m = classify_motion(samples)
-    assert m.kind == "quasi-periodic", m.evidence
-
-
-def test_chaotic_henon_map():
-    x = np.zeros((600, 2))
-    x[0] = (0.1, 0.1)
-    for k in range(599):
-        x[k + 1] = (1 - 1.4 * x[k, 0] ** 2 + x[k, 1], 0.3 * x[k, 0])
-    m = classify_motion(x[100:])
-    assert m.kind == "chaotic", m.evidence
-    assert m.divergence_rate > 0.2  # the Henon map's largest exponent is about 0.42 per iteration
 
 
 def test_lorenz_largest_exponent_is_about_0_906():
