@@ -1,6 +1,6 @@
 """Nonlinear analysis of runs and sweeps: arrays (or Datasets) in, answers with their evidence out.
 
-motion      period-n, quasi-periodic or chaotic, from a Poincaré sequence
+motion      period-n, transient, quasi-periodic, chaotic or diverged, from a Poincaré sequence
 lyapunov    largest Lyapunov exponent: of any rhs with its Jacobian, or of a gear model at a speed
 impacts     no impact / single-sided / double-sided impact per speed
 jumps       hysteresis windows and jump speeds from an up and a down sweep

@@ -24,7 +24,10 @@ class Attractor:
 def _same(a: np.ndarray, b: np.ndarray, ma: Motion, mb: Motion, scale: np.ndarray, tol: float) -> bool:
     """Periodic: the same points (each near a point of the other). Otherwise the same points, or
     (two samples of one chaotic attractor are not the same points) the same statistics: means
-    within a tenth of the spread, spreads within a fifth."""
+    within a tenth of the spread, spreads within a fifth. Transients are compared like that too
+    (their points never coincide); runs whose Poincaré values are not finite group together."""
+    if "diverged" in (ma.kind, mb.kind):
+        return ma.kind == mb.kind
     if (ma.kind == "period-n") != (mb.kind == "period-n") or ma.period != mb.period:
         return False
     d = np.linalg.norm((a[:, None, :] - b[None, :, :]) / scale, axis=2)
