@@ -96,7 +96,7 @@ def test_embedding_dimensions_of_known_maps():
 
 def test_a_short_near_resonant_rotation_is_not_called_chaotic():
     """100 points of a bent rotation near 1/3: about one slow drift of the three branches, short
-    for the 0-1 test; chaos is claimed only when the divergence agrees."""
+    for the 0-1 test (its K comes out near the threshold here)."""
     m = classify_motion(bent(rotation(1 / 3 + 1e-3 * np.pi, 100))[:, 1])
     assert m.kind == "quasi-periodic", m.evidence
     assert m.divergence_rate < 0.05
@@ -156,6 +156,19 @@ def test_banded_chaos_is_chaotic_without_its_period_2_skeleton():
     assert zero_one_k(rest[:, 0]) > 0.9
     m = classify_motion(x)
     assert m.kind == "chaotic", m.evidence
+
+
+def test_weak_chaos_below_chaos_rate_is_not_called_chaotic_and_says_the_tests_disagree():
+    """Logistic r=3.571, just past the period-doubling cascade: chaos with an exponent under the
+    default chaos_rate. The 0-1 test sees it, the divergence (rightly) measures under 0.05: chaos
+    needs both, so it is quasi-periodic by default and chaotic with a lower chaos_rate."""
+    exponent = logistic_exponent(3.571)
+    assert 0.02 < exponent < 0.05
+    x = logistic(3.571, 1000)
+    m = classify_motion(x)
+    assert m.kind == "quasi-periodic" and m.zero_one_k > 0.5 and "disagree" in m.evidence
+    assert m.divergence_rate == pytest.approx(exponent, abs=0.01)
+    assert classify_motion(x, chaos_rate=0.02).kind == "chaotic"
 
 
 def test_zero_one_k_of_regular_and_random_series():
