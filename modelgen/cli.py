@@ -179,7 +179,7 @@ def _sweep(args: argparse.Namespace) -> int:
     with tqdm(total=total, unit="speed", desc=f"sweep {model.drive['load']} = {args.torque:g}", smoothing=0.1) as bar:
         ds = sweep(model, speeds, args.torque, transient_periods=args.transient, record_periods=args.record,
                    direction=args.direction, workers=args.workers, store=args.out, scheduler=args.scheduler,
-                   method=args.method, progress=bar.update)
+                   method=args.method, locate_impacts=args.locate_impacts, progress=bar.update)
     diverged = int(ds["diverged"].values.sum())
     print(f"{total} speeds done -> {args.out}" + (f" ({diverged} diverged)" if diverged else ""))
     if args.plot:
@@ -194,7 +194,7 @@ def _simulate(args: argparse.Namespace) -> int:
 
     model = load_model(args.params, model=args.model, case=args.case)
     result = run(model, args.rpm, args.torque, transient_periods=args.transient, record_periods=args.record,
-                 method=args.method, series_stride=1)
+                 method=args.method, locate_impacts=args.locate_impacts, series_stride=1)
     if result.diverged:
         raise ModelgenError(f"the run diverged: {result.reason}")
     out = Path(args.out)
@@ -411,6 +411,8 @@ def parser() -> argparse.ArgumentParser:
         p.add_argument("--transient", type=int, default=300, help="transient mesh periods (default 300)")
         p.add_argument("--record", type=int, default=100, help="recorded mesh periods (default 100)")
         p.add_argument("--method", default="rk4", help="rk4 (generated C, default) or cvodes (CasADi, adaptive)")
+        p.add_argument("--locate-impacts", action="store_true", help="rk4: split each step where delta crosses +-B at "
+                       "the crossing (accurate through impacts; about 1.1-1.3x the cost)")
 
     sw = sub.add_parser("sweep", help="speed sweep: Poincare sections and per-speed figures to NetCDF")
     common(sw)

@@ -174,7 +174,7 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
     model = load_model(case=case)
     log(f"up and down sweeps {ZOOM_RPM[0]:.0f}..{ZOOM_RPM[1]:.0f} rpm ({len(grids.zoom_rpm)} speeds), {_label(case)}, 600 N m")
     zoom = sweep(model, grids.zoom_rpm, 600.0, direction="both", transient_periods=grids.transient,
-                 record_periods=grids.record, workers=workers)
+                 record_periods=grids.record, workers=workers, locate_impacts=True)
     log(f"dynamic factor and Campbell crossings, {_label(case)}")
     df = dynamic_factor_map(model, grids.df_rpm, 600.0)
     crossings = campbell_crossings(model, (float(grids.df_rpm[0]), float(grids.df_rpm[-1])))
@@ -212,7 +212,7 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
         starts = [zoom.sel(direction=d)["final_state"].values[k] for d in ("up", "down")]
         starts += [np.r_[np.zeros(4), rng.uniform(-2 * B, 4 * B), np.zeros(4), rng.uniform(-3, 3)] for _ in range(grids.starts)]
         searches[speed] = coexisting_attractors(model, speed, 600.0, starts, transient_periods=grids.search_transient,
-                                                record_periods=grids.record, workers=workers)
+                                                record_periods=grids.record, workers=workers, locate_impacts=True)
     branch = None
     if case in grids.continuation:
         log(f"continuation of the period-1 orbit {rpm[0]:.0f}..{rpm[-1]:.0f} rpm, {_label(case)}, 600 N m")
@@ -436,7 +436,7 @@ def _mechanism(f: ZoomFindings) -> str:
 def _zoom_rows(f: ZoomFindings) -> list[tuple]:
     """The Sect. 3.3 claims on one case: (claim, case, tool, speed found, shown, verdict)."""
     label = _label(f.case)
-    why = "Sect. 3.3's text" if f.case == 2 else "Fig 15's caption (an enlargement of Fig 7, unmodified)"
+    why = "Sect. 3.3's text" if f.case == 2 else "Fig 15's caption: an enlargement of Fig 7, unmodified"
     rpm = f.zoom["rpm"].values
     rows = []
 
@@ -456,7 +456,7 @@ def _zoom_rows(f: ZoomFindings) -> list[tuple]:
         verdict, found = NOT, "none"
         text += f"; {_mechanism(f)}"
     rows.append(("Jump window 5631-5701 rpm with single-sided impact (600 N m)", f"{label} ({why})",
-                 "up/down sweeps, 5 rpm (quick: 50 rpm)", found, f"hysteresis windows: {text}; {_branch_text(f.branch)}", verdict))
+                 "up/down sweeps with located impacts, 5 rpm (quick: 62.5 rpm)", found, f"hysteresis windows: {text}; {_branch_text(f.branch)}", verdict))
 
     # coexisting solutions
     def kinds(found):

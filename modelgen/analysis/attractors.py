@@ -43,10 +43,11 @@ def _same(a: np.ndarray, b: np.ndarray, ma: Motion, mb: Motion, scale: np.ndarra
 
 def coexisting_attractors(model: Model, rpm: float, torque: float, initial_states: Sequence, *,
                           transient_periods: int = 600, record_periods: int = 64, tol: float = 1e-3,
-                          workers: int | None = None) -> list[Attractor]:
-    """Distinct attractors reached from `initial_states` (a grid or random set), most shared first."""
+                          workers: int | None = None, locate_impacts: bool = False) -> list[Attractor]:
+    """Distinct attractors reached from `initial_states` (a grid or random set), most shared first;
+    locate_impacts: runs split their steps at the crossings of +-B (accurate through impacts)."""
     results = sweep_states(model, rpm, torque, initial_states, transient_periods=transient_periods,
-                           record_periods=record_periods, workers=workers)
+                           record_periods=record_periods, workers=workers, locate_impacts=locate_impacts)
     finished = [(i, r) for i, r in enumerate(results) if not r.diverged]
     if not finished:
         return []
