@@ -1,105 +1,201 @@
-"""Calibration of the parameters the paper does not give (mesh damping, Rayleigh damping, load
-ratio, backlash): a grid search, within physically plausible ranges, for the values with which the
-model shows the most of the paper's Sect. 3 phenomena near the paper's speeds.
+"""Calibration of what the paper does not give, against the speeds of its Sect. 3.3 phenomena.
 
-Each candidate is scored by cheap diagnostic sweeps; the score counts the phenomena shown. The
-search and its outcome are written out (`modelgen calibrate`), and `modelgen reproduce` reports them.
+The levers are the ones that decide whether and where the teeth separate: the case (whether the
+mesh stiffness varies, eq 40), the contact ratio (it sets the stiffness harmonics), the number of
+stiffness harmonics, Rayleigh alpha and beta apart (mode 1's damping comes almost all from them),
+the mesh damping ratio, the load ratio rho and the backlash B. None of them moves the undamped
+natural frequencies, so every candidate keeps Table 3 (checked, to 0.2 %).
+
+The search has two stages, because a sweep is dear and the dynamic factor is not:
+  1. every combination but B (DF does not depend on B) is screened by its dynamic-factor map over
+     5000-7500 rpm: how close its first separation comes to the paper's jump (5631 rpm) and
+     whether it reaches the back flank near the paper's double-sided impacts (6545-6585 rpm);
+  2. the best screened combinations, each with every B, and the reference set are scored by up and
+     down sweeps with located impacts: each phenomenon 1 at the paper's speed (within
+     `SPEED_TOL`), 0.5 in kind at another speed in the range, 0 absent.
+`modelgen calibrate` writes the whole search; `modelgen reproduce` reports it.
 """
 
 from __future__ import annotations
 
 import itertools
 import json
+import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
 from modelgen.analysis import classify_motion, impact_class, jump_windows
+from modelgen.analysis.dynamic_factor import dynamic_factor_map
+from modelgen.errors import ParameterError
 from modelgen.fileio import write_atomic
 from modelgen.runtime import load_model
 from modelgen.sweeps import sweep
 
-# Physically plausible ranges (gear-dynamics literature: mesh damping ratios of 1-10 %, backlash of
-# tens of micrometres for a module of 2.5 mm, transmission-error excitation of 5-50 % of the load)
-SEARCH_SPACE = {
-    "mesh_damping_ratio": (0.01, 0.02, 0.05),
-    "rayleigh_scale": (0.5, 1.0),  # multiplies the reference alpha and beta together
-    "load_ratio": (0.1, 0.2, 0.4),
-    "half_backlash": (20e-6, 50e-6, 100e-6),
+# Plausible ranges (gear-dynamics literature: mesh damping ratios of 1-10 %, backlash of tens of
+# micrometres for a module of 2.5 mm, transmission-error excitation of 5-50 % of the load; a
+# contact ratio in [1, 2) where eq 40 holds)
+SCREEN_SPACE = {
+    "case": (2, 3, "unmodified"),
+    "contact_ratio": (1.3, 1.4, 1.506, 1.6, 1.7),
+    "mesh_stiffness_harmonics": (5, 8),
+    "alpha_scale": (0.25, 1.0),  # on the reference rayleigh_alpha
+    "beta_scale": (0.25, 1.0),  # on the reference rayleigh_beta
+    "mesh_damping_ratio": (0.01, 0.02),
+    "load_ratio": (0.1, 0.2, 0.3),
 }
+BACKLASH = (20e-6, 50e-6, 100e-6)
+REFERENCE = {"case": 2, "contact_ratio": 1.506, "mesh_stiffness_harmonics": 5, "alpha_scale": 1.0, "beta_scale": 1.0,
+             "mesh_damping_ratio": 0.02, "load_ratio": 0.2, "half_backlash": 50e-6}
 CALIBRATION_FILE = Path(__file__).resolve().parent / "models" / "facegear" / "calibration.json"
+SPEED_TOL = 0.02
+RANGE = (5000.0, 7500.0)
 PHENOMENA = (
     "light load periodic below 2500 rpm",
-    "jump window within 5550-5800 rpm (case 2, 600 N m)",
-    "single-sided impact within 5600-5750 rpm",
-    "period doubling within 5500-7500 rpm",
-    "chaos within 5900-6300 rpm",
+    "jump window 5631-5701 rpm",
+    "single-sided impact from 5631 rpm",
+    "period doubling at 5762, 6545, 6947, 7068 rpm",
+    "chaos near 6033, 6143 rpm",
 )
+PAPER_DOUBLINGS = (5762.0, 6545.0, 6947.0, 7068.0)
+PAPER_CHAOS = (6033.0, 6143.0)
 
 
 @dataclass(frozen=True)
 class Candidate:
     values: dict
-    shown: tuple[bool, ...]  # per PHENOMENA
+    shown: tuple[float, ...]  # per PHENOMENA: 1 at the paper's speed, 0.5 in kind elsewhere, 0 absent
+    screen: float  # the dynamic-factor screen's score (0..2)
+    table3_deviation: float  # largest relative deviation of the natural frequencies from Table 3
 
     @property
-    def score(self) -> int:
-        return int(sum(self.shown))
+    def score(self) -> float:
+        return float(sum(self.shown))
 
 
 def _overrides(reference, choice: dict) -> dict:
-    return {
+    out = {
+        "contact_ratio": choice["contact_ratio"],
+        "mesh_stiffness_harmonics": choice["mesh_stiffness_harmonics"],
+        "rayleigh_alpha": reference["rayleigh_alpha"] * choice["alpha_scale"],
+        "rayleigh_beta": reference["rayleigh_beta"] * choice["beta_scale"],
         "mesh_damping_ratio": choice["mesh_damping_ratio"],
-        "rayleigh_alpha": reference["rayleigh_alpha"] * choice["rayleigh_scale"],
-        "rayleigh_beta": reference["rayleigh_beta"] * choice["rayleigh_scale"],
         "load_ratio": choice["load_ratio"],
-        "half_backlash": choice["half_backlash"],
     }
+    if "half_backlash" in choice:
+        out["half_backlash"] = choice["half_backlash"]
+    return out
 
 
-def score(choice: dict, *, speeds: int = 21, transient: int = 400, record: int = 32, workers: int | None = None) -> Candidate:
-    """The phenomena a parameter choice shows, from diagnostic sweeps."""
+def _table3_deviation(model) -> float:
+    expected = np.asarray(model.params.expected["natural_frequencies_hz"], dtype=float)
+    return float(np.max(np.abs(model.natural_frequencies() / expected - 1.0)))
+
+
+def _closeness(speeds, target: float) -> float:
+    """1 at the target, falling linearly to 0 at 10 % away."""
+    return max((max(0.0, 1.0 - abs(s / target - 1.0) / 0.1) for s in speeds), default=0.0)
+
+
+def screen(choice: dict, *, points: int = 51) -> float:
+    """Dynamic-factor score (0..2): first separation near 5631 rpm, back-side level near 6545-6585."""
+    reference = load_model().params
+    model = load_model(case=choice["case"], overrides=_overrides(reference, choice))
+    df = dynamic_factor_map(model, np.linspace(*RANGE, points), 600.0, sources=("all",))
+    separation = df.reaching(1.0)
+    backside = df.reaching(df.backside_level)
+    return _closeness(separation[:1], 5631.0) + max(_closeness(backside, 6545.0), _closeness(backside, 6585.0))
+
+
+def _graded(found, paper) -> float:
+    if any(any(abs(s / p - 1.0) <= SPEED_TOL for p in paper) for s in found):
+        return 1.0
+    return 0.5 if len(found) else 0.0
+
+
+def score(choice: dict, *, speeds: int = 51, transient: int = 1000, record: int = 100, workers: int | None = None,
+          screened: float = math.nan) -> Candidate:
+    """The phenomena a parameter choice shows at the paper's speeds, from diagnostic sweeps."""
     reference = load_model().params
     overrides = _overrides(reference, choice)
     light = load_model(case="unmodified", overrides=overrides)
     low = sweep(light, np.linspace(300, 2400, 5), 10.0, transient_periods=transient, record_periods=record, workers=workers)
     periodic_low = all(classify_motion(low["poincare"].isel(rpm=k).values).kind == "period-n" for k in range(low.sizes["rpm"]))
-    case2 = load_model(case=2, overrides=overrides)
-    zoom = sweep(case2, np.linspace(5500, 7500, speeds), 600.0, direction="both", transient_periods=transient,
-                 record_periods=record, workers=workers)
+    model = load_model(case=choice["case"], overrides=overrides)
+    zoom = sweep(model, np.linspace(*RANGE, speeds), 600.0, direction="both", transient_periods=transient,
+                 record_periods=record, workers=workers, locate_impacts=True)
     rpm = zoom["rpm"].values
     windows = jump_windows(zoom)
-    jump = any(w.start_rpm <= 5800 and w.end_rpm >= 5550 for w in windows)
-    impacts = impact_class(zoom).sel(direction="up").values
-    single = bool(np.any((impacts == "single-sided impact") & (rpm >= 5600) & (rpm <= 5750)))
-    doubling, chaos = False, False
+    if any(w.start_rpm <= 5701 * (1 + SPEED_TOL) and w.end_rpm >= 5631 * (1 - SPEED_TOL) for w in windows):
+        jump = 1.0
+    else:
+        jump = 0.5 if windows else 0.0
+    up = impact_class(zoom).sel(direction="up").values
+    single = rpm[up == "single-sided impact"]
+    first_single = [float(single[0])] if len(single) else []
+    impacts = _graded(first_single, (5631.0,))
+    doublings, chaos = [], []
     for direction in ("up", "down"):
         block = zoom.sel(direction=direction)
         motions = [classify_motion(block["poincare"].isel(rpm=k).values) for k in range(len(rpm))]
         periods = [m.period if m.kind == "period-n" else None for m in motions]
-        doubling |= any(periods[k - 1] and periods[k] == 2 * periods[k - 1] for k in range(1, len(rpm)))
-        chaos |= any(m.kind == "chaotic" and 5900 <= r <= 6300 for m, r in zip(motions, rpm))
-    return Candidate(dict(choice), (periodic_low, jump, single, doubling, chaos))
+        doublings += [float(rpm[k]) for k in range(1, len(rpm)) if periods[k - 1] and periods[k] == 2 * periods[k - 1]]
+        chaos += [float(r) for m, r in zip(motions, rpm) if m.kind == "chaotic"]
+    matched = sum(any(abs(s / p - 1.0) <= SPEED_TOL for s in doublings) for p in PAPER_DOUBLINGS)
+    doubling = matched / len(PAPER_DOUBLINGS) if matched else (0.5 if doublings else 0.0)
+    shown = (1.0 if periodic_low else 0.0, jump, impacts, doubling, _graded(chaos, PAPER_CHAOS))
+    return Candidate(dict(choice), shown, screened, _table3_deviation(model))
 
 
-def calibrate(space: dict | None = None, *, workers: int | None = None, **options) -> list[Candidate]:
-    """Score every combination of the search space; best first (ties: the reference's own values)."""
-    space = SEARCH_SPACE if space is None else space
+def _combinations(space: dict) -> list[dict]:
+    """Every combination; for a constant-stiffness case the stiffness levers are fixed (they do nothing)."""
     names = list(space)
-    reference = {"mesh_damping_ratio": 0.02, "rayleigh_scale": 1.0, "load_ratio": 0.2, "half_backlash": 50e-6}
-    candidates = [score(dict(zip(names, values)), workers=workers, **options)
-                  for values in itertools.product(*(space[n] for n in names))]
+    seen, out = set(), []
+    for values in itertools.product(*(space[n] for n in names)):
+        choice = dict(zip(names, values))
+        if choice["case"] in (1, 2):
+            choice["contact_ratio"], choice["mesh_stiffness_harmonics"] = REFERENCE["contact_ratio"], REFERENCE["mesh_stiffness_harmonics"]
+        key = tuple(sorted(choice.items(), key=lambda kv: kv[0]))
+        if key not in seen:
+            seen.add(key)
+            out.append(choice)
+    return out
 
-    def distance(c: Candidate) -> float:  # tie-break: the smallest change from the reconstruction
-        return sum(abs(np.log(c.values[n] / reference[n])) for n in names)
+
+def calibrate(space: dict | None = None, backlash: tuple[float, ...] = BACKLASH, *, top: int = 4,
+              workers: int | None = None, log: Callable[[str], None] = lambda _: None, **options) -> list[Candidate]:
+    """Screen every combination, sweep the `top` screened ones with every backlash and the reference;
+    best first (ties: the smallest change from the reference)."""
+    space = SCREEN_SPACE if space is None else space
+    if top < 1:
+        raise ParameterError(f"top = {top!r} is refused: at least one screened combination must be swept")
+    combos = _combinations(space)
+    log(f"screening {len(combos)} combinations by their dynamic-factor maps")
+    screened = sorted(((screen(c), c) for c in combos), key=lambda sc: -sc[0])
+    chosen = [(s, dict(c, half_backlash=b)) for s, c in screened[:top] for b in backlash]
+    ref_screen = next((s for s, c in screened if all(c.get(k) == REFERENCE[k] for k in c)), math.nan)
+    if not any(c == REFERENCE for _, c in chosen):
+        chosen.append((ref_screen, dict(REFERENCE)))
+    log(f"scoring {len(chosen)} candidates by up and down sweeps")
+    candidates = []
+    for s, c in chosen:
+        candidates.append(score(c, workers=workers, screened=s, **options))
+        log(f"  {candidates[-1].score:.2f}: {c}")
+
+    def distance(c: Candidate) -> float:
+        return sum(1 for k, v in REFERENCE.items() if c.values.get(k) != v)
 
     return sorted(candidates, key=lambda c: (-c.score, distance(c)))
 
 
-def write_outcome(candidates: list[Candidate], path: Path) -> Path:
+def write_outcome(candidates: list[Candidate], path, space: dict | None = None, screened: int | None = None) -> object:
     """The whole search as JSON (what `modelgen reproduce` reports)."""
-    data = {"phenomena": list(PHENOMENA), "space": {k: list(v) for k, v in SEARCH_SPACE.items()},
+    space = SCREEN_SPACE if space is None else space
+    data = {"phenomena": list(PHENOMENA), "space": {k: list(v) for k, v in space.items()},
+            "backlash": list(BACKLASH), "screened": screened, "reference": REFERENCE,
+            "speed_tolerance": SPEED_TOL,
             "candidates": [dict(asdict(c), score=c.score) for c in candidates]}
     write_atomic(path, json.dumps(data, indent=1) + "\n")
     return path

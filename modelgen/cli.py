@@ -363,14 +363,19 @@ def _reproduce(args: argparse.Namespace) -> int:
 
 
 def _calibrate(args: argparse.Namespace) -> int:
-    from modelgen.calibration import CALIBRATION_FILE, PHENOMENA, calibrate, write_outcome
+    from modelgen.calibration import CALIBRATION_FILE, PHENOMENA, REFERENCE, calibrate, write_outcome
+    from modelgen.calibration import SCREEN_SPACE, _combinations
 
-    candidates = calibrate(transient=args.transient, workers=args.workers)
+    candidates = calibrate(top=args.top, transient=args.transient, workers=args.workers, log=print)
     best = candidates[0]
-    print(f"{len(candidates)} candidates; best shows {best.score} of {len(PHENOMENA)} phenomena with {best.values}")
+    reference = next((c for c in candidates if c.values == REFERENCE), None)
+    print(f"{len(candidates)} candidates swept; best scores {best.score:.2f} of {len(PHENOMENA)} with {best.values}"
+          + ("" if reference is None else f"; the reference scores {reference.score:.2f}"))
     for name, shown in zip(PHENOMENA, best.shown):
-        print(f"  {'yes' if shown else 'no ':3} {name}")
-    print(f"search -> {write_outcome(candidates, Path(args.out) if args.out else CALIBRATION_FILE)}")
+        print(f"  {shown:.1f}  {name}")
+    path = write_outcome(candidates, Path(args.out) if args.out else CALIBRATION_FILE,
+                         screened=len(_combinations(SCREEN_SPACE)))
+    print(f"search -> {path}")
     return 0
 
 
@@ -468,9 +473,11 @@ def parser() -> argparse.ArgumentParser:
     rep.add_argument("--workers", type=int, help="local processes (default: all cores)")
     rep.set_defaults(run=_reproduce)
 
-    cal = sub.add_parser("calibrate", help="grid search of damping, load ratio and backlash against Sect. 3")
+    cal = sub.add_parser("calibrate", help="search of case, contact ratio, stiffness harmonics, damping, load ratio and "
+                         "backlash against the speeds of Sect. 3.3 (dynamic-factor screen, then sweeps)")
     cal.add_argument("--out", help="where the search is written (default: the package's calibration.json)")
-    cal.add_argument("--transient", type=int, default=2000, help="transient mesh periods of each diagnostic run")
+    cal.add_argument("--transient", type=int, default=1000, help="transient mesh periods of each diagnostic run (default 1000)")
+    cal.add_argument("--top", type=int, default=4, help="screened combinations swept, each with every backlash (default 4)")
     cal.add_argument("--workers", type=int, help="local processes (default: all cores)")
     cal.set_defaults(run=_calibrate)
     return top

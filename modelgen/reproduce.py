@@ -355,21 +355,30 @@ def _calibration_section() -> list[str]:
         return ["\n## Calibration\n", "No calibration search has been run (`modelgen calibrate`).\n"]
     data = json.loads(CALIBRATION_FILE.read_text())
     candidates, phenomena = data["candidates"], data["phenomena"]
+    if "reference" not in data:  # a search of the earlier format
+        return ["\n## Calibration\n", "The stored calibration is of an earlier format: run `modelgen calibrate`.\n"]
     best = candidates[0]
-    counts = [sum(c["shown"][k] for c in candidates) for k in range(len(phenomena))]
+    reference = next((c for c in candidates if c["values"] == data["reference"]), None)
     space = "; ".join(f"{k} in {v}" for k, v in data["space"].items())
     lines = [
         "\n## Calibration\n",
-        f"Mesh damping, Rayleigh damping, load ratio and backlash are not given by the paper. `modelgen calibrate` "
-        f"scored {len(candidates)} combinations ({space}) by diagnostic sweeps (case 2, 600 N m, 5500-7500 rpm up and "
-        f"down; 10 N m below 2500 rpm) for the phenomena below.\n",
-        "| phenomenon | candidates showing it |", "|---|---|",
+        f"`modelgen calibrate` screened {data['screened']} combinations ({space}) by their dynamic-factor maps over "
+        f"5000-7500 rpm, then swept the best with half backlash in {data['backlash']} m, and the reference, up and down "
+        f"with located impacts; each phenomenon scores 1 at the paper's speed (within {100 * data['speed_tolerance']:.0f} %), "
+        "0.5 in kind at another speed, 0 absent. Every candidate keeps Table 3 (the levers do not move the undamped "
+        f"frequencies; largest deviation {100 * max(c['table3_deviation'] for c in candidates):.3f} %).\n",
+        "| candidate | screen | " + " | ".join(phenomena) + " | score |", "|---" * (len(phenomena) + 3) + "|",
     ]
-    lines += [f"| {p} | {n} of {len(candidates)} |" for p, n in zip(phenomena, counts)]
-    lines.append(f"\nBest: {best['score']} of {len(phenomena)} phenomena, with {best['values']}. "
-                 + ("The heavy-load phenomena of Sect. 3.3 are not reproduced by any combination in these ranges, "
-                    "so the reference values are kept." if best["score"] <= 1 or not any(best["shown"][1:3]) else
-                    "The reference parameter set should take these values."))
+    for c in candidates:
+        tag = "reference" if c["values"] == data["reference"] else ", ".join(
+            f"{k} {v}" for k, v in c["values"].items() if data["reference"].get(k) != v)
+        lines.append(f"| {tag} | {c['screen']:.2f} | " + " | ".join(f"{v:.2f}" for v in c["shown"]) + f" | {c['score']:.2f} |")
+    clearly = reference is not None and best["score"] >= reference["score"] + 1.5 and sum(v == 1.0 for v in best["shown"]) >= 3
+    lines.append(f"\nBest: {best['score']:.2f} of {len(phenomena)} with {best['values']}"
+                 + ("" if reference is None else f"; the reference scores {reference['score']:.2f}") + ". "
+                 + ("It is clearly better at the paper's speeds: the reference parameter set should take these values."
+                    if clearly else "No set is clearly better at the paper's speeds (1.5 points and three phenomena at "
+                    "the paper's speed), so the reference values are kept."))
     return lines
 
 

@@ -1,18 +1,40 @@
-"""The calibration's scoring runs the diagnostic sweeps and reports each phenomenon."""
+"""The calibration's screen and scoring: graded per phenomenon, Table 3 kept, best first."""
 
-from modelgen.calibration import PHENOMENA, calibrate, score
+import pytest
+
+from modelgen.calibration import PHENOMENA, REFERENCE, SCREEN_SPACE, _combinations, calibrate, score, screen
+from modelgen.errors import ParameterError
 
 
-def test_reference_choice_is_scored_per_phenomenon():
-    c = score({"mesh_damping_ratio": 0.02, "rayleigh_scale": 1.0, "load_ratio": 0.2, "half_backlash": 50e-6},
-              speeds=5, transient=100, record=16, workers=1)
+def test_reference_choice_is_scored_per_phenomenon_and_keeps_table_3():
+    c = score(REFERENCE, speeds=5, transient=100, record=16, workers=1)
     assert len(c.shown) == len(PHENOMENA) and c.score == sum(c.shown)
-    assert c.shown[0]  # light load is periodic below 2500 rpm
+    assert set(c.shown) <= {0.0, 0.5, 1.0} or 0 < c.shown[3] <= 1  # graded: 1, 0.5, 0 (doubling: matched share)
+    assert c.shown[0] == 1.0  # light load is periodic below 2500 rpm
+    assert c.table3_deviation < 0.002
 
 
-def test_search_orders_best_first_and_breaks_ties_towards_the_reference():
-    space = {"mesh_damping_ratio": (0.02, 0.05), "rayleigh_scale": (1.0,), "load_ratio": (0.2,), "half_backlash": (50e-6,)}
-    found = calibrate(space, speeds=3, transient=50, record=8, workers=1)
+def test_screen_sees_separation_only_where_the_stiffness_varies():
+    # case 2's dynamic factor stays far below 1 in 5000-7500 rpm; the eq 40 stiffness lifts it past 1
+    assert screen(REFERENCE, points=11) == 0.0
+    assert screen(dict(REFERENCE, case="unmodified"), points=11) > 0.0
+
+
+def test_constant_stiffness_cases_do_not_repeat_the_stiffness_levers():
+    combos = _combinations(SCREEN_SPACE)
+    case2 = [c for c in combos if c["case"] == 2]
+    assert len(case2) == 2 * 2 * 2 * 3  # alpha, beta, mesh damping, load ratio only
+    assert len({tuple(sorted(c.items(), key=lambda kv: kv[0])) for c in combos}) == len(combos)
+
+
+def test_search_orders_best_first_and_includes_the_reference():
+    space = {"case": (2, "unmodified"), "contact_ratio": (1.506,), "mesh_stiffness_harmonics": (5,), "alpha_scale": (1.0,),
+             "beta_scale": (1.0,), "mesh_damping_ratio": (0.02,), "load_ratio": (0.2,)}
+    found = calibrate(space, (50e-6,), top=1, speeds=3, transient=50, record=8, workers=1)
     assert [c.score for c in found] == sorted((c.score for c in found), reverse=True)
-    if found[0].score == found[1].score:
-        assert found[0].values["mesh_damping_ratio"] == 0.02
+    assert any(c.values == REFERENCE for c in found)
+    if found[0].score == found[-1].score:  # ties go to the smallest change from the reference
+        assert found[0].values == REFERENCE
+    assert {c.values["case"] for c in found} == {2, "unmodified"}  # top 1 screened (unmodified) and the reference
+    with pytest.raises(ParameterError):
+        calibrate(space, top=0)
