@@ -76,6 +76,39 @@ def bifurcation_map(ds: xr.Dataset, path: Path, state: str = "delta") -> Path:
     return save_figure(fig, path)
 
 
+def _dynamic_factor_panel(bx, df, *, log: bool) -> None:
+    """DF by source against speed, its separation and back-side levels, unstable speeds ticked."""
+    floor = 1e-3
+    for k, source in enumerate(df.sources):
+        values = np.maximum(df.factor[k], floor) if log else df.factor[k]
+        bx.plot(df.speeds, values, lw=1.6 if source == "all" else 0.9, color="k" if source == "all" else None,
+                label="all inputs" if source == "all" else f"{source} alone")
+        unstable = df.radius[k] >= 1.0
+        if unstable.any():
+            bx.plot(df.speeds[unstable], np.full(unstable.sum(), 1.5 * floor if log else 0.0), "|", color="tab:orange",
+                    label="linear system unstable" if k == 0 else None)
+    bx.axhline(df.separation_level, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
+    bx.axhline(df.backside_level, color="tab:purple", ls=":", lw=1, label=f"back-side contact (DF = {df.backside_level:.2f})")
+    if log:
+        bx.set_yscale("log")
+        bx.set_ylim(floor, max(10.0, 1.5 * float(np.nanmax(df.factor))))
+    bx.set_ylabel("dynamic factor (linear, 1)")
+    bx.legend(fontsize=7, ncol=3, loc="best")
+
+
+def _speed_marks(axes, marks, lo: float, hi: float) -> None:
+    """Vertical lines at the marked speeds on every axis, labelled on the first."""
+    for a in axes:
+        for speed, _ in marks:
+            if lo <= speed <= hi:
+                a.axvline(speed, color="tab:orange", lw=0.7, alpha=0.6)
+        a.grid(alpha=0.3)
+    for speed, label in marks:
+        if lo <= speed <= hi:
+            axes[0].annotate(label, (speed, 1.0), xycoords=("data", "axes fraction"), rotation=90, fontsize=6,
+                             color="tab:orange", va="top", ha="right")
+
+
 def map_with_dynamic_factor(ds: xr.Dataset, dynamic_factor, path: Path, *, state: str = "delta",
                             marks: tuple[tuple[float, str], ...] = ()) -> Path:
     """A bifurcation map with, beneath it on the same speed axis, the dynamic factor by source and
@@ -86,25 +119,10 @@ def map_with_dynamic_factor(ds: xr.Dataset, dynamic_factor, path: Path, *, state
     ax.set_title(_title(ds, "Bifurcation map") + ", with the linear dynamic factor")
     if len(directions) > 1:
         ax.legend(markerscale=6, loc="best", fontsize=8)
-    df = dynamic_factor
-    for k, source in enumerate(df.sources):
-        bx.plot(df.speeds, df.factor[k], lw=1.6 if source == "all" else 0.9, color="k" if source == "all" else None,
-                label="all inputs" if source == "all" else f"{source} alone")
-    bx.axhline(df.separation_level, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
-    bx.axhline(df.backside_level, color="tab:purple", ls=":", lw=1, label=f"back-side contact ({df.backside_level:.2f})")
-    bx.set_ylabel("dynamic factor (1)")
+    _dynamic_factor_panel(bx, dynamic_factor, log=False)
     bx.set_xlabel(_speed_label(ds))
-    bx.legend(fontsize=7, ncol=3, loc="best")
     lo, hi = float(ds["rpm"].min()), float(ds["rpm"].max())
-    for a in (ax, bx):
-        for speed, label in marks:
-            if lo <= speed <= hi:
-                a.axvline(speed, color="tab:orange", lw=0.7, alpha=0.6)
-        a.grid(alpha=0.3)
-    for speed, label in marks:
-        if lo <= speed <= hi:
-            ax.annotate(label, (speed, 1.0), xycoords=("data", "axes fraction"), rotation=90, fontsize=6,
-                        color="tab:orange", va="top", ha="right")
+    _speed_marks((ax, bx), marks, lo, hi)
     bx.set_xlim(lo, hi)
     fig.tight_layout()
     return save_figure(fig, path)
@@ -284,28 +302,8 @@ def campbell_diagram(found, crossings, drive, frequency_per_speed: float, speed_
     ax.set_title("Campbell diagram: markers sized by mesh participation × input harmonic")
     ax.legend(loc="upper left", fontsize=8, bbox_to_anchor=(0.0, 0.93))
     if dynamic_factor is not None:
-        bx = axes[1, 0]
-        df = dynamic_factor
-        for k, source in enumerate(df.sources):
-            bx.semilogy(df.speeds, np.maximum(df.factor[k], 1e-3), lw=1.6 if source == "all" else 0.9,
-                        color="k" if source == "all" else None, label="all inputs" if source == "all" else f"{source} alone")
-            unstable = df.radius[k] >= 1.0
-            if unstable.any():
-                bx.plot(df.speeds[unstable], np.full(unstable.sum(), 1.5e-3), "|", color="tab:orange",
-                        label="linear system unstable" if k == 0 else None)
-        bx.axhline(df.separation_level, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
-        bx.axhline(df.backside_level, color="tab:purple", ls=":", lw=1, label=f"back-side contact (DF = {df.backside_level:.2f})")
-        bx.set_ylim(1e-3, max(10.0, 1.5 * float(np.nanmax(df.factor))))
-        bx.set_ylabel("dynamic factor (linear, 1)")
-        bx.legend(loc="lower right", fontsize=7, ncol=2)
-    for a in axes[:, 0]:
-        for speed, label in marks:
-            if lo <= speed <= hi:
-                a.axvline(speed, color="tab:orange", lw=0.7, alpha=0.7)
-        a.grid(alpha=0.3)
-    for speed, label in marks:
-        if lo <= speed <= hi:
-            axes[0, 0].annotate(label, (speed, top), rotation=90, fontsize=6, color="tab:orange", va="top", ha="right")
+        _dynamic_factor_panel(axes[1, 0], dynamic_factor, log=True)
+    _speed_marks(list(axes[:, 0]), marks, lo, hi)
     axes[-1, 0].set_xlim(lo, hi)
     axes[-1, 0].set_xlabel(speed_label)
     fig.tight_layout()
