@@ -190,12 +190,7 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
                 doublings.append((float(rpm[k]), d, f"P{periods[k - 1]} -> P{periods[k]}"))
     chaos = []
     for d, motions in classes.items():
-        candidates = [k for k, m in enumerate(motions) if m.kind == "chaotic"]
-        n = grids.lyapunov_checks
-        for k in candidates[:: max(1, len(candidates) // n)][:n]:  # a few of them, spread over the range
-            start = zoom.sel(direction=d)["final_state"].values[k]
-            ly = lyapunov(model, float(rpm[k]), 600.0, transient_periods=100, periods=200, initial_state=start)
-            chaos.append((float(rpm[k]), d, ly.per_mesh_period))
+        chaos += [(r, d, ly) for r, ly in _confirm_chaos(model, zoom.sel(direction=d), motions, 600.0, grids.lyapunov_checks)]
     # searches: the paper's three speeds, and the speed of largest up/down difference in each window
     speeds = [5651.0, 5781.0, 6585.0]
     for w in windows:
@@ -218,6 +213,22 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
         log(f"continuation of the period-1 orbit {rpm[0]:.0f}..{rpm[-1]:.0f} rpm, {_label(case)}, 600 N m")
         branch = _continuation(model, zoom)
     return ZoomFindings(case, zoom, df, crossings, windows, impacts, classes, doublings, chaos, searches, branch)
+
+
+def _confirm_chaos(model, ds: xr.Dataset, motions, torque: float, most: int) -> list[tuple[float, float]]:
+    """(speed, largest Lyapunov exponent per mesh period) at up to `most` of the speeds classified
+    chaotic, spread over them, each from the sweep's final state there."""
+    candidates = [k for k, m in enumerate(motions) if m.kind == "chaotic"]
+    out = []
+    for k in candidates[:: max(1, len(candidates) // max(most, 1))][:most]:
+        rpm = float(ds["rpm"].values[k])
+        ly = lyapunov(model, rpm, torque, transient_periods=100, periods=200, initial_state=ds["final_state"].values[k])
+        out.append((rpm, ly.per_mesh_period))
+    return out
+
+
+def _lyapunov_text(checks) -> str:
+    return "; ".join(f"{r:.0f} rpm: {ly:+.3f}" for r, ly in checks) or "no chaotic speed to test"
 
 
 def _continuation(model, zoom: xr.Dataset) -> Branch | str:
@@ -558,24 +569,29 @@ def _report(grids, light, heavy, cases, findings, h_light, h_heavy, h_cases, fig
     peak = float(rpm[window][np.argmax(light["delta_rms"].values[window] - light["delta_mean"].values[window])])
     near = (rpm > 2700) & (rpm < 3300)
     classes_near = [m for m, b in zip(c_light, near) if b]
-    has_both = any(m.kind == "period-n" for m in classes_near) and any(m.kind == "chaotic" for m in classes_near)
+    unmodified = load_model(case="unmodified")
+    near_checks = _confirm_chaos(unmodified, light.isel(rpm=np.nonzero(near)[0]), classes_near, 10.0, grids.lyapunov_checks)
+    has_both = any(m.kind == "period-n" for m in classes_near) and any(ly > 0 for _, ly in near_checks)
     five = h_light[near][:, :5].sum(axis=1) / np.nansum(h_light[near], axis=1)
-    first = modes(load_model(case="unmodified"))[0].frequency
+    first = modes(unmodified)[0].frequency
     ok = abs(peak - 3000) < 300 and has_both and np.nanmedian(five) > 0.8
     rows.append(("Resonance near 3000 rpm (10 N m) with periodic and chaotic motion; harmonics 1-5 dominant", "unmodified (Figs 6, 8)",
                  full + ", Campbell diagram", f"{peak:.0f}",
                  f"largest fluctuation at {peak:.0f} rpm (mode 1, {first:.0f} Hz, meets the mesh frequency at {first / per_speed:.0f} rpm); "
-                 f"2700-3300 rpm: {_describe_classes(classes_near)}; orders 1-5 carry {100 * np.nanmedian(five):.0f} % of the order 1-8 amplitude",
+                 f"2700-3300 rpm: {_describe_classes(classes_near)}; Lyapunov exponents per mesh period of chaotic speeds: "
+                 f"{_lyapunov_text(near_checks)}; orders 1-5 carry {100 * np.nanmedian(five):.0f} % of the order 1-8 amplitude",
                  REPRODUCED if ok and _near(peak, 3000) else (SHIFTED if ok else NOT)))
 
     above = rpm > 6000
     classes_above = [m for m, b in zip(c_light, above) if b]
     non_periodic = sum(m.kind != "period-n" for m in classes_above)
     sub = [_sub_mesh_share(light, per_speed, k) for k in np.nonzero(above)[0]]
+    above_checks = _confirm_chaos(unmodified, light.isel(rpm=np.nonzero(above)[0]), classes_above, 10.0, grids.lyapunov_checks)
     rows.append(("Light load: chaos above 6000 rpm with frequencies below the mesh frequency", "unmodified (Fig 6)", full, "above 6000",
                  f"{non_periodic} of {len(classes_above)} speeds non-periodic ({_describe_classes(classes_above)}); "
-                 f"median share of sub-mesh spectral energy {100 * np.median(sub):.1f} %",
-                 _verdict(non_periodic > 0.5 * len(classes_above))))
+                 f"median share of sub-mesh spectral energy {100 * np.median(sub):.1f} %; Lyapunov exponents per mesh period "
+                 f"of chaotic speeds: {_lyapunov_text(above_checks)}",
+                 _verdict(non_periodic > 0.5 * len(classes_above) and any(ly > 0 for _, ly in above_checks))))
 
     heavy_above = [m for m, b in zip(c_heavy, above) if b]
     periodic_heavy = sum(m.kind == "period-n" for m in heavy_above)
