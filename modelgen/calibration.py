@@ -166,8 +166,9 @@ def _combinations(space: dict) -> list[dict]:
 
 def calibrate(space: dict | None = None, backlash: tuple[float, ...] = BACKLASH, *, top: int = 4,
               workers: int | None = None, log: Callable[[str], None] = lambda _: None, **options) -> list[Candidate]:
-    """Screen every combination, sweep the `top` screened ones with every backlash and the reference;
-    best first (ties: the smallest change from the reference)."""
+    """Screen every combination, sweep the `top` screened ones with every backlash, and the
+    reference values on every case of the space (the baselines); best first (ties: the smallest
+    change from the reference)."""
     space = SCREEN_SPACE if space is None else space
     if top < 1:
         raise ParameterError(f"top = {top!r} is refused: at least one screened combination must be swept")
@@ -175,9 +176,11 @@ def calibrate(space: dict | None = None, backlash: tuple[float, ...] = BACKLASH,
     log(f"screening {len(combos)} combinations by their dynamic-factor maps")
     screened = sorted(((screen(c), c) for c in combos), key=lambda sc: -sc[0])
     chosen = [(s, dict(c, half_backlash=b)) for s, c in screened[:top] for b in backlash]
-    ref_screen = next((s for s, c in screened if all(c.get(k) == REFERENCE[k] for k in c)), math.nan)
-    if not any(c == REFERENCE for _, c in chosen):
-        chosen.append((ref_screen, dict(REFERENCE)))
+    for case in space["case"]:
+        baseline = dict(REFERENCE, case=case)
+        if not any(c == baseline for _, c in chosen):
+            ref_screen = next((s for s, c in screened if all(c.get(k) == baseline[k] for k in c)), math.nan)
+            chosen.append((ref_screen, baseline))
     log(f"scoring {len(chosen)} candidates by up and down sweeps")
     candidates = []
     for s, c in chosen:

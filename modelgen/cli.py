@@ -368,9 +368,10 @@ def _calibrate(args: argparse.Namespace) -> int:
 
     candidates = calibrate(top=args.top, transient=args.transient, workers=args.workers, log=print)
     best = candidates[0]
-    reference = next((c for c in candidates if c.values == REFERENCE), None)
-    print(f"{len(candidates)} candidates swept; best scores {best.score:.2f} of {len(PHENOMENA)} with {best.values}"
-          + ("" if reference is None else f"; the reference scores {reference.score:.2f}"))
+    baselines = [c for c in candidates if all(c.values.get(k) == v for k, v in REFERENCE.items() if k != "case")]
+    print(f"{len(candidates)} candidates swept; best scores {best.score:.2f} of {len(PHENOMENA)} with {best.values}")
+    for c in baselines:
+        print(f"  the reference values on case {c.values['case']} score {c.score:.2f}")
     for name, shown in zip(PHENOMENA, best.shown):
         print(f"  {shown:.1f}  {name}")
     path = write_outcome(candidates, Path(args.out) if args.out else CALIBRATION_FILE,

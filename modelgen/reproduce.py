@@ -369,7 +369,12 @@ def _calibration_section() -> list[str]:
     if "reference" not in data:  # a search of the earlier format
         return ["\n## Calibration\n", "The stored calibration is of an earlier format: run `modelgen calibrate`.\n"]
     best = candidates[0]
-    reference = next((c for c in candidates if c["values"] == data["reference"]), None)
+
+    def baseline(c) -> bool:  # the reference values, on any case
+        return all(c["values"].get(k) == v for k, v in data["reference"].items() if k != "case")
+
+    baselines = [c for c in candidates if baseline(c)]
+    reference = max(baselines, key=lambda c: c["score"], default=None)
     space = "; ".join(f"{k} in {v}" for k, v in data["space"].items())
     lines = [
         "\n## Calibration\n",
@@ -381,13 +386,14 @@ def _calibration_section() -> list[str]:
         "| candidate | screen | " + " | ".join(phenomena) + " | score |", "|---" * (len(phenomena) + 3) + "|",
     ]
     for c in candidates:
-        tag = "reference" if c["values"] == data["reference"] else ", ".join(
-            f"{k} {v}" for k, v in c["values"].items() if data["reference"].get(k) != v)
+        tag = f"reference values, case {c['values']['case']}" if baseline(c) else ", ".join(
+            f"{k} {v}" for k, v in c["values"].items() if data["reference"].get(k) != v or k == "case")
         lines.append(f"| {tag} | {c['screen']:.2f} | " + " | ".join(f"{v:.2f}" for v in c["shown"]) + f" | {c['score']:.2f} |")
     clearly = reference is not None and best["score"] >= reference["score"] + 1.5 and sum(v == 1.0 for v in best["shown"]) >= 3
     lines.append(f"\nBest: {best['score']:.2f} of {len(phenomena)} with {best['values']}"
-                 + ("" if reference is None else f"; the reference scores {reference['score']:.2f}") + ". "
-                 + ("It is clearly better at the paper's speeds: the reference parameter set should take these values."
+                 + ("" if reference is None else f"; the reference values score at best {reference['score']:.2f} "
+                                                  f"(case {reference['values']['case']})") + ". "
+                 + ("It is clearly better at the paper's speeds (1.5 points more, three phenomena at the paper's speed)."
                     if clearly else "No set is clearly better at the paper's speeds (1.5 points and three phenomena at "
                     "the paper's speed), so the reference values are kept."))
     return lines

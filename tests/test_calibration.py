@@ -35,6 +35,7 @@ def test_search_orders_best_first_and_includes_the_reference():
     assert any(c.values == REFERENCE for c in found)
     if found[0].score == found[-1].score:  # ties go to the smallest change from the reference
         assert found[0].values == REFERENCE
-    assert {c.values["case"] for c in found} == {2, "unmodified"}  # top 1 screened (unmodified) and the reference
+    # the top screened combination (unmodified) and the reference values on each case of the space
+    assert sorted(str(c.values["case"]) for c in found) == ["2", "unmodified"]
     with pytest.raises(ParameterError):
         calibrate(space, top=0)
