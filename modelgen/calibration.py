@@ -54,7 +54,7 @@ SPEED_TOL = 0.02
 RANGE = (5000.0, 7500.0)
 PHENOMENA = (
     "light load periodic below 2500 rpm",
-    "jump window 5631-5701 rpm",
+    "jump window 5631-5701 rpm (both ends within the tolerance)",
     "single-sided impact from 5631 rpm",
     "period doubling at 5762, 6545, 6947, 7068 rpm",
     "chaos near 6033, 6143 rpm",
@@ -109,6 +109,11 @@ def screen(choice: dict, *, points: int = 51) -> float:
     return _closeness(separation[:1], 5631.0) + max(_closeness(backside, 6545.0), _closeness(backside, 6585.0))
 
 
+def at_paper_window(w) -> bool:
+    """A jump window where the paper has its own: both ends within SPEED_TOL of 5631 and 5701 rpm."""
+    return abs(w.start_rpm / 5631.0 - 1.0) <= SPEED_TOL and abs(w.end_rpm / 5701.0 - 1.0) <= SPEED_TOL
+
+
 def _graded(found, paper) -> float:
     if any(any(abs(s / p - 1.0) <= SPEED_TOL for p in paper) for s in found):
         return 1.0
@@ -128,7 +133,7 @@ def score(choice: dict, *, speeds: int = 51, transient: int = 1000, record: int 
                  record_periods=record, workers=workers, locate_impacts=True)
     rpm = zoom["rpm"].values
     windows = jump_windows(zoom)
-    if any(w.start_rpm <= 5701 * (1 + SPEED_TOL) and w.end_rpm >= 5631 * (1 - SPEED_TOL) for w in windows):
+    if any(at_paper_window(w) for w in windows):
         jump = 1.0
     else:
         jump = 0.5 if windows else 0.0

@@ -25,7 +25,7 @@ from modelgen.analysis.dynamic_factor import DynamicFactorMap, dynamic_factor_ma
 from modelgen.analysis.lyapunov import lyapunov  # noqa: E402
 from modelgen.analysis.resonance import Crossing, campbell_crossings, modes  # noqa: E402
 from modelgen.analysis.shooting import shoot  # noqa: E402
-from modelgen.calibration import CALIBRATION_FILE  # noqa: E402
+from modelgen.calibration import CALIBRATION_FILE, at_paper_window  # noqa: E402
 from modelgen.continuation import Branch, continue_orbit  # noqa: E402
 from modelgen.errors import ModelgenError  # noqa: E402
 from modelgen.fileio import write_atomic  # noqa: E402
@@ -471,7 +471,7 @@ def _zoom_rows(f: ZoomFindings) -> list[tuple]:
     text = "; ".join(f"{w.start_rpm:.0f}-{w.end_rpm:.0f} rpm (up jumps after {w.jump_up_rpm:.0f}, down drops below "
                      f"{w.jump_down_rpm:.0f}; impacts there: {', '.join(sorted({str(v) for v in up_impacts[(rpm >= w.start_rpm) & (rpm <= w.end_rpm)]}))})"
                      for w in f.windows) or "no hysteresis window"
-    at_paper = [w for w in f.windows if w.start_rpm <= 5701 * (1 + SPEED_TOL) and w.end_rpm >= 5631 * (1 - SPEED_TOL)]
+    at_paper = [w for w in f.windows if at_paper_window(w)]
     if at_paper:
         verdict, found = REPRODUCED, f"{at_paper[0].start_rpm:.0f}-{at_paper[0].end_rpm:.0f}"
     elif f.windows:
