@@ -113,6 +113,30 @@ def _deflection_rows(model: Model, U: np.ndarray, p: np.ndarray) -> tuple[np.nda
     return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
 
 
+def _periodic_unloading(model: Model, U: np.ndarray, p: np.ndarray, omega: np.ndarray, steps: int,
+                        X_contact: np.ndarray, sign: float) -> tuple[np.ndarray, np.ndarray]:
+    """For a batch of speeds (mesh angular frequencies omega) sharing the inputs U at the 2 steps
+    half-step phases: the spectral radius of the linear system's monodromy, and sign * the least
+    mesh deflection of its periodic solution over the period (at the step starts)."""
+    n = len(model.state_names)
+    table = np.zeros((len(U), n + 1, n + 1))  # the affine system as a linear one in (X, 1)
+    for r, u in enumerate(U):
+        A, b = contact_system(model, u, p, X_contact)
+        table[r, :n, :n], table[r, :n, n] = A, b
+    Y = _batch_rk4(table, omega, steps, np.broadcast_to(np.eye(n + 1), (len(omega), n + 1, n + 1)).copy())
+    Phi, g = Y[:, :n, :n], Y[:, :n, n]
+    radius = np.max(np.abs(np.linalg.eigvals(Phi)), axis=-1)
+    X0 = np.linalg.solve(np.eye(n)[None] - Phi, g[..., None])[..., 0]  # the periodic solution's start
+    c, d = _deflection_rows(model, U[::2], p)
+    lowest = np.full(len(omega), np.inf)
+
+    def unloading(j, Yv):
+        np.minimum(lowest, sign * (np.einsum("i,si->s", c[j], Yv[:, :n, 0]) + d[j]), out=lowest)
+
+    _batch_rk4(table, omega, steps, np.concatenate([X0, np.ones((len(omega), 1))], axis=1)[..., None], unloading)
+    return radius, lowest
+
+
 def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, ...] | None = None) -> DynamicFactorMap:
     """DF against speed for all time-varying inputs together and each alone (or `sources`: input
     names and/or "all"). RK4 steps per mesh period: the sweep's rule, rounded up to a power of two
@@ -142,7 +166,6 @@ def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, 
                             f"backlash (|delta| <= B = {B:.4g}): the teeth are not loaded, so there is no dynamic factor")
     sign = 1.0 if delta_static > 0 else -1.0
     elastic = sign * delta_static - B
-    n = len(model.state_names)
     factor = np.full((len(sources), len(speeds)), np.nan)
     radius = np.full((len(sources), len(speeds)), np.nan)
     rule = np.array([steps_per_period(model, float(s)) for s in speeds])
@@ -158,22 +181,6 @@ def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, 
             if source != ALL:
                 i = names.index(source)
                 U[:, i] = U_all[:, i]
-            table = np.zeros((len(theta), n + 1, n + 1))
-            for r, u in enumerate(U):
-                A, b = contact_system(model, u, p, X_contact)
-                table[r, :n, :n], table[r, :n, n] = A, b
-            Y = _batch_rk4(table, omega, int(steps), np.broadcast_to(np.eye(n + 1), (len(where), n + 1, n + 1)).copy())
-            Phi, g = Y[:, :n, :n], Y[:, :n, n]
-            radius[k, where] = np.max(np.abs(np.linalg.eigvals(Phi)), axis=-1)
-            X0 = np.linalg.solve(np.eye(n)[None] - Phi, g[..., None])[..., 0]
-            # the periodic solution at each step start, and delta there
-            c, d = _deflection_rows(model, U[::2], p)
-            start = np.concatenate([X0, np.ones((len(where), 1))], axis=1)[..., None]
-            lowest = np.full(len(where), np.inf)
-
-            def unloading(j, Yv, c=c, d=d, lowest=lowest):
-                np.minimum(lowest, sign * (np.einsum("i,si->s", c[j], Yv[:, :n, 0]) + d[j]), out=lowest)
-
-            _batch_rk4(table, omega, int(steps), start, unloading)
+            radius[k, where], lowest = _periodic_unloading(model, U, p, omega, int(steps), X_contact, sign)
             factor[k, where] = (sign * delta_static - lowest) / elastic
     return DynamicFactorMap(speeds, sources, factor, radius, delta_static, B)
