@@ -69,6 +69,8 @@ class Candidate:
     shown: tuple[float, ...]  # per PHENOMENA: 1 at the paper's speed, 0.5 in kind elsewhere, 0 absent
     screen: float  # the dynamic-factor screen's score (0..2)
     table3_deviation: float  # largest relative deviation of the natural frequencies from Table 3
+    speeds: int = 0  # of the diagnostic up/down sweeps that scored it
+    transient: int = 0
 
     @property
     def score(self) -> float:
@@ -151,10 +153,10 @@ def score(choice: dict, *, speeds: int = 51, transient: int = 1000, record: int 
     matched = sum(any(abs(s / p - 1.0) <= SPEED_TOL for s in doublings) for p in PAPER_DOUBLINGS)
     doubling = matched / len(PAPER_DOUBLINGS) if matched else (0.5 if doublings else 0.0)
     shown = (1.0 if periodic_low else 0.0, jump, impacts, doubling, _graded(chaos, PAPER_CHAOS))
-    return Candidate(dict(choice), shown, screened, _table3_deviation(model))
+    return Candidate(dict(choice), shown, screened, _table3_deviation(model), speeds, transient)
 
 
-def _combinations(space: dict) -> list[dict]:
+def combinations(space: dict) -> list[dict]:
     """Every combination; for a constant-stiffness case the stiffness levers are fixed (they do nothing)."""
     names = list(space)
     seen, out = set(), []
@@ -169,15 +171,25 @@ def _combinations(space: dict) -> list[dict]:
     return out
 
 
-def calibrate(space: dict | None = None, backlash: tuple[float, ...] = BACKLASH, *, top: int = 4,
-              workers: int | None = None, log: Callable[[str], None] = lambda _: None, **options) -> list[Candidate]:
-    """Screen every combination, sweep the `top` screened ones with every backlash, and the
-    reference values on every case of the space (the baselines); best first (ties: the smallest
-    change from the reference)."""
+def is_baseline(values: dict) -> bool:
+    """The reference values, on any case."""
+    return all(values.get(k) == v for k, v in REFERENCE.items() if k != "case")
+
+
+def calibrate(space: dict | None = None, backlash: tuple[float, ...] = BACKLASH, *, top: int = 4, confirm: int = 3,
+              confirm_speeds: int = 251, confirm_transient: int = 2000, workers: int | None = None,
+              log: Callable[[str], None] = lambda _: None, **options) -> list[Candidate]:
+    """Screen every combination; sweep the `top` screened ones with every backlash, and the
+    reference values on every case of the space (the baselines); then score again the best
+    `confirm` candidates and every baseline on the paper's grid (`confirm_speeds` speeds, 10 rpm by
+    default, `confirm_transient` periods), since a coarse grid can merge or miss windows. Confirmed
+    candidates first, best first (ties: the smallest change from the reference)."""
     space = SCREEN_SPACE if space is None else space
     if top < 1:
         raise ParameterError(f"top = {top!r} is refused: at least one screened combination must be swept")
-    combos = _combinations(space)
+    if confirm < 0:
+        raise ParameterError(f"confirm = {confirm!r} is refused: it must be >= 0")
+    combos = combinations(space)
     log(f"screening {len(combos)} combinations by their dynamic-factor maps")
     screened = sorted(((screen(c), c) for c in combos), key=lambda sc: -sc[0])
     chosen = [(s, dict(c, half_backlash=b)) for s, c in screened[:top] for b in backlash]
@@ -195,7 +207,20 @@ def calibrate(space: dict | None = None, backlash: tuple[float, ...] = BACKLASH,
     def distance(c: Candidate) -> float:
         return sum(1 for k, v in REFERENCE.items() if c.values.get(k) != v)
 
-    return sorted(candidates, key=lambda c: (-c.score, distance(c)))
+    def order(found: list[Candidate]) -> list[Candidate]:
+        return sorted(found, key=lambda c: (-c.score, distance(c)))
+
+    candidates = order(candidates)
+    again = [c for c in candidates if not is_baseline(c.values)][:confirm]
+    again += [c for c in candidates if is_baseline(c.values)] if confirm else []
+    if again:
+        log(f"confirming {len(again)} candidates on {confirm_speeds} speeds, {confirm_transient} transient periods")
+    confirmed = []
+    for c in again:
+        confirmed.append(score(c.values, workers=workers, screened=c.screen, speeds=confirm_speeds,
+                               transient=confirm_transient, **{k: v for k, v in options.items() if k == "record"}))
+        log(f"  {confirmed[-1].score:.2f} (coarse {c.score:.2f}): {c.values}")
+    return order(confirmed) + [c for c in candidates if c not in again]
 
 
 def write_outcome(candidates: list[Candidate], path, space: dict | None = None, screened: int | None = None) -> object:

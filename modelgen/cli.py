@@ -363,19 +363,20 @@ def _reproduce(args: argparse.Namespace) -> int:
 
 
 def _calibrate(args: argparse.Namespace) -> int:
-    from modelgen.calibration import CALIBRATION_FILE, PHENOMENA, REFERENCE, calibrate, write_outcome
-    from modelgen.calibration import SCREEN_SPACE, _combinations
+    from modelgen.calibration import CALIBRATION_FILE, PHENOMENA, SCREEN_SPACE, calibrate, combinations, is_baseline
+    from modelgen.calibration import write_outcome
 
-    candidates = calibrate(top=args.top, transient=args.transient, workers=args.workers, log=print)
+    candidates = calibrate(top=args.top, confirm=args.confirm, transient=args.transient, workers=args.workers, log=print)
     best = candidates[0]
-    baselines = [c for c in candidates if all(c.values.get(k) == v for k, v in REFERENCE.items() if k != "case")]
-    print(f"{len(candidates)} candidates swept; best scores {best.score:.2f} of {len(PHENOMENA)} with {best.values}")
-    for c in baselines:
-        print(f"  the reference values on case {c.values['case']} score {c.score:.2f}")
+    print(f"{len(candidates)} candidates swept; best scores {best.score:.2f} of {len(PHENOMENA)} on {best.speeds} speeds "
+          f"with {best.values}")
+    for c in candidates:
+        if is_baseline(c.values):
+            print(f"  the reference values on case {c.values['case']} score {c.score:.2f} on {c.speeds} speeds")
     for name, shown in zip(PHENOMENA, best.shown):
         print(f"  {shown:.1f}  {name}")
     path = write_outcome(candidates, Path(args.out) if args.out else CALIBRATION_FILE,
-                         screened=len(_combinations(SCREEN_SPACE)))
+                         screened=len(combinations(SCREEN_SPACE)))
     print(f"search -> {path}")
     return 0
 
@@ -479,6 +480,8 @@ def parser() -> argparse.ArgumentParser:
     cal.add_argument("--out", help="where the search is written (default: the package's calibration.json)")
     cal.add_argument("--transient", type=int, default=1000, help="transient mesh periods of each diagnostic run (default 1000)")
     cal.add_argument("--top", type=int, default=4, help="screened combinations swept, each with every backlash (default 4)")
+    cal.add_argument("--confirm", type=int, default=3, help="best candidates swept again on the 10 rpm grid, with the "
+                     "reference values (default 3; 0: none)")
     cal.add_argument("--workers", type=int, help="local processes (default: all cores)")
     cal.set_defaults(run=_calibrate)
     return top

@@ -373,24 +373,27 @@ def _calibration_section() -> list[str]:
     def baseline(c) -> bool:  # the reference values, on any case
         return all(c["values"].get(k) == v for k, v in data["reference"].items() if k != "case")
 
-    baselines = [c for c in candidates if baseline(c)]
+    finest = max(c.get("speeds", 0) for c in candidates)
+    baselines = [c for c in candidates if baseline(c) and c.get("speeds", 0) == finest]
     reference = max(baselines, key=lambda c: c["score"], default=None)
     space = "; ".join(f"{k} in {v}" for k, v in data["space"].items())
     lines = [
         "\n## Calibration\n",
         f"`modelgen calibrate` screened {data['screened']} combinations ({space}) by their dynamic-factor maps over "
-        f"5000-7500 rpm, then swept the best with half backlash in {data['backlash']} m, and the reference, up and down "
-        f"with located impacts; each phenomenon scores 1 at the paper's speed (within {100 * data['speed_tolerance']:.0f} %), "
+        f"5000-7500 rpm, then swept the best with half backlash in {data['backlash']} m, and the reference values on each "
+        f"case, up and down with located impacts, and swept the best and the reference values again on a finer grid "
+        f"(column speeds); each phenomenon scores 1 at the paper's speed (within {100 * data['speed_tolerance']:.0f} %), "
         "0.5 in kind at another speed, 0 absent. Every candidate keeps Table 3 (the levers do not move the undamped "
         f"frequencies; largest deviation {100 * max(c['table3_deviation'] for c in candidates):.3f} %).\n",
-        "| candidate | screen | " + " | ".join(phenomena) + " | score |", "|---" * (len(phenomena) + 3) + "|",
+        "| candidate | screen | speeds | " + " | ".join(phenomena) + " | score |", "|---" * (len(phenomena) + 4) + "|",
     ]
     for c in candidates:
         tag = f"reference values, case {c['values']['case']}" if baseline(c) else ", ".join(
             f"{k} {v}" for k, v in c["values"].items() if data["reference"].get(k) != v or k == "case")
-        lines.append(f"| {tag} | {c['screen']:.2f} | " + " | ".join(f"{v:.2f}" for v in c["shown"]) + f" | {c['score']:.2f} |")
+        lines.append(f"| {tag} | {c['screen']:.2f} | {c.get('speeds', '?')} | " + " | ".join(f"{v:.2f}" for v in c["shown"])
+                     + f" | {c['score']:.2f} |")
     clearly = reference is not None and best["score"] >= reference["score"] + 1.5 and sum(v == 1.0 for v in best["shown"]) >= 3
-    lines.append(f"\nBest: {best['score']:.2f} of {len(phenomena)} with {best['values']}"
+    lines.append(f"\nBest on the finest grid ({finest} speeds): {best['score']:.2f} of {len(phenomena)} with {best['values']}"
                  + ("" if reference is None else f"; the reference values score at best {reference['score']:.2f} "
                                                   f"(case {reference['values']['case']})") + ". "
                  + ("It is clearly better at the paper's speeds (1.5 points more, three phenomena at the paper's speed)."

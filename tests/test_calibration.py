@@ -2,7 +2,7 @@
 
 import pytest
 
-from modelgen.calibration import PHENOMENA, REFERENCE, SCREEN_SPACE, _combinations, calibrate, score, screen
+from modelgen.calibration import PHENOMENA, REFERENCE, SCREEN_SPACE, combinations, calibrate, score, screen
 from modelgen.errors import ParameterError
 
 
@@ -21,7 +21,7 @@ def test_screen_sees_separation_only_where_the_stiffness_varies():
 
 
 def test_constant_stiffness_cases_do_not_repeat_the_stiffness_levers():
-    combos = _combinations(SCREEN_SPACE)
+    combos = combinations(SCREEN_SPACE)
     case2 = [c for c in combos if c["case"] == 2]
     assert len(case2) == 2 * 2 * 2 * 3  # alpha, beta, mesh damping, load ratio only
     assert len({tuple(sorted(c.items(), key=lambda kv: kv[0])) for c in combos}) == len(combos)
@@ -30,12 +30,15 @@ def test_constant_stiffness_cases_do_not_repeat_the_stiffness_levers():
 def test_search_orders_best_first_and_includes_the_reference():
     space = {"case": (2, "unmodified"), "contact_ratio": (1.506,), "mesh_stiffness_harmonics": (5,), "alpha_scale": (1.0,),
              "beta_scale": (1.0,), "mesh_damping_ratio": (0.02,), "load_ratio": (0.2,)}
-    found = calibrate(space, (50e-6,), top=1, speeds=3, transient=50, record=8, workers=1)
+    found = calibrate(space, (50e-6,), top=1, confirm=1, confirm_speeds=4, confirm_transient=60, speeds=3,
+                      transient=50, record=8, workers=1)
     assert [c.score for c in found] == sorted((c.score for c in found), reverse=True)
     assert any(c.values == REFERENCE for c in found)
     if found[0].score == found[-1].score:  # ties go to the smallest change from the reference
         assert found[0].values == REFERENCE
     # the top screened combination (unmodified) and the reference values on each case of the space
     assert sorted(str(c.values["case"]) for c in found) == ["2", "unmodified"]
+    # the best and the baselines scored again on the finer grid come first
+    assert [c.speeds for c in found] == [4, 4] and [c.transient for c in found] == [60, 60]
     with pytest.raises(ParameterError):
         calibrate(space, top=0)
