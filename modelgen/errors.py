@@ -19,3 +19,7 @@ class BuildError(ModelgenError):
 
 class GeneratedFilesError(ModelgenError):
     """The committed generated/ output is missing or stale."""
+
+
+class ResourceLimitError(ModelgenError):
+    """A request would take more memory or steps than the limits allow (names the limit and the need)."""
