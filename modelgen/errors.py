@@ -23,3 +23,23 @@ class GeneratedFilesError(ModelgenError):
 
 class ResourceLimitError(ModelgenError):
     """A request would take more memory or steps than the limits allow (names the limit and the need)."""
+
+
+class PathError(ModelgenError):
+    """A path given is not of the kind expected (a folder for a file, a file for a folder) or cannot be written."""
+
+
+class ClusterError(ModelgenError):
+    """A Dask scheduler address is malformed or does not answer."""
+
+
+class StoreError(ModelgenError):
+    """A sweep store holds a file that belongs to another sweep or cannot be used (names the file and the remedy)."""
+
+
+class StoreWarning(UserWarning):
+    """A damaged file of a sweep store was set aside and its speed is computed again."""
+
+
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C stopped the work; the message says what was saved and how to resume."""
