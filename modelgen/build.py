@@ -3,6 +3,11 @@
 The cache key is a hash of the source, the compiler's identity and the flags: the only things that
 change the binary. A library is compiled to a private temporary name and renamed into place, so
 two processes building at once both end with the same complete file.
+
+Beside each library its size and sha256 are kept (NAME-KEY.so.sha256, written at build time). A
+library is loaded only if its bytes match them, and from a private copy of exactly those bytes, so a
+cached file cut short, emptied or changed (by a full disk, a killed copy, a user) is never mapped:
+it is rebuilt, saying so, and a file damaged while a process runs cannot bring that process down.
 """
 
 from __future__ import annotations
@@ -14,10 +19,12 @@ import shlex
 import shutil
 import subprocess
 import tempfile
+import warnings
 from functools import lru_cache
 from pathlib import Path
 
-from modelgen.errors import BuildError
+from modelgen.errors import BuildError, PathError
+from modelgen.fileio import check_output_folder, write_atomic
 
 # -fno-tree-slp-vectorize: gcc's straight-line vectoriser pairs the right-hand side's scalar
 # updates into shuffled vector code that lengthens the integrator's dependency chain (1.2x slower
@@ -60,11 +67,51 @@ def library_path(source: str, name: str) -> Path:
     return cache_dir() / f"{name}-{key}.so"
 
 
+def _checksum_path(library: Path) -> Path:
+    return library.with_name(library.name + ".sha256")
+
+
+def _checksum(data: bytes) -> str:
+    return f"{hashlib.sha256(data).hexdigest()} {len(data)}\n"
+
+
+def _damage(library: Path) -> tuple[bytes | None, str | None]:
+    """The library's bytes if they match the size and sha256 kept beside it, else why not."""
+    try:
+        expected = _checksum_path(library).read_text()
+    except OSError:
+        return None, "no checksum beside it"
+    try:
+        data = library.read_bytes()
+    except OSError as exc:
+        return None, f"unreadable ({exc.strerror or exc})"
+    if _checksum(data) == expected:
+        return data, None
+    size = expected.split()[-1] if len(expected.split()) == 2 else "?"
+    if size != str(len(data)):
+        return None, f"{len(data)} bytes where {size} were built"
+    return None, "its sha256 differs from the one recorded at build time"
+
+
+def _check_cache_folder(folder: Path) -> None:
+    what = "MODELGEN_CACHE_DIR" if os.environ.get("MODELGEN_CACHE_DIR") else "the compile cache"
+    try:
+        check_output_folder(folder, what)
+    except PathError as exc:
+        raise PathError(f"{exc} (the compiled models are kept there: set MODELGEN_CACHE_DIR to a writable folder)") from None
+
+
 def build(source: str, name: str) -> Path:
-    """Return the cached library for `source`, compiling it first if needed."""
+    """Return the cached library for `source`, compiling it first if it is missing or damaged."""
     target = library_path(source, name)
-    if target.is_file():
-        return target
+    if target.exists():
+        data, damage = _damage(target)
+        if data is not None:
+            return target
+        if _checksum_path(target).exists():  # a library built before checksums were kept is rebuilt quietly
+            warnings.warn(f"modelgen: the cached library {target} is damaged ({damage}): it is compiled again",
+                          RuntimeWarning, stacklevel=2)
+    _check_cache_folder(target.parent)
     target.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=target.parent, prefix=f".{name}-build-") as tmp:
         c_file = Path(tmp) / f"{name}.c"
@@ -74,13 +121,27 @@ def build(source: str, name: str) -> Path:
         result = subprocess.run(command, capture_output=True, text=True)
         if result.returncode != 0:
             raise BuildError(f"compiling {name} failed ({shlex.join(command)}):\n{result.stderr.strip()}")
+        # the checksum first: a reader that finds the new library finds its checksum too
+        write_atomic(_checksum_path(target), _checksum(so_tmp.read_bytes()))
         os.replace(so_tmp, target)
     return target
 
 
 def load(path: Path) -> ctypes.CDLL:
-    """Load a built library."""
+    """Load a built library from a private copy of its verified bytes (see the module docstring)."""
+    path = Path(path)
+    data, damage = _damage(path)
+    if data is None:
+        raise BuildError(f"loading {path} refused: {damage} (build it with modelgen.build.build)")
     try:
-        return ctypes.CDLL(str(path))
+        fd, copy = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}-load-", suffix=".so")
+    except OSError:  # a cache one may read but not write: the system's temporary folder
+        fd, copy = tempfile.mkstemp(prefix=f".{path.stem}-load-", suffix=".so")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        return ctypes.CDLL(copy)  # the mapping outlives the name removed below
     except OSError as exc:
         raise BuildError(f"loading {path} failed: {exc}") from None
+    finally:
+        Path(copy).unlink(missing_ok=True)

@@ -24,7 +24,9 @@ def test_cached_library_is_reused_without_recompiling(tmp_path, monkeypatch):
     second = build.build(SOURCE, "facegear")
     assert first == second and second.stat().st_mtime_ns == stamp
     assert build.build(SOURCE + "\n/* changed */\n", "facegear") != first
-    assert sorted(p.suffix for p in tmp_path.iterdir()) == [".so", ".so"]  # no temporary files left
+    build.load(second)
+    # each library with its checksum; no temporary files or load copies left
+    assert sorted(p.suffix for p in tmp_path.iterdir()) == [".sha256", ".sha256", ".so", ".so"]
 
 
 def _build_in_child(cache: str, queue) -> None:
@@ -45,7 +47,8 @@ def test_two_processes_building_at_once_both_get_a_working_library(tmp_path):
         assert p.exitcode == 0
     results = [queue.get(timeout=5) for _ in procs]
     assert len({path for path, _ in results}) == 1 and all(ok for _, ok in results)
-    assert [p.name for p in tmp_path.iterdir()] == [os.path.basename(results[0][0])]
+    name = os.path.basename(results[0][0])
+    assert sorted(p.name for p in tmp_path.iterdir()) == [name, name + ".sha256"]
 
 
 def test_compile_error_is_reported_with_the_compiler_message(tmp_path, monkeypatch):
