@@ -10,9 +10,11 @@ Stages, each a function below, in the paper's order:
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.matrices.exceptions import NonInvertibleMatrixError
 
 from modelgen.errors import DerivationError
 from modelgen.spec import ModelSpec, Quantity
@@ -216,7 +218,7 @@ def reduce_to_mesh_coordinate(spec: ModelSpec, full: FullSystem) -> ReducedSyste
         return finish(q, qd, M, K, 0, G.T, F, list(G), False,
                       f"The full coordinates are kept: {why}.", [])
 
-    Minv = M.inv()
+    Minv = _inverse(spec, M, "the mass matrix (eq 9)")
     g = sp.simplify((G * Minv * G.T)[0, 0])
     psi = sp.expand((G * Minv * K * Matrix(q))[0, 0])  # eq 24
     if psi.has(*(q[i] for i in eliminated)):
@@ -251,7 +253,7 @@ def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> Sta
         sp.Symbol("delta", real=True): red.mesh_coordinate,
         sp.Symbol("delta_dot", real=True): red.mesh_velocity,
     })
-    Minv = red.mass.inv()
+    Minv = _inverse(spec, red.mass, "the reduced mass matrix (eq 20)")
     acc = Minv * (red.force - red.mesh_column * mesh - red.damping * xd - red.stiffness * x)
     rhs = Matrix([*xd, *acc])
     X = (*red.coordinates, *red.velocities)
@@ -275,11 +277,38 @@ def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> Sta
                          B_tau=Matrix(B), modes=tuple(modes))
 
 
+def _inverse(spec: ModelSpec, matrix: Matrix, what: str) -> Matrix:
+    """matrix^-1, or the package's error (a model file's loader proves or checks it positive definite first)."""
+    try:
+        return matrix.inv()
+    except NonInvertibleMatrixError:
+        raise DerivationError(f"model '{spec.name}': {what} is singular (its determinant is 0): every coordinate "
+                              "needs kinetic energy of its own") from None
+
+
+def _check_constants(spec: ModelSpec, state: StateEquation, red: ReducedSystem) -> None:
+    """Every number of the derived equations is a double the C compiler accepts: combining the
+    energies can make one the file's own constants were not (1e-300 mass, 1e300 force)."""
+    big, small = sys.float_info.max, sys.float_info.min
+    matrices = {"rhs": state.rhs, "jacobian": state.jacobian, "mass matrix": red.mass,
+                "stiffness matrix": red.linear_stiffness, "damping matrix": red.linear_damping,
+                "mesh force": Matrix([state.mesh_force]), "mesh deflection": Matrix([red.mesh_coordinate])}
+    for i, (rhs, jac) in enumerate(state.modes):
+        matrices[f"rhs ({i})"], matrices[f"jacobian ({i})"] = rhs, jac
+    for what, matrix in matrices.items():
+        for number in matrix.atoms(sp.Number):
+            parts = (number.p, number.q) if number.is_Rational else (number,)
+            if any(abs(x) > big or (x != 0 and abs(x) < small) for x in (*parts, number)):
+                raise DerivationError(f"model '{spec.name}': the derived {what} holds the constant {sp.N(number, 3)}, "
+                                      "outside the range of a double: rescale the model's units")
+
+
 def derive(spec: ModelSpec) -> DerivedModel:
     """ModelSpec -> DerivedModel, through the four stages above."""
     full = lagrange(spec)  # energies -> eqs 8-16
     red = reduce_to_mesh_coordinate(spec, full)  # eqs 8-16 -> eqs 19-25
     state = state_equation(spec, full, red)  # eqs 19-25 -> eqs 26-28
+    _check_constants(spec, state, red)
     described = {c.name: (c.description, c.unit) for c in spec.coordinates}
     described[spec.mesh_coordinate_name] = (spec.mesh_coordinate_description, spec.mesh_coordinate_unit)
     rows = []

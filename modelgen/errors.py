@@ -43,3 +43,9 @@ class StoreWarning(UserWarning):
 
 class Interrupted(KeyboardInterrupt):
     """Ctrl-C stopped the work; the message says what was saved and how to resume."""
+
+
+class ModelFileError(ParameterError):
+    """A model file breaks a rule: it names the file, the section or key, and the rule.
+
+    A ParameterError too, since model-file errors were raised as such before this class existed."""

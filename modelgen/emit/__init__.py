@@ -12,10 +12,12 @@ from pathlib import Path
 from dataclasses import dataclass
 
 import sympy as sp
+from sympy.printing.codeprinter import PrintMethodNotImplementedError
 
 from modelgen.derive import DerivedModel
 from modelgen.emit.c_code import MatrixFunction, emit_c
 from modelgen.emit.casadi_functions import emit_casadi
+from modelgen.errors import DerivationError
 from modelgen.resources import templates_dir
 
 # Bump when the emitted files change for a reason neither the spec nor the generator's source shows.
@@ -120,8 +122,13 @@ def emit_model(model: DerivedModel, derivation_markdown: str) -> EmittedModel:
     digest = input_hash(model)
     functions = model_functions(model)
     info = manifest(model, digest, functions)
+    try:
+        c_source = emit_c(model, functions + mode_functions(model), digest)
+    except PrintMethodNotImplementedError as exc:  # a function the derivation made that C cannot print
+        raise DerivationError(f"model '{model.spec.name}': the derived equations cannot be printed as C: "
+                              f"{str(exc).splitlines()[0]}") from None
     files = [
-        (f"{model.spec.name}.c", emit_c(model, functions + mode_functions(model), digest).encode()),
+        (f"{model.spec.name}.c", c_source.encode()),
         ("model.json", (json.dumps(info, indent=2, sort_keys=True) + "\n").encode()),
         ("derivation.md", derivation_markdown.encode()),
     ]

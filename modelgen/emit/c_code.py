@@ -71,7 +71,18 @@ def hoist_parameter_constants(
 
 
 class ModelCPrinter(C99CodePrinter):
-    """C99 with small integer powers as products and one-line ternaries for Piecewise."""
+    """C99 with small integer powers as products and one-line ternaries for Piecewise; integers
+    beyond 64 bits and the constants pi, e, ... as double literals (C99 has no M_PI)."""
+
+    def _print_Integer(self, expr):
+        if abs(int(expr)) >= 2**63:  # a C integer constant this large does not compile
+            return repr(float(expr))
+        return super()._print_Integer(expr)
+
+    def _print_NumberSymbol(self, expr):
+        return repr(float(expr))
+
+    _print_Pi = _print_Exp1 = _print_EulerGamma = _print_Catalan = _print_GoldenRatio = _print_NumberSymbol
 
     def _print_Pow(self, expr):
         base, exp = expr.as_base_exp()

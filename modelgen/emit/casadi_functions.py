@@ -11,11 +11,13 @@ import sympy as sp
 
 from modelgen.derive import DerivedModel
 from modelgen.emit.c_code import MatrixFunction
+from modelgen.errors import DerivationError
 
 _FUNCTIONS = {
     sp.sin: casadi.sin, sp.cos: casadi.cos, sp.tan: casadi.tan, sp.exp: casadi.exp,
     sp.log: casadi.log, sp.Abs: casadi.fabs, sp.sign: casadi.sign, sp.tanh: casadi.tanh,
-    sp.atan: casadi.atan, sp.asin: casadi.asin, sp.acos: casadi.acos,
+    sp.atan: casadi.atan, sp.asin: casadi.asin, sp.acos: casadi.acos, sp.sinh: casadi.sinh,
+    sp.cosh: casadi.cosh,
 }
 _RELATIONS = {
     sp.StrictGreaterThan: lambda a, b: a > b, sp.StrictLessThan: lambda a, b: a < b,
@@ -30,7 +32,7 @@ def to_casadi(expr: sp.Basic, env: dict[sp.Symbol, casadi.SX], memo: dict | None
         return memo[expr]
     if expr.is_Symbol:
         result = env[expr]
-    elif expr.is_Number:
+    elif expr.is_Number or isinstance(expr, sp.NumberSymbol):
         result = casadi.SX(float(expr))
     elif expr is sp.true:
         result = casadi.SX(1.0)
@@ -76,7 +78,7 @@ def to_casadi(expr: sp.Basic, env: dict[sp.Symbol, casadi.SX], memo: dict | None
         elif expr.func in _FUNCTIONS:
             result = _FUNCTIONS[expr.func](*args)
         else:
-            raise ValueError(f"no CasADi translation for {expr.func.__name__}")
+            raise DerivationError(f"no CasADi translation for {expr.func.__name__} (in {expr})")
     memo[expr] = result
     return result
 

@@ -6,21 +6,31 @@ calls of the functions in FUNCTIONS are turned into sympy objects. Anything else
 subscripts, imports, lambdas, keywords, strings, unknown names or functions) is refused with the
 reason; so are texts that are too long, too deep, or raise to huge powers. sympy's `sympify`,
 which evaluates text as Python, never sees a file's strings.
+
+The work an expression can cause is bounded, since sympy computes exactly: every constant
+subexpression is evaluated in floating point as it is built and refused beyond the range of a double
+(so `((2**16)**16)**16` stops at 2**4096 before sympy computes it), nested powers may not combine
+into an exponent above MAX_EXPONENT, and the number of terms the expression can expand into (the
+derivation expands the energies) is at most MAX_TERMS. The result is real and finite (no I, oo, nan).
 """
 
 from __future__ import annotations
 
 import ast
+import math
+import sys
 from collections.abc import Callable, Mapping
 
 import sympy as sp
 
-from modelgen.errors import ParameterError
+from modelgen.errors import ModelFileError
 
 MAX_LENGTH = 4000  # characters
 MAX_DEPTH = 40  # nesting of the syntax tree
 MAX_NODES = 2000
-MAX_EXPONENT = 16  # |n| of a constant power
+MAX_EXPONENT = 16  # |n| of a constant power, as written and after nested powers combine
+MAX_TERMS = 1000  # terms the expression can expand into (an upper bound, counted without expanding)
+DOUBLE_MAX, DOUBLE_MIN = sys.float_info.max, sys.float_info.min  # the magnitudes a constant may have (0 too)
 
 FUNCTIONS: dict[str, Callable] = {
     "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "exp": sp.exp, "log": sp.log, "sqrt": sp.sqrt,
@@ -28,7 +38,15 @@ FUNCTIONS: dict[str, Callable] = {
 }
 
 
-class ExpressionError(ParameterError):
+# the functions' values at constant arguments, in floating point (see _constant)
+_FLOAT_FUNCTIONS: dict[str, Callable[[float], float]] = {
+    "sin": math.sin, "cos": math.cos, "tan": math.tan, "exp": math.exp, "log": math.log, "sqrt": math.sqrt,
+    "sinh": math.sinh, "cosh": math.cosh, "tanh": math.tanh, "atan": math.atan, "Abs": abs,
+}
+_NOT_REAL = (sp.I, sp.zoo, sp.oo, -sp.oo, sp.nan)
+
+
+class ExpressionError(ModelFileError):
     """A model-file expression is refused; the message names where and why."""
 
 
@@ -45,6 +63,8 @@ def parse_expression(text: str, names: Mapping[str, sp.Basic], *, where: str,
         tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError as exc:
         raise ExpressionError(f"{where}: not an expression ({exc.msg}, column {exc.offset})") from None
+    except (RecursionError, MemoryError):  # Python's own parser gives up on deep nesting (a long chain of -)
+        raise ExpressionError(f"{where}: the expression is nested deeper than {MAX_DEPTH}") from None
     nodes = sum(1 for _ in ast.walk(tree))
     if nodes > MAX_NODES:
         raise ExpressionError(f"{where}: the expression has {nodes} parts, more than {MAX_NODES}")
@@ -55,7 +75,46 @@ def parse_expression(text: str, names: Mapping[str, sp.Basic], *, where: str,
         at = f" at column {column + 1}" if column is not None else ""
         raise ExpressionError(f"{where}: {why}{at}")
 
-    def build(node: ast.AST, depth: int) -> sp.Expr:
+    def constant(node: ast.AST, value: Callable[[], float], exact: sp.Expr | None = None) -> float:
+        """A constant subexpression's value in floating point, refused beyond a double's range."""
+        try:
+            v = float(value())
+        except OverflowError:
+            refuse(node, f"a constant is beyond the range of a double (magnitude up to {DOUBLE_MAX:.3g})")
+        except ZeroDivisionError:
+            refuse(node, "a constant divides by zero")
+        except ValueError:
+            refuse(node, "a constant is not a real number (log or sqrt of a negative number, or of 0)")
+        if isinstance(v, complex) or not math.isfinite(v) or abs(v) > DOUBLE_MAX:
+            refuse(node, f"a constant is beyond the range of a double (magnitude up to {DOUBLE_MAX:.3g})")
+        if abs(v) < DOUBLE_MIN and (v != 0 or (exact is not None and exact != 0)):
+            refuse(node, f"a constant is nonzero but below the range of a double (magnitude down to {DOUBLE_MIN:.3g})")
+        return v
+
+    def magnitude(node: ast.AST, log10: float) -> None:
+        """Refuse a product, quotient or power of constants by its size, before computing it."""
+        if log10 > math.log10(DOUBLE_MAX):
+            refuse(node, f"a constant would be about 1e{log10:.0f}, beyond the range of a double (magnitude "
+                         f"up to {DOUBLE_MAX:.3g})")
+        if log10 < math.log10(DOUBLE_MIN):
+            refuse(node, f"a constant would be about 1e{log10:.0f}, below the range of a double (nonzero "
+                         f"magnitude down to {DOUBLE_MIN:.3g})")
+
+    def power(node: ast.AST, base: float, exponent: float) -> float:
+        if base != 0:
+            magnitude(node, exponent * math.log10(abs(base)))
+        result = base**exponent
+        if isinstance(result, complex):
+            raise ValueError
+        return result
+
+    def product(node: ast.AST, a: float, b: float, divide: bool) -> float:
+        if a != 0 and b != 0:
+            magnitude(node, math.log10(abs(a)) + (-1 if divide else 1) * math.log10(abs(b)))
+        return a / b if divide else a * b
+
+    def build(node: ast.AST, depth: int) -> tuple[sp.Expr, float | None]:
+        """(sympy expression, its value if it is a constant, else None)"""
         if depth > MAX_DEPTH:
             refuse(node, f"the expression is nested deeper than {MAX_DEPTH}")
         if isinstance(node, ast.Expression):
@@ -63,31 +122,35 @@ def parse_expression(text: str, names: Mapping[str, sp.Basic], *, where: str,
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 refuse(node, f"only numbers are allowed as constants, not {node.value!r}")
-            return sp.Integer(node.value) if isinstance(node.value, int) else sp.Float(node.value)
+            value = constant(node, lambda: node.value)
+            return (sp.Integer(node.value) if isinstance(node.value, int) else sp.Float(node.value)), value
         if isinstance(node, ast.Name):
             if node.id.startswith("_"):
                 refuse(node, f"the name '{node.id}' is refused (names may not start with an underscore)")
             if node.id not in names:
                 refuse(node, f"the name '{node.id}' is not declared (coordinates, parameters and inputs are)")
-            return names[node.id]
+            named = names[node.id]
+            return named, (float(named) if named.is_number else None)
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
-            value = build(node.operand, depth + 1)
-            return -value if isinstance(node.op, ast.USub) else value
+            value, v = build(node.operand, depth + 1)
+            if isinstance(node.op, ast.UAdd):
+                return value, v
+            return -value, (None if v is None else -v)
         if isinstance(node, ast.BinOp):
-            left, right = build(node.left, depth + 1), build(node.right, depth + 1)
-            if isinstance(node.op, ast.Add):
-                return left + right
-            if isinstance(node.op, ast.Sub):
-                return left - right
-            if isinstance(node.op, ast.Mult):
-                return left * right
-            if isinstance(node.op, ast.Div):
-                return left / right
-            if isinstance(node.op, ast.Pow):
-                if right.is_Number and abs(float(right)) > MAX_EXPONENT:
-                    refuse(node, f"the exponent {right} is larger than {MAX_EXPONENT}")
-                return left**right
-            refuse(node, f"the operator {type(node.op).__name__} is not allowed (only + - * / **)")
+            (left, a), (right, b) = build(node.left, depth + 1), build(node.right, depth + 1)
+            both = a is not None and b is not None
+            if isinstance(node.op, ast.Pow) and b is not None and abs(b) > MAX_EXPONENT:
+                refuse(node, f"the exponent {right} is larger than {MAX_EXPONENT}")
+            operations = {ast.Add: (lambda: a + b, lambda: left + right), ast.Sub: (lambda: a - b, lambda: left - right),
+                          ast.Mult: (lambda: product(node, a, b, False), lambda: left * right),
+                          ast.Div: (lambda: product(node, a, b, True), lambda: left / right),
+                          ast.Pow: (lambda: power(node, a, b), lambda: left**right)}
+            if type(node.op) not in operations:
+                refuse(node, f"the operator {type(node.op).__name__} is not allowed (only + - * / **)")
+            floating, exact = operations[type(node.op)]
+            v = constant(node, floating) if both else None  # refused before sympy computes it exactly
+            result = exact()
+            return result, (None if v is None else constant(node, lambda: v, result))
         if isinstance(node, ast.Call):
             if not isinstance(node.func, ast.Name):
                 refuse(node, "only plain function names may be called")
@@ -95,13 +158,66 @@ def parse_expression(text: str, names: Mapping[str, sp.Basic], *, where: str,
                 refuse(node, f"the function '{node.func.id}' is unknown (allowed: {', '.join(sorted(functions))})")
             if node.keywords:
                 refuse(node, "keyword arguments are not allowed")
-            arguments = [build(a, depth + 1) for a in node.args]
+            built = [build(a, depth + 1) for a in node.args]
+            arguments = [e for e, _ in built]
             try:
-                return functions[node.func.id](*arguments)
+                result = functions[node.func.id](*arguments)
             except (TypeError, ValueError) as exc:
                 refuse(node, f"{node.func.id}() cannot take these arguments ({exc})")
+            v = None
+            if node.func.id in _FLOAT_FUNCTIONS and len(built) == 1 and built[0][1] is not None:
+                v = constant(node, lambda: _FLOAT_FUNCTIONS[node.func.id](built[0][1]), result)
+            return result, v
         what = {ast.Attribute: "attribute access", ast.Subscript: "subscripts", ast.Lambda: "lambdas",
                 ast.Compare: "comparisons", ast.BoolOp: "boolean operators", ast.IfExp: "conditional expressions"}
         refuse(node, f"{what.get(type(node), type(node).__name__)} is not allowed in an expression")
 
-    return build(tree, 0)
+    expression, _ = build(tree, 0)
+    _check_result(expression, where)
+    return expression
+
+
+def _check_result(expression: sp.Expr, where: str) -> None:
+    """What sympy made of the text: real and finite, exponents and expanded size within the limits."""
+    if expression.has(*_NOT_REAL):
+        raise ExpressionError(f"{where}: the expression is not real and finite (sympy makes it {expression})")
+    for pw in expression.atoms(sp.Pow):
+        exponent = pw.exp
+        if exponent.is_Number and abs(exponent) > MAX_EXPONENT:
+            raise ExpressionError(f"{where}: nested powers make the exponent {exponent} of {pw.base}, larger than "
+                                  f"{MAX_EXPONENT}")
+    terms = expanded_terms(expression)
+    if terms > MAX_TERMS:
+        raise ExpressionError(f"{where}: the expression expands into up to {terms} terms, more than {MAX_TERMS}")
+
+
+def expanded_terms(expression: sp.Basic, cap: int = 10**9) -> int:
+    """An upper bound of the number of terms sp.expand can make of `expression` or of any part of it
+    (sums add, products multiply, a power n of t terms has at most C(t + n - 1, n)), capped at `cap`."""
+    memo: dict[sp.Basic, int] = {}
+    largest = 1
+
+    def terms(e: sp.Basic) -> int:
+        nonlocal largest
+        if e in memo:
+            return memo[e]
+        if isinstance(e, sp.Add):
+            n = sum(terms(a) for a in e.args)
+        elif isinstance(e, sp.Mul):
+            n = 1
+            for a in e.args:
+                n = min(n * terms(a), cap)
+        elif isinstance(e, sp.Pow) and e.exp.is_Integer and e.exp > 0:
+            base = terms(e.base)
+            n = math.comb(min(base, cap) + int(e.exp) - 1, int(e.exp)) if int(e.exp) <= MAX_EXPONENT else cap
+        else:  # atoms, functions (their arguments expand apart), other powers
+            for a in e.args:
+                terms(a)
+            n = 1
+        n = min(n, cap)
+        memo[e] = n
+        largest = max(largest, n)
+        return n
+
+    terms(expression)
+    return largest

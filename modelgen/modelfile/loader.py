@@ -16,14 +16,17 @@ gear's parameter file supplies the values and the inputs by case).
 from __future__ import annotations
 
 import math
+import re
 import tomllib
 from pathlib import Path
 from typing import Any
 
 import sympy as sp
 
-from modelgen.errors import ParameterError
+from modelgen.errors import ModelFileError
 from modelgen.modelfile.expressions import ExpressionError, parse_expression
+from modelgen.modelfile.names import MESH_COORDINATE, derived_names, refusal
+from modelgen.modelfile.wellposed import check_well_posed
 from modelgen.spec import Backlash, Coordinate, Drive, InputSeries, ModelSpec, Quantity
 
 SECTIONS = {
@@ -49,23 +52,23 @@ ENTRY_KEYS = {"coordinates": {"description", "unit", "sign"},
 def _table(data: dict, section: str, path: Path) -> dict:
     value = data.get(section)
     if not isinstance(value, dict):
-        raise ParameterError(f"model file {path}: section [{section}] is missing or not a table")
+        raise ModelFileError(f"model file {path}: section [{section}] is missing or not a table")
     return value
 
 
 def _entries(data: dict, section: str, path: Path, *, sign_default: str | None) -> list[tuple[str, dict]]:
     out = []
     for name, entry in _table(data, section, path).items():
-        if not name.isidentifier() or name.startswith("_"):
-            raise ParameterError(f"model file {path}: [{section}] name '{name}' is refused: names are identifiers "
-                                 "that do not start with an underscore")
+        why = refusal(name)
+        if why is not None:
+            raise ModelFileError(f"model file {path}: [{section}] name '{name}' is refused: {why}")
         allowed = ENTRY_KEYS[section]
         if not isinstance(entry, dict) or not set(entry) <= allowed or "description" not in entry or "unit" not in entry:
             optional = ", ".join(sorted(allowed - {"description", "unit"}))
-            raise ParameterError(f"model file {path}: [{section}.{name}] needs description and unit (and may have {optional})")
+            raise ModelFileError(f"model file {path}: [{section}.{name}] needs description and unit (and may have {optional})")
         sign = entry.get("sign", sign_default)
         if sign not in SIGNS:
-            raise ParameterError(f"model file {path}: [{section}.{name}] sign {sign!r} is unknown: choose {', '.join(SIGNS)}")
+            raise ModelFileError(f"model file {path}: [{section}.{name}] sign {sign!r} is unknown: choose {', '.join(SIGNS)}")
         out.append((name, dict(entry, sign=sign)))
     return out
 
@@ -76,19 +79,20 @@ def load_model_file(path: str | Path) -> ModelSpec:
     try:
         data = tomllib.loads(path.read_text())
     except FileNotFoundError:
-        raise ParameterError(f"model file {path} does not exist") from None
+        raise ModelFileError(f"model file {path} does not exist") from None
     except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"model file {path} is not valid TOML: {exc}") from None
+        raise ModelFileError(f"model file {path} is not valid TOML: {exc}") from None
     for section, content in data.items():
         if section not in SECTIONS:
-            raise ParameterError(f"model file {path}: section [{section}] is unknown; known: {', '.join(SECTIONS)}")
+            raise ModelFileError(f"model file {path}: section [{section}] is unknown; known: {', '.join(SECTIONS)}")
         allowed = SECTIONS[section]
         if allowed is not None and isinstance(content, dict) and not set(content) <= allowed:
             extra = sorted(set(content) - allowed)[0]
-            raise ParameterError(f"model file {path}: key '{extra}' in [{section}] is unknown; known: {', '.join(sorted(allowed))}")
+            raise ModelFileError(f"model file {path}: key '{extra}' in [{section}] is unknown; known: {', '.join(sorted(allowed))}")
     model = _table(data, "model", path)
-    if not str(model.get("name", "")).isidentifier():
-        raise ParameterError(f"model file {path}: [model] name must be an identifier (it prefixes the C functions)")
+    if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", str(model.get("name", ""))):
+        raise ModelFileError(f"model file {path}: [model] name must be an identifier (it prefixes the C functions: "
+                             "ASCII letters, digits and _, starting with a letter)")
     t = sp.Symbol("t", real=True)
     names: dict[str, Any] = {}
     coordinates = []
@@ -111,6 +115,8 @@ def load_model_file(path: str | Path) -> ModelSpec:
         inputs.append((function, Quantity(sp.Symbol(name, **SIGNS[entry["sign"]]), entry["description"],
                                           entry["unit"], series=series)))
         names[name] = function
+    _check_names(path, coordinates, parameters, [q for _, q in inputs],
+                 data.get("time", {}).get("nondimensional_frequency", "varpi"))
     coordinate_functions = {c.function for c in coordinates}
 
     def dot(q):
@@ -121,7 +127,7 @@ def load_model_file(path: str | Path) -> ModelSpec:
     def expr(section: str, key: str) -> sp.Expr:
         text = _table(data, section, path).get(key)
         if text is None:
-            raise ParameterError(f"model file {path}: [{section}] needs '{key}'")
+            raise ModelFileError(f"model file {path}: [{section}] needs '{key}'")
         return parse_expression(text, names, where=f"model file {path}, [{section}] {key}", calls={"dot": dot})
 
     def symbol(section: str, key: str) -> sp.Symbol:
@@ -133,13 +139,13 @@ def load_model_file(path: str | Path) -> ModelSpec:
     mesh = _table(data, "mesh", path)
     stiffness = expr("mesh", "stiffness")
     if stiffness not in {f for f, _ in inputs}:
-        raise ParameterError(f"model file {path}, [mesh] stiffness: must name one of the [inputs]")
+        raise ModelFileError(f"model file {path}, [mesh] stiffness: must name one of the [inputs]")
     nonlinearity = mesh.get("nonlinearity", "none")
     if nonlinearity not in ("backlash", "none"):
-        raise ParameterError(f"model file {path}, [mesh] nonlinearity {nonlinearity!r} is unknown: choose backlash or none")
+        raise ModelFileError(f"model file {path}, [mesh] nonlinearity {nonlinearity!r} is unknown: choose backlash or none")
     rayleigh = data.get("damping", {}).get("rayleigh", ["0", "0"])
     if not (isinstance(rayleigh, list) and len(rayleigh) == 2 and all(isinstance(r, str) for r in rayleigh)):
-        raise ParameterError(f"model file {path}, [damping] rayleigh: give two parameter names [alpha, beta]")
+        raise ModelFileError(f"model file {path}, [damping] rayleigh: give two parameter names [alpha, beta]")
     rayleigh_symbols = tuple(
         parse_expression(r, names, where=f"model file {path}, [damping] rayleigh") for r in rayleigh)
     for value in rayleigh_symbols:
@@ -147,8 +153,13 @@ def load_model_file(path: str | Path) -> ModelSpec:
             raise ExpressionError(f"model file {path}, [damping] rayleigh: must name two parameters")
     varpi_name = data.get("time", {}).get("nondimensional_frequency", "varpi")
     if not isinstance(varpi_name, str) or not varpi_name.isidentifier():
-        raise ParameterError(f"model file {path}, [time] nondimensional_frequency: must be a name")
-    return ModelSpec(
+        raise ModelFileError(f"model file {path}, [time] nondimensional_frequency: must be a name")
+    coordinate_name = mesh.get("coordinate_name", MESH_COORDINATE)
+    if coordinate_name != MESH_COORDINATE:
+        raise ModelFileError(f"model file {path}, [mesh] coordinate_name {coordinate_name!r}: the mesh coordinate's state "
+                             f"is always '{MESH_COORDINATE}' (the runtime and the plots read it by that name); describe it "
+                             "with coordinate_description and coordinate_unit")
+    spec = ModelSpec(
         name=str(model.get("name", "")), title=str(model.get("title", "")), source=str(model.get("source", "")),
         time=t, coordinates=tuple(coordinates),
         kinetic_energy=expr("energy", "kinetic"), support_potential=expr("energy", "potential"),
@@ -161,6 +172,29 @@ def load_model_file(path: str | Path) -> ModelSpec:
         mesh_coordinate_description=str(mesh.get("coordinate_description", "displacement along the line of action (eq 4)")),
         mesh_coordinate_unit=str(mesh.get("coordinate_unit", "m")), drive=drive,
     )
+    check_well_posed(spec, f"model file {path}")
+    return spec
+
+
+def _check_names(path: Path, coordinates: list[Coordinate], parameters: list[Quantity], inputs: list[Quantity],
+                 varpi: Any) -> None:
+    """Every declared name means one thing: declared once, and none the derivation makes itself."""
+    declared: dict[str, str] = {}
+    derived = derived_names([c.name for c in coordinates])
+    sections = [("coordinates", [c.name for c in coordinates]), ("parameters", [q.name for q in parameters]),
+                ("inputs", [q.name for q in inputs])]
+    for section, names in sections:
+        for name in names:
+            if name in declared:
+                raise ModelFileError(f"model file {path}: [{section}] name '{name}' is refused: [{declared[name]}] "
+                                     "declares it too")
+            if name in derived:
+                raise ModelFileError(f"model file {path}: [{section}] name '{name}' is refused: it is {derived[name]} "
+                                     "in the derivation")
+            if name == varpi:
+                raise ModelFileError(f"model file {path}: [{section}] name '{name}' is refused: it is the [time] "
+                                     "nondimensional_frequency")
+            declared[name] = section
 
 
 def _number(value: Any) -> bool:
@@ -174,7 +208,7 @@ def _bounds(entry: dict, where: str) -> tuple[float, float] | None:
     if not (isinstance(bounds, list) and len(bounds) == 2
             and all(isinstance(b, (int, float)) and not isinstance(b, bool) and not math.isnan(b) for b in bounds)
             and bounds[0] <= bounds[1]):
-        raise ParameterError(f"{where}: range must be [low, high], two numbers with low <= high (inf allowed)")
+        raise ModelFileError(f"{where}: range must be [low, high], two numbers with low <= high (inf allowed)")
     return float(bounds[0]), float(bounds[1])
 
 
@@ -183,12 +217,12 @@ def _default(entry: dict, bounds: tuple[float, float] | None, where: str) -> flo
         return None
     value = entry["default"]
     if not _number(value):
-        raise ParameterError(f"{where}: default {value!r} must be a finite number")
+        raise ModelFileError(f"{where}: default {value!r} must be a finite number")
     sign = entry["sign"]
     if (sign == "positive" and value <= 0) or (sign == "nonnegative" and value < 0):
-        raise ParameterError(f"{where}: default {value!r} contradicts its sign '{sign}'")
+        raise ModelFileError(f"{where}: default {value!r} contradicts its sign '{sign}'")
     if bounds is not None and not bounds[0] <= value <= bounds[1]:
-        raise ParameterError(f"{where}: default {value!r} is outside its range [{bounds[0]}, {bounds[1]}]")
+        raise ModelFileError(f"{where}: default {value!r} is outside its range [{bounds[0]}, {bounds[1]}]")
     return float(value)
 
 
@@ -196,11 +230,11 @@ def _series(entry: dict, where: str, parameters: set[str], drive: Drive) -> Inpu
     given = {"mean", "cos", "sin"} & set(entry)
     if not given:
         if drive.parameter_set is None:
-            raise ParameterError(f"{where}: needs its series (mean, and cos = [...], sin = [...]) since no "
+            raise ModelFileError(f"{where}: needs its series (mean, and cos = [...], sin = [...]) since no "
                                  "[drive] parameter_set supplies the inputs")
         return None
     if drive.parameter_set is not None:
-        raise ParameterError(f"{where}: the inputs come from [drive] parameter_set = '{drive.parameter_set}', "
+        raise ModelFileError(f"{where}: the inputs come from [drive] parameter_set = '{drive.parameter_set}', "
                              "so a series here would be ignored: remove mean/cos/sin")
 
     def term(value: Any, key: str) -> float | str:
@@ -209,15 +243,15 @@ def _series(entry: dict, where: str, parameters: set[str], drive: Drive) -> Inpu
         if isinstance(value, str) and value in parameters and value != drive.load:
             return value
         if isinstance(value, str) and value == drive.load:
-            raise ParameterError(f"{where}: {key} names the load '{value}', which a run sets: the inputs "
+            raise ModelFileError(f"{where}: {key} names the load '{value}', which a run sets: the inputs "
                                  "are tabulated once, so they may not depend on it (put it in the energies)")
-        raise ParameterError(f"{where}: {key} {value!r} must be a finite number or the name of a [parameters] entry")
+        raise ModelFileError(f"{where}: {key} {value!r} must be a finite number or the name of a [parameters] entry")
 
     for key in ("cos", "sin"):
         if not isinstance(entry.get(key, []), list):
-            raise ParameterError(f"{where}: {key} must be a list of coefficients")
+            raise ModelFileError(f"{where}: {key} must be a list of coefficients")
     if "mean" not in entry:
-        raise ParameterError(f"{where}: a series needs its mean")
+        raise ModelFileError(f"{where}: a series needs its mean")
     return InputSeries(term(entry["mean"], "mean"), tuple(term(v, f"cos[{i}]") for i, v in enumerate(entry.get("cos", []))),
                        tuple(term(v, f"sin[{i}]") for i, v in enumerate(entry.get("sin", []))))
 
@@ -226,35 +260,35 @@ def _drive(data: dict, path: Path, parameters: set[str]) -> Drive:
     table = data.get("drive", {})
     where = f"model file {path}, [drive]"
     if not isinstance(table, dict):
-        raise ParameterError(f"{where} must be a table")
+        raise ModelFileError(f"{where} must be a table")
     strings = {k: table[k] for k in ("speed", "speed_unit", "speed_description", "load", "load_unit", "parameter_set") if k in table}
     for key, value in strings.items():
         if not isinstance(value, str):
-            raise ParameterError(f"{where} {key} must be a string")
+            raise ModelFileError(f"{where} {key} must be a string")
     parameter_set = strings.get("parameter_set")
     if parameter_set is not None and parameter_set not in PARAMETER_SETS:
-        raise ParameterError(f"{where} parameter_set {parameter_set!r} is unknown: choose {', '.join(PARAMETER_SETS)}")
+        raise ModelFileError(f"{where} parameter_set {parameter_set!r} is unknown: choose {', '.join(PARAMETER_SETS)}")
     load = strings.get("load", "T_1")
     if load not in parameters:
-        raise ParameterError(f"{where} load '{load}' must name one of the [parameters] (a run's load sets it)")
+        raise ModelFileError(f"{where} load '{load}' must name one of the [parameters] (a run's load sets it)")
     frequency = table.get("frequency_per_speed")
     if frequency is None:
         if parameter_set is None:
-            raise ParameterError(f"{where} needs frequency_per_speed (Hz of mesh frequency per unit of speed)")
+            raise ModelFileError(f"{where} needs frequency_per_speed (Hz of mesh frequency per unit of speed)")
         value = None
     else:
         text = str(frequency) if _number(frequency) else frequency
         if not isinstance(text, str):
-            raise ParameterError(f"{where} frequency_per_speed must be a number or an expression of numbers")
+            raise ModelFileError(f"{where} frequency_per_speed must be a number or an expression of numbers")
         parsed = parse_expression(text, {"pi": sp.pi}, where=f"{where} frequency_per_speed")
         value = float(parsed) if parsed.is_number and parsed.is_real else math.nan
         if not (math.isfinite(value) and value > 0):
-            raise ParameterError(f"{where} frequency_per_speed = {frequency!r} must be a finite number > 0")
+            raise ModelFileError(f"{where} frequency_per_speed = {frequency!r} must be a finite number > 0")
     cases = table.get("cases")
     if cases is not None:
         known = PARAMETER_SETS.get(parameter_set or "", ())
         if not (isinstance(cases, list) and cases and all(c in known and not isinstance(c, bool) for c in cases)):
-            raise ParameterError(f"{where} cases {cases!r}: a non-empty list of the parameter set's cases "
+            raise ModelFileError(f"{where} cases {cases!r}: a non-empty list of the parameter set's cases "
                                  f"({', '.join(map(repr, known)) or 'none without a parameter_set'})")
         cases = tuple(cases)
     defaults = Drive()

@@ -1,0 +1,67 @@
+"""The names a model file may give its coordinates, parameters and inputs.
+
+Every declared name becomes a sympy symbol of the derivation and a local variable of the generated
+C, so a name is refused when it would mean something else there: a name the derivation makes
+itself (q_dot, q_ddot of a coordinate q, the mesh coordinate delta and delta_dot, the time t), a
+name the generated C uses (its arguments and outputs X, u, p, c, dX, ..., the subexpressions
+cse0, cse1, ...), a C keyword, or an identifier of <math.h> and <stddef.h> (a local `sin` would
+hide the function). Refusing at load keeps the generated C identical to the names in the file.
+"""
+
+from __future__ import annotations
+
+import re
+
+C_KEYWORDS = frozenset("""
+    auto break case char const continue default do double else entry enum extern float for goto if inline
+    int long register restrict return short signed sizeof static struct switch typedef union unsigned void
+    volatile while alignas alignof bool constexpr false nullptr static_assert thread_local true typeof
+    typeof_unqual asm fortran
+""".split())  # C89-C23 (and `entry`, which sympy's C printer renames), plus common extensions
+
+C_STANDARD = frozenset("""
+    acos asin atan atan2 cos sin tan acosh asinh atanh cosh sinh tanh exp exp2 expm1 frexp ilogb ldexp log
+    log10 log1p log2 logb modf scalbn scalbln cbrt fabs hypot pow sqrt erf erfc lgamma tgamma ceil floor
+    nearbyint rint lrint llrint round lround llround trunc fmod remainder remquo copysign nan nextafter
+    nexttoward fdim fmax fmin fma
+    INFINITY NAN HUGE_VAL HUGE_VALF HUGE_VALL FP_INFINITE FP_NAN FP_NORMAL FP_SUBNORMAL FP_ZERO FP_FAST_FMA
+    FP_ILOGB0 FP_ILOGBNAN MATH_ERRNO MATH_ERREXCEPT math_errhandling fpclassify isfinite isinf isnan isnormal
+    signbit isgreater isgreaterequal isless islessequal islessgreater isunordered float_t double_t
+    M_E M_LOG2E M_LOG10E M_LN2 M_LN10 M_PI M_PI_2 M_PI_4 M_1_PI M_2_PI M_2_SQRTPI M_SQRT2 M_SQRT1_2
+    NULL offsetof ptrdiff_t size_t wchar_t max_align_t
+""".split())  # <math.h> and <stddef.h>, which the generated C includes
+
+# The generated C's own identifiers inside the functions that unpack the names: the arguments
+# (states X, inputs u, parameters p, parameter constants c), the outputs, the zeroing loop's i.
+GENERATOR_NAMES = frozenset({"X", "u", "p", "c", "dX", "J", "M", "K", "C", "out", "i"})
+_CSE = re.compile(r"cse\d+")  # sympy's numbered common subexpressions (modelgen.emit.c_code)
+_IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+
+MESH_COORDINATE = "delta"  # the reduced state's mesh coordinate, and the derivation's symbol for it
+TIME = "t"
+
+
+def refusal(name: str) -> str | None:
+    """Why `name` may not be declared whatever the model (None if it may)."""
+    if not _IDENTIFIER.fullmatch(name):
+        return "names are ASCII identifiers starting with a letter (A-Z, a-z, then digits and _)"
+    if name in C_KEYWORDS:
+        return f"'{name}' is a C keyword"
+    if name in C_STANDARD:
+        return f"'{name}' is a C standard identifier of <math.h> or <stddef.h>, which the generated C includes"
+    if name in GENERATOR_NAMES or _CSE.fullmatch(name):
+        return f"the generated C uses '{name}' for its own variables ({', '.join(sorted(GENERATOR_NAMES))}, cse0, cse1, ...)"
+    if name == TIME:
+        return "'t' is the time of the derivation"
+    if name in (MESH_COORDINATE, MESH_COORDINATE + "_dot"):
+        return f"'{name}' is the mesh coordinate's state (the derivation names it {MESH_COORDINATE}, {MESH_COORDINATE}_dot)"
+    return None
+
+
+def derived_names(coordinates: list[str]) -> dict[str, str]:
+    """The names the derivation makes from the coordinates, each with what it is."""
+    out = {}
+    for q in coordinates:
+        out[q + "_dot"] = f"the velocity of the coordinate '{q}'"
+        out[q + "_ddot"] = f"the acceleration of the coordinate '{q}'"
+    return out

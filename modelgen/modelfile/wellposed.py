@@ -1,0 +1,135 @@
+"""Is a ModelSpec a model? The checks that make its equations of motion exist and mean what they say.
+
+Lagrange's equations are split into M q'' + K q + Gamma^T (k_m f(delta) + c_m delta') = F_ex
+(eqs 8-16), then solved for q'' with M^-1. So the kinetic energy must be a quadratic form of the
+velocities with a constant, positive-definite M (every coordinate then carries kinetic energy); the
+support potential a quadratic form of the coordinates; the mesh coordinate delta = Gamma q, linear
+and without an offset; the mesh damping and the forces free of the coordinates' motion. Each check
+names the key and the coordinate that breaks it. Positive definiteness is proved from the
+parameters' signs where sympy can (Sylvester's criterion), else checked at the declared defaults,
+else (no defaults: a parameter set supplies the values) left to the runtime.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from modelgen.errors import ModelFileError
+from modelgen.spec import ModelSpec
+
+_SHOWN = 120  # characters of an expression quoted in a message
+
+
+def _short(expr: sp.Basic) -> str:
+    text = str(expr)
+    return text if len(text) <= _SHOWN else text[:_SHOWN] + " ..."
+
+
+def check_well_posed(spec: ModelSpec, where: str) -> None:
+    """Raise ModelFileError (prefixed by `where`) naming the first key and coordinate that break a rule."""
+    t = spec.time
+    q = [c.function for c in spec.coordinates]
+    names = [c.name for c in spec.coordinates]
+    v = [sp.Symbol(f"_v{i}", real=True) for i in range(len(q))]  # the velocities, as plain symbols
+    to_v = {sp.Derivative(f, t): s for f, s in zip(q, v)}
+    T, V, delta, W = spec.kinetic_energy, spec.support_potential, spec.mesh_coordinate, spec.virtual_work
+    if not q:
+        raise ModelFileError(f"{where}: [coordinates] declares no coordinate")
+
+    for name, f in zip(names, q):
+        if not any(e.has(f) for e in (T, V, delta, W)):
+            raise ModelFileError(f"{where}: the coordinate '{name}' appears in no energy ([energy] kinetic, "
+                                 "potential, [mesh] coordinate, [forces] virtual_work)")
+        if not T.has(sp.Derivative(f, t)):
+            raise ModelFileError(f"{where}, [energy] kinetic: the coordinate '{name}' has no kinetic energy "
+                                 f"(dot({name}) appears in no term), so the mass matrix (eq 9) is singular")
+
+    # kinetic energy: 1/2 v^T M v with M constant (eq 2)
+    Tv = T.xreplace(to_v)
+    M = sp.Matrix(len(v), len(v), lambda i, j: sp.diff(Tv, v[i], v[j]))
+    for i, name in enumerate(names):
+        for j in range(len(v)):
+            moving = [n for n, f in zip(names, q) if M[i, j].has(f)] + [f"dot({n})" for n, s in zip(names, v) if M[i, j].has(s)]
+            varying = [qty.name for f, qty in spec.inputs if M[i, j].has(f)]
+            if moving or varying or M[i, j].has(t):
+                culprit = ", ".join(moving + [f"the input {n}" for n in varying]) or "t"
+                raise ModelFileError(f"{where}, [energy] kinetic: the mass matrix (eq 9) must be constant, but its "
+                                     f"entry ({name}, {names[j]}) depends on {culprit}")
+    rest = sp.expand(Tv - (sp.Matrix([v]) * M * sp.Matrix(v))[0] / 2)
+    if rest != 0:
+        raise ModelFileError(f"{where}, [energy] kinetic: must be 1/2 dot(q)^T M dot(q) (eq 2); the terms "
+                             f"{_short(rest.xreplace({s: sp.Symbol(f'dot({n})') for s, n in zip(v, names)}))} are not")
+    _check_positive_definite(spec, M, names, where)
+
+    # support potential: 1/2 q^T K q, K constant (eq 3)
+    if V.has(*to_v):
+        raise ModelFileError(f"{where}, [energy] potential: must not depend on the velocities")
+    grad = [sp.diff(V, f) for f in q]
+    K = sp.Matrix(len(q), len(q), lambda i, j: sp.diff(grad[i], q[j]))
+    for i, name in enumerate(names):
+        moving = [n for n, f in zip(names, q) if any(K[i, j].has(f) for j in range(len(q)))]
+        if moving:
+            raise ModelFileError(f"{where}, [energy] potential: must be quadratic in the coordinates (eq 3), but "
+                                 f"its stiffness of '{name}' depends on {', '.join(moving)}")
+    linear = [sp.expand(g - sum(K[i, j] * q[j] for j in range(len(q)))) for i, g in enumerate(grad)]
+    for name, term in zip(names, linear):
+        if term != 0:
+            raise ModelFileError(f"{where}, [energy] potential: has a term linear in '{name}' (force {_short(term)}); "
+                                 "constant forces belong in [forces] virtual_work")
+
+    # mesh coordinate: delta = Gamma q (eqs 4-6)
+    if delta.has(*to_v):
+        raise ModelFileError(f"{where}, [mesh] coordinate: must not depend on the velocities")
+    gamma = [sp.diff(delta, f) for f in q]
+    for name, g in zip(names, gamma):
+        if g.has(*q):
+            raise ModelFileError(f"{where}, [mesh] coordinate: must be linear in the coordinates (eq 5), but its "
+                                 f"coefficient of '{name}' is {_short(g)}")
+    if all(g == 0 for g in gamma):
+        raise ModelFileError(f"{where}, [mesh] coordinate: depends on no coordinate, so the mesh acts on nothing")
+    offset = sp.expand(delta - sum(g * f for g, f in zip(gamma, q)))
+    if offset != 0:
+        raise ModelFileError(f"{where}, [mesh] coordinate: has the term {_short(offset)} without a coordinate; "
+                             "delta is Gamma q (eq 5), so an offset would be lost: put a preload in [forces]")
+
+    for key, expr in (("[mesh] damping", spec.mesh_damping), ("[forces] virtual_work", W)):
+        if expr.has(*to_v):
+            raise ModelFileError(f"{where}, {key}: must not depend on the velocities")
+    moving = [n for n, f in zip(names, q) if spec.mesh_damping.has(f)]
+    varying = [qty.name for f, qty in spec.inputs if spec.mesh_damping.has(f)]
+    if moving or varying:
+        raise ModelFileError(f"{where}, [mesh] damping: must be an expression of parameters, but depends on "
+                             f"{', '.join(moving + [f'the input {n}' for n in varying])}")
+    forces = [sp.diff(W, f) for f in q]
+    for name, force in zip(names, forces):
+        moving = [n for n, f in zip(names, q) if force.has(f)]
+        if moving:
+            raise ModelFileError(f"{where}, [forces] virtual_work: must be linear in the coordinates (eq 12), but "
+                                 f"the force on '{name}' depends on {', '.join(moving)}")
+
+
+def _check_positive_definite(spec: ModelSpec, M: sp.Matrix, names: list[str], where: str) -> None:
+    """Sylvester's criterion on the leading minors: proved from the signs, or checked at the defaults."""
+    defaults = {q.symbol: q.default for q in spec.parameters if q.default is not None}
+    for i, name in enumerate(names):
+        if M[i, i] == 0:  # (cannot happen after the dot() check unless terms cancel)
+            raise ModelFileError(f"{where}, [energy] kinetic: the coordinate '{name}' has no kinetic energy "
+                                 "(its terms cancel), so the mass matrix (eq 9) is singular")
+        if M[i, i].is_nonpositive:
+            raise ModelFileError(f"{where}, [energy] kinetic: the mass of '{name}' (the coefficient of "
+                                 f"dot({name})**2/2) is {_short(M[i, i])}, which is never positive: the kinetic "
+                                 "energy must be positive for every motion")
+    for k in range(1, len(names) + 1):
+        minor = sp.factor(M[:k, :k].det(method="berkowitz")) if k > 1 else M[0, 0]
+        which = f"the leading {k}x{k} minor ({', '.join(names[:k])})" if k > 1 else f"the mass of '{names[0]}'"
+        if minor.is_positive:
+            continue
+        if minor.is_nonpositive:
+            raise ModelFileError(f"{where}, [energy] kinetic: the mass matrix (eq 9) is not positive definite: "
+                                 f"{which} is {_short(minor)}, never positive")
+        if minor.free_symbols <= set(defaults):
+            value = minor.xreplace({s: sp.Float(defaults[s]) for s in minor.free_symbols})
+            if not (value.is_real and value > 0):
+                shown = ", ".join(f"{s} = {defaults[s]:g}" for s in sorted(minor.free_symbols, key=str))
+                raise ModelFileError(f"{where}, [energy] kinetic: the mass matrix (eq 9) is not positive definite at "
+                                     f"the declared defaults ({shown}): {which} is {float(value):.6g}")
