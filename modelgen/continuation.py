@@ -11,6 +11,8 @@ a Neimark-Sacker bifurcation, a multiplier through +1 where the speed does not t
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -113,6 +115,20 @@ class _Problem:
         raise ModelgenError(f"corrector did not converge (residual {r:.1e})")
 
 
+def _positive(value) -> bool:
+    return isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool) \
+        and math.isfinite(value) and value > 0
+
+
+def _check_speed_tol(speed_tol, lo: float, hi: float) -> float:
+    """The tolerance bifurcations are located to: default 1e-4 of the range; refused unless > 0."""
+    if speed_tol is None:
+        return 1e-4 * (hi - lo)
+    if not _positive(speed_tol):
+        raise ParameterError(f"speed_tol = {speed_tol!r} is refused: it must be a finite number > 0 (a speed)")
+    return float(speed_tol)
+
+
 def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, float], *,
                    step: float = 0.01, max_step: float = 0.05, min_step: float = 1e-6, max_points: int = 2000,
                    tol: float = 1e-9, speed_tol: float | None = None, direction: int = 1,
@@ -127,7 +143,14 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
         raise ParameterError(f"the start orbit's speed {start.rpm:g} is outside rpm_range [{lo:g}, {hi:g}]")
     if direction not in (1, -1):
         raise ParameterError(f"direction {direction!r} is refused: +1 (speed up) or -1 (speed down)")
-    speed_tol = 1e-4 * (hi - lo) if speed_tol is None else float(speed_tol)
+    speed_tol = _check_speed_tol(speed_tol, lo, hi)
+    for name, value in (("step", step), ("max_step", max_step), ("min_step", min_step), ("tol", tol)):
+        if not _positive(value):
+            raise ParameterError(f"{name} = {value!r} is refused: it must be a finite number > 0")
+    if not min_step <= step <= max_step:
+        raise ParameterError(f"step = {step!r} is refused: it must lie in [min_step, max_step] = [{min_step!r}, {max_step!r}]")
+    if isinstance(max_points, bool) or not isinstance(max_points, int) or max_points < 2:
+        raise ParameterError(f"max_points = {max_points!r} is refused: it must be an integer >= 2")
     steps = steps or max(start.steps, steps_per_period(model, lo))
     orbit = start if steps == start.steps else shoot(model, start.rpm, start.torque, start.state,
                                                      period=start.period, steps=steps)
@@ -318,6 +341,7 @@ def trace(model: Model, torque: float, rpm_range: tuple[float, float], *, sweep_
         raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")
     if isinstance(sweep_points, bool) or not isinstance(sweep_points, int) or sweep_points < 2:
         raise ParameterError(f"sweep_points = {sweep_points!r} is refused: it must be an integer >= 2")
+    _check_speed_tol(speed_tol, lo, hi)
     speeds = np.linspace(lo, hi, sweep_points)
     ds = sweep(model, speeds, torque, direction="both", transient_periods=transient_periods,
                record_periods=record_periods, workers=workers, progress=progress)

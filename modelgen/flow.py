@@ -20,8 +20,9 @@ import casadi
 import numpy as np
 
 from modelgen.errors import ModelgenError, ParameterError
-from modelgen.runtime import CBackend, Model
-from modelgen.simulate import input_coefficients, phase_dae, steps_per_period
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_steps
+from modelgen.runtime import Model
+from modelgen.simulate import input_coefficients, phase_dae, resolve_method, steps_per_period
 
 
 @dataclass(frozen=True)
@@ -35,14 +36,13 @@ class Flow:
 
 
 def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps: int | None = None,
-         method: str | None = None) -> Flow:
+         method: str | None = None, limits: Limits = DEFAULT_LIMITS) -> Flow:
     """The state after `periods` mesh periods from X0, and the derivative of that map; `method`
-    "rk4" (the generated C; the default where it is built) or "cvodes"."""
-    method = method or ("rk4" if isinstance(model.backend, CBackend) else "cvodes")
-    if method not in ("rk4", "cvodes"):
+    "rk4" (the generated C; the default where it is built; without it, "cvodes", said once) or
+    "cvodes"."""
+    if method not in (None, "rk4", "cvodes"):
         raise ParameterError(f"method {method!r} is unknown: choose rk4 or cvodes")
-    if method == "rk4" and not isinstance(model.backend, CBackend):
-        raise ModelgenError("method 'rk4' runs in the compiled C, which is not available here: use method='cvodes'")
+    method, _ = resolve_method(model, method)
     n = len(model.state_names)
     X0 = np.ascontiguousarray(X0, dtype=float).reshape(-1)
     if X0.shape != (n,) or not np.all(np.isfinite(X0)):
@@ -52,6 +52,7 @@ def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps
     steps = steps_per_period(model, rpm) if steps is None else int(steps)
     if steps < 2:
         raise ParameterError(f"steps = {steps} is refused: a mesh period needs at least 2 steps")
+    check_steps(steps * int(periods), f"a flow over {periods} mesh periods of {steps} steps", limits)
     omega = 2.0 * np.pi * model.mesh_frequency(rpm)
     p = model.parameter_vector(torque)
     if method == "cvodes":

@@ -133,6 +133,7 @@ class CasadiBackend:
     """Calls the serialised CasADi Functions of the generated model."""
 
     name = "casadi"
+    fallback = False  # True where the C could not be built and this stands in for it
 
     def __init__(self, generated: GeneratedModel):
         self._functions = {
@@ -165,9 +166,12 @@ def _backend(generated: GeneratedModel, choice: str):
     except BuildError as exc:
         if not _warned_no_compiler:
             warnings.warn(f"modelgen: the generated C could not be built, so models run through CasADi "
-                          f"(slower). Reason: {str(exc).splitlines()[0]}", RuntimeWarning, stacklevel=3)
+                          f"(slower; method 'rk4' runs as 'cvodes'). Reason: {str(exc).splitlines()[0]}",
+                          RuntimeWarning, stacklevel=3)
             _warned_no_compiler = True
-        return CasadiBackend(generated)
+        backend = CasadiBackend(generated)
+        backend.fallback = True  # said once already: runs need not say it again
+        return backend
 
 
 def _check_number(value, what: str, rule: str = "a finite number", *, positive: bool = False) -> float:
@@ -316,6 +320,14 @@ class Model:
         """Undamped natural frequencies in Hz (per unit time), ascending, of the system linearised at
         the inputs' means (k_0, the mean arm); a rigid-body mode (a free drivetrain rotation) is 0."""
         M, K, _ = self.linear_matrices()
+        if not (np.all(np.isfinite(M)) and np.all(np.isfinite(K))):
+            raise ModelgenError(f"model '{self.name}': the mass or stiffness matrix is not finite at these parameter values "
+                                "(a value too large or too small for double precision?)")
+        condition = np.linalg.cond(M)
+        if not np.isfinite(condition) or condition > 1e12:
+            weakest = self.state_names[int(np.argmin(np.abs(np.diag(M))))]
+            raise ModelgenError(f"model '{self.name}': the mass matrix is singular to working precision (condition number "
+                                f"{condition:.3g}; smallest along '{weakest}'): check the masses and inertias")
         eigenvalues = np.linalg.eigvals(np.linalg.solve(M, K))
         scale = np.max(np.abs(eigenvalues))
         rigid = np.abs(eigenvalues) <= 1e-12 * scale

@@ -13,13 +13,15 @@ Two methods:
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 
 import casadi
 import numpy as np
 
-from modelgen.errors import ModelgenError, ParameterError
+from modelgen.errors import ParameterError
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps
 from modelgen.runtime import CasadiBackend, CBackend, Model
 
 # Chosen by the step-halving study in benchmarks/convergence.py (see the README): RK4 steps per
@@ -125,25 +127,65 @@ def _figures(total: np.ndarray, count: int) -> tuple[float, float, float, float]
     return (math.sqrt(max(ss / count, 0.0)), s / count, mx, mn)
 
 
+_warned_fallback = False
+
+
+def resolve_method(model: Model, method: str | None, locate_impacts: bool = False) -> tuple[str, bool]:
+    """(method, locate_impacts) a run will use: None means "rk4" where the compiled C is there;
+    without it "rk4" runs as "cvodes" (slower; said once), which adapts its step and so has no
+    impacts to locate."""
+    global _warned_fallback
+    if method is None:  # the model's load already said, once, if it runs through CasADi
+        return ("rk4", locate_impacts) if isinstance(model.backend, CBackend) else ("cvodes", False)
+    if method == "rk4" and not isinstance(model.backend, CBackend):
+        if not _warned_fallback and not getattr(model.backend, "fallback", False):
+            warnings.warn("modelgen: no compiled C for this model, so method 'rk4' runs as 'cvodes' (CasADi, adaptive, "
+                          "slower; locate_impacts does not apply)", RuntimeWarning, stacklevel=3)
+            _warned_fallback = True
+        return "cvodes", False
+    return method, locate_impacts
+
+
+def check_size(model: Model, steps: int, transient_periods: int, record_periods: int, stride: int,
+               limits: Limits = DEFAULT_LIMITS) -> None:
+    """Refuse a run whose steps or arrays exceed `limits`, before anything is allocated."""
+    n = len(model.state_names)
+    what = f"a run of {transient_periods} + {record_periods} mesh periods of {steps} steps"
+    check_steps(steps * (int(transient_periods) + int(record_periods)), what, limits)
+    check_array(2 * steps * max(len(model.generated.inputs), 1), 8, f"{what} (its input table)", limits)
+    check_array(record_periods * n, 8, f"{what} (its Poincaré points)", limits)
+    if stride:
+        check_array(record_periods * steps / stride * (n + 2), 8, f"{what} (its series, every {stride}-th sample)", limits)
+
+
 def run(model: Model, rpm: float, torque: float, *, transient_periods: int = 300, record_periods: int = 100,
-        initial_state=None, method: str = "rk4", steps: int | None = None, series_stride: int | None = None,
-        bound: float = DIVERGENCE_BOUND, locate_impacts: bool = False) -> RunResult:
+        initial_state=None, method: str | None = None, steps: int | None = None, series_stride: int | None = None,
+        bound: float = DIVERGENCE_BOUND, locate_impacts: bool = False, limits: Limits = DEFAULT_LIMITS) -> RunResult:
     """Integrate one speed from `initial_state` (zeros by default) and record its steady state.
 
-    locate_impacts: split every RK4 step where delta crosses +-B, at the crossing (the flow's
-    steps), so that impacting responses converge like impact-free ones; about as fast where
-    nothing crosses. False (the default) is the plain kernel, whose results it keeps bit for bit.
+    method: "rk4" (the generated C; the default) or "cvodes"; without a compiler, "rk4" runs as
+    "cvodes" (`resolve_method`). locate_impacts: split every RK4 step where delta crosses +-B, at
+    the crossing (the flow's steps), so that impacting responses converge like impact-free ones;
+    about as fast where nothing crosses. False (the default) is the plain kernel, whose results it
+    keeps bit for bit. limits: the steps and memory a run may take (`modelgen.limits`).
     """
+    if method is not None and method not in METHODS:
+        raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
+    method, locate_impacts = resolve_method(model, method, locate_impacts)
     X0 = check_run(model, rpm, torque, transient_periods, record_periods, initial_state, method,
                    locate_impacts=locate_impacts)
-    steps = steps_per_period(model, rpm) if steps is None else int(steps)
-    if steps < 2:
-        raise ParameterError(f"steps = {steps} is refused: a mesh period needs at least 2 steps")
+    steps = steps_per_period(model, rpm) if steps is None else steps
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 2:
+        raise ParameterError(f"steps = {steps!r} is refused: a mesh period needs an integer number >= 2 of steps")
+    steps = int(steps)
+    if series_stride is not None and (isinstance(series_stride, bool) or not isinstance(series_stride, (int, np.integer))
+                                      or series_stride < 0):
+        raise ParameterError(f"series_stride = {series_stride!r} is refused: it must be an integer >= 0 (0: no series)")
+    # CVODES keeps every sample of the record, as a series of stride 1
+    check_size(model, steps, transient_periods, record_periods, int(series_stride or 0) if method == "rk4" else 1, limits)
     if method == "cvodes":
         return _run_cvodes(model, float(rpm), float(torque), transient_periods, record_periods, X0, steps, series_stride, bound)
     backend = model.backend
-    if not isinstance(backend, CBackend):
-        raise ModelgenError("method 'rk4' runs in the compiled C, which is not available here: use method='cvodes'")
     n = len(model.state_names)
     table = stage_table(model, steps)
     p = model.parameter_vector(torque)

@@ -24,6 +24,7 @@ import numpy as np
 
 from modelgen.analysis.resonance import contact_state, contact_system, half_backlash
 from modelgen.errors import ModelgenError, ParameterError
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps
 from modelgen.runtime import Model
 from modelgen.simulate import steps_per_period
 
@@ -137,7 +138,8 @@ def _periodic_unloading(model: Model, U: np.ndarray, p: np.ndarray, omega: np.nd
     return radius, lowest
 
 
-def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, ...] | None = None) -> DynamicFactorMap:
+def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, ...] | None = None,
+                       limits: Limits = DEFAULT_LIMITS) -> DynamicFactorMap:
     """DF against speed for all time-varying inputs together and each alone (or `sources`: input
     names and/or "all"). RK4 steps per mesh period: the sweep's rule, rounded up to a power of two
     so that neighbouring speeds share one integration."""
@@ -170,6 +172,10 @@ def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, 
     radius = np.full((len(sources), len(speeds)), np.nan)
     rule = np.array([steps_per_period(model, float(s)) for s in speeds])
     buckets = 2 ** np.ceil(np.log2(rule)).astype(int)
+    n = len(model.state_names)
+    check_array(2 * int(buckets.max()) * (n + 1) ** 2, 8, f"a dynamic-factor map at {int(buckets.max())} steps per period "
+                "(from its lowest speed)", limits)
+    check_steps(int(np.sum(buckets)) * 2 * len(sources) * (n + 1), "a dynamic-factor map (its batched RK4 steps)", limits)
     omega_all = 2.0 * math.pi * np.array([model.mesh_frequency(float(s)) for s in speeds])
     for steps in np.unique(buckets):
         where = np.nonzero(buckets == steps)[0]

@@ -37,7 +37,7 @@ class MeshInputs:
 
 def check_case(case: object) -> object:
     """Return the case if it is one of CASES, else refuse it with the list."""
-    if isinstance(case, bool) or case not in CASES:
+    if isinstance(case, (bool, float)) or case not in CASES:
         raise ParameterError(f"case {case!r} is unknown: choose one of 1, 2, 3 or 'unmodified'")
     return case
 

@@ -40,6 +40,21 @@ AMPLITUDES = Rule(
         isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v),
 )
 
+# Plausible physical ranges: far outside them the model's numbers lose meaning in double precision
+# (a mass of 1e-300 kg makes the mass matrix singular, one of 1e300 kg turns modes into 0 Hz)
+def _plausible(low: float, high: float, *, zero: bool = False) -> Rule:
+    inside = between(low, high, closed_low=zero)
+    return Rule(f"must be a finite number {'>=' if zero else '>'} {low if zero else 0:g} within the plausible range "
+                f"{'[' if zero else '('}{low:g}, {high:g})", inside.test)
+
+
+MASS = _plausible(1e-6, 1e6)  # kg
+INERTIA = _plausible(1e-12, 1e6)  # kg m^2
+LENGTH = _plausible(1e-5, 10.0)  # m
+STIFFNESS = _plausible(1.0, 1e15)  # N/m
+MODULUS = _plausible(1e6, 1e13)  # Pa
+BACKLASH = _plausible(0.0, 0.01, zero=True)  # m
+
 # Every key a parameter file or an override may set, with its rule and unit.
 KEYS: dict[str, tuple[Rule, str, str]] = {
     # design data (Table 1, reconstructed)
@@ -55,14 +70,14 @@ KEYS: dict[str, tuple[Rule, str, str]] = {
     "face_gear_outer_radius_mm": (POSITIVE, "mm", "outer radius of the face-gear teeth"),
     "profile_modification_per_mm": (NONNEGATIVE, "1/mm", "parabolic profile modification of the pinion"),
     # system parameters (Table 2, reconstructed)
-    "m_p": (POSITIVE, "kg", "pinion mass (a mass)"),
-    "m_g": (POSITIVE, "kg", "face-gear mass (a mass)"),
-    "J_p": (POSITIVE, "kg m^2", "pinion moment of inertia"),
-    "J_g": (POSITIVE, "kg m^2", "face-gear moment of inertia"),
-    "R_p": (POSITIVE, "m", "pinion pitch radius (derived: module * N_p / 2)"),
-    "r_m": (POSITIVE, "m", "mean arm of meshing force"),
-    "k_0": (POSITIVE, "N/m", "mean mesh stiffness (eq 40)"),
-    "k_tp": (POSITIVE, "N/m", "single-tooth mesh stiffness (derived: k_0 / ICR, eq 40)"),
+    "m_p": (MASS, "kg", "pinion mass (a mass)"),
+    "m_g": (MASS, "kg", "face-gear mass (a mass)"),
+    "J_p": (INERTIA, "kg m^2", "pinion moment of inertia"),
+    "J_g": (INERTIA, "kg m^2", "face-gear moment of inertia"),
+    "R_p": (LENGTH, "m", "pinion pitch radius (derived: module * N_p / 2)"),
+    "r_m": (LENGTH, "m", "mean arm of meshing force"),
+    "k_0": (STIFFNESS, "N/m", "mean mesh stiffness (eq 40)"),
+    "k_tp": (STIFFNESS, "N/m", "single-tooth mesh stiffness (derived: k_0 / ICR, eq 40)"),
     "contact_ratio": (POSITIVE, "1", "Tregold contact ratio ICR (derived: eqs 37-39)"),
     "mesh_stiffness_harmonics": (NONNEGATIVE_INTEGER, "1", "N in eqs 13 and 40"),
     "arm_harmonics": (NONNEGATIVE_INTEGER, "1", "N in eq 36"),
@@ -72,17 +87,17 @@ KEYS: dict[str, tuple[Rule, str, str]] = {
     "c_m": (NONNEGATIVE, "N s/m", "mesh damping (derived from mesh_damping_ratio)"),
     "rayleigh_alpha": (NONNEGATIVE, "1/s", "alpha of eq 25"),
     "rayleigh_beta": (NONNEGATIVE, "s", "beta of eq 25"),
-    "half_backlash": (NONNEGATIVE, "m", "B of eq 14"),
+    "half_backlash": (BACKLASH, "m", "B of eq 14"),
     "load_ratio": (between(0.0, 1.0, closed_low=True), "1", "rho of eqs 46-47"),
-    "youngs_modulus": (POSITIVE, "Pa", "E of eq 41"),
-    "shear_modulus": (POSITIVE, "Pa", "G of eq 45"),
-    "bearing_stiffness": (POSITIVE, "N/m", "k_Bx = k_By of eq 43"),
+    "youngs_modulus": (MODULUS, "Pa", "E of eq 41"),
+    "shear_modulus": (MODULUS, "Pa", "G of eq 45"),
+    "bearing_stiffness": (STIFFNESS, "N/m", "k_Bx = k_By of eq 43"),
     "pinion_shaft": (SHAFT, "", "pinion shaft (eqs 41-42)"),
     "face_gear_shaft": (SHAFT, "", "face-gear shaft (eqs 41-42)"),
-    "k_px": (POSITIVE, "N/m", "pinion support stiffness x (derived: eqs 41-44)"),
-    "k_py": (POSITIVE, "N/m", "pinion support stiffness y (derived: eqs 41-44)"),
-    "k_gz": (POSITIVE, "N/m", "face-gear support stiffness z (derived: eqs 41-44)"),
-    "k_gy": (POSITIVE, "N/m", "face-gear support stiffness y (derived: eqs 41-44)"),
+    "k_px": (STIFFNESS, "N/m", "pinion support stiffness x (derived: eqs 41-44)"),
+    "k_py": (STIFFNESS, "N/m", "pinion support stiffness y (derived: eqs 41-44)"),
+    "k_gz": (STIFFNESS, "N/m", "face-gear support stiffness z (derived: eqs 41-44)"),
+    "k_gy": (STIFFNESS, "N/m", "face-gear support stiffness y (derived: eqs 41-44)"),
 }
 PARAMETER_SECTIONS = ("design", "system")
 INFO_SECTIONS = {
@@ -121,6 +136,10 @@ def _read_file(path: Path) -> tuple[dict, dict, dict]:
             data = tomllib.load(handle)
     except FileNotFoundError:
         raise ParameterError(f"parameter file {path} does not exist") from None
+    except IsADirectoryError:
+        raise ParameterError(f"parameter file {path} is a directory: give a TOML file") from None
+    except PermissionError:
+        raise ParameterError(f"parameter file {path} cannot be read (permission denied)") from None
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"parameter file {path} is not valid TOML: {exc}") from None
     flat: dict[str, Any] = {}
