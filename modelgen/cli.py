@@ -6,12 +6,13 @@ import argparse
 import json
 import logging
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from modelgen.errors import ModelgenError, ParameterError
-from modelgen.fileio import write_atomic
+from modelgen.errors import Interrupted, ModelgenError, ParameterError, PathError
+from modelgen.fileio import check_input_file, check_output_file, check_output_folder, write_atomic
 from modelgen.resources import generated_dir
 
 
@@ -171,19 +172,38 @@ def _sweep(args: argparse.Namespace) -> int:
 
     from modelgen.plots import bifurcation_map
     from modelgen.runtime import load_model
-    from modelgen.sweeps import speeds_from_text, sweep
+    from modelgen.sweeps import scheduler_address, speeds_from_text, sweep
 
     speeds = speeds_from_text(args.rpm)
+    if args.scheduler is not None:
+        scheduler_address(args.scheduler)
     model = load_model(args.params, model=args.model, case=args.case)
     total = len(speeds) * (2 if args.direction == "both" else 1)
-    with tqdm(total=total, unit="speed", desc=f"sweep {model.drive['load']} = {args.torque:g}", smoothing=0.1) as bar:
-        ds = sweep(model, speeds, args.torque, transient_periods=args.transient, record_periods=args.record,
-                   direction=args.direction, workers=args.workers, store=args.out, scheduler=args.scheduler,
-                   method=args.method, locate_impacts=args.locate_impacts, progress=bar.update)
+    with tqdm(total=total, unit="speed", desc=f"sweep {model.drive['load']} = {args.torque:g}", smoothing=0.1,
+              disable=None) as bar:  # None: no bar where stderr is no terminal (a log, a pipe)
+        saved = []
+
+        def progress(count: int) -> None:
+            saved.append(count)
+            bar.update(count)
+
+        try:
+            ds = sweep(model, speeds, args.torque, transient_periods=args.transient, record_periods=args.record,
+                       direction=args.direction, workers=args.workers, store=args.out, scheduler=args.scheduler,
+                       method=args.method, locate_impacts=args.locate_impacts, progress=progress)
+        except Interrupted:
+            raise Interrupted(f"sweep interrupted: {sum(saved)} of {total} speeds are saved in {args.out}.partial; "
+                              f"run the same command again (same --out {args.out}) to resume from them") from None
     diverged = int(ds["diverged"].values.sum())
     print(f"{total} speeds done -> {args.out}" + (f" ({diverged} diverged)" if diverged else ""))
     if args.plot:
-        print(f"bifurcation map -> {bifurcation_map(ds, Path(args.plot))}")
+        try:
+            png = bifurcation_map(ds, Path(args.plot))
+        except Exception as exc:  # noqa: BLE001 (whatever failed, the NetCDF is safe and the user must hear both)
+            reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise PathError(f"--plot {args.plot} could not be written ({reason}); the NetCDF {args.out} is kept "
+                            "(run the same command again to draw the map from it)") from None
+        print(f"bifurcation map -> {png}")
     return 0
 
 
@@ -389,13 +409,13 @@ def parser() -> argparse.ArgumentParser:
     regen.add_argument("--check", action="store_true", help="write nothing; exit 1 naming the stale files")
     regen.add_argument("--out", help=f"output folder (default: {generated_dir()})")
     regen.add_argument("--model", action="append", help="a model file (TOML) to generate instead of the shipped models; repeatable")
-    regen.set_defaults(run=_regenerate)
+    regen.set_defaults(run=_regenerate, paths={"model": "file", "out": "folder"})
     modes = sub.add_parser("modes", help="natural frequencies beside the paper's Table 3")
     modes.add_argument("--params", help="parameter TOML file (default: the reference set)")
     modes.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
     modes.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
     modes.add_argument("--json", action="store_true", help="print JSON")
-    modes.set_defaults(run=_modes)
+    modes.set_defaults(run=_modes, paths={"params": "file"})
 
     camp = sub.add_parser("campbell", help="Campbell diagram (modes, mesh orders, parametric resonances) and dynamic factor")
     camp.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
@@ -407,7 +427,7 @@ def parser() -> argparse.ArgumentParser:
                       "the load's declared default otherwise)")
     camp.add_argument("--points", type=int, default=400, help="speeds of the dynamic-factor map (default 400)")
     camp.add_argument("--out", default="results/campbell", help="output folder (default results/campbell)")
-    camp.set_defaults(run=_campbell)
+    camp.set_defaults(run=_campbell, paths={"params": "file", "out": "folder"})
 
     def common(p: argparse.ArgumentParser) -> None:
         p.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
@@ -430,20 +450,20 @@ def parser() -> argparse.ArgumentParser:
     sw.add_argument("--workers", type=int, help="local processes (default: all cores)")
     sw.add_argument("--scheduler", help="address of a Dask scheduler (tcp://host:port) to run on")
     sw.add_argument("--plot", help="write the bifurcation map to this PNG")
-    sw.set_defaults(run=_sweep)
+    sw.set_defaults(run=_sweep, paths={"params": "file", "out": "output", "plot": "output"})
 
     sim = sub.add_parser("simulate", help="one speed: time series, phase portrait, spectrum")
     common(sim)
     sim.add_argument("--rpm", type=float, required=True, help="speed: pinion rpm (face gear) or the model's drive.speed")
     sim.add_argument("--out", default="results", help="output folder (default: results)")
-    sim.set_defaults(run=_simulate)
+    sim.set_defaults(run=_simulate, paths={"params": "file", "out": "folder"})
 
     tca = sub.add_parser("tca", help="tooth contact analysis: contact path, arm of meshing force, eq 36 series")
     tca.add_argument("--modified", action="store_true", help="the modified drive (shaper N_s, profile modification)")
     tca.add_argument("--calibrate", action="store_true", help="first calibrate the modification to the paper's arm range")
     tca.add_argument("--params", help="parameter TOML file (default: the reference set)")
     tca.add_argument("--out", default="results/tca", help="folder for the Fig 3a/3b analogs")
-    tca.set_defaults(run=_tca)
+    tca.set_defaults(run=_tca, paths={"params": "file", "out": "folder"})
 
     con = sub.add_parser("continue", help="periodic orbits continued in speed: branches, folds, period doublings")
     con.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
@@ -457,7 +477,7 @@ def parser() -> argparse.ArgumentParser:
     con.add_argument("--speed-tol", type=float, help="tolerance of the located bifurcation speeds (default 1e-4 of the range)")
     con.add_argument("--workers", type=int, help="local processes for the sweeps (default: all cores)")
     con.add_argument("--out", default="results/continue", help="output folder (default results/continue)")
-    con.set_defaults(run=_continue)
+    con.set_defaults(run=_continue, paths={"params": "file", "out": "folder"})
 
     chart = sub.add_parser("chart", help="parametric-instability chart of the linear time-varying model (Floquet)")
     chart.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
@@ -467,13 +487,13 @@ def parser() -> argparse.ArgumentParser:
     chart.add_argument("--variation", default="0:3:31", help="factors on the mesh stiffness's variation, start:stop:count (default 0:3:31)")
     chart.add_argument("--input", default="k_m", help="the mesh-stiffness input whose variation is scaled (default k_m)")
     chart.add_argument("--out", default="results/chart", help="output folder (default results/chart)")
-    chart.set_defaults(run=_chart)
+    chart.set_defaults(run=_chart, paths={"params": "file", "out": "folder"})
 
     rep = sub.add_parser("reproduce", help="the paper's Figs 6-15 from this model, and report.md")
     rep.add_argument("--quick", action="store_true", help="coarser speed grids and fewer periods (minutes)")
     rep.add_argument("--out", default="results/reproduce", help="output folder (default results/reproduce)")
     rep.add_argument("--workers", type=int, help="local processes (default: all cores)")
-    rep.set_defaults(run=_reproduce)
+    rep.set_defaults(run=_reproduce, paths={"out": "folder"})
 
     cal = sub.add_parser("calibrate", help="search of case, contact ratio, stiffness harmonics, damping, load ratio and "
                          "backlash against the speeds of Sect. 3.3 (dynamic-factor screen, then sweeps)")
@@ -483,18 +503,46 @@ def parser() -> argparse.ArgumentParser:
     cal.add_argument("--confirm", type=int, default=3, help="best candidates swept again on the 10 rpm grid, with the "
                      "reference values (default 3; 0: none)")
     cal.add_argument("--workers", type=int, help="local processes (default: all cores)")
-    cal.set_defaults(run=_calibrate)
+    cal.set_defaults(run=_calibrate, paths={"out": "output"})
     return top
 
 
+def _check_paths(args: argparse.Namespace) -> None:
+    """Refuse an unusable path before any work: inputs readable files, outputs writable (see `paths=`)."""
+    for option, kind in args.paths.items():
+        value = getattr(args, option)
+        if value is None or (kind != "file" and getattr(args, "check", False)):  # regenerate --check writes nothing
+            continue
+        for item in value if isinstance(value, list) else [value]:
+            {"file": check_input_file, "folder": check_output_folder, "output": check_output_file}[kind](item, f"--{option}")
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A warning as one line (what and why), not the source line that raised it."""
+    text = str(message).splitlines()[0] if str(message) else category.__name__
+    print(text if text.startswith("modelgen:") else f"modelgen: warning: {text}", file=sys.stderr)
+
+
+INTERRUPTED = 130  # the shell's code for a process ended by SIGINT (128 + 2)
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run one command; a ModelgenError is one line and exit code 2, Ctrl-C one line and 130."""
     args = parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(message)s")
+    shown = warnings.showwarning
+    warnings.showwarning = _show_warning
     try:
+        _check_paths(args)
         return args.run(args)
     except ModelgenError as exc:
         print(f"modelgen: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt as exc:
+        print(f"modelgen: {exc}" if isinstance(exc, Interrupted) else "modelgen: interrupted", file=sys.stderr)
+        return INTERRUPTED
+    finally:
+        warnings.showwarning = shown
 
 
 def regenerate_main(argv: list[str] | None = None) -> int:

@@ -9,10 +9,17 @@ With `store=PATH`, each finished speed is saved at once under PATH.partial/ (one
 written whole or not at all); a sweep started again with the same arguments skips what is there,
 and continued chains go on from the stored final state, so the numbers equal an uninterrupted run.
 The finished sweep is written to PATH (NetCDF) and the partial folder removed.
+
+Each speed file starts with a line holding its sha256 and carries the store's fingerprint, so a
+resumed sweep verifies every file it uses: a damaged one (cut short, a byte changed) is computed
+again with a warning naming it; one from another sweep is refused by name; a stray file is left
+alone with a warning. Local worker processes die with the sweep (even under SIGKILL), and Ctrl-C
+stops it with one message saying what is saved and how to resume.
 """
 
 from __future__ import annotations
 
+import ctypes
 import dataclasses
 import hashlib
 import io
@@ -20,7 +27,13 @@ import json
 import math
 import multiprocessing
 import os
-import shutil
+import re
+import signal
+import socket
+import sys
+import threading
+import time
+import warnings
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
@@ -29,8 +42,8 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from modelgen.errors import ModelgenError, ParameterError
-from modelgen.fileio import write_atomic
+from modelgen.errors import ClusterError, Interrupted, ModelgenError, ParameterError, PathError, StoreError, StoreWarning
+from modelgen.fileio import check_output_file, write_atomic
 from modelgen.runtime import Model
 from modelgen.version import __version__
 from modelgen.simulate import (
@@ -56,11 +69,29 @@ class _Task:
 # ---- the work a worker does -------------------------------------------------------------------
 
 _worker_model: Model | None = None
+_PR_SET_PDEATHSIG = 1  # linux/prctl.h
 
 
-def _init_worker(model: Model) -> None:
+def _init_worker(model: Model, parent: int) -> None:
+    """Hold the model; die with the parent; leave Ctrl-C to the parent, which stops the pool."""
     global _worker_model
     _worker_model = model
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        try:  # the kernel kills this worker when the parent dies, however it dies
+            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:  # the parent died before the line above
+        os._exit(1)
+    # elsewhere, and as a second guard: a thread that ends the worker once its parent is gone
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True, name="modelgen-watch-parent").start()
+
+
+def _watch_parent(parent: int) -> None:
+    while os.getppid() == parent:
+        time.sleep(0.5)
+    os._exit(1)
 
 
 def _run_task(task: _Task, torque: float, transient: int, record: int, method: str, bound: float,
@@ -75,7 +106,7 @@ def _run_task(task: _Task, torque: float, transient: int, record: int, method: s
 # ---- checking the arguments -------------------------------------------------------------------
 
 def _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method, bound,
-           locate_impacts=False):
+           locate_impacts=False, scheduler=None, store=None):
     speeds = np.asarray(rpm, dtype=float).reshape(-1) if not isinstance(rpm, str) else None
     if speeds is None or speeds.size == 0:
         raise ParameterError("rpm must be a non-empty sequence of speeds (pinion rpm)")
@@ -89,6 +120,10 @@ def _check(model, rpm, torque, transient_periods, record_periods, direction, ini
         raise ParameterError(f"bound = {bound!r} is refused: it must be a finite number > 0 (m, m/s)")
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ParameterError(f"workers = {workers!r} is refused: it must be an integer >= 1 (or None for all cores)")
+    if scheduler is not None:
+        scheduler_address(scheduler)
+    if store is not None:
+        check_output_file(store, "store")
     # the checks of one run refuse a bad torque, period count, method or initial state before any work
     X0 = check_run(model, float(speeds[0]), torque, transient_periods, record_periods, initial_state, method,
                    locate_impacts=locate_impacts)
@@ -128,7 +163,7 @@ def sweep(
     progress: called with the number of speeds newly finished (tqdm's `update` fits).
     """
     speeds, X0 = _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method,
-                        bound, locate_impacts)
+                        bound, locate_impacts, scheduler, store)
     outputs = _series_outputs(model, series, samples_per_period)
     torque = float(torque)
     settings = dict(torque=torque, transient_periods=int(transient_periods), record_periods=int(record_periods),
@@ -142,11 +177,19 @@ def sweep(
     chains = _chains(direction, len(speeds))
     done: dict[tuple[str, int], RunResult] = {}
     partial = _Partial(store_path, fingerprint) if store_path is not None else None
-    if partial is not None:
-        done = partial.load()
-        if progress and done:
-            progress(len(done))
-    results = _execute(model, speeds, X0, chains, done, settings, workers, scheduler, partial, progress)
+    try:
+        with _Executor(model, workers, scheduler) as executor:  # first: a scheduler that does not answer leaves no store
+            if partial is not None:
+                done = partial.load(chains, speeds)
+                if progress and done:
+                    progress(len(done))
+            results = _execute(speeds, X0, chains, done, settings, executor, partial, progress)
+    except KeyboardInterrupt:
+        total = len(speeds) * len(chains)
+        if partial is None:
+            raise Interrupted("sweep interrupted: nothing is saved (give a store to keep the finished speeds)") from None
+        raise Interrupted(f"sweep interrupted: {partial.saved} of {total} speeds are saved in {partial.root}; "
+                          f"run the same sweep again with the same store {store_path} to resume from them") from None
     dataset = _dataset(model, speeds, X0, chains, results, settings, fingerprint)
     if store_path is not None:
         _write_netcdf(dataset, store_path)
@@ -172,7 +215,7 @@ def _chains(direction: str, n: int) -> dict[str, list[int]]:
             "both": {"up": up, "down": down}}[direction]
 
 
-def _execute(model, speeds, X0, chains, done, settings, workers, scheduler, partial, progress):
+def _execute(speeds, X0, chains, done, settings, executor, partial, progress):
     """Run what is not done: every chain's speeds in order, each from its predecessor's final state."""
     results = dict(done)
     continued = {name: name != "independent" for name in chains}
@@ -200,28 +243,27 @@ def _execute(model, speeds, X0, chains, done, settings, workers, scheduler, part
 
     args = (settings["torque"], settings["transient_periods"], settings["record_periods"], settings["method"],
             settings["bound"], settings["samples_per_period"], settings["locate_impacts"])
-    with _Executor(model, workers, scheduler) as executor:
-        in_flight = {}
-        # independent speeds: slowest (lowest rpm, most steps per period) first, for balance
-        for name in chains:
-            for task in pending_tasks(name):
-                in_flight[executor.submit(task, args)] = task
-        while in_flight:
-            finished = executor.wait(list(in_flight))
-            for future in finished:
-                task = in_flight.pop(future)
-                result = future.result()
-                results[(task.chain, task.index)] = result
-                if partial is not None:
-                    partial.save(task, result)
-                if progress:
-                    progress(1)
-                if continued[task.chain]:
-                    if not result.diverged:
-                        carried[task.chain] = result.final_state
-                    cursor[task.chain] += 1
-                    for nxt in pending_tasks(task.chain):
-                        in_flight[executor.submit(nxt, args)] = nxt
+    in_flight = {}
+    # independent speeds: slowest (lowest rpm, most steps per period) first, for balance
+    for name in chains:
+        for task in pending_tasks(name):
+            in_flight[executor.submit(task, args)] = task
+    while in_flight:
+        finished = executor.wait(list(in_flight))
+        for future in finished:
+            task = in_flight.pop(future)
+            result = future.result()
+            results[(task.chain, task.index)] = result
+            if partial is not None:
+                partial.save(task, result)
+            if progress:
+                progress(1)
+            if continued[task.chain]:
+                if not result.diverged:
+                    carried[task.chain] = result.final_state
+                cursor[task.chain] += 1
+                for nxt in pending_tasks(task.chain):
+                    in_flight[executor.submit(nxt, args)] = nxt
     return results
 
 
@@ -238,13 +280,14 @@ class _Executor:
                 from distributed import Client  # noqa: PLC0415 (optional: the "cluster" extra)
             except ImportError:
                 raise ModelgenError("scheduler= needs dask.distributed: pip install 'modelgen[cluster]'") from None
-            self._client = Client(self.scheduler)
+            self._client = _connect(Client, self.scheduler)
             self._model_future = self._client.scatter(self.model, broadcast=True)
         else:
             n = self.workers or os.cpu_count() or 1
             if n > 1:
                 context = multiprocessing.get_context("fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn")
-                self._pool = ProcessPoolExecutor(n, mp_context=context, initializer=_init_worker, initargs=(self.model,))
+                self._pool = ProcessPoolExecutor(n, mp_context=context, initializer=_init_worker,
+                                                 initargs=(self.model, os.getpid()))
         return self
 
     def submit(self, task: _Task, args):
@@ -263,12 +306,46 @@ class _Executor:
             return wait(futures, return_when=FIRST_COMPLETED).done
         return futures
 
-    def __exit__(self, *exc):
+    def __exit__(self, kind, value, traceback):
         if self._pool is not None:
+            if kind is not None:  # Ctrl-C or an error: the running speeds are not waited for
+                for process in list(getattr(self._pool, "_processes", {}).values()):
+                    process.kill()
             self._pool.shutdown(cancel_futures=True)
         if self._client is not None:
             self._client.close()
         return False
+
+
+def scheduler_address(address) -> tuple[str, str, int]:
+    """(protocol, host, port) of 'tcp://host:port' (or 'host:port'), else refused."""
+    rule = "give the address of a Dask scheduler as tcp://host:port"
+    if not isinstance(address, str):
+        raise ClusterError(f"scheduler {address!r} is refused: {rule}")
+    protocol, _, rest = address.rpartition("://")
+    host, _, port = rest.rpartition(":")
+    if not host or not port.isdigit() or not 0 < int(port) < 65536 or "/" in rest:
+        raise ClusterError(f"scheduler {address!r} is refused: {rule}")
+    return protocol or "tcp", host.strip("[]"), int(port)
+
+
+CONNECT_TIMEOUT = 10.0  # s: how long a scheduler has to answer
+
+
+def _connect(client_type, address: str):
+    """A Dask client of the scheduler at `address`, or ClusterError saying it does not answer."""
+    protocol, host, port = scheduler_address(address)
+    if protocol == "tcp":  # a refused or unreachable port is known at once, not after distributed's retries
+        try:
+            socket.create_connection((host, port), timeout=CONNECT_TIMEOUT).close()
+        except OSError as exc:
+            raise ClusterError(f"scheduler {address} does not answer ({exc.strerror or exc}): start it, "
+                               "or check the address") from None
+    try:
+        return client_type(address, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise ClusterError(f"scheduler {address} does not answer as a Dask scheduler within {CONNECT_TIMEOUT:g} s "
+                           f"({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})") from None
 
 
 class _Done:
@@ -301,27 +378,78 @@ def _step_rule() -> dict:
             "minimum": MIN_STEPS_PER_MESH_PERIOD}
 
 
+_SPEED_FILE = re.compile(r"(independent|up|down)-(\d{6})\.npz")
+_MAGIC = b"modelgen-speed sha256 "
+
+
+class _Damaged(Exception):
+    """A speed file that cannot be used (internal: its speed is computed again)."""
+
+
 class _Partial:
-    """PATH.partial/: a fingerprint and one .npz per finished speed."""
+    """PATH.partial/: a fingerprint and one file per finished speed, each checksummed and stamped."""
 
     def __init__(self, store: Path, fingerprint: str):
         self.root = store.with_name(store.name + ".partial")
         self.fingerprint = fingerprint
+        self.saved = 0  # speeds held, loaded or saved
+        self.strays: set[str] = set()  # names of files that are not the sweep's: never removed
 
-    def load(self) -> dict[tuple[str, int], RunResult]:
+    def load(self, chains: dict[str, list[int]], speeds: np.ndarray) -> dict[tuple[str, int], RunResult]:
         stamp = self.root / "fingerprint"
-        if not self.root.exists():
-            self.root.mkdir(parents=True)
+        if self.root.exists() and not self.root.is_dir():
+            raise PathError(f"{self.root} is a file, where the sweep keeps its finished speeds: move it away")
+        if not self.root.exists() or not stamp.exists():
+            self.root.mkdir(parents=True, exist_ok=True)
             write_atomic(stamp, self.fingerprint)
-            return {}
-        if not stamp.is_file() or stamp.read_text() != self.fingerprint:
-            raise ModelgenError(f"{self.root} holds part of a different sweep (its arguments differ): "
-                                "use another store path, or delete that folder to start afresh")
+        elif not stamp.is_file() or stamp.read_bytes() != self.fingerprint.encode():
+            raise StoreError(f"{self.root} holds part of a different sweep (its arguments differ): "
+                             "use another store path, or delete that folder to start afresh")
         done = {}
-        for path in sorted(self.root.glob("*.npz")):
-            with np.load(path, allow_pickle=False) as data:
-                chain, index = str(data["chain"]), int(data["index"])
-                done[(chain, index)] = RunResult(
+        for path in sorted(self.root.iterdir()):
+            if path.name == "fingerprint":
+                continue
+            if path.name.startswith(".") and path.name.endswith(".tmp"):  # a write cut short by a kill
+                path.unlink(missing_ok=True)
+                continue
+            match = _SPEED_FILE.fullmatch(path.name)
+            if not (match and path.is_file() and match[1] in chains and int(match[2]) < len(speeds)):
+                warnings.warn(f"modelgen: {path} is not a speed file of this sweep: it is ignored and left in place",
+                              StoreWarning, stacklevel=3)
+                self.strays.add(path.name)
+                continue
+            key = (match[1], int(match[2]))
+            try:
+                result, fingerprint = self._read(path, key, speeds)
+            except _Damaged as exc:
+                warnings.warn(f"modelgen: {path} is damaged ({exc}): that speed is computed again",
+                              StoreWarning, stacklevel=3)
+                continue
+            if fingerprint != self.fingerprint:
+                raise StoreError(f"{path} belongs to another sweep (its fingerprint differs from this store's): "
+                                 f"remove that file to compute its speed again, or delete {self.root} to start afresh")
+            if result.rpm != float(speeds[key[1]]):
+                warnings.warn(f"modelgen: {path} is damaged (its speed {result.rpm:g} is not the store's "
+                              f"{float(speeds[key[1]]):g}): that speed is computed again", StoreWarning, stacklevel=3)
+                continue
+            done[key] = result
+        self.saved = len(done)
+        return done
+
+    @staticmethod
+    def _read(path: Path, key: tuple[str, int], speeds: np.ndarray) -> tuple[RunResult, str]:
+        raw = path.read_bytes()
+        head, newline, payload = raw.partition(b"\n")
+        if not newline or not head.startswith(_MAGIC):
+            raise _Damaged("no checksum line: cut short, or not written by this version")
+        if head[len(_MAGIC):] != hashlib.sha256(payload).hexdigest().encode():
+            raise _Damaged("its sha256 differs from the one it was written with")
+        try:
+            with np.load(io.BytesIO(payload), allow_pickle=False) as data:
+                fingerprint = str(data["fingerprint"])
+                if (str(data["chain"]), int(data["index"])) != key:
+                    raise _Damaged("its chain and index differ from its name")
+                result = RunResult(
                     rpm=float(data["rpm"]), torque=float(data["torque"]), method=str(data["method"]),
                     steps_per_period=int(data["steps_per_period"]), poincare=data["poincare"],
                     final_state=data["final_state"], delta=tuple(map(float, data["delta"])),
@@ -331,20 +459,36 @@ class _Partial:
                     series_dt=float(data["series_dt"]), locate_impacts=bool(data["locate_impacts"]),
                     split_steps=int(data["split_steps"]),
                 )
-        return done
+        except _Damaged:
+            raise
+        except Exception as exc:  # noqa: BLE001 (whatever np.load makes of it, the file is unusable)
+            raise _Damaged(f"unreadable: {type(exc).__name__}") from None
+        return result, fingerprint
 
     def save(self, task: _Task, r: RunResult) -> None:
         buffer = io.BytesIO()
-        np.savez(buffer, chain=task.chain, index=task.index, rpm=r.rpm, torque=r.torque, method=r.method,
-                 steps_per_period=r.steps_per_period, poincare=r.poincare, final_state=r.final_state,
+        np.savez(buffer, fingerprint=self.fingerprint, chain=task.chain, index=task.index, rpm=r.rpm, torque=r.torque,
+                 method=r.method, steps_per_period=r.steps_per_period, poincare=r.poincare, final_state=r.final_state,
                  delta=np.array(r.delta), force=np.array(r.force), separation_periods=r.separation_periods,
                  backside_periods=r.backside_periods, diverged=r.diverged, reason=r.reason,
                  series=r.series if r.series is not None else np.empty(0), series_dt=r.series_dt,
                  locate_impacts=r.locate_impacts, split_steps=r.split_steps)
-        write_atomic(self.root / f"{task.chain}-{task.index:06d}.npz", buffer.getvalue())
+        payload = buffer.getvalue()
+        head = _MAGIC + hashlib.sha256(payload).hexdigest().encode() + b"\n"
+        write_atomic(self.root / f"{task.chain}-{task.index:06d}.npz", head + payload)
+        self.saved += 1
 
     def remove(self) -> None:
-        shutil.rmtree(self.root, ignore_errors=True)
+        """Remove what the sweep wrote; a stray file (and so the folder) stays."""
+        for path in self.root.iterdir():
+            if path.name in self.strays:
+                continue
+            if path.name == "fingerprint" or _SPEED_FILE.fullmatch(path.name) or path.name.endswith(".tmp"):
+                path.unlink(missing_ok=True)
+        try:
+            self.root.rmdir()
+        except OSError:
+            pass
 
 
 def _write_netcdf(dataset: xr.Dataset, path: Path) -> None:
@@ -356,9 +500,10 @@ def _load_finished(path: Path, fingerprint: str) -> xr.Dataset:
     try:
         dataset = xr.load_dataset(path, engine="scipy")
     except Exception as exc:  # noqa: BLE001 (any unreadable file is the same problem for the user)
-        raise ModelgenError(f"store {path} exists but is not a modelgen sweep: {exc}") from None
+        raise StoreError(f"store {path} exists but is not a modelgen sweep ({str(exc).splitlines()[0] if str(exc) else type(exc).__name__}): "
+                         "use another path, or delete it to compute the sweep again") from None
     if dataset.attrs.get("fingerprint") != fingerprint:
-        raise ModelgenError(f"store {path} holds a different sweep (its arguments differ): use another path or delete it")
+        raise StoreError(f"store {path} holds a different sweep (its arguments differ): use another path or delete it")
     return dataset
 
 
