@@ -539,7 +539,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"modelgen: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
-        print(f"modelgen: {exc}" if isinstance(exc, Interrupted) else "modelgen: interrupted", file=sys.stderr)
+        said = f"modelgen: {exc}" if isinstance(exc, Interrupted) and args.command == "sweep" else (
+            f"modelgen: {args.command} interrupted: its outputs may be incomplete; run it again")
+        print(said, file=sys.stderr)
         return INTERRUPTED
     finally:
         warnings.showwarning = shown

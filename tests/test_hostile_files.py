@@ -338,3 +338,15 @@ def test_a_stopped_sweep_leaves_no_process_and_resumes_to_the_same_numbers(sig, 
     assert count[0] == saved
     for name in ("poincare", "final_state", "delta_rms", "force_max", "separation_periods"):
         assert np.array_equal(resumed[name].values, uninterrupted[name].values), name
+
+
+def test_ctrl_c_in_any_other_command_is_one_line_and_exit_code_130(capsys, monkeypatch):
+    from modelgen.analysis import resonance
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(resonance, "modes", interrupted)
+    assert main(["modes"]) == 130
+    err = capsys.readouterr().err.strip()
+    assert err == "modelgen: modes interrupted: its outputs may be incomplete; run it again"
