@@ -72,7 +72,9 @@ def hoist_parameter_constants(
 
 class ModelCPrinter(C99CodePrinter):
     """C99 with small integer powers as products and one-line ternaries for Piecewise; integers
-    beyond 64 bits and the constants pi, e, ... as double literals (C99 has no M_PI)."""
+    beyond 64 bits and the constants pi, e, sqrt(2), ... as double literals or calls (C99 has no M_PI)."""
+
+    math_macros: dict = {}  # sympy would print M_PI, M_SQRT2, M_PI_4, ...: not C99
 
     def _print_Integer(self, expr):
         if abs(int(expr)) >= 2**63:  # a C integer constant this large does not compile

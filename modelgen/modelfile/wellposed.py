@@ -21,7 +21,9 @@ _SHOWN = 120  # characters of an expression quoted in a message
 
 
 def _short(expr: sp.Basic) -> str:
-    text = str(expr)
+    """The expression as the file writes it (x, not x(t)), cut to _SHOWN characters."""
+    functions = {f: sp.Symbol(f.func.__name__) for f in expr.atoms(sp.core.function.AppliedUndef)}
+    text = str(expr.xreplace(functions))
     return text if len(text) <= _SHOWN else text[:_SHOWN] + " ..."
 
 
