@@ -29,7 +29,9 @@ MAX_LENGTH = 4000  # characters
 MAX_DEPTH = 40  # nesting of the syntax tree
 MAX_NODES = 2000
 MAX_EXPONENT = 16  # |n| of a constant power, as written and after nested powers combine
-MAX_TERMS = 1000  # terms the expression can expand into (an upper bound, counted without expanding)
+MAX_TERMS = 200  # terms the expression can expand into (an upper bound, counted without expanding); the
+# derivation multiplies expressions (delta**2 in the mesh potential), so its work grows as the square
+# (measured: a mesh coordinate of 126 terms regenerates in 8 s, one of 495 in 55 s; the shipped ones have < 10)
 DOUBLE_MAX, DOUBLE_MIN = sys.float_info.max, sys.float_info.min  # the magnitudes a constant may have (0 too)
 
 FUNCTIONS: dict[str, Callable] = {

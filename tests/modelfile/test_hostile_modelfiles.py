@@ -68,7 +68,7 @@ POTENTIAL = 'potential = "0"'
     # nested powers of a coordinate combine: x**4096
     ((POTENTIAL, 'potential = "((x**16)**16)**16"'), ["[energy] potential", "exponent 4096", "larger than 16"]),
     # a power of a power of a sum: billions of terms once expanded
-    ((POTENTIAL, 'potential = "((x + 1)**16 + 1)**16"'), ["[energy] potential", "terms, more than 1000"]),
+    ((POTENTIAL, 'potential = "((x + 1)**16 + 1)**16"'), ["[energy] potential", "terms, more than 200"]),
     ((POTENTIAL, 'potential = "' + "9" * 3000 + '*x**2"'), ["[energy] potential", "range of a double"]),
     ((POTENTIAL, 'potential = "exp(exp(exp(100)))*x**2"'), ["[energy] potential", "range of a double"]),
 ])
