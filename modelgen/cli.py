@@ -92,7 +92,7 @@ def _speed_range(text: str) -> tuple[float, float]:
         if not (0 < lo < hi) or not np.isfinite(hi):
             raise ValueError
     except ValueError:
-        raise ParameterError(f"--rpm {text!r} is refused: give low:high with 0 < low < high (e.g. 100:10000)") from None
+        raise ParameterError(f"--rpm {text!r} is refused: give low:high with 0 < low < high (e.g. 5500:7500)") from None
     return lo, hi
 
 
@@ -289,20 +289,15 @@ def _tca(args: argparse.Namespace) -> int:
 def _continue(args: argparse.Namespace) -> int:
     from tqdm import tqdm
 
-    from modelgen.continuation import section_deflections, trace
+    from modelgen.continuation import check_speed_tol, section_deflections, trace
     from modelgen.plots import continuation_map
     from modelgen.runtime import load_model
 
-    parts = args.rpm.split(":")
-    try:
-        lo, hi = float(parts[0]), float(parts[1])
-        if len(parts) != 2:
-            raise ValueError
-    except (ValueError, IndexError):
-        raise ParameterError(f"--rpm {args.rpm!r} is refused: give low:high (e.g. 5500:7500)") from None
+    lo, hi = _speed_range(args.rpm)
+    check_speed_tol(args.speed_tol, lo, hi)
     model = load_model(args.params, model=args.model, case=args.case)
     out = Path(args.out)
-    with tqdm(total=2 * args.points, unit="speed", desc="sweep up and down", smoothing=0.1) as bar:
+    with tqdm(total=2 * args.points, unit="speed", desc="sweep up and down", smoothing=0.1, disable=None) as bar:
         traced = trace(model, args.torque, (lo, hi), sweep_points=args.points, transient_periods=args.transient,
                        record_periods=args.record, speed_tol=args.speed_tol, workers=args.workers, progress=bar.update)
     drive = model.drive

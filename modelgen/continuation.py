@@ -120,7 +120,7 @@ def _positive(value) -> bool:
         and math.isfinite(value) and value > 0
 
 
-def _check_speed_tol(speed_tol, lo: float, hi: float) -> float:
+def check_speed_tol(speed_tol, lo: float, hi: float) -> float:
     """The tolerance bifurcations are located to: default 1e-4 of the range; refused unless > 0."""
     if speed_tol is None:
         return 1e-4 * (hi - lo)
@@ -143,7 +143,7 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
         raise ParameterError(f"the start orbit's speed {start.rpm:g} is outside rpm_range [{lo:g}, {hi:g}]")
     if direction not in (1, -1):
         raise ParameterError(f"direction {direction!r} is refused: +1 (speed up) or -1 (speed down)")
-    speed_tol = _check_speed_tol(speed_tol, lo, hi)
+    speed_tol = check_speed_tol(speed_tol, lo, hi)
     for name, value in (("step", step), ("max_step", max_step), ("min_step", min_step), ("tol", tol)):
         if not _positive(value):
             raise ParameterError(f"{name} = {value!r} is refused: it must be a finite number > 0")
@@ -341,7 +341,7 @@ def trace(model: Model, torque: float, rpm_range: tuple[float, float], *, sweep_
         raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")
     if isinstance(sweep_points, bool) or not isinstance(sweep_points, int) or sweep_points < 2:
         raise ParameterError(f"sweep_points = {sweep_points!r} is refused: it must be an integer >= 2")
-    _check_speed_tol(speed_tol, lo, hi)
+    check_speed_tol(speed_tol, lo, hi)
     speeds = np.linspace(lo, hi, sweep_points)
     ds = sweep(model, speeds, torque, direction="both", transient_periods=transient_periods,
                record_periods=record_periods, workers=workers, progress=progress)

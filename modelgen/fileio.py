@@ -8,9 +8,10 @@ from __future__ import annotations
 
 import os
 import tempfile
+import tomllib
 from pathlib import Path
 
-from modelgen.errors import PathError
+from modelgen.errors import ParameterError, PathError
 
 
 def _umask() -> int:
@@ -100,3 +101,14 @@ def check_output_file(path: str | os.PathLike, what: str) -> Path:
     if problem:
         raise PathError(f"{what} {path} is refused: {problem}")
     return path
+
+
+def read_toml(path: str | os.PathLike, what: str) -> dict:
+    """The TOML file `path` as a dict; a missing, unreadable or malformed file is refused by name
+    (`what` says what it is, e.g. 'parameter file')."""
+    path = check_input_file(path, what)
+    try:
+        with open(path, "rb") as handle:
+            return tomllib.load(handle)
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"{what} {path} is not valid TOML: {exc}") from None

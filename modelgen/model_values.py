@@ -7,13 +7,13 @@ before any run. The face gear's own parameter file (derived values, cases) is
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from modelgen.errors import ParameterError
+from modelgen.fileio import read_toml
 from modelgen.parameters import NONNEGATIVE, POSITIVE, REAL, Rule, between, check
 from modelgen.series import FourierSeries
 
@@ -58,13 +58,7 @@ class ModelParameters:
 
 def read_values_file(path: str | Path) -> dict[str, Any]:
     """A flat TOML table `name = value`."""
-    try:
-        with open(path, "rb") as handle:
-            return tomllib.load(handle)
-    except FileNotFoundError:
-        raise ParameterError(f"parameter file {path} does not exist") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"parameter file {path} is not valid TOML: {exc}") from None
+    return read_toml(path, "parameter file")
 
 
 def resolve(declared: tuple[DeclaredParameter, ...], path: str | Path | None = None,

@@ -10,6 +10,7 @@ from __future__ import annotations
 import ctypes
 import json
 import math
+import re
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -61,6 +62,9 @@ class GeneratedModel:
 
     @staticmethod
     def read(name: str, root: Path | None = None) -> "GeneratedModel":
+        if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+            raise GeneratedFilesError(f"model name {name!r} is refused: a generated model's name is an identifier "
+                                      "(letters, digits, _), such as facegear, facegear8 or spur")
         root = (root or generated_dir()) / name
         try:
             info = json.loads((root / "model.json").read_text())

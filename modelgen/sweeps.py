@@ -44,12 +44,13 @@ import xarray as xr
 
 from modelgen.errors import ClusterError, Interrupted, ModelgenError, ParameterError, PathError, StoreError, StoreWarning
 from modelgen.fileio import check_output_file, write_atomic
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
 from modelgen.runtime import Model
-from modelgen.version import __version__
 from modelgen.simulate import (
-    DIVERGENCE_BOUND, MIN_STEPS_PER_MESH_PERIOD, STEPS_PER_INPUT_HARMONIC, STEPS_PER_NATURAL_PERIOD,
-    RunResult, check_run, run, steps_per_period,
+    DIVERGENCE_BOUND, METHODS, MIN_STEPS_PER_MESH_PERIOD, STEPS_PER_INPUT_HARMONIC, STEPS_PER_NATURAL_PERIOD,
+    RunResult, check_run, check_size, resolve_method, run, steps_per_period,
 )
+from modelgen.version import __version__
 
 DIRECTIONS = ("independent", "up", "down", "both")
 FIGURES = ("rms", "mean", "max", "min")
@@ -106,7 +107,7 @@ def _run_task(task: _Task, torque: float, transient: int, record: int, method: s
 # ---- checking the arguments -------------------------------------------------------------------
 
 def _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method, bound,
-           locate_impacts=False, scheduler=None, store=None):
+           locate_impacts=False, scheduler=None, store=None, limits: Limits = DEFAULT_LIMITS):
     speeds = np.asarray(rpm, dtype=float).reshape(-1) if not isinstance(rpm, str) else None
     if speeds is None or speeds.size == 0:
         raise ParameterError("rpm must be a non-empty sequence of speeds (pinion rpm)")
@@ -127,6 +128,11 @@ def _check(model, rpm, torque, transient_periods, record_periods, direction, ini
     # the checks of one run refuse a bad torque, period count, method or initial state before any work
     X0 = check_run(model, float(speeds[0]), torque, transient_periods, record_periods, initial_state, method,
                    locate_impacts=locate_impacts)
+    # what the Dataset will hold, and the longest run (the lowest speed takes the most steps)
+    chains = 2 if direction == "both" else 1
+    check_array(chains * speeds.size * int(record_periods) * (len(model.state_names) + 1), 8,
+                f"a sweep of {chains} x {speeds.size} speeds x {record_periods} recorded periods (its Poincaré points)", limits)
+    check_size(model, steps_per_period(model, float(np.min(speeds))), transient_periods, record_periods, 0, limits)
     return np.sort(speeds), X0
 
 
@@ -144,12 +150,13 @@ def sweep(
     workers: int | None = None,
     store: str | os.PathLike | None = None,
     scheduler: str | None = None,
-    method: str = "rk4",
+    method: str | None = None,
     locate_impacts: bool = False,
     bound: float = DIVERGENCE_BOUND,
     series: Sequence[str] = (),
     samples_per_period: int = 32,
     progress: Callable[[int], object] | None = None,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> xr.Dataset:
     """Run every speed and return the Poincaré sections and per-speed figures as a Dataset.
 
@@ -160,10 +167,15 @@ def sweep(
     bound: a speed whose |state| grows past it (m, m/s) is marked diverged and the sweep goes on;
     series: outputs to keep as time series over the recorded periods (state names, "mesh_deflection",
     "mesh_force"), about `samples_per_period` samples per mesh period, in a variable `series`;
-    progress: called with the number of speeds newly finished (tqdm's `update` fits).
+    progress: called with the number of speeds newly finished (tqdm's `update` fits);
+    method: "rk4" (default; without a compiler it runs as "cvodes", and the Dataset says so) or
+    "cvodes"; limits: the memory and steps the sweep may take (`modelgen.limits`).
     """
+    if method is not None and method not in METHODS:
+        raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
+    method, locate_impacts = resolve_method(model, method, locate_impacts)
     speeds, X0 = _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method,
-                        bound, locate_impacts, scheduler, store)
+                        bound, locate_impacts, scheduler, store, limits)
     outputs = _series_outputs(model, series, samples_per_period)
     torque = float(torque)
     settings = dict(torque=torque, transient_periods=int(transient_periods), record_periods=int(record_periods),
@@ -603,6 +615,7 @@ def speeds_from_text(text: str, option: str = "--rpm") -> np.ndarray:
             start, stop, count = text.split(":")
             if not float(count).is_integer() or int(float(count)) < 1:
                 raise ValueError
+            check_array(float(count), 8, f"{option} {text!r} ({float(count):.3g} speeds)")
             return np.linspace(float(start), float(stop), int(float(count)))
         return np.array([float(x) for x in text.split(",")])
     except ValueError:
@@ -612,9 +625,12 @@ def speeds_from_text(text: str, option: str = "--rpm") -> np.ndarray:
 
 def sweep_states(model: Model, rpm: float, torque: float, initial_states: Sequence, *,
                  transient_periods: int = 300, record_periods: int = 100, workers: int | None = None,
-                 scheduler: str | None = None, method: str = "rk4", bound: float = DIVERGENCE_BOUND,
+                 scheduler: str | None = None, method: str | None = None, bound: float = DIVERGENCE_BOUND,
                  locate_impacts: bool = False) -> list[RunResult]:
     """One speed from many initial states, run like the speeds of an independent sweep."""
+    if method is not None and method not in METHODS:
+        raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
+    method, locate_impacts = resolve_method(model, method, locate_impacts)
     states = [check_run(model, rpm, torque, transient_periods, record_periods, x, method, locate_impacts=locate_impacts)
               for x in initial_states]
     if not states:

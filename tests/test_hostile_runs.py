@@ -16,7 +16,7 @@ from modelgen.analysis.dynamic_factor import dynamic_factor_map
 from modelgen.analysis.floquet import parametric_chart
 from modelgen.continuation import continue_orbit, trace
 from modelgen.analysis.shooting import shoot
-from modelgen.errors import ParameterError, ResourceLimitError
+from modelgen.errors import GeneratedFilesError, ParameterError, PathError, ResourceLimitError
 from modelgen.limits import Limits
 from modelgen.simulate import run
 
@@ -65,6 +65,17 @@ def test_run_chart_and_dynamic_factor_refuse_what_exceeds_the_limits():
     assert not r.diverged
 
 
+def test_a_huge_speed_grid_is_refused_before_it_is_allocated(tmp_path):
+    _refused(_cli("sweep", "--rpm", "100:200:1e9", "--torque", "600", "--out", str(tmp_path / "s.nc")),
+             "'100:200:1e9'", "1e+09 speeds", "GiB")
+    model = modelgen.load_model(backend="c")
+    with pytest.raises(ResourceLimitError, match="Poincaré points"):
+        modelgen.sweep(model, np.linspace(100, 200, 1000), 600.0, record_periods=10, direction="both",
+                       limits=Limits(max_array_bytes=1024**2))
+    with pytest.raises(ResourceLimitError, match="RK4 steps"):  # its slowest speed's run, before any is started
+        modelgen.sweep(model, [1e-3, 100.0], 600.0, transient_periods=20, record_periods=5)
+
+
 def test_bad_step_and_stride_arguments_are_refused():
     model = modelgen.load_model(backend="c")
     for kwargs, word in ((dict(steps=1), "steps"), (dict(steps=2.5), "steps"), (dict(series_stride=-1), "series_stride"),
@@ -99,6 +110,15 @@ def test_without_a_compiler_the_commands_run_and_say_so_once(tmp_path):
                   "--record", "2", "--workers", "1", "--out", str(tmp_path / "s.nc"), env=env, memory=None)
     assert result.returncode == 0, result.stderr
     assert "Traceback" not in result.stderr
+    import xarray as xr
+    with xr.open_dataset(tmp_path / "s.nc") as ds:  # the Dataset says how it was computed
+        assert ds.attrs["method"] == "cvodes"
+
+
+def test_a_model_name_that_is_a_path_is_refused():
+    for name in ("../../etc", "a/b", "", "spur.."):
+        with pytest.raises(GeneratedFilesError, match="refused"):
+            modelgen.load_model(model=name)
 
 
 # ---- class 9: internal errors leak ------------------------------------------------------------
@@ -127,8 +147,12 @@ def test_a_float_case_and_a_negative_speed_tolerance_are_refused(tmp_path):
     model = modelgen.load_model(backend="c")
     with pytest.raises(ParameterError, match="speed_tol"):
         trace(model, 600.0, (5500.0, 5600.0), speed_tol=-1.0)
+    _refused(_cli("continue", "--torque", "600", "--rpm", "5500:5600", "--speed-tol", "-1", "--points", "3",
+                  "--out", str(tmp_path)), "speed_tol = -1.0")
 
 
 def test_a_parameter_file_that_is_a_directory_is_refused_by_the_library_too(tmp_path):
-    with pytest.raises(ParameterError, match="is a directory"):
+    with pytest.raises(PathError, match="is a folder"):
         modelgen.load_model(params=tmp_path)
+    with pytest.raises(PathError, match="is a folder"):
+        modelgen.load_model(model="spur", params=tmp_path)

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from modelgen.errors import ParameterError
+from modelgen.errors import ParameterError, PathError
 from modelgen.model_values import DeclaredParameter, evaluate_series, resolve
 
 DECLARED = (
@@ -37,7 +37,7 @@ def test_bad_values_are_refused_by_name(overrides, message):
 
 
 def test_a_missing_or_malformed_file_is_refused(tmp_path):
-    with pytest.raises(ParameterError, match="does not exist"):
+    with pytest.raises(PathError, match="does not exist"):
         resolve(DECLARED, tmp_path / "none.toml", model="m")
     bad = tmp_path / "bad.toml"
     bad.write_text("k = = 1")

@@ -10,7 +10,6 @@ quantity can be given directly instead (a measured bearing stiffness, say).
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -19,6 +18,7 @@ from typing import Any
 
 from modelgen import gearing
 from modelgen.errors import ParameterError
+from modelgen.fileio import read_toml
 from modelgen.parameters import (
     NONNEGATIVE, NONNEGATIVE_INTEGER, POSITIVE, POSITIVE_INTEGER, Rule, between, check,
 )
@@ -131,17 +131,7 @@ def effective_mass(v: Mapping[str, Any]) -> float:
 
 
 def _read_file(path: Path) -> tuple[dict, dict, dict]:
-    try:
-        with open(path, "rb") as handle:
-            data = tomllib.load(handle)
-    except FileNotFoundError:
-        raise ParameterError(f"parameter file {path} does not exist") from None
-    except IsADirectoryError:
-        raise ParameterError(f"parameter file {path} is a directory: give a TOML file") from None
-    except PermissionError:
-        raise ParameterError(f"parameter file {path} cannot be read (permission denied)") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"parameter file {path} is not valid TOML: {exc}") from None
+    data = read_toml(path, "parameter file")
     flat: dict[str, Any] = {}
     info: dict[str, dict] = {}
     for section, content in data.items():

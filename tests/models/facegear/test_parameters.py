@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from modelgen.errors import ParameterError
+from modelgen.errors import ParameterError, PathError
 from modelgen.models.facegear.parameters import REFERENCE_FILE, effective_mass, load_parameters
 
 
@@ -108,8 +108,10 @@ def test_missing_required_key_is_named(tmp_path):
 
 
 def test_missing_and_malformed_files(tmp_path):
-    with pytest.raises(ParameterError, match="does not exist"):
+    with pytest.raises(PathError, match="does not exist"):
         load_parameters(tmp_path / "nope.toml")
+    with pytest.raises(PathError, match="is a folder"):
+        load_parameters(tmp_path)
     bad = tmp_path / "bad.toml"
     bad.write_text("[system\nm_p = 1")
     with pytest.raises(ParameterError, match="is not valid TOML"):
