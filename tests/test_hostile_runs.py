@@ -113,6 +113,11 @@ def test_without_a_compiler_the_commands_run_and_say_so_once(tmp_path):
     import xarray as xr
     with xr.open_dataset(tmp_path / "s.nc") as ds:  # the Dataset says how it was computed
         assert ds.attrs["method"] == "cvodes"
+    result = _cli("continue", "--model", "spur", "--torque", "0.1", "--rpm", "1.25:1.35", "--points", "3",
+                  "--transient", "10", "--record", "4", "--workers", "1", "--out", str(tmp_path / "c"), env=env, memory=None)
+    assert result.returncode == 0, result.stderr
+    assert result.stderr.count("CasADi") == 1 and "Traceback" not in result.stderr
+    assert (tmp_path / "c" / "branches.csv").is_file()
 
 
 def test_a_model_name_that_is_a_path_is_refused():
