@@ -263,12 +263,14 @@ def test_a_store_file_of_another_sweep_is_refused_by_name(model, tmp_path, capsy
 # ---- class 7: processes -----------------------------------------------------------------------
 
 KILL_SPEEDS = "400:700:16"
-KILL_RUN = ["--torque", "600", "--transient", "600", "--record", "5", "--direction", "both", "--case", "1"]
+# long enough a speed (about 0.25 s) that the sweep is still running when the signal comes
+KILL_TRANSIENT = 1500
+KILL_RUN = ["--torque", "600", "--transient", str(KILL_TRANSIENT), "--record", "5", "--direction", "both", "--case", "1"]
 
 
 @pytest.fixture(scope="module")
 def uninterrupted(model):
-    return sweep(model, np.linspace(400, 700, 16), 600.0, transient_periods=600, record_periods=5, direction="both",
+    return sweep(model, np.linspace(400, 700, 16), 600.0, transient_periods=KILL_TRANSIENT, record_periods=5, direction="both",
                  workers=1)
 
 
@@ -333,7 +335,7 @@ def test_a_stopped_sweep_leaves_no_process_and_resumes_to_the_same_numbers(sig, 
         assert err == (f"modelgen: sweep interrupted: {saved} of 32 speeds are saved in {store}.partial; "
                        f"run the same command again (same --out {store}) to resume from them")
     count = []
-    resumed = sweep(model, np.linspace(400, 700, 16), 600.0, transient_periods=600, record_periods=5,
+    resumed = sweep(model, np.linspace(400, 700, 16), 600.0, transient_periods=KILL_TRANSIENT, record_periods=5,
                     direction="both", workers=1, store=store, progress=count.append)
     assert count[0] == saved
     for name in ("poincare", "final_state", "delta_rms", "force_max", "separation_periods"):
