@@ -13,11 +13,26 @@ import numpy as np
 
 from modelgen.errors import Interrupted, ModelgenError, ParameterError, PathError
 from modelgen.fileio import check_input_file, check_output_file, check_output_folder, write_atomic
+from modelgen.limits import check_array
 from modelgen.resources import generated_dir
 
 
 def _case(text: str) -> object:
     return int(text) if text.isdigit() else text
+
+
+def speeds_from_text(text: str, option: str = "--rpm") -> np.ndarray:
+    """'start:stop:count' (inclusive, like numpy.linspace) or a comma-separated list of numbers."""
+    try:
+        if ":" in text:
+            start, stop, count = text.split(":")
+            if not float(count).is_integer() or int(float(count)) < 1:
+                raise ValueError
+            check_array(float(count), 8, f"{option} {text!r} ({float(count):.3g} speeds)")
+            return np.linspace(float(start), float(stop), int(float(count)))
+        return np.array([float(x) for x in text.split(",")])
+    except ValueError:
+        raise ParameterError(f"{option} {text!r} is refused: give start:stop:count (e.g. 100:10000:991) or a list a,b,c") from None
 
 
 def _regenerate(args: argparse.Namespace) -> int:
@@ -172,7 +187,7 @@ def _sweep(args: argparse.Namespace) -> int:
 
     from modelgen.plots import bifurcation_map
     from modelgen.runtime import load_model
-    from modelgen.sweeps import scheduler_address, speeds_from_text, sweep
+    from modelgen.sweeps import scheduler_address, sweep
 
     speeds = speeds_from_text(args.rpm)
     if args.scheduler is not None:
@@ -344,7 +359,6 @@ def _chart(args: argparse.Namespace) -> int:
     from modelgen.analysis.floquet import parametric_chart
     from modelgen.plots import stability_chart
     from modelgen.runtime import load_model
-    from modelgen.sweeps import speeds_from_text
 
     model = load_model(args.params, model=args.model, case=args.case)
     speeds = speeds_from_text(args.rpm)

@@ -4,9 +4,11 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
-from modelgen.cli import main
+from modelgen.cli import main, speeds_from_text
+from modelgen.errors import ParameterError
 
 
 def test_modes_prints_table_3_beside_the_model(capsys):
@@ -161,3 +163,11 @@ def test_chart_writes_the_parametric_instability_chart(tmp_path, capsys):
 def test_chart_refuses_bad_variation(tmp_path, capsys, variation, message):
     assert main(["chart", "--rpm", "6000", f"--variation={variation}", "--out", str(tmp_path)]) == 2
     assert message in capsys.readouterr().err
+
+
+def test_speed_grid_text():
+    assert np.allclose(speeds_from_text("100:10000:991")[:3], [100, 110, 120])
+    assert len(speeds_from_text("100:10000:991")) == 991
+    assert list(speeds_from_text("5651,5781")) == [5651.0, 5781.0]
+    with pytest.raises(ParameterError, match="start:stop:count"):
+        speeds_from_text("100-200")

@@ -14,7 +14,7 @@ import xarray as xr
 
 import modelgen
 from modelgen.errors import ModelgenError, ParameterError
-from modelgen.sweeps import speeds_from_text, sweep
+from modelgen.sweeps import sweep
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -146,14 +146,6 @@ def test_bad_sweep_arguments_are_refused_before_any_work(model, kwargs, message)
         sweep(model, args.pop("rpm"), args.pop("torque"), **args)
 
 
-def test_speed_grid_text():
-    assert np.allclose(speeds_from_text("100:10000:991")[:3], [100, 110, 120])
-    assert len(speeds_from_text("100:10000:991")) == 991
-    assert list(speeds_from_text("5651,5781")) == [5651.0, 5781.0]
-    with pytest.raises(ParameterError, match="start:stop:count"):
-        speeds_from_text("100-200")
-
-
 def test_time_series_of_chosen_outputs_on_request(model, tmp_path):
     speeds = [3000.0, 9000.0]
     ds = sweep(model, speeds, 600.0, transient_periods=10, record_periods=3, series=("delta", "mesh_force"),
@@ -175,7 +167,7 @@ def test_time_series_of_chosen_outputs_on_request(model, tmp_path):
 def test_the_store_fingerprint_sees_every_value_the_code_receives():
     # the 8DOF drive's own parameters are not in the face gear's parameter set: the fingerprint
     # still tells them apart, so a store is never resumed under another J_1
-    from modelgen.sweeps import _fingerprint
+    from modelgen.sweeps import sweep_fingerprint as _fingerprint
 
     a = modelgen.load_model(model="facegear8")
     b = modelgen.load_model(model="facegear8", overrides={"J_1": 4e-4})

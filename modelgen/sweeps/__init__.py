@@ -1,0 +1,187 @@
+"""Speed sweeps: many runs, in parallel or continued from speed to speed, resumable, as xarray.
+
+`sweep(model, rpm, torque, ...)` runs `modelgen.simulate.run` at every speed and returns an
+`xarray.Dataset`. Directions: "independent" (every speed from the same initial state, in parallel),
+"up" / "down" (each speed starts from the previous speed's final state, Sect. 3.3), "both" (an up
+and a down chain, run side by side and kept apart along a `direction` dimension).
+
+With `store=PATH`, each finished speed is saved at once under PATH.partial/ (one small file each,
+written whole or not at all); a sweep started again with the same arguments skips what is there,
+and continued chains go on from the stored final state, so the numbers equal an uninterrupted run.
+The finished sweep is written to PATH (NetCDF) and the partial folder removed.
+
+Each speed file starts with a line holding its sha256 and carries the store's fingerprint, so a
+resumed sweep verifies every file it uses: a damaged one (cut short, a byte changed) is computed
+again with a warning naming it; one from another sweep is refused by name; a stray file is left
+alone with a warning. Local worker processes die with the sweep (even under SIGKILL), and Ctrl-C
+stops it with one message saying what is saved and how to resume.
+
+execute  the tasks, worker processes, the executor (local or Dask) and their lifetime
+store    the per-speed files, the fingerprint, checksums and resuming
+dataset  the Dataset, its attributes, NetCDF
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from modelgen.errors import Interrupted, ParameterError
+from modelgen.fileio import check_output_file
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
+from modelgen.runtime import Model
+from modelgen.simulate import (
+    DIVERGENCE_BOUND, METHODS, RunResult, check_run, check_size, resolve_method, steps_per_period,
+)
+from modelgen.sweeps.dataset import FIGURES, build_dataset, write_netcdf
+from modelgen.sweeps.execute import Executor, Task, chain_orders, run_chains, scheduler_address
+from modelgen.sweeps.store import PartialStore, load_finished, sweep_fingerprint
+
+DIRECTIONS = ("independent", "up", "down", "both")
+_fingerprint = sweep_fingerprint  # the name tests/test_located.py imports
+
+__all__ = ["DIRECTIONS", "FIGURES", "scheduler_address", "sweep", "sweep_fingerprint", "sweep_states"]
+
+
+# ---- checking the arguments -------------------------------------------------------------------
+
+def _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method, bound,
+           locate_impacts=False, scheduler=None, store=None, limits: Limits = DEFAULT_LIMITS):
+    speeds = np.asarray(rpm, dtype=float).reshape(-1) if not isinstance(rpm, str) else None
+    if speeds is None or speeds.size == 0:
+        raise ParameterError("rpm must be a non-empty sequence of speeds (pinion rpm)")
+    if not np.all(np.isfinite(speeds)) or np.any(speeds <= 0):
+        raise ParameterError(f"rpm = {float(speeds[~(np.isfinite(speeds) & (speeds > 0))][0])!r} is refused: every speed must be a finite number > 0")
+    if len(np.unique(speeds)) != len(speeds):
+        raise ParameterError("rpm is refused: the speeds must be distinct")
+    if direction not in DIRECTIONS:
+        raise ParameterError(f"direction {direction!r} is unknown: choose one of {', '.join(DIRECTIONS)}")
+    if not (isinstance(bound, (int, float)) and not isinstance(bound, bool) and bound > 0 and math.isfinite(bound)):
+        raise ParameterError(f"bound = {bound!r} is refused: it must be a finite number > 0 (m, m/s)")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ParameterError(f"workers = {workers!r} is refused: it must be an integer >= 1 (or None for all cores)")
+    if scheduler is not None:
+        scheduler_address(scheduler)
+    if store is not None:
+        check_output_file(store, "store")
+    # the checks of one run refuse a bad torque, period count, method or initial state before any work
+    X0 = check_run(model, float(speeds[0]), torque, transient_periods, record_periods, initial_state, method,
+                   locate_impacts=locate_impacts)
+    # what the Dataset will hold, and the longest run (the lowest speed takes the most steps)
+    chains = 2 if direction == "both" else 1
+    check_array(chains * speeds.size * int(record_periods) * (len(model.state_names) + 1), 8,
+                f"a sweep of {chains} x {speeds.size} speeds x {record_periods} recorded periods (its Poincaré points)", limits)
+    check_size(model, steps_per_period(model, float(np.min(speeds))), transient_periods, record_periods, 0, limits)
+    return np.sort(speeds), X0
+
+
+# ---- the sweep --------------------------------------------------------------------------------
+
+def sweep(
+    model: Model,
+    rpm: Sequence[float],
+    torque: float,
+    *,
+    transient_periods: int = 300,
+    record_periods: int = 100,
+    direction: str = "independent",
+    initial_state=None,
+    workers: int | None = None,
+    store: str | os.PathLike | None = None,
+    scheduler: str | None = None,
+    method: str | None = None,
+    locate_impacts: bool = False,
+    bound: float = DIVERGENCE_BOUND,
+    series: Sequence[str] = (),
+    samples_per_period: int = 32,
+    progress: Callable[[int], object] | None = None,
+    limits: Limits = DEFAULT_LIMITS,
+) -> xr.Dataset:
+    """Run every speed and return the Poincaré sections and per-speed figures as a Dataset.
+
+    workers: local processes (None: all cores); scheduler: "tcp://host:port" of a Dask cluster,
+    which then runs the speeds instead; store: a NetCDF path to save to and resume from;
+    locate_impacts: with method "rk4", split every step where delta crosses +-B at the crossing
+    (see `modelgen.simulate.run`); part of the store's fingerprint, so a store never mixes the two;
+    bound: a speed whose |state| grows past it (m, m/s) is marked diverged and the sweep goes on;
+    series: outputs to keep as time series over the recorded periods (state names, "mesh_deflection",
+    "mesh_force"), about `samples_per_period` samples per mesh period, in a variable `series`;
+    progress: called with the number of speeds newly finished (tqdm's `update` fits);
+    method: "rk4" (default; without a compiler it runs as "cvodes", and the Dataset says so) or
+    "cvodes"; limits: the memory and steps the sweep may take (`modelgen.limits`).
+    """
+    if method is not None and method not in METHODS:
+        raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
+    method, locate_impacts = resolve_method(model, method, locate_impacts)
+    speeds, X0 = _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method,
+                        bound, locate_impacts, scheduler, store, limits)
+    outputs = _series_outputs(model, series, samples_per_period)
+    torque = float(torque)
+    settings = dict(torque=torque, transient_periods=int(transient_periods), record_periods=int(record_periods),
+                    direction=direction, method=method, locate_impacts=bool(locate_impacts), bound=float(bound),
+                    series=list(outputs),
+                    samples_per_period=int(samples_per_period) if outputs else 0)
+    fingerprint = sweep_fingerprint(model, speeds, X0, settings)
+    store_path = Path(store) if store is not None else None
+    if store_path is not None and store_path.exists():
+        return load_finished(store_path, fingerprint)
+    chains = chain_orders(direction, len(speeds))
+    done: dict[tuple[str, int], RunResult] = {}
+    partial = PartialStore(store_path, fingerprint) if store_path is not None else None
+    try:
+        with Executor(model, workers, scheduler) as executor:  # first: a scheduler that does not answer leaves no store
+            if partial is not None:
+                done = partial.load(chains, speeds)
+                if progress and done:
+                    progress(len(done))
+            results = run_chains(speeds, X0, chains, done, settings, executor, partial, progress)
+    except KeyboardInterrupt:
+        total = len(speeds) * len(chains)
+        if partial is None:
+            raise Interrupted("sweep interrupted: nothing is saved (give a store to keep the finished speeds)") from None
+        raise Interrupted(f"sweep interrupted: {partial.saved} of {total} speeds are saved in {partial.root}; "
+                          f"run the same sweep again with the same store {store_path} to resume from them") from None
+    dataset = build_dataset(model, speeds, X0, chains, results, settings, fingerprint)
+    if store_path is not None:
+        write_netcdf(dataset, store_path)
+        partial.remove()
+    return dataset
+
+
+def _series_outputs(model: Model, series: Sequence[str], samples_per_period: int) -> tuple[str, ...]:
+    known = (*model.state_names, "mesh_deflection", "mesh_force")
+    outputs = (series,) if isinstance(series, str) else tuple(series)
+    for name in outputs:
+        if name not in known:
+            raise ParameterError(f"series output {name!r} is unknown: choose from {', '.join(known)}")
+    if outputs and (isinstance(samples_per_period, bool) or not isinstance(samples_per_period, int) or samples_per_period < 1):
+        raise ParameterError(f"samples_per_period = {samples_per_period!r} is refused: it must be an integer >= 1")
+    return outputs
+
+
+
+def sweep_states(model: Model, rpm: float, torque: float, initial_states: Sequence, *,
+                 transient_periods: int = 300, record_periods: int = 100, workers: int | None = None,
+                 scheduler: str | None = None, method: str | None = None, bound: float = DIVERGENCE_BOUND,
+                 locate_impacts: bool = False) -> list[RunResult]:
+    """One speed from many initial states, run like the speeds of an independent sweep."""
+    if method is not None and method not in METHODS:
+        raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
+    method, locate_impacts = resolve_method(model, method, locate_impacts)
+    states = [check_run(model, rpm, torque, transient_periods, record_periods, x, method, locate_impacts=locate_impacts)
+              for x in initial_states]
+    if not states:
+        raise ParameterError("initial_states must hold at least one state")
+    args = (float(torque), int(transient_periods), int(record_periods), method, float(bound), 0, bool(locate_impacts))
+    results: dict[int, RunResult] = {}
+    with Executor(model, workers, scheduler) as executor:
+        in_flight = {executor.submit(Task("independent", i, float(rpm), tuple(x)), args): i for i, x in enumerate(states)}
+        while in_flight:
+            for future in executor.wait(list(in_flight)):
+                results[in_flight.pop(future)] = future.result()
+    return [results[i] for i in range(len(states))]

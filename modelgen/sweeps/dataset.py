@@ -1,0 +1,109 @@
+"""A sweep's results as an xarray Dataset: its variables, their attributes, and NetCDF."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from modelgen.fileio import write_atomic
+from modelgen.runtime import Model
+from modelgen.simulate import RunResult
+from modelgen.sweeps.store import step_rule
+from modelgen.version import __version__
+
+FIGURES = ("rms", "mean", "max", "min")
+
+
+def build_dataset(model, speeds, X0, chains, results, settings, fingerprint) -> xr.Dataset:
+    names = list(model.state_names)
+    record = settings["record_periods"]
+    blocks = []
+    for chain in chains:
+        rows = [results[(chain, i)] for i in range(len(speeds))]
+        figures = {}
+        for quantity in ("delta", "force"):
+            values = np.array([getattr(r, quantity) for r in rows])
+            for k, figure in enumerate(FIGURES):
+                figures[f"{quantity}_{figure}"] = ("rpm", values[:, k])
+        extra = _series_variables(model, rows, settings["series"]) if settings["series"] else {}
+        block = xr.Dataset(
+            {
+                "poincare": (("rpm", "period", "state"), np.array([r.poincare for r in rows])),
+                "final_state": (("rpm", "state"), np.array([r.final_state for r in rows])),
+                **figures,
+                "separation_periods": ("rpm", np.array([r.separation_periods for r in rows], dtype=np.int32)),
+                "backside_periods": ("rpm", np.array([r.backside_periods for r in rows], dtype=np.int32)),
+                "diverged": ("rpm", np.array([r.diverged for r in rows])),
+                "diverged_reason": ("rpm", np.array([r.reason for r in rows], dtype=str)),
+                "steps_per_period": ("rpm", np.array([r.steps_per_period for r in rows], dtype=np.int32)),
+                **extra,
+            },
+            coords={"rpm": speeds, "period": np.arange(record), "state": names,
+                    **({"output": list(settings["series"])} if settings["series"] else {})},
+        )
+        blocks.append(block)
+    if settings["direction"] == "both":
+        dataset = xr.concat(blocks, dim=xr.DataArray(list(chains), dims="direction", name="direction"))
+    else:
+        dataset = blocks[0]
+    _describe(dataset, model)
+    dataset.attrs.update(_attributes(model, X0, settings, fingerprint))
+    return dataset
+
+
+def _series_variables(model: Model, rows: list[RunResult], outputs: list[str]) -> dict:
+    """The chosen outputs' time series, (rpm, sample, output), NaN-padded where a speed has fewer."""
+    columns = [(*model.state_names, "mesh_deflection", "mesh_force").index(o) for o in outputs]
+    length = max((len(r.series) for r in rows if r.series is not None), default=0)
+    data = np.full((len(rows), length, len(outputs)), np.nan)
+    for k, r in enumerate(rows):
+        if r.series is not None and not r.diverged:
+            data[k, : len(r.series)] = r.series[:, columns]
+    return {
+        "series": (("rpm", "sample", "output"), data),
+        "series_dt": ("rpm", np.array([r.series_dt for r in rows])),
+    }
+
+
+def _describe(ds: xr.Dataset, model: Model) -> None:
+    units = {"poincare": "SI (m, m/s)", "final_state": "SI (m, m/s)", "delta": "m", "force": "N"}
+    ds["poincare"].attrs.update(long_name="state at the end of each recorded mesh period (Poincare section)", units=units["poincare"])
+    ds["final_state"].attrs.update(long_name="state at the end of the run", units=units["final_state"])
+    for q, what in (("delta", "mesh deflection delta"), ("force", "dynamic mesh force k_m f(delta) + c_m delta_dot")):
+        for figure in FIGURES:
+            ds[f"{q}_{figure}"].attrs.update(long_name=f"{figure} of the {what} over the recorded periods", units=units[q])
+    ds["separation_periods"].attrs["long_name"] = "recorded periods with tooth separation (|delta| <= B)"
+    ds["backside_periods"].attrs["long_name"] = "recorded periods with back-side contact (delta < -B)"
+    ds["diverged"].attrs["long_name"] = "the run became non-finite or left the bound"
+    drive = model.drive  # the speed coordinate keeps the name rpm; its meaning is the model's
+    name = drive["speed_description"] + ("" if drive["speed"] == drive["speed_unit"] else f" ({drive['speed']})")
+    ds["rpm"].attrs.update(long_name=name, units=drive["speed_unit"])
+    if "series" in ds:
+        ds["series"].attrs["long_name"] = "sampled outputs over the recorded periods (sample k at k * series_dt)"
+        ds["series_dt"].attrs.update(long_name="time between series samples", units="s")
+
+
+def _attributes(model: Model, X0, settings, fingerprint) -> dict:
+    attrs = {
+        "title": f"modelgen speed sweep of {model.generated.title}",
+        "model": model.name, "model_input_hash": model.generated.input_hash, "case": str(model.case),
+        "torque_Nm": settings["torque"], "load_parameter": model.drive["load"], "load_unit": model.drive["load_unit"],
+        "direction": settings["direction"], "method": settings["method"],
+        "locate_impacts": int(settings["locate_impacts"]),  # 1: steps split at the crossings of +-B (NetCDF has no bool)
+        "transient_periods": settings["transient_periods"], "record_periods": settings["record_periods"],
+        "divergence_bound": settings["bound"], "samples_per_period": settings["samples_per_period"],
+        "initial_state": X0, "step_rule": json.dumps(step_rule()), "modelgen_version": __version__,
+        "parameter_file": model.params.path, "fingerprint": fingerprint, "mesh_unit": model.generated.mesh_unit,
+    }
+    for key, value in model.params.values.items():
+        attrs[f"param_{key}"] = value if isinstance(value, (int, float)) and not isinstance(value, bool) else json.dumps(value)
+        attrs[f"source_{key}"] = model.params.sources.get(key, "")
+    return attrs
+
+
+def write_netcdf(dataset: xr.Dataset, path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomic(path, dataset.to_netcdf(None, engine="scipy"))
