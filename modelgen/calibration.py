@@ -27,7 +27,10 @@ from pathlib import Path
 
 import numpy as np
 
-from modelgen.analysis import classify_motion, impact_class, jump_windows
+from modelgen.analysis import jump_windows
+from modelgen.analysis.bifurcations import (
+    chaotic_speeds, first_impact, matched, motion_classes, period_doublings, up_down_classes, windows_at,
+)
 from modelgen.analysis.dynamic_factor import dynamic_factor_map
 from modelgen.errors import ParameterError
 from modelgen.fileio import write_atomic
@@ -50,7 +53,7 @@ BACKLASH = (20e-6, 50e-6, 100e-6)
 REFERENCE = {"case": 2, "contact_ratio": 1.506, "mesh_stiffness_harmonics": 5, "alpha_scale": 1.0, "beta_scale": 1.0,
              "mesh_damping_ratio": 0.02, "load_ratio": 0.2, "half_backlash": 50e-6}
 CALIBRATION_FILE = Path(__file__).resolve().parent / "models" / "facegear" / "calibration.json"
-SPEED_TOL = 0.02
+SPEED_TOL = 0.02  # "at the paper's speed": within 2 %
 RANGE = (5000.0, 7500.0)
 PHENOMENA = (
     "light load periodic below 2500 rpm",
@@ -59,6 +62,7 @@ PHENOMENA = (
     "period doubling at 5762, 6545, 6947, 7068 rpm",
     "chaos near 6033, 6143 rpm",
 )
+PAPER_JUMP = (5631.0, 5701.0)  # the jump window of Fig 13, rpm
 PAPER_DOUBLINGS = (5762.0, 6545.0, 6947.0, 7068.0)
 PAPER_CHAOS = (6033.0, 6143.0)
 
@@ -111,13 +115,8 @@ def screen(choice: dict, *, points: int = 51) -> float:
     return _closeness(separation[:1], 5631.0) + max(_closeness(backside, 6545.0), _closeness(backside, 6585.0))
 
 
-def at_paper_window(w) -> bool:
-    """A jump window where the paper has its own: both ends within SPEED_TOL of 5631 and 5701 rpm."""
-    return abs(w.start_rpm / 5631.0 - 1.0) <= SPEED_TOL and abs(w.end_rpm / 5701.0 - 1.0) <= SPEED_TOL
-
-
 def _graded(found, paper) -> float:
-    if any(any(abs(s / p - 1.0) <= SPEED_TOL for p in paper) for s in found):
+    if matched(found, paper, SPEED_TOL):
         return 1.0
     return 0.5 if len(found) else 0.0
 
@@ -129,29 +128,24 @@ def score(choice: dict, *, speeds: int = 51, transient: int = 1000, record: int 
     overrides = _overrides(reference, choice)
     light = load_model(case="unmodified", overrides=overrides)
     low = sweep(light, np.linspace(300, 2400, 5), 10.0, transient_periods=transient, record_periods=record, workers=workers)
-    periodic_low = all(classify_motion(low["poincare"].isel(rpm=k).values).kind == "period-n" for k in range(low.sizes["rpm"]))
+    periodic_low = all(m.kind == "period-n" for m in motion_classes(low))
     model = load_model(case=choice["case"], overrides=overrides)
     zoom = sweep(model, np.linspace(*RANGE, speeds), 600.0, direction="both", transient_periods=transient,
                  record_periods=record, workers=workers, locate_impacts=True)
     rpm = zoom["rpm"].values
     windows = jump_windows(zoom)
-    if any(at_paper_window(w) for w in windows):
+    if windows_at(windows, *PAPER_JUMP, SPEED_TOL):
         jump = 1.0
     else:
         jump = 0.5 if windows else 0.0
-    up = impact_class(zoom).sel(direction="up").values
-    single = rpm[up == "single-sided impact"]
-    first_single = [float(single[0])] if len(single) else []
-    impacts = _graded(first_single, (5631.0,))
+    first_single = first_impact(zoom, "single-sided impact", "up")
+    impacts = _graded([] if first_single is None else [first_single], PAPER_JUMP[:1])
     doublings, chaos = [], []
-    for direction in ("up", "down"):
-        block = zoom.sel(direction=direction)
-        motions = [classify_motion(block["poincare"].isel(rpm=k).values) for k in range(len(rpm))]
-        periods = [m.period if m.kind == "period-n" else None for m in motions]
-        doublings += [float(rpm[k]) for k in range(1, len(rpm)) if periods[k - 1] and periods[k] == 2 * periods[k - 1]]
-        chaos += [float(r) for m, r in zip(motions, rpm) if m.kind == "chaotic"]
-    matched = sum(any(abs(s / p - 1.0) <= SPEED_TOL for s in doublings) for p in PAPER_DOUBLINGS)
-    doubling = matched / len(PAPER_DOUBLINGS) if matched else (0.5 if doublings else 0.0)
+    for motions in up_down_classes(zoom).values():
+        doublings += [p.rpm for p in period_doublings(rpm, motions)]
+        chaos += chaotic_speeds(rpm, motions)
+    at_paper = len(matched(doublings, PAPER_DOUBLINGS, SPEED_TOL))
+    doubling = at_paper / len(PAPER_DOUBLINGS) if at_paper else (0.5 if doublings else 0.0)
     shown = (1.0 if periodic_low else 0.0, jump, impacts, doubling, _graded(chaos, PAPER_CHAOS))
     return Candidate(dict(choice), shown, screened, _table3_deviation(model), speeds, transient)
 

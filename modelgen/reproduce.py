@@ -18,14 +18,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
-from modelgen.analysis import (  # noqa: E402
-    classify_motion, coexisting_attractors, impact_class, jump_windows, mesh_harmonics, spectrum,
+from modelgen.analysis import coexisting_attractors, impact_class, jump_windows, mesh_harmonics, spectrum  # noqa: E402
+from modelgen.analysis.bifurcations import (  # noqa: E402
+    chaos_onsets, chaotic_indices, matched, motion_classes, near, period_doublings, up_down_classes, windows_at,
 )
 from modelgen.analysis.dynamic_factor import DynamicFactorMap, dynamic_factor_map  # noqa: E402
 from modelgen.analysis.lyapunov import lyapunov  # noqa: E402
 from modelgen.analysis.resonance import Crossing, campbell_crossings, modes  # noqa: E402
 from modelgen.analysis.shooting import shoot  # noqa: E402
-from modelgen.calibration import CALIBRATION_FILE, at_paper_window  # noqa: E402
+from modelgen.calibration import CALIBRATION_FILE, PAPER_CHAOS, PAPER_DOUBLINGS, PAPER_JUMP, SPEED_TOL  # noqa: E402
 from modelgen.continuation import Branch, continue_orbit  # noqa: E402
 from modelgen.errors import ModelgenError  # noqa: E402
 from modelgen.fileio import write_atomic  # noqa: E402
@@ -38,7 +39,6 @@ from modelgen.sweeps import sweep  # noqa: E402
 
 ZOOM_RPM = (5000.0, 7500.0)  # the paper's 5500-7500 rpm, widened so that a shifted phenomenon is seen
 PAPER_ZOOM = (5500.0, 7500.0)
-SPEED_TOL = 0.02  # "at the paper's speed": within 2 %
 ZOOM_CASES = (2, "unmodified")  # Sect. 3.3's text names case 2; Fig 15's caption, Fig 7 (unmodified)
 
 
@@ -83,10 +83,6 @@ class ZoomFindings:
     chaos: list  # (rpm, direction, Lyapunov exponent per mesh period): non-periodic speeds it confirms
     searches: dict  # rpm -> [Attractor]
     branch: Branch | str | None
-
-
-def _classes(ds: xr.Dataset) -> list:
-    return [classify_motion(ds["poincare"].isel(rpm=k).values) for k in range(ds.sizes["rpm"])]
 
 
 def _harmonics(ds: xr.Dataset, per_speed: float) -> np.ndarray:
@@ -156,8 +152,9 @@ def reproduce(out: Path, *, quick: bool = False, workers: int | None = None,
             out / f"campbell-{_tag(case)}.png", orders=max((c.order for c in f.crossings), default=1),
             dynamic_factor=f.dynamic_factor, marks=_marks())
 
-    report = _report(grids, light, heavy, cases, findings, h_light, h_heavy, h_cases, figures, per_speed,
-                     time.perf_counter() - t0)
+    seconds = time.perf_counter() - t0
+    report = _report(grids, claims(FullSweeps(grids, light, heavy, cases, h_light, per_speed), findings), findings, figures,
+                     seconds)
     path = out / "report.md"
     write_atomic(path, report)
     return path
@@ -180,14 +177,9 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
     crossings = campbell_crossings(model, (float(grids.df_rpm[0]), float(grids.df_rpm[-1])))
     windows = jump_windows(zoom)
     impacts = impact_class(zoom)
-    classes = {d: _classes(zoom.sel(direction=d)) for d in ("up", "down")}
+    classes = up_down_classes(zoom)
     rpm = zoom["rpm"].values
-    doublings = []
-    for d, motions in classes.items():
-        periods = [m.period if m.kind == "period-n" else None for m in motions]
-        for k in range(1, len(periods)):
-            if periods[k - 1] and periods[k] and periods[k] == 2 * periods[k - 1]:
-                doublings.append((float(rpm[k]), d, f"P{periods[k - 1]} -> P{periods[k]}"))
+    doublings = [(p.rpm, d, p.text) for d, motions in classes.items() for p in period_doublings(rpm, motions)]
     chaos = []
     for d, motions in classes.items():
         chaos += [(r, d, ly) for r, ly in _confirm_chaos(model, zoom.sel(direction=d), motions, 600.0, grids.lyapunov_checks)]
@@ -218,7 +210,7 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
 def _confirm_chaos(model, ds: xr.Dataset, motions, torque: float, most: int) -> list[tuple[float, float]]:
     """(speed, largest Lyapunov exponent per mesh period) at up to `most` of the speeds classified
     chaotic, spread over them, each from the sweep's final state there."""
-    candidates = [k for k, m in enumerate(motions) if m.kind == "chaotic"]
+    candidates = chaotic_indices(motions)
     out = []
     for k in candidates[:: max(1, len(candidates) // max(most, 1))][:most]:
         rpm = float(ds["rpm"].values[k])
@@ -410,17 +402,6 @@ def _describe_classes(classes) -> str:
     return ", ".join(f"{k}: {v}" for k, v in sorted(kinds.items(), key=lambda kv: -kv[1]))
 
 
-REPRODUCED, SHIFTED, NOT = "**reproduced**", "**reproduced in kind**", "**not reproduced**"
-
-
-def _verdict(ok: bool) -> str:
-    return REPRODUCED if ok else NOT
-
-
-def _near(speed: float, paper: float) -> bool:
-    return abs(speed - paper) <= SPEED_TOL * paper
-
-
 def _bands(rpm: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
     """Contiguous runs of True in mask as (first, last) speeds."""
     out, start = [], None
@@ -462,40 +443,165 @@ def _mechanism(f: ZoomFindings) -> str:
     return f"the teeth do separate (dynamic factor up to {peak:.2f} at {at:.0f} rpm), yet the phenomenon was not found"
 
 
-def _zoom_rows(f: ZoomFindings) -> list[tuple]:
-    """The Sect. 3.3 claims on one case: (claim, case, tool, speed found, shown, verdict)."""
-    label = _label(f.case)
-    why = "Sect. 3.3's text" if f.case == 2 else "Fig 15's caption: an enlargement of Fig 7, unmodified"
-    rpm = f.zoom["rpm"].values
-    rows = []
+REPRODUCED, SHIFTED, NOT = "**reproduced**", "**reproduced in kind**", "**not reproduced**"
 
-    # jump window
+# thresholds of the Sect. 3.1 claims (the Sect. 3.3 ones are at the paper's speeds, within SPEED_TOL)
+LIGHT_PERIODIC_BELOW = 2500.0  # rpm: "periodic motion below 2500 rpm" (10 N m)
+PERIODIC_SHARE = 0.9  # "periodic": more than this share of the speeds is period-n
+RESONANCE_RPM = 3000.0  # the light-load resonance with mode 1
+RESONANCE_SEARCH = (2500.0, 3500.0)  # rpm: where its largest fluctuation is sought
+RESONANCE_TOL = 300.0  # rpm: a peak this close is the resonance (reproduced at the speed within SPEED_TOL)
+RESONANCE_BAND = (2700.0, 3300.0)  # rpm: where periodic and chaotic motion must both be shown
+LOW_ORDERS = 5  # "harmonics 1-5 dominant" ...
+LOW_ORDERS_SHARE = 0.8  # ... carry more than this share of the order 1-8 amplitude (median over the band)
+CHAOS_ABOVE = 6000.0  # rpm: light load chaotic, heavy load periodic above it
+NON_PERIODIC_SHARE = 0.5  # "chaos above": more than this share of the speeds is not period-n
+SLIGHT_CHANGE = 0.05  # "changes the response slightly": the median relative change of rms(delta) below this
+PAPER_COEXISTING = {5651.0: [1, 1], 5781.0: [1, 2], 6585.0: [1, 3]}  # the periods of Fig 14's pairs
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One of the paper's claims beside what this model shows: a row of the report's table."""
+
+    claim: str  # what the paper says
+    case: str  # the case it is tested on, and why that case
+    tool: str  # how this model is asked
+    found: str  # the speed(s) found, rpm
+    shown: str  # what the model shows, with its numbers
+    verdict: str  # REPRODUCED, SHIFTED or NOT
+
+
+@dataclass(frozen=True)
+class FullSweeps:
+    """The sweeps 100-10000 rpm from rest and what the Sect. 3.1 claims read off them."""
+
+    grids: Grids
+    light: xr.Dataset  # unmodified, 10 N m
+    heavy: xr.Dataset  # unmodified, 600 N m
+    cases: dict  # case -> its sweep at 600 N m
+    light_harmonics: np.ndarray  # (rpm, 8) mesh harmonics of delta, 10 N m
+    per_speed: float  # mesh frequency per rpm
+
+    @property
+    def rpm(self) -> np.ndarray:
+        return self.light["rpm"].values
+
+
+FULL = "sweep 100-10000 rpm from rest"
+
+
+def _verdict(ok: bool) -> str:
+    return REPRODUCED if ok else NOT
+
+
+def _near(speed: float, paper: float) -> bool:
+    return near(speed, paper, SPEED_TOL)
+
+
+def _light_periodic_claim(s: FullSweeps) -> Claim:
+    classes = motion_classes(s.light)
+    below = s.rpm < LIGHT_PERIODIC_BELOW
+    periodic_below = [m for m, b in zip(classes, below) if b and m.kind == "period-n"]
+    share = len(periodic_below) / max(below.sum(), 1)
+    return Claim("Light load (10 N m): periodic motion below 2500 rpm", "unmodified (Fig 6)", FULL, "below 2500",
+                 f"{len(periodic_below)} of {below.sum()} speeds periodic ({_describe_classes([m for m, b in zip(classes, below) if b])})",
+                 _verdict(share > PERIODIC_SHARE))
+
+
+def _resonance_claim(s: FullSweeps) -> Claim:
+    rpm, light = s.rpm, s.light
+    window = (rpm > RESONANCE_SEARCH[0]) & (rpm < RESONANCE_SEARCH[1])
+    peak = float(rpm[window][np.argmax(light["delta_rms"].values[window] - light["delta_mean"].values[window])])
+    band = (rpm > RESONANCE_BAND[0]) & (rpm < RESONANCE_BAND[1])
+    classes_band = [m for m, b in zip(motion_classes(light), band) if b]
+    unmodified = load_model(case="unmodified")
+    checks = _confirm_chaos(unmodified, light.isel(rpm=np.nonzero(band)[0]), classes_band, 10.0, s.grids.lyapunov_checks)
+    has_both = any(m.kind == "period-n" for m in classes_band) and any(ly > 0 for _, ly in checks)
+    h = s.light_harmonics[band]
+    low = h[:, :LOW_ORDERS].sum(axis=1) / np.nansum(h, axis=1)
+    first = modes(unmodified)[0].frequency
+    ok = abs(peak - RESONANCE_RPM) < RESONANCE_TOL and has_both and np.nanmedian(low) > LOW_ORDERS_SHARE
+    return Claim("Resonance near 3000 rpm (10 N m) with periodic and chaotic motion; harmonics 1-5 dominant", "unmodified (Figs 6, 8)",
+                 FULL + ", Campbell diagram", f"{peak:.0f}",
+                 f"largest fluctuation at {peak:.0f} rpm (mode 1, {first:.0f} Hz, meets the mesh frequency at {first / s.per_speed:.0f} rpm); "
+                 f"{RESONANCE_BAND[0]:.0f}-{RESONANCE_BAND[1]:.0f} rpm: {_describe_classes(classes_band)}; Lyapunov exponents per mesh period of chaotic speeds: "
+                 f"{_lyapunov_text(checks)}; orders 1-{LOW_ORDERS} carry {100 * np.nanmedian(low):.0f} % of the order 1-8 amplitude",
+                 REPRODUCED if ok and _near(peak, RESONANCE_RPM) else (SHIFTED if ok else NOT))
+
+
+def _light_chaos_claim(s: FullSweeps) -> Claim:
+    above = s.rpm > CHAOS_ABOVE
+    classes_above = [m for m, b in zip(motion_classes(s.light), above) if b]
+    non_periodic = sum(m.kind != "period-n" for m in classes_above)
+    sub = [_sub_mesh_share(s.light, s.per_speed, k) for k in np.nonzero(above)[0]]
+    checks = _confirm_chaos(load_model(case="unmodified"), s.light.isel(rpm=np.nonzero(above)[0]), classes_above, 10.0,
+                            s.grids.lyapunov_checks)
+    return Claim("Light load: chaos above 6000 rpm with frequencies below the mesh frequency", "unmodified (Fig 6)", FULL, "above 6000",
+                 f"{non_periodic} of {len(classes_above)} speeds non-periodic ({_describe_classes(classes_above)}); "
+                 f"median share of sub-mesh spectral energy {100 * np.median(sub):.1f} %; Lyapunov exponents per mesh period "
+                 f"of chaotic speeds: {_lyapunov_text(checks)}",
+                 _verdict(non_periodic > NON_PERIODIC_SHARE * len(classes_above) and any(ly > 0 for _, ly in checks)))
+
+
+def _heavy_periodic_claim(s: FullSweeps) -> Claim:
+    above = s.rpm > CHAOS_ABOVE
+    heavy_above = [m for m, b in zip(motion_classes(s.heavy), above) if b]
+    periodic = sum(m.kind == "period-n" for m in heavy_above)
+    return Claim("Heavy load (600 N m): periodic motion above 6000 rpm (Sect. 3.1; Fig 15 shows doubling and chaos there)",
+                 "unmodified (Fig 7)", FULL, "above 6000",
+                 f"{periodic} of {len(heavy_above)} speeds periodic ({_describe_classes(heavy_above)})",
+                 _verdict(periodic > PERIODIC_SHARE * len(heavy_above)))
+
+
+def _modification_claim(s: FullSweeps) -> Claim:
+    def change(ds, ref):
+        return float(np.median(np.abs(ds["delta_rms"].values - ref["delta_rms"].values) / ref["delta_rms"].values))
+
+    cases = s.cases
+    arm_only, arm_with_stiffness, stiffness = change(cases[2], cases[1]), change(cases[3], s.heavy), change(cases[3], cases[2])
+    return Claim("The modification (time-varying arm) changes the response slightly", "cases 1-3, unmodified (Figs 10-12)", FULL,
+                 "100-10000",
+                 f"median relative change of rms(δ) from the time-varying arm: {100 * arm_only:.2f} % (case 2 against 1), "
+                 f"{100 * arm_with_stiffness:.2f} % (case 3 against unmodified); from the time-varying stiffness: "
+                 f"{100 * stiffness:.2f} % (case 3 against 2)",
+                 _verdict(max(arm_only, arm_with_stiffness) < SLIGHT_CHANGE))
+
+
+def _zoom_case(f: ZoomFindings) -> str:
+    why = "Sect. 3.3's text" if f.case == 2 else "Fig 15's caption: an enlargement of Fig 7, unmodified"
+    return f"{_label(f.case)} ({why})"
+
+
+def _jump_claim(f: ZoomFindings) -> Claim:
+    rpm = f.zoom["rpm"].values
     up_impacts = f.impacts.sel(direction="up").values
     text = "; ".join(f"{w.start_rpm:.0f}-{w.end_rpm:.0f} rpm (up jumps after {w.jump_up_rpm:.0f}, down drops below "
                      f"{w.jump_down_rpm:.0f}; impacts there: {', '.join(sorted({str(v) for v in up_impacts[(rpm >= w.start_rpm) & (rpm <= w.end_rpm)]}))})"
                      for w in f.windows) or "no hysteresis window"
-    at_paper = [w for w in f.windows if at_paper_window(w)]
+    at_paper = windows_at(f.windows, *PAPER_JUMP, SPEED_TOL)
     if at_paper:
         verdict, found = REPRODUCED, f"{at_paper[0].start_rpm:.0f}-{at_paper[0].end_rpm:.0f}"
     elif f.windows:
-        w = min(f.windows, key=lambda w: abs(w.start_rpm - 5631))
-        verdict, found = SHIFTED, f"{w.start_rpm:.0f}-{w.end_rpm:.0f} ({100 * (w.start_rpm / 5631 - 1):+.1f} %)"
+        w = min(f.windows, key=lambda w: abs(w.start_rpm - PAPER_JUMP[0]))
+        verdict, found = SHIFTED, f"{w.start_rpm:.0f}-{w.end_rpm:.0f} ({100 * (w.start_rpm / PAPER_JUMP[0] - 1):+.1f} %)"
         text += f"; the window nearest the paper's: {_source_of(f, w.start_rpm)}"
     else:
         verdict, found = NOT, "none"
         text += f"; {_mechanism(f)}"
-    rows.append(("Jump window 5631-5701 rpm with single-sided impact (600 N m)", f"{label} ({why})",
-                 "up/down sweeps with located impacts, 5 rpm (quick: 62.5 rpm)", found, f"hysteresis windows: {text}; {_branch_text(f.branch)}", verdict))
+    return Claim("Jump window 5631-5701 rpm with single-sided impact (600 N m)", _zoom_case(f),
+                 "up/down sweeps with located impacts, 5 rpm (quick: 62.5 rpm)", found,
+                 f"hysteresis windows: {text}; {_branch_text(f.branch)}", verdict)
 
-    # coexisting solutions
+
+def _coexisting_claim(f: ZoomFindings) -> Claim:
     def kinds(found):
         return ", ".join(f"{a.motion.kind}{'' if a.motion.period is None else ' ' + str(a.motion.period)} ({100 * a.share:.0f} %)" for a in found)
-
-    expected = {5651.0: [1, 1], 5781.0: [1, 2], 6585.0: [1, 3]}  # the periods of Fig 14's pairs
 
     def periods(found):
         return sorted(a.motion.period or 0 for a in found[:2])
 
+    expected = PAPER_COEXISTING
     exact = [s for s, pair in expected.items() if len(f.searches.get(s, [])) >= 2 and periods(f.searches[s]) == pair]
     coexist = [s for s, found in f.searches.items() if len(found) >= 2]
     shown = "; ".join(f"{s:.0f} rpm: {len(found)} attractor(s) [{kinds(found)}]" for s, found in f.searches.items())
@@ -509,120 +615,77 @@ def _zoom_rows(f: ZoomFindings) -> list[tuple]:
     else:
         verdict, found = NOT, "none"
         shown += f"; {_mechanism(f)}"
-    rows.append(("Coexisting solutions at 5651, 5781, 6585 rpm (P1/P1, P2/P1, P1/P3)", f"{label} ({why})",
-                 "attractor search from the up and down states and random starts", found, shown, verdict))
+    return Claim("Coexisting solutions at 5651, 5781, 6585 rpm (P1/P1, P2/P1, P1/P3)", _zoom_case(f),
+                 "attractor search from the up and down states and random starts", found, shown, verdict)
 
-    # period doubling
-    paper_pd = (5762.0, 6545.0, 6947.0, 7068.0)
+
+def _doubling_claim(f: ZoomFindings) -> Claim:
     events = [] if not isinstance(f.branch, Branch) else [e for e in f.branch.bifurcations if e.kind == "period-doubling"]
     speeds = [r for r, _, _ in f.doublings] + [e.rpm for e in events]
-    matched = [p for p in paper_pd if any(_near(s, p) for s in speeds)]
+    at_paper = matched(speeds, PAPER_DOUBLINGS, SPEED_TOL)
     shown = ((", ".join(f"{r:.0f} rpm ({d}, {t})" for r, d, t in f.doublings) or "no doubling in the sweeps")
              + "; continuation of the period-1 branch: "
              + ("not run" if f.branch is None else ", ".join(f"{e.rpm:.1f} rpm" for e in events) or "no multiplier through -1"))
-    if matched:
+    if at_paper:
         verdict = REPRODUCED
     elif speeds:
         verdict = SHIFTED
         first = min(speeds)
-        nearest = min(paper_pd, key=lambda p: abs(p - first))
+        nearest = min(PAPER_DOUBLINGS, key=lambda p: abs(p - first))
         shown += f"; the first is {100 * (first / nearest - 1):+.1f} % from the paper's {nearest:.0f}: {_source_of(f, first)}"
     else:
         verdict = NOT
         shown += f"; {_mechanism(f)}"
-    rows.append(("Period doubling at 5762, 6545, 6947, 7068 rpm", f"{label} ({why})",
-                 "up/down sweeps (P_n -> P_2n), continuation (multiplier -1)",
-                 (", ".join(f"{s:.0f}" for s in sorted(speeds)) or "none") + (f" (at the paper's: {', '.join(f'{p:.0f}' for p in matched)})" if matched else ""),
-                 shown, verdict))
+    found = (", ".join(f"{s:.0f}" for s in sorted(speeds)) or "none") + (
+        f" (at the paper's: {', '.join(f'{p:.0f}' for p in at_paper)})" if at_paper else "")
+    return Claim("Period doubling at 5762, 6545, 6947, 7068 rpm", _zoom_case(f),
+                 "up/down sweeps (P_n -> P_2n), continuation (multiplier -1)", found, shown, verdict)
 
-    # chaos
-    onsets = []
-    for d, motions in f.classes.items():
-        for k in range(len(motions)):
-            if motions[k].kind == "chaotic" and (k == 0 or motions[k - 1].kind != "chaotic"):
-                onsets.append((float(rpm[k]), d))
+
+def _chaos_claim(f: ZoomFindings) -> Claim:
+    rpm = f.zoom["rpm"].values
+    onsets = [(r, d) for d, motions in f.classes.items() for r in chaos_onsets(rpm, motions)]
     confirmed = [(r, d, ly) for r, d, ly in f.chaos if ly > 0]
     lyap = "; ".join(f"{r:.0f} rpm ({d}): {ly:+.3f}" for r, d, ly in f.chaos) or "no chaotic speed to test"
-    matched = [p for p in (6033.0, 6143.0) if any(_near(r, p) for r, _ in onsets)]
+    at_paper = matched([r for r, _ in onsets], PAPER_CHAOS, SPEED_TOL)
     shown = (", ".join(f"{r:.0f} rpm ({d})" for r, d in onsets) or "no chaotic speed") + \
         f"; largest Lyapunov exponent per mesh period: {lyap}"
-    if matched and confirmed:
+    if at_paper and confirmed:
         verdict = REPRODUCED
     elif onsets and confirmed:
         verdict = SHIFTED
         first = min(r for r, _ in onsets)
-        shown += f"; the first is {100 * (first / 6033 - 1):+.1f} % from 6033 rpm: {_source_of(f, first)}"
+        shown += f"; the first is {100 * (first / PAPER_CHAOS[0] - 1):+.1f} % from {PAPER_CHAOS[0]:.0f} rpm: {_source_of(f, first)}"
     else:
         verdict = NOT
         shown += "; no positive exponent confirms the irregular speeds" if onsets else f"; {_mechanism(f)}"
-    rows.append(("Chaos onset near 6033 and 6143 rpm", f"{label} ({why})",
+    return Claim("Chaos onset near 6033 and 6143 rpm", _zoom_case(f),
                  "motion class of the Poincaré sequence, confirmed by the Lyapunov exponent",
-                 ", ".join(f"{r:.0f}" for r, _ in onsets) or "none", shown, verdict))
-    return rows
+                 ", ".join(f"{r:.0f}" for r, _ in onsets) or "none", shown, verdict)
 
 
-def _report(grids, light, heavy, cases, findings, h_light, h_heavy, h_cases, figures, per_speed, seconds) -> str:
-    rpm = light["rpm"].values
-    c_light, c_heavy = _classes(light), _classes(heavy)
-    rows = []
-    full = "sweep 100-10000 rpm from rest"
+ZOOM_CLAIMS = (_jump_claim, _coexisting_claim, _doubling_claim, _chaos_claim)  # Sect. 3.3, on each of ZOOM_CASES
 
-    below = rpm < 2500
-    periodic_below = [m for m, b in zip(c_light, below) if b and m.kind == "period-n"]
-    share = len(periodic_below) / max(below.sum(), 1)
-    rows.append(("Light load (10 N m): periodic motion below 2500 rpm", "unmodified (Fig 6)", full, "below 2500",
-                 f"{len(periodic_below)} of {below.sum()} speeds periodic ({_describe_classes([m for m, b in zip(c_light, below) if b])})",
-                 _verdict(share > 0.9)))
 
-    window = (rpm > 2500) & (rpm < 3500)
-    peak = float(rpm[window][np.argmax(light["delta_rms"].values[window] - light["delta_mean"].values[window])])
-    near = (rpm > 2700) & (rpm < 3300)
-    classes_near = [m for m, b in zip(c_light, near) if b]
-    unmodified = load_model(case="unmodified")
-    near_checks = _confirm_chaos(unmodified, light.isel(rpm=np.nonzero(near)[0]), classes_near, 10.0, grids.lyapunov_checks)
-    has_both = any(m.kind == "period-n" for m in classes_near) and any(ly > 0 for _, ly in near_checks)
-    five = h_light[near][:, :5].sum(axis=1) / np.nansum(h_light[near], axis=1)
-    first = modes(unmodified)[0].frequency
-    ok = abs(peak - 3000) < 300 and has_both and np.nanmedian(five) > 0.8
-    rows.append(("Resonance near 3000 rpm (10 N m) with periodic and chaotic motion; harmonics 1-5 dominant", "unmodified (Figs 6, 8)",
-                 full + ", Campbell diagram", f"{peak:.0f}",
-                 f"largest fluctuation at {peak:.0f} rpm (mode 1, {first:.0f} Hz, meets the mesh frequency at {first / per_speed:.0f} rpm); "
-                 f"2700-3300 rpm: {_describe_classes(classes_near)}; Lyapunov exponents per mesh period of chaotic speeds: "
-                 f"{_lyapunov_text(near_checks)}; orders 1-5 carry {100 * np.nanmedian(five):.0f} % of the order 1-8 amplitude",
-                 REPRODUCED if ok and _near(peak, 3000) else (SHIFTED if ok else NOT)))
+def claims(s: FullSweeps, findings: dict) -> list[Claim]:
+    """Every claim of the paper's Sect. 3, in the report's order, each measured and judged."""
+    out = [_light_periodic_claim(s), _resonance_claim(s), _light_chaos_claim(s), _heavy_periodic_claim(s)]
+    out += [claim(findings[case]) for case in ZOOM_CASES for claim in ZOOM_CLAIMS]
+    return out + [_modification_claim(s)]
 
-    above = rpm > 6000
-    classes_above = [m for m, b in zip(c_light, above) if b]
-    non_periodic = sum(m.kind != "period-n" for m in classes_above)
-    sub = [_sub_mesh_share(light, per_speed, k) for k in np.nonzero(above)[0]]
-    above_checks = _confirm_chaos(unmodified, light.isel(rpm=np.nonzero(above)[0]), classes_above, 10.0, grids.lyapunov_checks)
-    rows.append(("Light load: chaos above 6000 rpm with frequencies below the mesh frequency", "unmodified (Fig 6)", full, "above 6000",
-                 f"{non_periodic} of {len(classes_above)} speeds non-periodic ({_describe_classes(classes_above)}); "
-                 f"median share of sub-mesh spectral energy {100 * np.median(sub):.1f} %; Lyapunov exponents per mesh period "
-                 f"of chaotic speeds: {_lyapunov_text(above_checks)}",
-                 _verdict(non_periodic > 0.5 * len(classes_above) and any(ly > 0 for _, ly in above_checks))))
 
-    heavy_above = [m for m, b in zip(c_heavy, above) if b]
-    periodic_heavy = sum(m.kind == "period-n" for m in heavy_above)
-    rows.append(("Heavy load (600 N m): periodic motion above 6000 rpm (Sect. 3.1; Fig 15 shows doubling and chaos there)",
-                 "unmodified (Fig 7)", full, "above 6000",
-                 f"{periodic_heavy} of {len(heavy_above)} speeds periodic ({_describe_classes(heavy_above)})",
-                 _verdict(periodic_heavy > 0.9 * len(heavy_above))))
+def _claims_table(rows: list[Claim]) -> list[str]:
+    """The claims as one Markdown table (a '|' inside a cell becomes '/')."""
+    lines = ["| claim of the paper | case (why) | tool | speed found (rpm) | what this model shows | verdict |",
+             "|---|---|---|---|---|---|"]
+    for c in rows:
+        cells = (c.claim, c.case, c.tool, c.found, c.shown, c.verdict)
+        lines.append("| " + " | ".join(str(v).replace("|", "/") for v in cells) + " |")
+    return lines
 
-    for case in ZOOM_CASES:
-        rows += _zoom_rows(findings[case])
 
-    def change(ds, ref):
-        return float(np.median(np.abs(ds["delta_rms"].values - ref["delta_rms"].values) / ref["delta_rms"].values))
-
-    arm_only, arm_with_stiffness, stiffness = change(cases[2], cases[1]), change(cases[3], heavy), change(cases[3], cases[2])
-    rows.append(("The modification (time-varying arm) changes the response slightly", "cases 1-3, unmodified (Figs 10-12)", full,
-                 "100-10000",
-                 f"median relative change of rms(δ) from the time-varying arm: {100 * arm_only:.2f} % (case 2 against 1), "
-                 f"{100 * arm_with_stiffness:.2f} % (case 3 against unmodified); from the time-varying stiffness: "
-                 f"{100 * stiffness:.2f} % (case 3 against 2)",
-                 _verdict(max(arm_only, arm_with_stiffness) < 0.05)))
-
+def _report(grids: Grids, rows: list[Claim], findings: dict, figures: dict, seconds: float) -> str:
+    """report.md: the claims table, then the dynamic factor, contradictions, README corrections, calibration, figures."""
     quick = grids.full_rpm.size < 991
     lines = [
         "# The paper's Sect. 3 beside this model\n",
@@ -633,11 +696,8 @@ def _report(grids, light, heavy, cases, findings, h_light, h_heavy, h_cases, fig
         "(a reconstruction of the paper's Tables 1-2; for damping, load ratio and backlash see the calibration below). "
         f"Verdicts: {REPRODUCED} at the paper's speed (within {100 * SPEED_TOL:.0f} %); {SHIFTED} at another speed, with the "
         f"shift and the resonance it comes from; {NOT}, with the mechanism that rules it out.\n",
-        "| claim of the paper | case (why) | tool | speed found (rpm) | what this model shows | verdict |",
-        "|---|---|---|---|---|---|",
     ]
-    for row in rows:
-        lines.append("| " + " | ".join(str(v).replace("|", "/") for v in row) + " |")
+    lines += _claims_table(rows)
     lines += _dynamic_factor_section(findings)
     lines += _contradictions_section()
     lines += _overturned_section(findings)

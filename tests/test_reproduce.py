@@ -27,3 +27,13 @@ def test_reproduce_quick_writes_every_figure_and_the_report(tmp_path, capsys):
                     "## Statements of the README this report overturns", "## Calibration"):
         assert section in report
     assert "continuation: " in report and "continuation of the period-1 branch: " in report
+
+
+def test_the_claims_are_data_and_the_table_is_written_from_them_in_one_place():
+    from modelgen.reproduce import NOT, REPRODUCED, Claim, _claims_table
+
+    rows = [Claim("a | b", "case 2 (text)", "sweep", "5631", "shown", REPRODUCED), Claim("c", "unmodified", "t", "none", "x", NOT)]
+    table = _claims_table(rows)
+    assert table[0].startswith("| claim of the paper |") and len(table) == 2 + len(rows)
+    assert table[2] == "| a / b | case 2 (text) | sweep | 5631 | shown | **reproduced** |"
+    assert table[3].endswith("| **not reproduced** |")

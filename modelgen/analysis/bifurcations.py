@@ -1,0 +1,87 @@
+"""Where a sweep's motion changes: period doublings, chaotic speeds, jump windows, first impacts.
+
+Motion classes (or a sweep's Dataset) in, speeds out. `modelgen reproduce` and `modelgen calibrate`
+both ask these questions of the up and down sweeps, so they are answered once, here; whether a
+speed is "at the paper's" is `near`, with the tolerance the caller gives.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from modelgen.analysis.impacts import impact_class
+from modelgen.analysis.jumps import JumpWindow
+from modelgen.analysis.motion import Motion, classify_motion
+
+DIRECTIONS = ("up", "down")
+
+
+@dataclass(frozen=True)
+class PeriodDoubling:
+    """A speed where the motion goes from period n at the speed before to period 2n."""
+
+    rpm: float
+    from_period: int
+    to_period: int
+
+    @property
+    def text(self) -> str:
+        return f"P{self.from_period} -> P{self.to_period}"
+
+
+def motion_classes(ds: xr.Dataset) -> list[Motion]:
+    """The motion class of every speed of a one-direction sweep, from its Poincaré points."""
+    return [classify_motion(ds["poincare"].isel(rpm=k).values) for k in range(ds.sizes["rpm"])]
+
+
+def up_down_classes(ds: xr.Dataset) -> dict[str, list[Motion]]:
+    """direction ("up", "down") -> the motion class of every speed, of a sweep with direction="both"."""
+    return {d: motion_classes(ds.sel(direction=d)) for d in DIRECTIONS}
+
+
+def period_doublings(rpm: Sequence[float], motions: Sequence[Motion]) -> list[PeriodDoubling]:
+    """P_n -> P_2n between neighbouring speeds, in the order of `rpm` (the sweep's order)."""
+    periods = [m.period if m.kind == "period-n" else None for m in motions]
+    return [PeriodDoubling(float(rpm[k]), periods[k - 1], periods[k]) for k in range(1, len(periods))
+            if periods[k - 1] and periods[k] and periods[k] == 2 * periods[k - 1]]
+
+
+def chaotic_indices(motions: Sequence[Motion]) -> list[int]:
+    """Positions of the speeds classified chaotic."""
+    return [k for k, m in enumerate(motions) if m.kind == "chaotic"]
+
+
+def chaotic_speeds(rpm: Sequence[float], motions: Sequence[Motion]) -> list[float]:
+    """The speeds classified chaotic."""
+    return [float(rpm[k]) for k in chaotic_indices(motions)]
+
+
+def chaos_onsets(rpm: Sequence[float], motions: Sequence[Motion]) -> list[float]:
+    """The first speed of every run of consecutive chaotic speeds."""
+    return [float(rpm[k]) for k in chaotic_indices(motions) if k == 0 or motions[k - 1].kind != "chaotic"]
+
+
+def first_impact(ds: xr.Dataset, kind: str = "single-sided impact", direction: str = "up") -> float | None:
+    """The lowest speed of one direction of a sweep whose impact class is `kind`, or None."""
+    labels = impact_class(ds).sel(direction=direction).values
+    speeds = ds["rpm"].values[labels == kind]
+    return float(speeds[0]) if len(speeds) else None
+
+
+def near(speed: float, target: float, tol: float) -> bool:
+    """`speed` within the relative tolerance `tol` of `target`."""
+    return abs(speed / target - 1.0) <= tol
+
+
+def matched(found: Sequence[float], targets: Sequence[float], tol: float) -> list[float]:
+    """The targets some found speed is near."""
+    return [t for t in targets if any(near(s, t, tol) for s in found)]
+
+
+def windows_at(windows: Sequence[JumpWindow], start: float, end: float, tol: float) -> list[JumpWindow]:
+    """The jump windows whose both ends are near (`start`, `end`)."""
+    return [w for w in windows if near(w.start_rpm, start, tol) and near(w.end_rpm, end, tol)]
