@@ -49,7 +49,7 @@ def main() -> None:
     h = 1.0 / (model.mesh_frequency(rpm) * steps)
     X0, Xg, Xh = np.zeros(10), np.empty(10), np.empty(10)
     poincare, stats, counts = np.empty(10), np.empty(8), np.zeros(3, dtype=np.int64)
-    kernel = model.backend.run_rk4
+    kernel = model.backend.kernels["run_rk4"].cfunction  # bound from model.json; called bare, as the hand-written one
     generated = lambda: kernel(X0.ctypes.data, table.ctypes.data, p.ctypes.data, steps, h, periods - 1, 1, 1e3,  # noqa: E731
                                Xg.ctypes.data, poincare.ctypes.data, stats.ctypes.data, counts.ctypes.data, None, 1)
 

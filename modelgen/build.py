@@ -20,6 +20,7 @@ import shutil
 import subprocess
 import tempfile
 import warnings
+from collections.abc import Mapping
 from functools import lru_cache
 from pathlib import Path
 
@@ -58,11 +59,12 @@ def _compiler_identity(command: tuple[str, ...]) -> str:
     return out.stdout.strip()
 
 
-def library_path(source: str, name: str) -> Path:
-    """Where the library built from `source` lives in the cache."""
+def library_path(source: str, name: str, headers: Mapping[str, str] | None = None) -> Path:
+    """Where the library built from `source` (and the `headers` it includes) lives in the cache."""
     command = tuple(compiler())
+    included = [part for file, text in sorted((headers or {}).items()) for part in (file, text)]
     key = hashlib.sha256(
-        "\0".join([source, _compiler_identity(command), *command, *CFLAGS]).encode()
+        "\0".join([source, *included, _compiler_identity(command), *command, *CFLAGS]).encode()
     ).hexdigest()[:24]
     return cache_dir() / f"{name}-{key}.so"
 
@@ -101,9 +103,13 @@ def _check_cache_folder(folder: Path) -> None:
         raise PathError(f"{exc} (the compiled models are kept there: set MODELGEN_CACHE_DIR to a writable folder)") from None
 
 
-def build(source: str, name: str) -> Path:
-    """Return the cached library for `source`, compiling it first if it is missing or damaged."""
-    target = library_path(source, name)
+def build(source: str, name: str, headers: Mapping[str, str] | None = None) -> Path:
+    """Return the cached library for `source`, compiling it first if it is missing or damaged.
+    `headers`: file name -> text of the headers the source includes ("NAME.h"), written beside it."""
+    for file in headers or {}:
+        if Path(file).name != file or not file.endswith(".h"):
+            raise BuildError(f"header {file!r} is refused: a header is a plain file name ending in .h")
+    target = library_path(source, name, headers)
     if target.exists():
         data, damage = _damage(target)
         if data is not None:
@@ -116,6 +122,8 @@ def build(source: str, name: str) -> Path:
     with tempfile.TemporaryDirectory(dir=target.parent, prefix=f".{name}-build-") as tmp:
         c_file = Path(tmp) / f"{name}.c"
         c_file.write_text(source)
+        for file, text in (headers or {}).items():
+            (Path(tmp) / file).write_text(text)
         so_tmp = Path(tmp) / f"{name}.so"
         command = [*compiler(), *CFLAGS, str(c_file), "-o", str(so_tmp), "-lm"]
         result = subprocess.run(command, capture_output=True, text=True)

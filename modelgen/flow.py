@@ -59,8 +59,8 @@ def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps
         return _flow_cvodes(model, X0, p, omega, int(periods), steps)
     coef, H = input_coefficients(model)
     X, Phi, counts = np.empty(n), np.empty((n, n)), np.zeros(1, dtype=np.int64)
-    code = model.backend.flow(X0.ctypes.data, coef.ctypes.data, H, omega, p.ctypes.data, steps, int(periods),
-                              X.ctypes.data, Phi.ctypes.data, counts.ctypes.data)
+    code = model.backend.kernels["flow"](X0=X0, coef=coef, H=H, omega=omega, p=p, steps=steps, n_periods=int(periods),
+                                         X_final=X, Phi=Phi, counts=counts)
     if code:
         raise ModelgenError(f"the flow became non-finite at speed {rpm:g} from the given state")
     return Flow(X, Phi, steps, int(counts[0]))

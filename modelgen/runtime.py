@@ -32,6 +32,43 @@ from modelgen.resources import generated_dir
 
 
 @dataclass(frozen=True)
+class KernelArgument:
+    """One argument of a generated C function, as model.json records it (`modelgen.emit.interface`)."""
+
+    name: str
+    c_type: str
+    ctype: str  # the ctypes type it is passed as
+    dtype: str | None  # a pointer's element type (numpy name); None for a scalar
+    role: str  # "in" or "out"
+    length: tuple[int | str, ...] | None  # least elements: a product of integers and scalar arguments; None unchecked
+    optional: bool
+
+    @property
+    def pointer(self) -> bool:
+        return self.dtype is not None
+
+
+@dataclass(frozen=True)
+class KernelInterface:
+    """One exported generated C function: symbol, arguments, return type and return codes."""
+
+    name: str
+    c_symbol: str
+    restype: str | None
+    arguments: tuple[KernelArgument, ...]
+    return_codes: Mapping[int, str]
+
+    @staticmethod
+    def from_json(info: Mapping[str, Any]) -> "KernelInterface":
+        return KernelInterface(
+            info["name"], info["c_symbol"], info["restype"],
+            tuple(KernelArgument(a["name"], a["c_type"], a["ctype"], a["dtype"], a["role"],
+                                 None if a["length"] is None else tuple(a["length"]), a["optional"])
+                  for a in info["arguments"]),
+            frozen({int(c["code"]): c["meaning"] for c in info["return_codes"]}))
+
+
+@dataclass(frozen=True)
 class GeneratedFunction:
     name: str
     c_symbol: str
@@ -39,6 +76,7 @@ class GeneratedFunction:
     output: str
     shape: tuple[int, int]
     casadi_file: str
+    interface: KernelInterface
 
 
 @dataclass(frozen=True)
@@ -55,6 +93,8 @@ class GeneratedModel:
     mesh_coordinate: str
     c_source: str
     functions: Mapping[str, GeneratedFunction]
+    kernels: Mapping[str, KernelInterface]  # the other exported C functions: run_rk4, flow, rhs_batch, ...
+    c_header: str
     mesh_unit: str = "m"
     declared: tuple[DeclaredParameter, ...] = ()
     input_series: Mapping[str, Any] = field(default_factory=dict)  # name -> {mean, cos, sin} of declared inputs
@@ -72,14 +112,15 @@ class GeneratedModel:
             raise GeneratedFilesError(f"no generated model '{name}' in {root.parent}: run `modelgen regenerate`") from None
         functions = {
             f["name"]: GeneratedFunction(f["name"], f["c_symbol"], tuple(f["arguments"]), f["output"],
-                                         tuple(f["shape"]), f["casadi"])
+                                         tuple(f["shape"]), f["casadi"], KernelInterface.from_json(f["interface"]))
             for f in info["functions"]
         }
+        kernels = frozen({k["name"]: KernelInterface.from_json(k) for k in info["kernels"]})
         return GeneratedModel(
             name=info["name"], title=info["title"], input_hash=info["input_hash"], root=root,
             states=tuple(s["name"] for s in info["states"]), inputs=tuple(s["name"] for s in info["inputs"]),
             parameters=tuple(s["name"] for s in info["parameters"]), mesh_coordinate=info["mesh_coordinate"],
-            c_source=info["c_source"], functions=functions,
+            c_source=info["c_source"], functions=functions, kernels=kernels, c_header=info["c_header"],
             mesh_unit=next((st.get("unit", "m") for st in info["states"] if st["name"] == info["mesh_coordinate"]), "m"),
             declared=tuple(DeclaredParameter(q["name"], q["description"], q["unit"], q.get("sign", "real"),
                                              q.get("default"), None if q.get("range") is None else tuple(q["range"]))
@@ -91,40 +132,63 @@ class GeneratedModel:
         )
 
 
+class Kernel:
+    """A generated C function bound from its recorded interface (`KernelInterface`): ctypes
+    argtypes and restype come from model.json, and a call names its arguments,
+    `kernel(X0=X0, p=p, steps=96, ...)`, numpy arrays checked for element type, contiguity,
+    writability (outputs) and length before the C sees them. `cfunction` is the bare ctypes one."""
+
+    def __init__(self, lib: ctypes.CDLL, interface: KernelInterface):
+        self.interface = interface
+        self.cfunction = lib[interface.c_symbol]
+        self.cfunction.restype = None if interface.restype is None else getattr(ctypes, interface.restype)
+        self.cfunction.argtypes = [getattr(ctypes, a.ctype) for a in interface.arguments]
+
+    def __call__(self, **values):
+        interface = self.interface
+        unknown = set(values) - {a.name for a in interface.arguments}
+        missing = [a.name for a in interface.arguments if a.name not in values]
+        if unknown or missing:
+            raise TypeError(f"{interface.c_symbol}: unknown arguments {sorted(unknown)}, missing {missing}")
+        scalars = {a.name: values[a.name] for a in interface.arguments if not a.pointer}
+        return self.cfunction(*(self._pass(a, values[a.name], scalars) if a.pointer else values[a.name]
+                                for a in interface.arguments))
+
+    def _pass(self, argument: KernelArgument, value, scalars: Mapping[str, Any]):
+        where = f"{self.interface.c_symbol}({argument.name})"
+        if value is None:
+            if not argument.optional:
+                raise TypeError(f"{where}: an array is required")
+            return None
+        if not isinstance(value, np.ndarray) or value.dtype != argument.dtype or not value.flags.c_contiguous:
+            raise TypeError(f"{where}: a C-contiguous numpy array of {argument.dtype} is required")
+        if argument.role == "out" and not value.flags.writeable:
+            raise TypeError(f"{where}: the output array is read-only")
+        if argument.length is not None:
+            need = math.prod(int(scalars[f]) if isinstance(f, str) else f for f in argument.length)
+            if value.size < need:
+                raise ValueError(f"{where}: {value.size} elements where {need} are needed")
+        return value.ctypes.data
+
+
 class CBackend:
-    """Calls the compiled generated C through ctypes."""
+    """Calls the compiled generated C through ctypes, bound from the interfaces model.json records."""
 
     name = "c"
 
     def __init__(self, generated: GeneratedModel):
         source = (generated.root / generated.c_source).read_text()
-        if generated.input_hash not in source:
-            raise GeneratedFilesError(f"{generated.c_source} does not match model.json: run `modelgen regenerate`")
-        self.library_path = build.build(source, generated.name)
+        header = (generated.root / generated.c_header).read_text()
+        if generated.input_hash not in source or generated.input_hash not in header:
+            raise GeneratedFilesError(f"{generated.c_source} or {generated.c_header} does not match model.json: "
+                                      "run `modelgen regenerate`")
+        self.library_path = build.build(source, generated.name, {generated.c_header: header})
         self._lib = build.load(self.library_path)
-        self._functions = {}
-        for fn in generated.functions.values():
-            cfn = getattr(self._lib, fn.c_symbol)
-            cfn.restype = None
-            cfn.argtypes = [ctypes.c_void_p] * (len(fn.arguments) + 1)
-            self._functions[fn.name] = (cfn, fn.shape)
-        self.rhs_batch = self._lib[f"{generated.name}_rhs_batch"]
-        self.rhs_batch.restype = None
-        self.rhs_batch.argtypes = [ctypes.c_long] + [ctypes.c_void_p] * 4
-        # int run_rk4(X0, u_table, p, steps, h, n_transient, n_record, bound, X_final, poincare, stats, counts, series, stride)
-        self.run_rk4 = self._lib[f"{generated.name}_run_rk4"]
-        self.run_rk4.restype = ctypes.c_int
-        v, L, d = ctypes.c_void_p, ctypes.c_long, ctypes.c_double
-        self.run_rk4.argtypes = [v, v, v, L, d, L, L, d, v, v, v, v, v, L]
-        # int run_rk4_located(X0, u_table, p, coef, H, steps, h, n_transient, n_record, bound, X_final, poincare,
-        #                     stats, counts, series, stride): the same run, steps split at crossings of +-B
-        self.run_rk4_located = self._lib[f"{generated.name}_run_rk4_located"]
-        self.run_rk4_located.restype = ctypes.c_int
-        self.run_rk4_located.argtypes = [v, v, v, v, L, L, d, L, L, d, v, v, v, v, v, L]
-        # int flow(X0, coef, H, omega, p, steps, n_periods, X_final, Phi, counts)
-        self.flow = self._lib[f"{generated.name}_flow"]
-        self.flow.restype = ctypes.c_int
-        self.flow.argtypes = [v, v, L, d, v, L, L, v, v, v]
+        self._functions = {fn.name: (Kernel(self._lib, fn.interface).cfunction, fn.shape)
+                           for fn in generated.functions.values()}
+        # NAME_run_rk4, NAME_run_rk4_located, NAME_flow, NAME_rhs_batch, ..., called by argument name
+        self.kernels = frozen({name: Kernel(self._lib, k) for name, k in generated.kernels.items()})
+        self.rhs_batch = self.kernels["rhs_batch"].cfunction  # bare, for per-call benchmarks
 
     def __call__(self, name: str, *args: np.ndarray) -> np.ndarray:
         cfn, shape = self._functions[name]

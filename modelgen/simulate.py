@@ -196,14 +196,14 @@ def run(model: Model, rpm: float, torque: float, *, transient_periods: int = 300
     counts = np.zeros(4, dtype=np.int64)  # the plain kernel fills the first 3
     stride = int(series_stride) if series_stride else 0
     series = np.full(((record_periods * steps + stride - 1) // stride if stride else 1, n + 2), np.nan)
-    outputs = (steps, h, int(transient_periods), int(record_periods), float(bound), X_final.ctypes.data,
-               poincare.ctypes.data, stats.ctypes.data, counts.ctypes.data, series.ctypes.data if stride else None,
-               stride or 1)
+    arguments = dict(X0=X0, u_table=table, p=p, steps=steps, h=h, n_transient=int(transient_periods),
+                     n_record=int(record_periods), bound=float(bound), X_final=X_final, poincare=poincare,
+                     stats=stats, counts=counts, series=series if stride else None, stride=stride or 1)
     if locate_impacts:
         coef, H = input_coefficients(model)
-        code = backend.run_rk4_located(X0.ctypes.data, table.ctypes.data, p.ctypes.data, coef.ctypes.data, H, *outputs)
+        code = backend.kernels["run_rk4_located"](coef=coef, H=H, **arguments)
     else:
-        code = backend.run_rk4(X0.ctypes.data, table.ctypes.data, p.ctypes.data, *outputs)
+        code = backend.kernels["run_rk4"](**arguments)
     samples = record_periods * steps
     reason = ""
     if code == 1:

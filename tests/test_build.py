@@ -11,6 +11,7 @@ from modelgen.errors import BuildError
 from modelgen.resources import generated_dir
 
 SOURCE = (generated_dir() / "facegear" / "facegear.c").read_text()
+HEADERS = {"facegear.h": (generated_dir() / "facegear" / "facegear.h").read_text()}  # the source includes it
 
 
 def test_flags_make_warnings_errors():
@@ -19,11 +20,11 @@ def test_flags_make_warnings_errors():
 
 def test_cached_library_is_reused_without_recompiling(tmp_path, monkeypatch):
     monkeypatch.setenv("MODELGEN_CACHE_DIR", str(tmp_path))
-    first = build.build(SOURCE, "facegear")
+    first = build.build(SOURCE, "facegear", HEADERS)
     stamp = first.stat().st_mtime_ns
-    second = build.build(SOURCE, "facegear")
+    second = build.build(SOURCE, "facegear", HEADERS)
     assert first == second and second.stat().st_mtime_ns == stamp
-    assert build.build(SOURCE + "\n/* changed */\n", "facegear") != first
+    assert build.build(SOURCE + "\n/* changed */\n", "facegear", HEADERS) != first
     build.load(second)
     # each library with its checksum; no temporary files or load copies left
     assert sorted(p.suffix for p in tmp_path.iterdir()) == [".sha256", ".sha256", ".so", ".so"]
@@ -31,7 +32,7 @@ def test_cached_library_is_reused_without_recompiling(tmp_path, monkeypatch):
 
 def _build_in_child(cache: str, queue) -> None:
     os.environ["MODELGEN_CACHE_DIR"] = cache
-    path = build.build(SOURCE, "facegear")
+    path = build.build(SOURCE, "facegear", HEADERS)
     lib = build.load(path)
     queue.put((str(path), bool(lib.facegear_rhs)))
 
@@ -62,7 +63,7 @@ def test_missing_compiler_is_a_build_error(monkeypatch, tmp_path):
     monkeypatch.setenv("MODELGEN_CACHE_DIR", str(tmp_path))
     monkeypatch.setenv("CC", "no-such-compiler-xyz")
     with pytest.raises(BuildError, match="no C compiler"):
-        build.build(SOURCE, "facegear")
+        build.build(SOURCE, "facegear", HEADERS)
 
 
 def test_without_a_compiler_models_run_through_casadi_and_say_so_once(monkeypatch, tmp_path):
@@ -81,3 +82,11 @@ def test_without_a_compiler_models_run_through_casadi_and_say_so_once(monkeypatc
     monkeypatch.delenv("CC")
     reference = modelgen.load_model(backend="c")
     assert first.natural_frequencies() == pytest.approx(reference.natural_frequencies(), rel=1e-12)
+
+
+def test_the_included_header_is_part_of_the_cache_key_and_must_be_a_plain_name(tmp_path, monkeypatch):
+    monkeypatch.setenv("MODELGEN_CACHE_DIR", str(tmp_path))
+    changed = {"facegear.h": HEADERS["facegear.h"] + "\n/* changed */\n"}
+    assert build.library_path(SOURCE, "facegear", HEADERS) != build.library_path(SOURCE, "facegear", changed)
+    with pytest.raises(BuildError, match="plain file name"):
+        build.build(SOURCE, "facegear", {"../facegear.h": HEADERS["facegear.h"]})

@@ -130,6 +130,7 @@ def test_a_plot_that_fails_after_the_netcdf_says_so_and_keeps_it(tmp_path, capsy
 # ---- class 5: the compile cache ---------------------------------------------------------------
 
 SOURCE = (generated_dir() / "facegear" / "facegear.c").read_text()
+HEADERS = {"facegear.h": (generated_dir() / "facegear" / "facegear.h").read_text()}  # the source includes it
 
 
 def _cut_short(path: Path) -> None:
@@ -149,7 +150,7 @@ def _flip_a_byte(path: Path) -> None:
 ])
 def test_a_damaged_cached_library_is_rebuilt_not_loaded(damage, words, tmp_path, monkeypatch):
     monkeypatch.setenv("MODELGEN_CACHE_DIR", str(tmp_path))
-    library = build.build(SOURCE, "facegear")
+    library = build.build(SOURCE, "facegear", HEADERS)
     intact = library.read_bytes()
     damage(library)
     if words is not None:
@@ -157,7 +158,7 @@ def test_a_damaged_cached_library_is_rebuilt_not_loaded(damage, words, tmp_path,
             build.load(library)  # never mapped: no SIGBUS
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        rebuilt = build.build(SOURCE, "facegear")
+        rebuilt = build.build(SOURCE, "facegear", HEADERS)
     said = [str(w.message) for w in caught]
     if words is None:
         assert said == []

@@ -15,7 +15,8 @@ import sympy as sp
 from sympy.printing.codeprinter import PrintMethodNotImplementedError
 
 from modelgen.derive import DerivedModel
-from modelgen.emit.c_code import MatrixFunction, emit_c
+from modelgen.emit.c_code import MatrixFunction, emit_c, emit_header
+from modelgen.emit.interface import CFunction, Sizes, kernel_interfaces, matrix_interface
 from modelgen.emit.casadi_functions import emit_casadi
 from modelgen.errors import DerivationError
 from modelgen.resources import templates_dir
@@ -24,7 +25,8 @@ from modelgen.resources import templates_dir
 EMITTER_VERSION = "1"
 # The generator's own source is part of the hash: a change to how code is derived or printed is a
 # change to what the generated files came from.
-_GENERATOR_SOURCES = ("derive.py", "docs.py", "emit/__init__.py", "emit/c_code.py", "emit/casadi_functions.py")
+_GENERATOR_SOURCES = ("derive.py", "docs.py", "emit/__init__.py", "emit/c_code.py", "emit/casadi_functions.py",
+                      "emit/interface.py")
 
 
 @dataclass(frozen=True)
@@ -88,7 +90,15 @@ def _sign(symbol: sp.Symbol) -> str:
     return "positive" if symbol.is_positive else "nonnegative" if symbol.is_nonnegative else "real"
 
 
-def manifest(model: DerivedModel, digest: str, functions: tuple[MatrixFunction, ...]) -> dict:
+def interfaces(model: DerivedModel, functions: tuple[MatrixFunction, ...]) -> tuple[CFunction, ...]:
+    """The recorded interface of every exported C function: the matrix functions, then the kernels."""
+    sizes = Sizes(len(model.state_descriptions), len(model.inputs), len(model.parameters))
+    name = model.spec.name
+    return tuple(matrix_interface(name, f, sizes) for f in functions) + kernel_interfaces(name, sizes)
+
+
+def manifest(model: DerivedModel, digest: str, functions: tuple[MatrixFunction, ...],
+             exported: tuple[CFunction, ...]) -> dict:
     """What the runtime needs to call the generated code without sympy: names, orders, shapes."""
     spec = model.spec
     return {
@@ -109,11 +119,14 @@ def manifest(model: DerivedModel, digest: str, functions: tuple[MatrixFunction, 
         "mesh_coordinate": spec.mesh_coordinate_name,
         "drive": dataclasses.asdict(spec.drive),
         "c_source": f"{spec.name}.c",
+        "c_header": f"{spec.name}.h",
         "functions": [
-            {"name": f.name, "c_symbol": f"{spec.name}_{f.name}", "arguments": list(f.arguments),
-             "output": f.output, "shape": list(f.matrix.shape), "casadi": f"casadi/{f.name}.casadi"}
-            for f in functions
+            {"name": f.name, "c_symbol": c.c_symbol, "arguments": list(f.arguments), "output": f.output,
+             "shape": list(f.matrix.shape), "casadi": f"casadi/{f.name}.casadi", "interface": c.as_json()}
+            for f, c in zip(functions, exported)
         ],
+        # the other exported C functions (whole runs, the flow, the batch rhs, sizes), by their interface
+        "kernels": [c.as_json() for c in exported[len(functions):]],
     }
 
 
@@ -121,14 +134,16 @@ def emit_model(model: DerivedModel, derivation_markdown: str) -> EmittedModel:
     """DerivedModel (+ its derivation document) -> every file of generated/NAME."""
     digest = input_hash(model)
     functions = model_functions(model)
-    info = manifest(model, digest, functions)
+    exported = interfaces(model, functions)
+    info = manifest(model, digest, functions, exported)
     try:
-        c_source = emit_c(model, functions + mode_functions(model), digest)
+        c_source = emit_c(model, functions + mode_functions(model), digest, exported)
     except PrintMethodNotImplementedError as exc:  # a function the derivation made that C cannot print
         raise DerivationError(f"model '{model.spec.name}': the derived equations cannot be printed as C: "
                               f"{str(exc).splitlines()[0]}") from None
     files = [
         (f"{model.spec.name}.c", c_source.encode()),
+        (f"{model.spec.name}.h", emit_header(model, digest, exported).encode()),
         ("model.json", (json.dumps(info, indent=2, sort_keys=True) + "\n").encode()),
         ("derivation.md", derivation_markdown.encode()),
     ]

@@ -165,8 +165,25 @@ def _body(fn: MatrixFunction, names: dict[str, tuple[str, int, str]], printer: M
     }
 
 
-def emit_c(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest: str) -> str:
-    """The whole C source of the model."""
+def environment() -> jinja2.Environment:
+    """The templates' environment: an unknown variable is an error, not an empty string."""
+    return jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(templates_dir())),
+        undefined=jinja2.StrictUndefined,
+        keep_trailing_newline=True,
+        trim_blocks=True,
+        lstrip_blocks=True,
+    )
+
+
+# the templates the C source is rendered from (model.c.j2 includes the others) and the header's
+C_TEMPLATES = ("model.c.j2", "crossings.c.j2", "rk4.c.j2", "variational.c.j2")
+HEADER_TEMPLATE = "model.h.j2"
+
+
+def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest: str, interfaces) -> dict:
+    """Every variable of the C templates: the printed functions, the model's names and sizes, and
+    the recorded interfaces (`kernels`, by name) whose prototypes head the kernels' definitions."""
     names: dict[str, tuple[str, int, str]] = {}
     states = [(n, d, u) for n, d, u in model.state_descriptions]
     for i, (n, d, u) in enumerate(states):
@@ -185,16 +202,8 @@ def emit_c(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest: s
         fn.name: _body(fn, names, printer, matrix, tuple("c" if a == "p" else a for a in fn.arguments), "_c")
         for fn, matrix in zip(hoisted, matrices)
     }
-    env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(templates_dir())),
-        undefined=jinja2.StrictUndefined,
-        keep_trailing_newline=True,
-        trim_blocks=True,
-        lstrip_blocks=True,
-    )
-    template = env.get_template("model.c.j2")
     spec = model.spec
-    return template.render(
+    return dict(
         name=spec.name,
         title=spec.title,
         source=spec.source,
@@ -212,4 +221,31 @@ def emit_c(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest: s
         n_states=len(states),
         n_inputs=len(model.inputs),
         n_parameters=len(model.parameters),
+        kernels={f.name: f for f in interfaces},
     )
+
+
+def header_context(model: DerivedModel, digest: str, interfaces) -> dict:
+    """Every variable of the header template: the prototypes of the exported functions."""
+    spec = model.spec
+    return dict(
+        name=spec.name,
+        title=spec.title,
+        digest=digest,
+        sympy_version=sp.__version__,
+        guard=f"MODELGEN_{spec.name.upper()}_H",
+        n_states=len(model.state_descriptions),
+        n_inputs=len(model.inputs),
+        n_parameters=len(model.parameters),
+        interfaces=list(interfaces),
+    )
+
+
+def emit_c(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest: str, interfaces) -> str:
+    """The whole C source of the model (it includes the header `emit_header` writes)."""
+    return environment().get_template("model.c.j2").render(c_context(model, functions, digest, interfaces))
+
+
+def emit_header(model: DerivedModel, digest: str, interfaces) -> str:
+    """NAME.h: the prototypes of every exported function, from their recorded interfaces."""
+    return environment().get_template(HEADER_TEMPLATE).render(header_context(model, digest, interfaces))

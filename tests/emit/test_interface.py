@@ -1,0 +1,108 @@
+"""The recorded interface of the generated C: templates use exactly their context, the header and
+model.json come from the same records, and the runtime's bindings and calls follow them."""
+
+import ctypes
+import json
+
+import jinja2.meta
+import numpy as np
+import pytest
+
+from modelgen.emit import interfaces, mode_functions, model_functions
+from modelgen.emit.c_code import C_TEMPLATES, HEADER_TEMPLATE, c_context, environment, header_context
+from modelgen.regenerate import generate_all
+from modelgen.resources import generated_dir, templates_dir
+from modelgen.runtime import CBackend, GeneratedModel
+
+
+def _undeclared(name: str) -> set[str]:
+    env = environment()
+    return jinja2.meta.find_undeclared_variables(env.parse((templates_dir() / name).read_text()))
+
+
+def test_every_template_is_one_of_the_rendered_ones():
+    assert {p.name for p in templates_dir().glob("*.j2")} == set(C_TEMPLATES) | {HEADER_TEMPLATE}
+
+
+def test_c_templates_use_exactly_the_context_they_are_given(derived):
+    functions = model_functions(derived)
+    context = c_context(derived, functions + mode_functions(derived), "0" * 64, interfaces(derived, functions))
+    used = {name: _undeclared(name) for name in C_TEMPLATES}
+    for name, variables in used.items():  # model.c.j2 includes the others: they share its context
+        assert variables <= set(context), f"{name} uses variables no one passes: {variables - set(context)}"
+    assert set().union(*used.values()) == set(context), f"unused context keys: {set(context) - set().union(*used.values())}"
+
+
+def test_header_template_uses_exactly_its_context(derived):
+    context = header_context(derived, "0" * 64, interfaces(derived, model_functions(derived)))
+    assert _undeclared(HEADER_TEMPLATE) == set(context)
+
+
+@pytest.mark.parametrize("name", ["facegear", "spur"])
+def test_header_and_manifest_come_from_the_same_interfaces(name):
+    root = generated_dir() / name
+    header = (root / f"{name}.h").read_text()
+    source = (root / f"{name}.c").read_text()
+    info = json.loads((root / "model.json").read_text())
+    assert f'#include "{name}.h"' in source and info["c_header"] == f"{name}.h"
+    recorded = [f["interface"] for f in info["functions"]] + info["kernels"]
+    assert {k["name"] for k in info["kernels"]} >= {"run_rk4", "run_rk4_located", "flow", "rhs_batch", "input_hash"}
+    for fn in recorded:  # every prototype in the header, each argument with its recorded type
+        assert f"{fn['c_symbol']}(" in header
+        start = header.index(f"{fn['c_symbol']}(")
+        declaration = " ".join(header[start:header.index(";", start)].split())
+        for a in fn["arguments"]:
+            assert f"{a['c_type']}{'restrict ' if a['c_type'].endswith('*') else ' '}{a['name']}" in declaration
+    run = next(k for k in info["kernels"] if k["name"] == "run_rk4")
+    assert run["returns"] == "int" and [c["code"] for c in run["return_codes"]] == [0, 1, 2]
+
+
+def test_a_header_disagreeing_with_the_source_does_not_compile(tmp_path):
+    """The header is part of the build: a prototype that no longer matches its definition is an error."""
+    from modelgen import build
+    from modelgen.errors import BuildError
+
+    root = generated_dir() / "spur"
+    header = (root / "spur.h").read_text().replace("long stride)", "int stride)", 1)
+    with pytest.raises(BuildError, match="conflicting types"):
+        build.build((root / "spur.c").read_text(), "spur", {"spur.h": header})
+
+
+def test_bindings_are_derived_from_model_json():
+    generated = GeneratedModel.read("spur")
+    backend = CBackend(generated)
+    kinds = {"c_void_p": ctypes.c_void_p, "c_long": ctypes.c_long, "c_double": ctypes.c_double}
+    for name, interface in generated.kernels.items():
+        kernel = backend.kernels[name]
+        assert kernel.cfunction.argtypes == [kinds[a.ctype] for a in interface.arguments], name
+    assert backend.kernels["run_rk4"].cfunction.restype is ctypes.c_int
+    assert backend.kernels["input_hash"]().decode() == generated.input_hash
+    assert backend.kernels["n_states"]() == len(generated.states)
+
+
+def test_kernels_are_called_by_name_and_refuse_wrong_arrays():
+    generated = GeneratedModel.read("spur")
+    batch = CBackend(generated).kernels["rhs_batch"]
+    n = 3
+    X, u = np.zeros((n, 2)), np.ones((n, 2))
+    p, dX = np.array([0.05, 0.1, 0.1, 1.0]), np.empty((n, 2))
+    assert batch(n=n, X=X, u=u, p=p, dX=dX) is None and np.all(np.isfinite(dX))
+    with pytest.raises(TypeError, match="missing"):
+        batch(n=n, X=X, u=u, p=p)
+    with pytest.raises(TypeError, match="unknown"):
+        batch(n=n, X=X, u=u, p=p, dX=dX, extra=1)
+    with pytest.raises(ValueError, match="6 are needed"):
+        batch(n=n, X=X, u=u, p=p, dX=np.empty(5))
+    with pytest.raises(TypeError, match="float64"):
+        batch(n=n, X=X.astype(np.float32), u=u, p=p, dX=dX)
+    with pytest.raises(TypeError, match="contiguous"):
+        batch(n=n, X=np.zeros((2, n)).T, u=u, p=p, dX=dX)
+    readonly = np.empty((n, 2))
+    readonly.flags.writeable = False
+    with pytest.raises(TypeError, match="read-only"):
+        batch(n=n, X=X, u=u, p=p, dX=readonly)
+
+
+def test_generated_files_include_the_header():
+    for model in generate_all(["spur"]):
+        assert {rel for rel, _ in model.files} >= {"spur.c", "spur.h", "model.json"}
