@@ -4,11 +4,15 @@ motion      period-n, transient, quasi-periodic, chaotic or diverged, from a Poi
 lyapunov    largest Lyapunov exponent: of any rhs with its Jacobian, or of a gear model at a speed
 impacts     no impact / single-sided / double-sided impact per speed
 jumps       hysteresis windows and jump speeds from an up and a down sweep
+bifurcations  period doublings, chaotic speeds and onsets, first impacts, windows at given speeds, of a sweep
 attractors  coexisting attractors at one speed, from many initial states
 spectra     spectra in mesh orders and the amplitudes of mesh harmonics
 """
 
 from modelgen.analysis.attractors import Attractor, coexisting_attractors
+from modelgen.analysis.bifurcations import (
+    PeriodDoubling, chaos_onsets, chaotic_speeds, first_impact, motion_classes, period_doublings, up_down_classes,
+)
 from modelgen.analysis.impacts import impact_class
 from modelgen.analysis.jumps import JumpWindow, jump_windows
 from modelgen.analysis.lyapunov import lyapunov, lyapunov_exponent
@@ -16,6 +20,7 @@ from modelgen.analysis.motion import Motion, classify_motion
 from modelgen.analysis.spectra import mesh_harmonics, spectrum
 
 __all__ = [
-    "Attractor", "JumpWindow", "Motion", "classify_motion", "coexisting_attractors", "impact_class",
-    "jump_windows", "lyapunov", "lyapunov_exponent", "mesh_harmonics", "spectrum",
+    "Attractor", "JumpWindow", "Motion", "PeriodDoubling", "chaos_onsets", "chaotic_speeds", "classify_motion",
+    "coexisting_attractors", "first_impact", "impact_class", "jump_windows", "lyapunov", "lyapunov_exponent",
+    "mesh_harmonics", "motion_classes", "period_doublings", "spectrum", "up_down_classes",
 ]
