@@ -177,7 +177,7 @@ def environment() -> jinja2.Environment:
 
 
 # the templates the C source is rendered from (model.c.j2 includes the others) and the header's
-C_TEMPLATES = ("model.c.j2", "crossings.c.j2", "rk4.c.j2", "variational.c.j2")
+C_TEMPLATES = ("model.c.j2", "step.c.j2", "crossings.c.j2", "rk4.c.j2", "variational.c.j2")
 HEADER_TEMPLATE = "model.h.j2"
 
 

@@ -106,3 +106,13 @@ def test_kernels_are_called_by_name_and_refuse_wrong_arrays():
 def test_generated_files_include_the_header():
     for model in generate_all(["spur"]):
         assert {rel for rel, _ in model.files} >= {"spur.c", "spur.h", "model.json"}
+
+
+@pytest.mark.parametrize("name", ["facegear", "facegear8", "spur"])
+def test_one_rk4_step_serves_the_sweep_kernels_and_the_flow(name):
+    source = (generated_dir() / name / f"{name}.c").read_text()
+    step = source.index(f"static inline void {name}_step(")
+    body = source[step:source.index("\n}\n", step)]
+    assert source.count("(h / 6.0)") == body.count("(h / 6.0)") == 2  # the state's and Phi's combination, once
+    plain = source[source.index(f"int {name}_run_rk4("):source.index(f"int {name}_run_rk4_located(")]
+    assert f"{name}_step(-1, " in plain and f"{name}_rhs_c(" not in plain
