@@ -296,7 +296,10 @@ def _start_and_stop(store: Path, sig: int) -> subprocess.CompletedProcess:
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     proc = subprocess.Popen([sys.executable, "-m", "modelgen.cli", "sweep", "--rpm", KILL_SPEEDS, *KILL_RUN,
                              "--workers", "2", "--out", str(store)], env=env, cwd=ROOT, start_new_session=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            # as from a terminal: a test run started in the background (bash without job
+                            # control) ignores SIGINT, and a child would inherit that
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         deadline = time.time() + 60
         while time.time() < deadline and len(list(partial.glob("*.npz"))) < 4:
@@ -327,7 +330,7 @@ def test_a_stopped_sweep_leaves_no_process_and_resumes_to_the_same_numbers(sig, 
     store = tmp_path / "stopped.nc"
     done = _start_and_stop(store, sig)
     saved = len(list(store.with_name("stopped.nc.partial").glob("*.npz")))
-    assert 4 <= saved < 32 and not store.exists()
+    assert 4 <= saved < 32 and not store.exists(), (saved, store.exists(), done.returncode, done.stderr[-2000:])
     if sig == signal.SIGKILL:
         assert done.returncode == -signal.SIGKILL
     else:
