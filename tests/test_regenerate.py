@@ -95,3 +95,60 @@ def test_derivation_document_has_every_stage():
     for tag in ("\\tag{2}", "\\tag{3}", "\\tag{4}", "\\tag{6}", "\\tag{9}", "\\tag{10}", "\\tag{20}",
                 "\\tag{21}", "\\tag{22}", "\\tag{24}", "\\tag{25}", "\\tag{28}"):
         assert tag in text, tag
+
+
+def test_the_input_hash_covers_the_parser_spec_derivation_docs_emitter_and_templates():
+    from modelgen.emit import generator_sources
+
+    names = {name for name, _ in generator_sources()}
+    assert {"spec.py", "derive.py", "docs.py", "emit/__init__.py", "emit/c_code.py", "emit/interface.py",
+            "emit/casadi_functions.py", "modelfile/loader.py", "modelfile/expressions.py"} <= names
+
+
+def _touched(monkeypatch, folder: Path, touch: str) -> None:
+    """Hash copies (in `folder`) of the generator's sources and of the templates, the one named
+    `touch` with a comment appended: the real tree is never modified."""
+    import modelgen.emit as emit
+    from modelgen.emit import generator_sources
+    from modelgen.resources import templates_dir
+
+    sources = []
+    for name, path in generator_sources():
+        copy = folder / "sources" / name
+        copy.parent.mkdir(parents=True, exist_ok=True)
+        copy.write_bytes(path.read_bytes() + (b"\n# touched\n" if name == touch else b""))
+        sources.append((name, copy))
+    templates = folder / "templates"
+    shutil.copytree(templates_dir(), templates)
+    if touch.endswith(".j2"):
+        (templates / touch).write_text((templates / touch).read_text() + "{# touched #}\n")
+    monkeypatch.setattr(emit, "generator_sources", lambda: sources)
+    monkeypatch.setattr(emit, "templates_dir", lambda: templates)
+
+
+def _sources_and_templates():
+    from modelgen.emit import generator_sources
+    from modelgen.resources import templates_dir
+
+    return [name for name, _ in generator_sources()] + sorted(p.name for p in templates_dir().glob("*.j2"))
+
+
+@pytest.mark.parametrize("touch", _sources_and_templates())
+def test_touching_any_source_the_generated_files_depend_on_makes_them_stale(touch, monkeypatch, tmp_path):
+    from modelgen.regenerate import SHIPPED_MODELS
+    from modelgen.derive import derive
+    import modelgen.emit as emit
+
+    model = derive(SHIPPED_MODELS["spur"]())
+    fresh = emit.input_hash(model)
+    _touched(monkeypatch, tmp_path / "same", "")
+    assert emit.input_hash(model) == fresh  # copies of the same bytes: the same hash
+    monkeypatch.undo()
+    _touched(monkeypatch, tmp_path / "touched", touch)
+    assert emit.input_hash(model) != fresh, touch
+
+
+def test_regenerate_check_reports_stale_files_after_spec_py_changes(copy, monkeypatch, tmp_path, capsys):
+    _touched(monkeypatch, tmp_path, "spec.py")
+    assert main(["regenerate", "--check", "--out", str(copy)]) == 1
+    assert "spur.c (differs)" in capsys.readouterr().err

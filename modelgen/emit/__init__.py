@@ -23,10 +23,17 @@ from modelgen.resources import templates_dir
 
 # Bump when the emitted files change for a reason neither the spec nor the generator's source shows.
 EMITTER_VERSION = "1"
-# The generator's own source is part of the hash: a change to how code is derived or printed is a
-# change to what the generated files came from.
-_GENERATOR_SOURCES = ("derive.py", "docs.py", "emit/__init__.py", "emit/c_code.py", "emit/casadi_functions.py",
-                      "emit/interface.py")
+# The generator's own source is part of the hash: a change to how a model file is read (the
+# parser, spec.py's Backlash and its piecewise force), derived, documented or printed is a change to
+# what the generated files came from. Globs relative to the package, every match hashed.
+GENERATOR_SOURCES = ("spec.py", "modelfile/*.py", "derive.py", "docs.py", "emit/*.py")
+
+
+def generator_sources() -> list[tuple[str, Path]]:
+    """(name relative to the package, path) of every source the generated files depend on, sorted."""
+    package = Path(__file__).resolve().parent.parent
+    found = {p.relative_to(package).as_posix(): p for pattern in GENERATOR_SOURCES for p in package.glob(pattern)}
+    return sorted(found.items())
 
 
 @dataclass(frozen=True)
@@ -74,15 +81,15 @@ def mode_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
 
 
 def input_hash(model: DerivedModel) -> str:
-    """sha256 of what the generated files come from: the spec, the templates, the generator's source."""
+    """sha256 of what the generated files come from: the spec, the templates, the generator's source
+    (`generator_sources`: the model-file parser, spec, derive, docs, emit)."""
     h = hashlib.sha256()
     h.update(model.spec.canonical_text().encode())
     h.update(f"\nemitter {EMITTER_VERSION} sympy {sp.__version__}\n".encode())
     for template in sorted(templates_dir().glob("*.j2")):
         h.update(template.name.encode() + b"\n" + template.read_bytes())
-    package = Path(__file__).resolve().parent.parent
-    for source in _GENERATOR_SOURCES:
-        h.update(source.encode() + b"\n" + (package / source).read_bytes())
+    for name, path in generator_sources():
+        h.update(name.encode() + b"\n" + path.read_bytes())
     return h.hexdigest()
 
 
