@@ -20,6 +20,7 @@ import numpy as np
 from modelgen.analysis.floquet import crossing, is_stable, multipliers
 from modelgen.analysis.shooting import PeriodicOrbit, shoot, state_scale
 from modelgen.errors import ModelgenError, ParameterError
+from modelgen.parameters import check_integer
 from modelgen.flow import flow
 from modelgen.runtime import Model
 from modelgen.simulate import run, steps_per_period
@@ -149,8 +150,7 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
             raise ParameterError(f"{name} = {value!r} is refused: it must be a finite number > 0")
     if not min_step <= step <= max_step:
         raise ParameterError(f"step = {step!r} is refused: it must lie in [min_step, max_step] = [{min_step!r}, {max_step!r}]")
-    if isinstance(max_points, bool) or not isinstance(max_points, int) or max_points < 2:
-        raise ParameterError(f"max_points = {max_points!r} is refused: it must be an integer >= 2")
+    check_integer("max_points", max_points, 2)
     steps = steps or max(start.steps, steps_per_period(model, lo))
     orbit = start if steps == start.steps else shoot(model, start.rpm, start.torque, start.state,
                                                      period=start.period, steps=steps)
@@ -339,8 +339,7 @@ def trace(model: Model, torque: float, rpm_range: tuple[float, float], *, sweep_
     lo, hi = sorted(float(r) for r in rpm_range)
     if not (lo > 0 and lo < hi):
         raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")
-    if isinstance(sweep_points, bool) or not isinstance(sweep_points, int) or sweep_points < 2:
-        raise ParameterError(f"sweep_points = {sweep_points!r} is refused: it must be an integer >= 2")
+    check_integer("sweep_points", sweep_points, 2)
     check_speed_tol(speed_tol, lo, hi)
     speeds = np.linspace(lo, hi, sweep_points)
     ds = sweep(model, speeds, torque, direction="both", transient_periods=transient_periods,

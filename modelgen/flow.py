@@ -20,6 +20,7 @@ import casadi
 import numpy as np
 
 from modelgen.errors import ModelgenError, ParameterError
+from modelgen.parameters import check_integer
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_steps
 from modelgen.runtime import Model
 from modelgen.simulate import input_coefficients, phase_dae, resolve_method, steps_per_period
@@ -47,8 +48,7 @@ def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps
     X0 = np.ascontiguousarray(X0, dtype=float).reshape(-1)
     if X0.shape != (n,) or not np.all(np.isfinite(X0)):
         raise ParameterError(f"the state must be {n} finite numbers ordered {', '.join(model.state_names)}")
-    if isinstance(periods, bool) or not isinstance(periods, (int, np.integer)) or periods < 1:
-        raise ParameterError(f"periods = {periods!r} is refused: it must be an integer >= 1")
+    check_integer("periods", periods, 1)
     steps = steps_per_period(model, rpm) if steps is None else int(steps)
     if steps < 2:
         raise ParameterError(f"steps = {steps} is refused: a mesh period needs at least 2 steps")

@@ -11,6 +11,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from modelgen.errors import ParameterError
 
 
@@ -50,3 +52,12 @@ def check(name: str, value: Any, rule: Rule, why: str = "") -> None:
     if not rule.test(value):
         reason = f" ({why})" if why else ""
         raise ParameterError(f"parameter '{name}' = {value!r} is refused: it {rule.text}{reason}")
+
+
+def check_integer(name: str, value: Any, minimum: int, note: str = "") -> int:
+    """Refuse `value` of argument `name` unless it is an integer >= minimum (numpy's too, not a
+    bool); `note` is added to the rule, e.g. '(0: no series)'."""
+    ok = isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)) and value >= minimum
+    if not ok:
+        raise ParameterError(f"{name} = {value!r} is refused: it must be an integer >= {minimum}" + (f" {note}" if note else ""))
+    return int(value)

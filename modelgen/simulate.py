@@ -21,6 +21,7 @@ import casadi
 import numpy as np
 
 from modelgen.errors import ParameterError
+from modelgen.parameters import check_integer
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps
 from modelgen.runtime import CasadiBackend, CBackend, Model
 
@@ -100,8 +101,7 @@ def check_run(model: Model, rpm, torque, transient_periods, record_periods, init
     model.mesh_frequency(rpm)  # refuses a bad speed
     model.parameter_vector(torque)  # refuses a bad torque
     for name, value in (("transient_periods", transient_periods), ("record_periods", record_periods)):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < (0 if name[0] == "t" else 1):
-            raise ParameterError(f"{name} = {value!r} is refused: it must be an integer >= {0 if name[0] == 't' else 1}")
+        check_integer(name, value, 0 if name[0] == "t" else 1)
     if method not in METHODS:
         raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
     if not isinstance(locate_impacts, (bool, np.bool_)):
@@ -175,12 +175,9 @@ def run(model: Model, rpm: float, torque: float, *, transient_periods: int = 300
     X0 = check_run(model, rpm, torque, transient_periods, record_periods, initial_state, method,
                    locate_impacts=locate_impacts)
     steps = steps_per_period(model, rpm) if steps is None else steps
-    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 2:
-        raise ParameterError(f"steps = {steps!r} is refused: a mesh period needs an integer number >= 2 of steps")
-    steps = int(steps)
-    if series_stride is not None and (isinstance(series_stride, bool) or not isinstance(series_stride, (int, np.integer))
-                                      or series_stride < 0):
-        raise ParameterError(f"series_stride = {series_stride!r} is refused: it must be an integer >= 0 (0: no series)")
+    steps = check_integer("steps", steps, 2, "(steps per mesh period)")
+    if series_stride is not None:
+        check_integer("series_stride", series_stride, 0, "(0: no series)")
     # CVODES keeps every sample of the record, as a series of stride 1
     check_size(model, steps, transient_periods, record_periods, int(series_stride or 0) if method == "rk4" else 1, limits)
     if method == "cvodes":

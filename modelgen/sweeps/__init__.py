@@ -32,6 +32,7 @@ import numpy as np
 import xarray as xr
 
 from modelgen.errors import Interrupted, ParameterError
+from modelgen.parameters import check_integer
 from modelgen.fileio import check_output_file
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
 from modelgen.runtime import Model
@@ -63,8 +64,8 @@ def _check(model, rpm, torque, transient_periods, record_periods, direction, ini
         raise ParameterError(f"direction {direction!r} is unknown: choose one of {', '.join(DIRECTIONS)}")
     if not (isinstance(bound, (int, float)) and not isinstance(bound, bool) and bound > 0 and math.isfinite(bound)):
         raise ParameterError(f"bound = {bound!r} is refused: it must be a finite number > 0 (m, m/s)")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise ParameterError(f"workers = {workers!r} is refused: it must be an integer >= 1 (or None for all cores)")
+    if workers is not None:
+        check_integer("workers", workers, 1, "(or None for all cores)")
     if scheduler is not None:
         scheduler_address(scheduler)
     if store is not None:
@@ -159,8 +160,8 @@ def _series_outputs(model: Model, series: Sequence[str], samples_per_period: int
     for name in outputs:
         if name not in known:
             raise ParameterError(f"series output {name!r} is unknown: choose from {', '.join(known)}")
-    if outputs and (isinstance(samples_per_period, bool) or not isinstance(samples_per_period, int) or samples_per_period < 1):
-        raise ParameterError(f"samples_per_period = {samples_per_period!r} is refused: it must be an integer >= 1")
+    if outputs:
+        check_integer("samples_per_period", samples_per_period, 1)
     return outputs
 
 
