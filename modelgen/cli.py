@@ -238,7 +238,12 @@ def _simulate(args: argparse.Namespace) -> int:
     speed_tag = "rpm" if drive["speed_unit"] == "rpm" else drive["speed"]
     load_tag = drive["load_unit"].replace(" ", "") if drive["load_unit"] != "1" else drive["load"]
     stem = f"simulate-{args.rpm:g}{speed_tag}-{args.torque:g}{load_tag}{case}"
-    png = run_panels(result, model.mesh_frequency(args.rpm), model.state_names, out / f"{stem}.png")
+    speed_unit = "" if drive["speed_unit"] == "1" else f" {drive['speed_unit']}"
+    load_unit = "" if drive["load_unit"] == "1" else f" {drive['load_unit']}"
+    title = (f"{model.name}{'' if model.case is None else f', case {model.case}'}: {drive['speed']} = {args.rpm:g}{speed_unit}, "
+             f"{drive['load']} = {args.torque:g}{load_unit} ({result.method}, {result.steps_per_period} steps per mesh period)")
+    png = run_panels(result, model.mesh_frequency(args.rpm), model.state_names, out / f"{stem}.png",
+                     mesh_coordinate=model.generated.mesh_coordinate, mesh_unit=model.generated.mesh_unit, title=title)
     names = [*model.state_names, "mesh_deflection", "mesh_force"]
     table = "time_s," + ",".join(names) + "\n" + "\n".join(
         f"{k * result.series_dt:.9e}," + ",".join(f"{v:.9e}" for v in row) for k, row in enumerate(result.series))

@@ -183,36 +183,50 @@ def stability_chart(chart, drive, path: Path) -> Path:
 
 
 def run_panels(result: RunResult, mesh_frequency: float, state_names: tuple[str, ...], path: Path,
-               periods_shown: int = 5) -> Path:
-    """Time series, phase portrait (with Poincaré points) and spectrum of delta for one run."""
+               periods_shown: int = 5, *, mesh_coordinate: str = "delta", mesh_unit: str = "m",
+               title: str | None = None) -> Path:
+    """Time series, phase portrait (with Poincaré points) and spectrum of the mesh deflection of
+    one run: the series' mesh-deflection column, so that any model works (a reduced one has it as
+    a state; one in full coordinates, such as the 8DOF drive, only as an output); its velocity is
+    the state's where there is one, else the series' time derivative."""
     if result.series is None:
         raise ValueError("run_panels needs a run recorded with series_stride")
-    delta = result.series[:, state_names.index("delta")] * 1e6
-    delta_dot = result.series[:, state_names.index("delta_dot")]
+    n = len(state_names)
+    scale, unit = (1e6, "µm") if mesh_unit == "m" else (1.0, mesh_unit)
+    rate_unit = "m/s" if mesh_unit == "m" else f"{mesh_unit} per unit time"
+    time_scale, time_unit = (1e3, "ms") if mesh_unit == "m" else (1.0, "time")
+    delta = result.series[:, n] * scale
+    velocity_name = f"{mesh_coordinate}_dot"
+    if velocity_name in state_names:
+        delta_dot = result.series[:, state_names.index(velocity_name)]
+    else:
+        delta_dot = np.gradient(result.series[:, n], result.series_dt)
     t = np.arange(len(delta)) * result.series_dt
     per_period = max(1, int(round(1.0 / (mesh_frequency * result.series_dt))))
+    sections = np.arange(0, len(delta), per_period)  # the starts of the recorded periods
     shown = slice(max(0, len(delta) - periods_shown * per_period), len(delta))
+    symbol = "δ" if mesh_coordinate == "delta" else mesh_coordinate
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
-    axes[0].plot((t[shown] - t[shown][0]) * 1e3, delta[shown], "k-", lw=0.8)
-    axes[0].set_xlabel("time (ms)")
-    axes[0].set_ylabel("δ (µm)")
+    axes[0].plot((t[shown] - t[shown][0]) * time_scale, delta[shown], "k-", lw=0.8)
+    axes[0].set_xlabel(f"time ({time_unit})")
+    axes[0].set_ylabel(f"{symbol} ({unit})")
     axes[0].set_title(f"last {periods_shown} mesh periods")
     axes[1].plot(delta, delta_dot, "k-", lw=0.5)
-    axes[1].plot(result.poincare[:, state_names.index("delta")] * 1e6, result.poincare[:, state_names.index("delta_dot")],
-                 "o", mfc="none", color="tab:red", label="Poincaré points")
-    axes[1].set_xlabel("δ (µm)")
-    axes[1].set_ylabel("dδ/dt (m/s)")
+    axes[1].plot(delta[sections], delta_dot[sections], "o", mfc="none", color="tab:red", label="Poincaré points")
+    axes[1].set_xlabel(f"{symbol} ({unit})")
+    axes[1].set_ylabel(f"d{symbol}/dt ({rate_unit})")
     axes[1].set_title("phase portrait")
     axes[1].legend(loc="best")
     orders, amplitude = spectrum(delta, result.series_dt, mesh_frequency)
     keep = orders <= 8.5
     axes[2].plot(orders[keep], amplitude[keep], "k-", lw=0.8)
     axes[2].set_xlabel("frequency (mesh orders, f / f_m)")
-    axes[2].set_ylabel("amplitude of δ (µm)")
+    axes[2].set_ylabel(f"amplitude of {symbol} ({unit})")
     axes[2].set_title("spectrum")
     for ax in axes:
         ax.grid(alpha=0.3)
-    fig.suptitle(f"{result.rpm:g} rpm, {result.torque:g} N m ({result.method}, {result.steps_per_period} steps per mesh period)")
+    fig.suptitle(title or f"{result.rpm:g} rpm, {result.torque:g} N m ({result.method}, "
+                 f"{result.steps_per_period} steps per mesh period)")
     fig.tight_layout()
     return save_figure(fig, path)
 

@@ -126,6 +126,10 @@ def test_sweep_and_simulate_take_any_generated_model(tmp_path):
     assert main(["simulate", "--model", "spur", "--rpm", "0.85", "--torque", "0.1", "--transient", "50",
                  "--record", "10", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "simulate-0.85Omega-0.1F_m.csv").exists()
+    # the 8DOF drive keeps full coordinates: its mesh deflection is an output, not a state
+    assert main(["simulate", "--model", "facegear8", "--rpm", "3000", "--torque", "600", "--transient", "20",
+                 "--record", "3", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "simulate-3000rpm-600Nm-case1.png").stat().st_size > 10_000
 
 
 def test_continue_writes_branches_bifurcations_and_the_map(tmp_path, capsys):
