@@ -40,12 +40,21 @@ def _speed_label(ds: xr.Dataset) -> str:
     return attrs.get("long_name", "pinion speed") + ("" if unit == "1" else f" ({unit})")
 
 
-def _map(ax, ds: xr.Dataset, state: str, *, alpha: float = 0.8) -> list[str]:
+def _section(block: xr.Dataset, state: str | None) -> np.ndarray:
+    """(rpm, period) Poincaré values of `state`; None: the mesh deflection (a stored variable, or
+    the state delta of a sweep written before it was stored)."""
+    if state is None:
+        return block["poincare_deflection"].values if "poincare_deflection" in block else \
+            block["poincare"].sel(state="delta").values
+    return block["poincare"].sel(state=state).values
+
+
+def _map(ax, ds: xr.Dataset, state: str | None, *, alpha: float = 0.8) -> list[str]:
     scale, _ = _mesh_scale(ds)
     directions = list(ds["direction"].values) if "direction" in ds.dims else [ds.attrs.get("direction", "independent")]
     for direction in directions:
         block = ds.sel(direction=direction) if "direction" in ds.dims else ds
-        points = block["poincare"].sel(state=state).values * scale  # (rpm, period)
+        points = _section(block, state) * scale  # (rpm, period)
         rpm = np.repeat(block["rpm"].values[:, None], points.shape[1], axis=1)
         ax.plot(rpm.ravel(), points.ravel(), ".", ms=1.5, color=COLORS.get(str(direction), "k"), alpha=alpha,
                 label=f"{direction} sweep" if len(directions) > 1 else None, rasterized=True)
@@ -62,12 +71,12 @@ def _title(ds: xr.Dataset, what: str) -> str:
     return f"{what}, {ds.attrs.get('model', '')} {load}" + ("" if case == "None" else f", case {case}")
 
 
-def bifurcation_map(ds: xr.Dataset, path: Path, state: str = "delta") -> Path:
+def bifurcation_map(ds: xr.Dataset, path: Path, state: str | None = None) -> Path:
     """Poincaré points of `state` against speed; up and down sweeps in red and blue."""
     fig, ax = plt.subplots(figsize=(9, 4.8))
     directions = _map(ax, ds, state)
     ax.set_xlabel(_speed_label(ds))
-    ax.set_ylabel(f"Poincaré {state} ({_mesh_scale(ds)[1]})")
+    ax.set_ylabel(f"Poincaré {state or 'mesh deflection'} ({_mesh_scale(ds)[1]})")
     ax.set_title(_title(ds, "Bifurcation map"))
     ax.grid(alpha=0.3)
     if len(directions) > 1 or ds["diverged"].values.any():
@@ -109,13 +118,13 @@ def _speed_marks(axes, marks, lo: float, hi: float) -> None:
                              color="tab:orange", va="top", ha="right")
 
 
-def map_with_dynamic_factor(ds: xr.Dataset, dynamic_factor, path: Path, *, state: str = "delta",
+def map_with_dynamic_factor(ds: xr.Dataset, dynamic_factor, path: Path, *, state: str | None = None,
                             marks: tuple[tuple[float, str], ...] = ()) -> Path:
     """A bifurcation map with, beneath it on the same speed axis, the dynamic factor by source and
     its separation and back-side levels: each band of impacts beside the source that unloads the mesh."""
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
     directions = _map(ax, ds, state)
-    ax.set_ylabel(f"Poincaré {state} ({_mesh_scale(ds)[1]})")
+    ax.set_ylabel(f"Poincaré {state or 'mesh deflection'} ({_mesh_scale(ds)[1]})")
     ax.set_title(_title(ds, "Bifurcation map") + ", with the linear dynamic factor")
     if len(directions) > 1:
         ax.legend(markerscale=6, loc="best", fontsize=8)
@@ -129,7 +138,7 @@ def map_with_dynamic_factor(ds: xr.Dataset, dynamic_factor, path: Path, *, state
 
 
 def continuation_map(ds: xr.Dataset, branches: list[tuple[np.ndarray, np.ndarray, np.ndarray, int]],
-                     bifurcations: list[tuple[str, float, float]], path: Path, state: str = "delta") -> Path:
+                     bifurcations: list[tuple[str, float, float]], path: Path, state: str | None = None) -> Path:
     """The sweep's bifurcation map with the continued branches over it: each branch as (speed,
     deflections (points, n), stable, period), stable solid and unstable dashed; folds, period
     doublings and Neimark-Sacker points (kind, speed, deflection) marked."""
@@ -155,7 +164,7 @@ def continuation_map(ds: xr.Dataset, branches: list[tuple[np.ndarray, np.ndarray
         if any(b[0] == kind for b in bifurcations):
             ax.plot([], [], marker, color=colour, mfc="none", mew=1.6, label=kind)
     ax.set_xlabel(_speed_label(ds))
-    ax.set_ylabel(f"Poincaré {state} ({unit})")
+    ax.set_ylabel(f"Poincaré {state or 'mesh deflection'} ({unit})")
     ax.set_title(_title(ds, "Continuation over the sweep"))
     ax.grid(alpha=0.3)
     handles, labels = ax.get_legend_handles_labels()

@@ -130,6 +130,12 @@ def test_sweep_and_simulate_take_any_generated_model(tmp_path):
     assert main(["simulate", "--model", "facegear8", "--rpm", "3000", "--torque", "600", "--transient", "20",
                  "--record", "3", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "simulate-3000rpm-600Nm-case1.png").stat().st_size > 10_000
+    out8 = tmp_path / "eight.nc"
+    assert main(["sweep", "--model", "facegear8", "--rpm", "3000:3100:2", "--torque", "600", "--transient", "10",
+                 "--record", "3", "--workers", "1", "--out", str(out8), "--plot", str(tmp_path / "eight.png")]) == 0
+    with xr.open_dataset(out8) as ds:  # its map plots the mesh deflection at the Poincaré points, not a state
+        assert ds["poincare_deflection"].shape == (2, 3) and np.all(ds["poincare_deflection"].values > 1e-4)
+    assert (tmp_path / "eight.png").stat().st_size > 10_000
 
 
 def test_continue_writes_branches_bifurcations_and_the_map(tmp_path, capsys):

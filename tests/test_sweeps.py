@@ -175,3 +175,10 @@ def test_the_store_fingerprint_sees_every_value_the_code_receives():
     speeds, X0 = np.array([1000.0]), np.zeros(16)
     assert _fingerprint(a, speeds, X0, settings) != _fingerprint(b, speeds, X0, settings)
     assert _fingerprint(a, speeds, X0, settings) == _fingerprint(modelgen.load_model(model="facegear8"), speeds, X0, settings)
+
+
+def test_the_mesh_deflection_at_the_poincare_points_is_the_reduced_models_delta_state():
+    model = modelgen.load_model(case=1, backend="c")
+    ds = sweep(model, [3000.0, 6000.0], 600.0, transient_periods=20, record_periods=4, workers=1)
+    assert np.array_equal(ds["poincare_deflection"].values, ds["poincare"].sel(state="delta").values)
+    assert ds["poincare_deflection"].attrs["units"] == "m"

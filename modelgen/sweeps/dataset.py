@@ -29,9 +29,11 @@ def build_dataset(model, speeds, X0, chains, results, settings, fingerprint) -> 
             for k, figure in enumerate(FIGURES):
                 figures[f"{quantity}_{figure}"] = ("rpm", values[:, k])
         extra = _series_variables(model, rows, settings["series"]) if settings["series"] else {}
+        poincare = np.array([r.poincare for r in rows])
         block = xr.Dataset(
             {
-                "poincare": (("rpm", "period", "state"), np.array([r.poincare for r in rows])),
+                "poincare": (("rpm", "period", "state"), poincare),
+                "poincare_deflection": (("rpm", "period"), _section_deflection(model, poincare, settings["torque"])),
                 "final_state": (("rpm", "state"), np.array([r.final_state for r in rows])),
                 **figures,
                 "separation_periods": ("rpm", np.array([r.separation_periods for r in rows], dtype=np.int32)),
@@ -54,6 +56,17 @@ def build_dataset(model, speeds, X0, chains, results, settings, fingerprint) -> 
     return dataset
 
 
+def _section_deflection(model: Model, poincare: np.ndarray, torque: float) -> np.ndarray:
+    """The mesh deflection at each Poincaré point (rpm, period): a state of a reduced model, an
+    output (affine in the state, delta = Gamma q) of one in full coordinates; the points lie at the
+    mesh phase 0, where the inputs are the same for all."""
+    n = len(model.state_names)
+    u0, p = model.inputs_at_phase([0.0])[0], model.parameter_vector(torque)
+    at_rest = float(np.ravel(model.backend("mesh_deflection", np.zeros(n), u0, p))[0])
+    c = np.array([float(np.ravel(model.backend("mesh_deflection", e, u0, p))[0]) - at_rest for e in np.eye(n)])
+    return poincare @ c + at_rest
+
+
 def _series_variables(model: Model, rows: list[RunResult], outputs: list[str]) -> dict:
     """The chosen outputs' time series, (rpm, sample, output), NaN-padded where a speed has fewer."""
     columns = [(*model.state_names, "mesh_deflection", "mesh_force").index(o) for o in outputs]
@@ -72,6 +85,8 @@ def _describe(ds: xr.Dataset, model: Model) -> None:
     units = {"poincare": "SI (m, m/s)", "final_state": "SI (m, m/s)", "delta": "m", "force": "N"}
     ds["poincare"].attrs.update(long_name="state at the end of each recorded mesh period (Poincare section)", units=units["poincare"])
     ds["final_state"].attrs.update(long_name="state at the end of the run", units=units["final_state"])
+    ds["poincare_deflection"].attrs.update(long_name=f"mesh deflection {model.generated.mesh_coordinate} at each Poincare point",
+                                           units=model.generated.mesh_unit)
     for q, what in (("delta", "mesh deflection delta"), ("force", "dynamic mesh force k_m f(delta) + c_m delta_dot")):
         for figure in FIGURES:
             ds[f"{q}_{figure}"].attrs.update(long_name=f"{figure} of the {what} over the recorded periods", units=units[q])
