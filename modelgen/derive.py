@@ -223,7 +223,9 @@ def reduce_to_mesh_coordinate(spec: ModelSpec, full: FullSystem) -> ReducedSyste
     psi = sp.expand((G * Minv * K * Matrix(q))[0, 0])  # eq 24
     if psi.has(*(q[i] for i in eliminated)):
         raise DerivationError("Psi (eq 24) depends on an eliminated coordinate")
-    delta, delta_dot = sp.Symbol("delta", real=True), sp.Symbol("delta_dot", real=True)
+    # the reduced state's mesh coordinate, named as the model file says ([mesh] coordinate_name)
+    name = spec.mesh_coordinate_name
+    delta, delta_dot = sp.Symbol(name, real=True), sp.Symbol(name + "_dot", real=True)
     x = [q[i] for i in retained] + [delta]
     xd = [qd[i] for i in retained] + [delta_dot]
     nr = len(retained)

@@ -155,10 +155,16 @@ def load_model_file(path: str | Path) -> ModelSpec:
     if not isinstance(varpi_name, str) or not varpi_name.isidentifier():
         raise ModelFileError(f"model file {path}, [time] nondimensional_frequency: must be a name")
     coordinate_name = mesh.get("coordinate_name", MESH_COORDINATE)
-    if coordinate_name != MESH_COORDINATE:
-        raise ModelFileError(f"model file {path}, [mesh] coordinate_name {coordinate_name!r}: the mesh coordinate's state "
-                             f"is always '{MESH_COORDINATE}' (the runtime and the plots read it by that name); describe it "
-                             "with coordinate_description and coordinate_unit")
+    why = "it must be a name" if not isinstance(coordinate_name, str) else (
+        None if coordinate_name == MESH_COORDINATE else refusal(coordinate_name))
+    if why is None:
+        declared = {c.name for c in coordinates} | {q.name for q in parameters} | {q.name for _, q in inputs}
+        taken = declared | set(derived_names([c.name for c in coordinates])) | {varpi_name}
+        clash = next((n for n in (coordinate_name, coordinate_name + "_dot") if n in taken), None)
+        if clash is not None:
+            why = f"'{clash}' is declared or derived already (the reduced state is named {coordinate_name}, {coordinate_name}_dot)"
+    if why is not None:
+        raise ModelFileError(f"model file {path}, [mesh] coordinate_name {coordinate_name!r} is refused: {why}")
     spec = ModelSpec(
         name=str(model.get("name", "")), title=str(model.get("title", "")), source=str(model.get("source", "")),
         time=t, coordinates=tuple(coordinates),
@@ -168,7 +174,7 @@ def load_model_file(path: str | Path) -> ModelSpec:
         virtual_work=expr("forces", "virtual_work"), rayleigh=rayleigh_symbols,
         nondimensional_frequency=sp.Symbol(varpi_name, real=True, positive=True),
         parameters=tuple(parameters), inputs=tuple(inputs),
-        mesh_coordinate_name=str(mesh.get("coordinate_name", "delta")),
+        mesh_coordinate_name=coordinate_name,
         mesh_coordinate_description=str(mesh.get("coordinate_description", "displacement along the line of action (eq 4)")),
         mesh_coordinate_unit=str(mesh.get("coordinate_unit", "m")), drive=drive,
     )

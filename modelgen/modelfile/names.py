@@ -37,7 +37,7 @@ GENERATOR_NAMES = frozenset({"X", "u", "p", "c", "dX", "J", "M", "K", "C", "out"
 _CSE = re.compile(r"cse\d+")  # sympy's numbered common subexpressions (modelgen.emit.c_code)
 _IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 
-MESH_COORDINATE = "delta"  # the reduced state's mesh coordinate, and the derivation's symbol for it
+MESH_COORDINATE = "delta"  # the derivation's symbol for the mesh coordinate; the reduced state's default name
 TIME = "t"
 
 
@@ -54,7 +54,8 @@ def refusal(name: str) -> str | None:
     if name == TIME:
         return "'t' is the time of the derivation"
     if name in (MESH_COORDINATE, MESH_COORDINATE + "_dot"):
-        return f"'{name}' is the mesh coordinate's state (the derivation names it {MESH_COORDINATE}, {MESH_COORDINATE}_dot)"
+        return (f"'{name}' is the derivation's mesh coordinate ({MESH_COORDINATE}, {MESH_COORDINATE}_dot; "
+                "the reduced state's name by default)")
     return None
 
 

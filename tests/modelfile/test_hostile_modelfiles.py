@@ -110,7 +110,8 @@ USE = (POTENTIAL, 'potential = "0*x"')
     ([("k = {", "u = {"), ('stiffness = "k"', 'stiffness = "u"')], ["[inputs] name 'u'", "generated C uses 'u'"]),
     ([("F_a = {", '"th\u03b8" = { description = "d", unit = "1" }\nF_a = {')],
      ["name 'th\u03b8'", "ASCII identifiers"]),
-    ([('coordinate_unit = "1"', 'coordinate_unit = "1"\ncoordinate_name = "d"')], ["coordinate_name 'd'", "always 'delta'"]),
+    # a coordinate_name is the reduced state's name: it may not clash with what is declared or derived
+    ([('coordinate_unit = "1"', 'coordinate_unit = "1"\ncoordinate_name = "zeta"')], ["coordinate_name 'zeta'", "declared"]),
 ])
 def test_class2_names_that_collide_are_refused_naming_the_clash(tmp_path, edits, words):
     path = _spur(tmp_path, *edits, USE)

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from modelgen.errors import ParameterError
+from modelgen.errors import ModelFileError, ParameterError
 from modelgen.modelfile.expressions import MAX_DEPTH, parse_expression
 from modelgen.modelfile.loader import load_model_file
 from modelgen.regenerate import generate, stale_files
@@ -145,3 +145,33 @@ def test_drive_cases_must_be_the_parameter_sets(tmp_path):
     path.write_text(text.replace('cases = [1, "unmodified"]', 'cases = [1, 4]'))
     with pytest.raises(ParameterError, match=r"cases \[1, 4\]: a non-empty list of the parameter set's cases"):
         load_model_file(path)
+
+
+def test_the_mesh_coordinate_takes_the_name_the_file_gives_it(tmp_path):
+    """[mesh] coordinate_name names the reduced state (it was a KeyError 'delta' in derive and docs):
+    a copy of the spur pair with its coordinate renamed gives the same equations under the new name."""
+    import numpy as np
+
+    from modelgen.regenerate import generate, write
+    from modelgen.runtime import CBackend, GeneratedModel
+
+    source = (Path(__file__).resolve().parents[2] / "modelgen" / "models" / "spur" / "model.toml").read_text()
+    renamed = source.replace('name = "spur"', 'name = "spur_rel"').replace(
+        'coordinate = "x"\n', 'coordinate = "x"\ncoordinate_name = "x_rel"\n')
+    assert renamed != source and 'coordinate_name = "x_rel"' in renamed
+    path = tmp_path / "spur_rel.toml"
+    path.write_text(renamed)
+    emitted = generate(load_model_file(path))
+    write(tmp_path / "out", [emitted])
+    new, old = GeneratedModel.read("spur_rel", tmp_path / "out"), GeneratedModel.read("spur")
+    assert new.states == ("x_rel", "x_rel_dot") and new.mesh_coordinate == "x_rel"
+    assert "x_{rel}" in (tmp_path / "out" / "spur_rel" / "derivation.md").read_text()
+    c_new, c_old = CBackend(new), CBackend(old)  # the renamed C compiles with -Werror
+    rng = np.random.default_rng(1)
+    for _ in range(5):
+        X, u, p = rng.normal(size=2), np.array([1.0, rng.normal()]), np.array([0.05, 1.0, 0.1, 0.02])
+        assert np.array_equal(c_new("rhs", X, u, p), c_old("rhs", X, u, p))
+    for bad, word in (("delta_dot", "derivation"), ("zeta", "declared"), ("int", "C keyword"), ("x_dot", "declared")):
+        path.write_text(renamed.replace('coordinate_name = "x_rel"', f'coordinate_name = "{bad}"'))
+        with pytest.raises(ModelFileError, match=word):
+            load_model_file(path)
