@@ -134,9 +134,37 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
                    step: float = 0.01, max_step: float = 0.05, min_step: float = 1e-6, max_points: int = 2000,
                    tol: float = 1e-9, speed_tol: float | None = None, direction: int = 1,
                    steps: int | None = None) -> Branch:
-    """Continue `start` (from `shoot`) in speed across `rpm_range` (the model's speed), in the
-    direction of increasing (+1) or decreasing (-1) speed, through folds; locate each bifurcation
-    to `speed_tol` (default 1e-4 of the range). Steps are in arclength of the scaled variables."""
+    """Continue `start` (from `shoot`) in speed across `rpm_range`, through folds, locating each
+    bifurcation (fold, period doubling, Neimark-Sacker, branch point, corner).
+
+    Parameters
+    ----------
+    model : Model
+    start : PeriodicOrbit
+        From `shoot`, at a speed inside the range.
+    rpm_range : (low, high)
+        The model's speed range to cover.
+    step, max_step, min_step : float
+        Pseudo-arclength steps, in the scaled variables.
+    max_points, tol, direction, steps :
+        At most this many orbits; the corrector's tolerance; +1 to increase the speed first, -1
+        to decrease it; RK4 steps per period.
+    speed_tol : float, optional
+        Bifurcations are located to this (default 1e-4 of the range).
+
+    Returns
+    -------
+    Branch
+        Its `rpm`, `states`, `multipliers`, `stable` per orbit and the located `bifurcations`.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> spur = modelgen.load_model(model="spur")
+    >>> branch = modelgen.continue_orbit(spur, modelgen.shoot(spur, 1.3, 0.1, [1.1, 0.0]), (1.2, 1.4))
+    >>> bool(branch.stable.all()), branch.bifurcations    # in mesh: the linear oscillator
+    (True, ())
+    """
     lo, hi = sorted(float(r) for r in rpm_range)
     if not (lo > 0 and lo < hi):
         raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")

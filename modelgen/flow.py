@@ -38,9 +38,38 @@ class Flow:
 
 def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps: int | None = None,
          method: str | None = None, limits: Limits = DEFAULT_LIMITS) -> Flow:
-    """The state after `periods` mesh periods from X0, and the derivative of that map; `method`
-    "rk4" (the generated C; the default where it is built; without it, "cvodes", said once) or
-    "cvodes"."""
+    """The state after `periods` mesh periods from X0, and the derivative of that map.
+
+    Parameters
+    ----------
+    model, rpm, torque :
+        As for `run`.
+    X0 : array
+        The state at mesh phase 0.
+    periods : int
+        Mesh periods to integrate.
+    steps : int, optional
+        RK4 steps per mesh period before splitting at the crossings of +-B.
+    method : {'rk4', 'cvodes'}, optional
+        The generated C (default where it is built) or CVODES with forward sensitivities.
+    limits : Limits
+        The steps the flow may take.
+
+    Returns
+    -------
+    Flow
+        `state` and `monodromy` (d state / d X0), `steps`, `split_steps`.
+
+    Examples
+    --------
+    >>> import modelgen, numpy as np
+    >>> from modelgen.flow import flow
+    >>> spur = modelgen.load_model(model="spur")
+    >>> r = modelgen.run(spur, 1.3, 0.1, transient_periods=200, record_periods=1)
+    >>> f = flow(spur, 1.3, 0.1, r.final_state)
+    >>> f.monodromy.shape, bool(np.allclose(f.state, r.final_state, atol=1e-8))
+    ((2, 2), True)
+    """
     if method not in (None, "rk4", "cvodes"):
         raise ParameterError(f"method {method!r} is unknown: choose rk4 or cvodes")
     method, _ = resolve_method(model, method)

@@ -421,10 +421,36 @@ def load_model(
     overrides: Mapping[str, Any] | None = None,
     backend: str = "auto",
 ) -> Model:
-    """A generated model ready to run: `model` a name in generated/ ('facegear', 'facegear8',
-    'spur', ...); `params` a TOML parameter file (None: the reference or declared defaults);
-    `overrides` a dict of parameter names. The face-gear models take `case` 1 (default), 2, 3 or
-    'unmodified'; the others have none. Everything is checked before any build."""
+    """A generated model ready to run, its values checked before any build.
+
+    Parameters
+    ----------
+    params : path, parameter set or None
+        A TOML parameter file (None: the face gear's reference set, or the model file's declared
+        defaults).
+    model : str
+        A model in generated/: 'facegear' (default), 'facegear8', 'spur', ...
+    case : 1, 2, 3, 'unmodified' or None
+        The face-gear models' case (default 1: constant arm and stiffness); other models have none.
+    overrides : dict, optional
+        Parameter values by name, over the file's.
+    backend : {'auto', 'c', 'casadi'}
+        'auto' compiles the generated C, or runs through CasADi where no compiler works (said once).
+
+    Returns
+    -------
+    Model
+        Its `state_names`, `rhs`, `jacobian`, `natural_frequencies`, inputs and parameters.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> spur = modelgen.load_model(model="spur", overrides={"zeta": 0.05})
+    >>> spur.state_names
+    ('delta', 'delta_dot')
+    >>> float(spur.natural_frequencies()[0])  # 1/(2 pi) per unit time
+    0.15915494309189535
+    """
     generated = GeneratedModel.read(model)
     drive = generated.drive
     if drive.get("parameter_set") == FACEGEAR:

@@ -161,13 +161,46 @@ def check_size(model: Model, steps: int, transient_periods: int, record_periods:
 def run(model: Model, rpm: float, torque: float, *, transient_periods: int = 300, record_periods: int = 100,
         initial_state=None, method: str | None = None, steps: int | None = None, series_stride: int | None = None,
         bound: float = DIVERGENCE_BOUND, locate_impacts: bool = False, limits: Limits = DEFAULT_LIMITS) -> RunResult:
-    """Integrate one speed from `initial_state` (zeros by default) and record its steady state.
+    """Integrate one speed from `initial_state` and record its steady state.
 
-    method: "rk4" (the generated C; the default) or "cvodes"; without a compiler, "rk4" runs as
-    "cvodes" (`resolve_method`). locate_impacts: split every RK4 step where delta crosses +-B, at
-    the crossing (the flow's steps), so that impacting responses converge like impact-free ones;
-    about as fast where nothing crosses. False (the default) is the plain kernel, whose results it
-    keeps bit for bit. limits: the steps and memory a run may take (`modelgen.limits`).
+    Parameters
+    ----------
+    model : Model
+        From `load_model`.
+    rpm, torque : float
+        The speed and the load (the face gear's pinion rpm and T_1; the model's drive otherwise).
+    transient_periods, record_periods : int
+        Mesh periods run first and thrown away, then recorded.
+    initial_state : array, optional
+        The state to start from, in `model.state_names` order (zeros by default).
+    method : {'rk4', 'cvodes'}, optional
+        Fixed-step RK4 in the generated C (default; without a compiler it runs as 'cvodes'), or
+        CasADi's adaptive CVODES.
+    steps : int, optional
+        RK4 steps per mesh period (default: `steps_per_period`'s rule).
+    series_stride : int, optional
+        Keep every n-th sample of [state, mesh deflection, mesh force] as `series`.
+    bound : float
+        A state beyond it (m, m/s) is a blow-up: the run is marked diverged.
+    locate_impacts : bool
+        Split every RK4 step where delta crosses +-B at the crossing, so that impacting responses
+        converge like impact-free ones; False keeps the plain kernel's results bit for bit.
+    limits : Limits
+        The steps and memory a run may take (`modelgen.limits`).
+
+    Returns
+    -------
+    RunResult
+        Poincaré points (one per recorded period), final state, rms/mean/max/min of the mesh
+        deflection and force, periods with separation and back-side contact.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> spur = modelgen.load_model(model="spur")
+    >>> r = modelgen.run(spur, 1.3, 0.1, transient_periods=200, record_periods=4)
+    >>> r.poincare.shape, r.separation_periods, r.diverged
+    ((4, 2), 0, False)
     """
     if method is not None and method not in METHODS:
         raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")

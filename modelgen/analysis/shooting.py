@@ -48,7 +48,34 @@ def state_scale(X: np.ndarray, floor: float = 1e-9) -> np.ndarray:
 def shoot(model: Model, rpm: float, torque: float, guess, *, period: int = 1, steps: int | None = None,
           tol: float = 1e-10, max_iterations: int = 40, scale: np.ndarray | None = None) -> PeriodicOrbit:
     """The period-`period` orbit near `guess`: damped Newton on G(X) = P^n(X) - X, with the
-    Jacobian M - I from the variational equations. Refuses if it does not converge."""
+    Jacobian M - I from the variational equations.
+
+    Parameters
+    ----------
+    model, rpm, torque :
+        As for `run`.
+    guess : array
+        A state near the orbit (a sweep's final state, say).
+    period : int
+        n of the period-n orbit, in mesh periods.
+    steps, tol, max_iterations, scale :
+        RK4 steps per period; the tolerance on |P^n(X) - X| relative to `scale` (default: the
+        orbit's size); Newton's iterations.
+
+    Returns
+    -------
+    PeriodicOrbit
+        `state`, `multipliers` (Floquet, largest modulus first), `stable`; refused with a
+        ModelgenError if Newton does not converge.
+
+    Examples
+    --------
+    >>> import modelgen, numpy as np
+    >>> spur = modelgen.load_model(model="spur")      # in mesh at Omega = 1.3: the linear oscillator
+    >>> orbit = modelgen.shoot(spur, 1.3, 0.1, [1.1, 0.0])
+    >>> orbit.stable, np.round(np.abs(orbit.multipliers), 4)   # exp(-zeta T), T = 2 pi / 1.3
+    (True, array([0.7853, 0.7853]))
+    """
     X = np.asarray(guess, dtype=float).reshape(-1).copy()
     F = flow(model, rpm, torque, X, periods=period, steps=steps)
     s = state_scale(np.maximum(np.abs(X), np.abs(F.state))) if scale is None else np.asarray(scale, dtype=float)

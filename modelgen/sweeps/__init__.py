@@ -105,16 +105,48 @@ def sweep(
 ) -> xr.Dataset:
     """Run every speed and return the Poincaré sections and per-speed figures as a Dataset.
 
-    workers: local processes (None: all cores); scheduler: "tcp://host:port" of a Dask cluster,
-    which then runs the speeds instead; store: a NetCDF path to save to and resume from;
-    locate_impacts: with method "rk4", split every step where delta crosses +-B at the crossing
-    (see `modelgen.simulate.run`); part of the store's fingerprint, so a store never mixes the two;
-    bound: a speed whose |state| grows past it (m, m/s) is marked diverged and the sweep goes on;
-    series: outputs to keep as time series over the recorded periods (state names, "mesh_deflection",
-    "mesh_force"), about `samples_per_period` samples per mesh period, in a variable `series`;
-    progress: called with the number of speeds newly finished (tqdm's `update` fits);
-    method: "rk4" (default; without a compiler it runs as "cvodes", and the Dataset says so) or
-    "cvodes"; limits: the memory and steps the sweep may take (`modelgen.limits`).
+    Parameters
+    ----------
+    model, torque :
+        As for `run`; the same load at every speed.
+    rpm : sequence of float
+        The speeds (distinct; sorted in the result).
+    transient_periods, record_periods, method, locate_impacts, bound :
+        As for `run`, at every speed.
+    direction : {'independent', 'up', 'down', 'both'}
+        Every speed from `initial_state` in parallel, or each from the previous speed's final
+        state (Sect. 3.3), or an up and a down chain side by side (a `direction` dimension).
+    initial_state : array, optional
+        Where independent speeds and chains start (zeros by default).
+    workers : int, optional
+        Local processes (None: all cores); they die with the sweep.
+    store : path, optional
+        A NetCDF file to save to; each finished speed is kept at once under PATH.partial/, so a
+        killed sweep started again with the same arguments resumes (bit for bit).
+    scheduler : str, optional
+        "tcp://host:port" of a Dask scheduler to run the speeds on instead.
+    series, samples_per_period :
+        Outputs to keep as time series (state names, "mesh_deflection", "mesh_force"), about
+        `samples_per_period` samples per mesh period.
+    progress : callable, optional
+        Called with the number of speeds newly finished (tqdm's `update` fits).
+    limits : Limits
+        The memory and steps the sweep may take (`modelgen.limits`).
+
+    Returns
+    -------
+    xarray.Dataset
+        `poincare` (rpm, period, state), `poincare_deflection`, `final_state`, `delta_*` and
+        `force_*` (rms, mean, max, min), impact counts, `diverged`, and attributes with every
+        parameter, the case, the input hash, the method and the step rule.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.sweep(spur, [0.8, 0.9, 1.3], 0.1, transient_periods=200, record_periods=4, workers=1)
+    >>> dict(ds.sizes), ds["separation_periods"].values.tolist()   # the teeth separate at 0.9
+    ({'rpm': 3, 'period': 4, 'state': 2}, [0, 4, 0])
     """
     if method is not None and method not in METHODS:
         raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")

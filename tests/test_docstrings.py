@@ -1,0 +1,24 @@
+"""The public entry points carry numpydoc sections, and their examples (on the spur pair) run."""
+
+import doctest
+
+import pytest
+
+import modelgen
+from modelgen.flow import flow
+
+ENTRY_POINTS = [modelgen.load_model, modelgen.run, modelgen.sweep, flow, modelgen.shoot, modelgen.continue_orbit]
+
+
+@pytest.mark.parametrize("function", ENTRY_POINTS, ids=lambda f: f.__name__)
+def test_entry_point_is_documented_and_its_example_runs(function):
+    doc = function.__doc__ or ""
+    for section in ("Parameters\n    ----------", "Returns\n    -------", "Examples\n    --------"):
+        assert section in doc, f"{function.__name__} lacks {section.split()[0]}"
+    finder = doctest.DocTestFinder(recurse=False)
+    runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
+    tests = finder.find(function, function.__name__, globs={})
+    assert tests and tests[0].examples
+    for test in tests:
+        runner.run(test)
+    assert runner.failures == 0, f"{runner.failures} example(s) of {function.__name__} failed"
