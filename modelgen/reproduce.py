@@ -73,6 +73,8 @@ class ZoomFindings:
     """What the up and down sweeps 5000-7500 rpm and the tools on top of them show for one case."""
 
     case: object
+    model: object  # the drive of this case
+    modes: tuple  # its modes (frequencies, mesh participation, damping)
     zoom: xr.Dataset
     dynamic_factor: DynamicFactorMap
     crossings: tuple[Crossing, ...]
@@ -143,17 +145,18 @@ def reproduce(out: Path, *, quick: bool = False, workers: int | None = None,
     figures["fig12"] = _case_harmonics(grids.full_rpm, h_cases, out / "fig12-harmonics-cases.png")
     for case, f in findings.items():
         figures[f"fig13-{_tag(case)}"] = _hysteresis(f.zoom, f.impacts, _label(case), out / f"fig13-rms-mean-up-down-{_tag(case)}.png")
-        figures[f"fig14-{_tag(case)}"] = _coexisting(load_model(case=case), f.searches, per_speed, _label(case),
+        figures[f"fig14-{_tag(case)}"] = _coexisting(f.model, f.searches, per_speed, _label(case),
                                                      out / f"fig14-coexisting-{_tag(case)}.png")
         figures[f"fig15-{_tag(case)}"] = map_with_dynamic_factor(f.zoom, f.dynamic_factor, out / f"fig15-bifurcation-zoom-{_tag(case)}.png",
                                                                  marks=_marks())
         figures[f"campbell-{_tag(case)}"] = campbell_diagram(
-            modes(load_model(case=case)), f.crossings, unmodified.drive, per_speed, (float(grids.df_rpm[0]), float(grids.df_rpm[-1])),
+            f.modes, f.crossings, unmodified.drive, per_speed, (float(grids.df_rpm[0]), float(grids.df_rpm[-1])),
             out / f"campbell-{_tag(case)}.png", orders=max((c.order for c in f.crossings), default=1),
             dynamic_factor=f.dynamic_factor, marks=_marks())
 
     seconds = time.perf_counter() - t0
-    report = _report(grids, claims(FullSweeps(grids, light, heavy, cases, h_light, per_speed), findings), findings, figures,
+    report = _report(grids, claims(FullSweeps(grids, light, heavy, cases, h_light, per_speed, unmodified,
+                                              motion_classes(light), motion_classes(heavy)), findings), findings, figures,
                      seconds)
     path = out / "report.md"
     write_atomic(path, report)
@@ -174,7 +177,8 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
                  record_periods=grids.record, workers=workers, locate_impacts=True)
     log(f"dynamic factor and Campbell crossings, {_label(case)}")
     df = dynamic_factor_map(model, grids.df_rpm, 600.0)
-    crossings = campbell_crossings(model, (float(grids.df_rpm[0]), float(grids.df_rpm[-1])))
+    found = modes(model)
+    crossings = campbell_crossings(model, (float(grids.df_rpm[0]), float(grids.df_rpm[-1])), found=found)
     windows = jump_windows(zoom)
     impacts = impact_class(zoom)
     classes = up_down_classes(zoom)
@@ -204,7 +208,7 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
     if case in grids.continuation:
         log(f"continuation of the period-1 orbit {rpm[0]:.0f}..{rpm[-1]:.0f} rpm, {_label(case)}, 600 N m")
         branch = _continuation(model, zoom)
-    return ZoomFindings(case, zoom, df, crossings, windows, impacts, classes, doublings, chaos, searches, branch)
+    return ZoomFindings(case, model, found, zoom, df, crossings, windows, impacts, classes, doublings, chaos, searches, branch)
 
 
 def _confirm_chaos(model, ds: xr.Dataset, motions, torque: float, most: int) -> list[tuple[float, float]]:
@@ -482,6 +486,9 @@ class FullSweeps:
     cases: dict  # case -> its sweep at 600 N m
     light_harmonics: np.ndarray  # (rpm, 8) mesh harmonics of delta, 10 N m
     per_speed: float  # mesh frequency per rpm
+    model: object  # the unmodified drive the sweeps ran
+    light_classes: list  # motion class per speed, 10 N m
+    heavy_classes: list  # motion class per speed, 600 N m
 
     @property
     def rpm(self) -> np.ndarray:
@@ -500,7 +507,7 @@ def _near(speed: float, paper: float) -> bool:
 
 
 def _light_periodic_claim(s: FullSweeps) -> Claim:
-    classes = motion_classes(s.light)
+    classes = s.light_classes
     below = s.rpm < LIGHT_PERIODIC_BELOW
     periodic_below = [m for m, b in zip(classes, below) if b and m.kind == "period-n"]
     share = len(periodic_below) / max(below.sum(), 1)
@@ -514,8 +521,8 @@ def _resonance_claim(s: FullSweeps) -> Claim:
     window = (rpm > RESONANCE_SEARCH[0]) & (rpm < RESONANCE_SEARCH[1])
     peak = float(rpm[window][np.argmax(light["delta_rms"].values[window] - light["delta_mean"].values[window])])
     band = (rpm > RESONANCE_BAND[0]) & (rpm < RESONANCE_BAND[1])
-    classes_band = [m for m, b in zip(motion_classes(light), band) if b]
-    unmodified = load_model(case="unmodified")
+    classes_band = [m for m, b in zip(s.light_classes, band) if b]
+    unmodified = s.model
     checks = _confirm_chaos(unmodified, light.isel(rpm=np.nonzero(band)[0]), classes_band, 10.0, s.grids.lyapunov_checks)
     has_both = any(m.kind == "period-n" for m in classes_band) and any(ly > 0 for _, ly in checks)
     h = s.light_harmonics[band]
@@ -532,10 +539,10 @@ def _resonance_claim(s: FullSweeps) -> Claim:
 
 def _light_chaos_claim(s: FullSweeps) -> Claim:
     above = s.rpm > CHAOS_ABOVE
-    classes_above = [m for m, b in zip(motion_classes(s.light), above) if b]
+    classes_above = [m for m, b in zip(s.light_classes, above) if b]
     non_periodic = sum(m.kind != "period-n" for m in classes_above)
     sub = [_sub_mesh_share(s.light, s.per_speed, k) for k in np.nonzero(above)[0]]
-    checks = _confirm_chaos(load_model(case="unmodified"), s.light.isel(rpm=np.nonzero(above)[0]), classes_above, 10.0,
+    checks = _confirm_chaos(s.model, s.light.isel(rpm=np.nonzero(above)[0]), classes_above, 10.0,
                             s.grids.lyapunov_checks)
     return Claim("Light load: chaos above 6000 rpm with frequencies below the mesh frequency", "unmodified (Fig 6)", FULL, "above 6000",
                  f"{non_periodic} of {len(classes_above)} speeds non-periodic ({_describe_classes(classes_above)}); "
@@ -546,7 +553,7 @@ def _light_chaos_claim(s: FullSweeps) -> Claim:
 
 def _heavy_periodic_claim(s: FullSweeps) -> Claim:
     above = s.rpm > CHAOS_ABOVE
-    heavy_above = [m for m, b in zip(motion_classes(s.heavy), above) if b]
+    heavy_above = [m for m, b in zip(s.heavy_classes, above) if b]
     periodic = sum(m.kind == "period-n" for m in heavy_above)
     return Claim("Heavy load (600 N m): periodic motion above 6000 rpm (Sect. 3.1; Fig 15 shows doubling and chaos there)",
                  "unmodified (Fig 7)", FULL, "above 6000",

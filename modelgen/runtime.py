@@ -378,6 +378,14 @@ class Model:
         """d(dX/dt)/dX at (t, X)."""
         return self.backend("jacobian", self._state(X), self.input_vector(t, rpm), self.parameter_vector(torque))
 
+    def mesh_deflection_coefficients(self, u, p) -> tuple[np.ndarray, float]:
+        """(c, d) of delta = c . X + d at inputs u and parameters p: the mesh deflection is affine
+        in the state (delta = Gamma q), so n + 1 evaluations give it exactly."""
+        n = len(self.state_names)
+        d = float(np.ravel(self.backend("mesh_deflection", np.zeros(n), u, p))[0])
+        c = np.array([float(np.ravel(self.backend("mesh_deflection", e, u, p))[0]) for e in np.eye(n)]) - d
+        return c, d
+
     def linear_matrices(self, u=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """({M}, K_lin, C_lin) at inputs u (default: k_0 and the mean arm)."""
         u = self.mean_input_vector() if u is None else np.asarray(u, dtype=float)

@@ -91,26 +91,19 @@ def _batch_rk4(table: np.ndarray, omega: np.ndarray, steps: int, Y: np.ndarray, 
     return Y
 
 
-def _deflection_at(model: Model, u: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, float]:
-    """(c, d) of delta = c . X + d at inputs u (the mesh deflection is affine in X)."""
-    n = len(model.state_names)
-    d = float(np.ravel(model.backend("mesh_deflection", np.zeros(n), u, p))[0])
-    return np.array([float(np.ravel(model.backend("mesh_deflection", e, u, p))[0]) - d for e in np.eye(n)]), d
-
-
 def _deflection_rows(model: Model, U: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(c, d) at each row of U; computed once if no input moves the deflection's coefficients."""
     mean = U.mean(axis=0)
-    c0, d0 = _deflection_at(model, mean, p)
+    c0, d0 = model.mesh_deflection_coefficients(mean, p)
     moved = False
     for i in range(U.shape[1]):
         v = mean.copy()
         v[i] = v[i] * 1.01 if v[i] else 0.01
-        c, d = _deflection_at(model, v, p)
+        c, d = model.mesh_deflection_coefficients(v, p)
         moved |= not (np.allclose(c, c0, rtol=1e-13, atol=0) and d == d0)
     if not moved:
         return np.broadcast_to(c0, (len(U), len(c0))), np.full(len(U), d0)
-    rows = [_deflection_at(model, u, p) for u in U]
+    rows = [model.mesh_deflection_coefficients(u, p) for u in U]
     return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
 
 
@@ -161,7 +154,7 @@ def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, 
     X_contact = contact_state(model, mean, p, depth=3.0)
     A0, b0 = contact_system(model, mean, p, X_contact)
     X_static = np.linalg.lstsq(A0, -b0, rcond=None)[0]  # a rigid-body mode (if any) leaves delta alone
-    c0, d0 = _deflection_at(model, mean, p)
+    c0, d0 = model.mesh_deflection_coefficients(mean, p)
     delta_static = float(c0 @ X_static + d0)
     if abs(delta_static) - B <= 1e-9 * max(B, abs(delta_static)):
         raise ModelgenError(f"at {model.drive['load']} = {torque:g} the static mesh deflection {delta_static:.4g} lies in the "

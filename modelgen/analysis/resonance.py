@@ -47,10 +47,8 @@ class Crossing:
 def contact_state(model: Model, u: np.ndarray, p: np.ndarray, depth: float = 2.0) -> np.ndarray:
     """A state with the mesh in contact (mesh deflection `depth` B, or 1 unit if B = 0), others as
     small as can be: the least-norm X with mesh_deflection(X) = target (the deflection is linear in X)."""
-    n = len(model.state_names)
     B = half_backlash(model, p)
-    at_rest = float(np.ravel(model.backend("mesh_deflection", np.zeros(n), u, p))[0])
-    grad = np.array([float(np.ravel(model.backend("mesh_deflection", e, u, p))[0]) for e in np.eye(n)]) - at_rest
+    grad, at_rest = model.mesh_deflection_coefficients(u, p)
     if not np.any(grad):
         raise ModelgenError(f"model '{model.name}': the mesh deflection does not depend on the state")
     target = depth * B if B > 0 else 1.0

@@ -60,10 +60,7 @@ def _section_deflection(model: Model, poincare: np.ndarray, torque: float) -> np
     """The mesh deflection at each Poincaré point (rpm, period): a state of a reduced model, an
     output (affine in the state, delta = Gamma q) of one in full coordinates; the points lie at the
     mesh phase 0, where the inputs are the same for all."""
-    n = len(model.state_names)
-    u0, p = model.inputs_at_phase([0.0])[0], model.parameter_vector(torque)
-    at_rest = float(np.ravel(model.backend("mesh_deflection", np.zeros(n), u0, p))[0])
-    c = np.array([float(np.ravel(model.backend("mesh_deflection", e, u0, p))[0]) - at_rest for e in np.eye(n)])
+    c, at_rest = model.mesh_deflection_coefficients(model.inputs_at_phase([0.0])[0], model.parameter_vector(torque))
     return poincare @ c + at_rest
 
 
