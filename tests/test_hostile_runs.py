@@ -146,6 +146,14 @@ def test_meaningless_physical_values_are_refused_by_name(override, word):
     assert "plausible range" in str(info.value)
 
 
+@pytest.mark.parametrize("line, word", [("m_p = 1e-300", "'m_p' = 1e-300"), ("J_g = 1e300", "'J_g' = 1e+300"),
+                                        ("half_backlash = 1.0", "'half_backlash' = 1.0")])
+def test_meaningless_values_in_a_parameter_file_are_one_line_at_the_command(tmp_path, line, word):
+    path = tmp_path / "bad.toml"
+    path.write_text(f"[system]\n{line}\n")
+    _refused(_cli("modes", "--params", str(path)), word, "plausible range")
+
+
 def test_a_float_case_and_a_negative_speed_tolerance_are_refused(tmp_path):
     with pytest.raises(ParameterError, match="case 1.0"):
         modelgen.load_model(case=1.0)
