@@ -96,7 +96,7 @@ def _overrides(reference, choice: dict) -> dict:
 
 
 def _table3_deviation(model) -> float:
-    expected = np.asarray(model.params.expected["natural_frequencies_hz"], dtype=float)
+    expected = np.asarray(model.reference.natural_frequencies_hz, dtype=float)
     return float(np.max(np.abs(model.natural_frequencies() / expected - 1.0)))
 
 

@@ -14,7 +14,10 @@ import numpy as np
 from modelgen.errors import Interrupted, ModelgenError, ParameterError, PathError
 from modelgen.fileio import check_input_file, check_output_file, check_output_folder, write_atomic
 from modelgen.limits import check_array
-from modelgen.resources import generated_dir
+from modelgen.resources import DEFAULT_MODEL, generated_dir
+
+MODEL_HELP = (f"a shipped model (facegear, facegear8, spur; default {DEFAULT_MODEL}) or the folder of a generated model "
+              "(what `modelgen regenerate --model FILE --out DIR` writes as DIR/NAME)")
 
 
 def _case(text: str) -> object:
@@ -62,38 +65,39 @@ def _modes(args: argparse.Namespace) -> int:
 
     model = load_model(args.params, model=args.model, case=args.case)
     found = modes(model)
-    # Table 3 is the 6DOF face gear's (reduced to 5DOF): the other models are not compared with it
-    table3 = list(model.params.expected.get("natural_frequencies_hz", [])) if model.name == "facegear" else []
+    reference = model.reference  # a published table its parameter set compares this model with (Table 3)
+    table = list(reference.natural_frequencies_hz) if reference else []
     rows = []
     for i, m in enumerate(found):
-        ref = table3[i] if i < len(table3) else None
-        rows.append({"mode": m.number, "frequency_hz": float(m.frequency), "table3_hz": ref,
+        ref = table[i] if i < len(table) else None
+        rows.append({"mode": m.number, "frequency_hz": float(m.frequency), "reference_hz": ref,
                      "relative_error": None if ref is None else float((m.frequency - ref) / ref),
                      "mesh_participation": None if np.isnan(m.mesh_participation) else float(m.mesh_participation),
                      "damping_ratio": None if np.isnan(m.damping_ratio) else float(m.damping_ratio)})
     if args.json:
         print(json.dumps({"model": model.name, "case": model.case, "backend": model.backend.name,
-                          "parameters": model.params.path, "modes": rows}, indent=2))
+                          "parameters": model.params.path, "reference": reference.label if reference else None,
+                          "modes": rows}, indent=2))
         return 0
     physical = model.generated.mesh_unit == "m"
     print(f"Natural frequencies of {model.name} (linearised in mesh contact at the inputs' means; backend {model.backend.name})")
-    ref_head = f"  {'Table 3 (Hz)':>12}  {'rel. error':>10}" if table3 else ""
+    ref_head = f"  {reference.label + ' (Hz)':>12}  {'rel. error':>10}" if table else ""
     print(f"{'mode':>4}  {'model (Hz)' if physical else 'frequency':>11}{ref_head}  {'mesh strain':>11}  {'damping':>8}"
           + ("" if physical else "   (nondimensional: per unit time)"))
     for row in rows:
         value = f"{row['frequency_hz']:11.1f}" if physical else f"{row['frequency_hz']:11.5g}"
         ref = ""
-        if table3:
-            ref = "" if row["table3_hz"] is None else f"{row['table3_hz']:12.0f}"
+        if table:
+            ref = "" if row["reference_hz"] is None else f"{row['reference_hz']:12.0f}"
             err = "" if row["relative_error"] is None else f"{100 * row['relative_error']:+9.3f}%"
             ref = f"  {ref:>12}  {err:>10}"
         share = row["mesh_participation"]
         share = "rigid" if share is None else f"{100 * (share if abs(share) > 1e-12 else 0.0):10.2f}%"
         zeta = "" if row["damping_ratio"] is None else f"{100 * row['damping_ratio']:7.3f}%"
         print(f"{row['mode']:>4}  {value}{ref}  {share:>11}  {zeta:>8}")
-    if table3:
+    if table:
         worst = max(abs(r["relative_error"]) for r in rows if r["relative_error"] is not None)
-        print(f"largest deviation from Table 3: {100 * worst:.3f} %")
+        print(f"largest deviation from {reference.label}: {100 * worst:.3f} %")
     print("mesh strain: the mode's share of strain energy in the mesh spring; damping: modal damping ratio")
     return 0
 
@@ -114,33 +118,30 @@ def _speed_range(text: str) -> tuple[float, float]:
 def _campbell(args: argparse.Namespace) -> int:
     from modelgen.analysis.dynamic_factor import dynamic_factor_map
     from modelgen.analysis.resonance import campbell_crossings, modes
-    from modelgen.models.facegear.paper import CLAIMED_SPEEDS
     from modelgen.plots import campbell_diagram
     from modelgen.runtime import load_model
 
     model = load_model(args.params, model=args.model, case=args.case)
-    facegear = model.case is not None
-    drive = model.drive
+    drive, operating = model.drive, model.operating_range
     found = modes(model)
     if args.rpm:
         lo, hi = _speed_range(args.rpm)
-    elif facegear:
-        lo, hi = (float(v) for v in model.params.operation.get("speed_range_rpm", (100.0, 10000.0)))
+    elif operating.speeds is not None:  # the parameter file's operating range
+        lo, hi = operating.speeds
     else:  # up to 1.5 times the speed at which the mesh frequency meets the highest mode
         lo, hi = 0.0, 1.5 * found[-1].frequency / model.frequency_per_speed
         lo = hi / 200.0
     crossings = campbell_crossings(model, (lo, hi), found=found)
     torque = args.torque
-    if torque is None:
+    if torque is None:  # the heaviest load the parameter file names, or the model file's default load
         declared = next((d for d in model.generated.declared if d.name == drive["load"]), None)
-        torque = max(model.params.operation.get("pinion_torques", [600.0])) if facegear else (
-            None if declared is None else declared.default)
+        torque = max(operating.loads) if operating.loads else (None if declared is None else declared.default)
     df = None
     if torque is not None:
         if args.points < 2:
             raise ParameterError(f"--points {args.points} is refused: it must be at least 2")
         df = dynamic_factor_map(model, np.linspace(lo, hi, args.points), float(torque))
-    marks = tuple((c.rpm, f"{c.rpm:g}") for c in CLAIMED_SPEEDS) if facegear else ()
+    marks = tuple((m.speed, f"{m.speed:g}") for m in model.marked_speeds)
     out = Path(args.out)
     orders = max((c.order for c in crossings), default=1)
     png = campbell_diagram(found, crossings, drive, model.frequency_per_speed, (lo, hi), out / "campbell.png",
@@ -165,13 +166,13 @@ def _campbell(args: argparse.Namespace) -> int:
         print(f"{c.speed:10.5g}  {c.order:5d}  {c.kind:<11}  {' '.join(map(str, c.modes)):<6}  {c.frequency:10.5g}  {c.weight:9.3g}")
     if weightless:
         print(f"(and {len(weightless)} crossings of weight 0, in crossings.csv: modes without mesh strain, or no parametric input)")
-    if facegear:
-        print("the paper's speeds (marked):")
-        for claim in CLAIMED_SPEEDS:
-            near = min(crossings, key=lambda c: abs(c.speed - claim.rpm) if c.weight > 1e-12 else np.inf, default=None)
+    if model.marked_speeds:
+        print("the speeds its source names (marked):")
+        for mark in model.marked_speeds:
+            near = min(crossings, key=lambda c: abs(c.speed - mark.speed) if c.weight > 1e-12 else np.inf, default=None)
             hint = "" if near is None else (f"; nearest weighted crossing {near.speed:.0f} ({near.kind}, order {near.order}, "
-                                            f"mode {' + '.join(map(str, near.modes))}, {100 * (near.speed / claim.rpm - 1):+.1f} %)")
-            print(f"  {claim.rpm:6.0f} rpm {claim.figure}: {claim.what}{hint}")
+                                            f"mode {' + '.join(map(str, near.modes))}, {100 * (near.speed / mark.speed - 1):+.1f} %)")
+            print(f"  {mark.speed:6.0f} {unit} {mark.where}: {mark.what}{hint}")
     if df is not None:
         for level, what in ((df.separation_level, "teeth separate"), (df.backside_level, "back-side contact")):
             for k, source in enumerate(df.sources):
@@ -263,10 +264,10 @@ def _tca(args: argparse.Namespace) -> int:
     from modelgen.geometry.calibration import calibrate_modification
     from modelgen.geometry.limits import check_radial_limits, checked_design
     from modelgen.geometry.tca import tooth_contact_analysis
-    from modelgen.models.facegear.parameters import load_parameters
+    from modelgen.parameter_sets import find
     from modelgen.plots import arm_of_meshing_force, contact_path
 
-    params = load_parameters(args.params)
+    params = find("facegear").resolve(args.params, None)  # the TCA reads the face gear's design data
     values = dict(params.values)
     if args.calibrate:
         cal = calibrate_modification(values)
@@ -424,15 +425,15 @@ def parser() -> argparse.ArgumentParser:
     regen.add_argument("--out", help=f"output folder (default: {generated_dir()})")
     regen.add_argument("--model", action="append", help="a model file (TOML) to generate instead of the shipped models; repeatable")
     regen.set_defaults(run=_regenerate, paths={"model": "file", "out": "folder"})
-    modes = sub.add_parser("modes", help="natural frequencies beside the paper's Table 3")
+    modes = sub.add_parser("modes", help="natural frequencies, mesh strain and damping of each mode (beside a reference table where the parameter set has one: the face gear's Table 3)")
     modes.add_argument("--params", help="parameter TOML file (default: the reference set)")
-    modes.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
+    modes.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
     modes.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
     modes.add_argument("--json", action="store_true", help="print JSON")
     modes.set_defaults(run=_modes, paths={"params": "file"})
 
     camp = sub.add_parser("campbell", help="Campbell diagram (modes, mesh orders, parametric resonances) and dynamic factor")
-    camp.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
+    camp.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
     camp.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
     camp.add_argument("--params", help="parameter TOML file (default: the reference set)")
     camp.add_argument("--rpm", help="speed range low:high (default: the face gear's 100:10000 rpm; else up to 1.5x "
@@ -444,7 +445,7 @@ def parser() -> argparse.ArgumentParser:
     camp.set_defaults(run=_campbell, paths={"params": "file", "out": "folder"})
 
     def common(p: argparse.ArgumentParser) -> None:
-        p.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
+        p.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
         p.add_argument("--torque", type=float, required=True, help="the run's load: pinion torque T_1 in N m for the "
                        "face gear (the model's drive.load otherwise, e.g. F_m for spur)")
         p.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
@@ -480,7 +481,7 @@ def parser() -> argparse.ArgumentParser:
     tca.set_defaults(run=_tca, paths={"params": "file", "out": "folder"})
 
     con = sub.add_parser("continue", help="periodic orbits continued in speed: branches, folds, period doublings")
-    con.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
+    con.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
     con.add_argument("--torque", type=float, required=True, help="the run's load (pinion torque T_1 in N m for the face gear)")
     con.add_argument("--rpm", required=True, help="speed range low:high (e.g. 5500:7500)")
     con.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
@@ -494,7 +495,7 @@ def parser() -> argparse.ArgumentParser:
     con.set_defaults(run=_continue, paths={"params": "file", "out": "folder"})
 
     chart = sub.add_parser("chart", help="parametric-instability chart of the linear time-varying model (Floquet)")
-    chart.add_argument("--model", default="facegear", help="a generated model: facegear (default), facegear8, spur, ...")
+    chart.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
     chart.add_argument("--case", type=_case, help="face gear: unmodified or 3 (a varying mesh stiffness), 1, 2")
     chart.add_argument("--params", help="parameter TOML file (default: the reference set)")
     chart.add_argument("--rpm", required=True, help="speeds, start:stop:count or a,b,c")

@@ -1,19 +1,20 @@
 """The parameter values of a model declared in its model file (defaults and allowed ranges, as the
 generated model.json carries them), with a user's values from a TOML table or a dict, each checked
-before any run. The face gear's own parameter file (derived values, cases) is
-`modelgen.models.facegear.parameters`; this is what every other model uses.
+before any run; and its inputs from the model file's series. `DeclaredValues` is the parameter set
+(`modelgen.parameter_sets`) of every model whose model file names none.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from modelgen.errors import ParameterError
 from modelgen.fileio import read_toml
+from modelgen.parameter_sets import Inputs, ModelParameters, ParameterSet
 from modelgen.parameters import NONNEGATIVE, POSITIVE, REAL, Rule, between, check
 from modelgen.series import FourierSeries
 
@@ -42,18 +43,6 @@ class DeclaredParameter:
     def check(self, value: Any) -> float:
         check(self.name, value, self.rule(), f"{self.description}, {self.unit}")
         return float(value)
-
-
-@dataclass(frozen=True)
-class ModelParameters:
-    """A resolved parameter set of a declared model: every value, and where each came from."""
-
-    values: Mapping[str, float]
-    sources: Mapping[str, str] = field(default_factory=dict)  # "default", "file" or "override"
-    path: str = ""
-
-    def __getitem__(self, key: str) -> float:
-        return self.values[key]
 
 
 def read_values_file(path: str | Path) -> dict[str, Any]:
@@ -93,3 +82,32 @@ def evaluate_series(series: Mapping[str, Any], values: Mapping[str, float]) -> F
         return float(value)
 
     return FourierSeries(term(series["mean"]), tuple(map(term, series.get("cos", ()))), tuple(map(term, series.get("sin", ()))))
+
+
+class DeclaredValues(ParameterSet):
+    """The parameter set of a model file that names none: its declared defaults (a flat TOML file
+    or overrides over them) and its input series, no cases."""
+
+    def __init__(self, model: str, declared: tuple[DeclaredParameter, ...], series: Mapping[str, Any],
+                 frequency_per_speed: float):
+        self.model = model
+        self.declared = declared
+        self.series = series
+        self.frequency_per_speed = frequency_per_speed
+        self.supplies = tuple(d.name for d in declared)
+
+    def check_case(self, case: object) -> object:
+        if case is not None:
+            raise ParameterError(f"case {case!r} is refused: model '{self.model}' has no cases (its model file "
+                                 "names no parameter set that has them)")
+        return None
+
+    def resolve(self, path: str | Path | None, overrides: Mapping[str, Any] | None) -> ModelParameters:
+        return resolve(self.declared, path, overrides, model=self.model)
+
+    def model_values(self, params: ModelParameters) -> Mapping[str, float]:
+        return dict(params.values)
+
+    def inputs(self, params: ModelParameters, case: object) -> Inputs:
+        self.check_case(case)
+        return Inputs({n: evaluate_series(s, params.values) for n, s in self.series.items()}, self.frequency_per_speed)

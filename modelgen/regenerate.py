@@ -16,6 +16,7 @@ from modelgen.docs import derivation_markdown
 from modelgen.emit import EmittedModel, emit_model
 from modelgen.fileio import write_atomic
 from modelgen.modelfile.loader import load_model_file
+from modelgen.parameter_sets import DerivationNotes, find
 from modelgen.spec import ModelSpec
 
 log = logging.getLogger(__name__)
@@ -32,7 +33,9 @@ def generate(spec: ModelSpec) -> EmittedModel:
     t0 = time.perf_counter()
     model = derive(spec)  # ModelSpec -> DerivedModel (sympy)
     t1 = time.perf_counter()
-    document = derivation_markdown(model)  # DerivedModel -> Markdown
+    # a parameter set numbers the steps as its source does and adds its paragraphs
+    notes = find(spec.drive.parameter_set).notes if spec.drive.parameter_set else DerivationNotes()
+    document = derivation_markdown(model, notes)  # DerivedModel -> Markdown
     t2 = time.perf_counter()
     emitted = emit_model(model, document)  # DerivedModel -> C, CasADi, manifest
     t3 = time.perf_counter()

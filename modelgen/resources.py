@@ -26,3 +26,7 @@ def templates_dir() -> Path:
 def generated_dir() -> Path:
     """The folder of committed generated models (`generated/NAME/...`)."""
     return _first_existing(_PACKAGE / "_generated", _PACKAGE.parent / "generated")
+
+
+# The model a run uses when none is named: the first shipped model (generated/facegear)
+DEFAULT_MODEL = "facegear"

@@ -1,8 +1,9 @@
 """The Model users hold: the generated code of a model, compiled (or through CasADi), with its
-parameters and inputs. Reads generated/NAME; never imports sympy.
+parameters and inputs. Reads generated/NAME (or a generated model's folder); never imports sympy.
 
-Where a model's values come from is what its model.json says: the face gear's parameter file (with
-its cases) for the face-gear models, the model file's declared defaults and series otherwise.
+Where a model's values come from is what its model.json says: the parameter set its model file
+names (a plugin, `modelgen.parameter_sets`: values, provenance and the inputs of each case), or the
+model file's declared defaults and series (`modelgen.model_values.DeclaredValues`).
 """
 
 from __future__ import annotations
@@ -23,12 +24,10 @@ import numpy as np
 
 from modelgen import build
 from modelgen.errors import BuildError, GeneratedFilesError, ModelgenError, ParameterError
-from modelgen.model_values import DeclaredParameter, ModelParameters, evaluate_series, resolve
-from modelgen.models.facegear import NAME as FACEGEAR
-from modelgen.models.facegear.inputs import check_case, mesh_inputs
-from modelgen.models.facegear.parameters import FaceGearParameters, load_parameters, symbol_values
-from modelgen.series import FourierSeries
-from modelgen.resources import generated_dir
+from modelgen import parameter_sets
+from modelgen.model_values import DeclaredParameter, DeclaredValues, resolve
+from modelgen.parameter_sets import Inputs, MarkedSpeed, ModelParameters, OperatingRange, ParameterSet, Reference
+from modelgen.resources import DEFAULT_MODEL, generated_dir
 
 
 @dataclass(frozen=True)
@@ -101,11 +100,20 @@ class GeneratedModel:
     drive: Mapping[str, Any] = field(default_factory=dict)
 
     @staticmethod
-    def read(name: str, root: Path | None = None) -> "GeneratedModel":
-        if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+    def read(name: str | Path, root: Path | None = None) -> "GeneratedModel":
+        """A shipped model by name (in generated/, or `root`), or any generated model by its folder
+        (what `modelgen regenerate --model FILE --out DIR` wrote: DIR/NAME, holding model.json)."""
+        if isinstance(name, Path) or (isinstance(name, str) and ("/" in name or "\\" in name or name in (".", ".."))):
+            root = Path(name)
+            if not (root / "model.json").is_file():
+                raise GeneratedFilesError(f"model {str(name)!r} is refused: no model.json in that folder (a generated model's "
+                                          "folder is what `modelgen regenerate --out DIR` writes as DIR/NAME)")
+        elif not isinstance(name, str) or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
             raise GeneratedFilesError(f"model name {name!r} is refused: a generated model's name is an identifier "
-                                      "(letters, digits, _), such as facegear, facegear8 or spur")
-        root = (root or generated_dir()) / name
+                                      "(letters, digits, _), such as facegear, facegear8 or spur, or a path to a "
+                                      "generated model's folder")
+        else:
+            root = (root or generated_dir()) / name
         try:
             info = json.loads((root / "model.json").read_text())
         except FileNotFoundError:
@@ -126,9 +134,7 @@ class GeneratedModel:
                                              q.get("default"), None if q.get("range") is None else tuple(q["range"]))
                            for q in info["parameters"]),
             input_series=frozen({q["name"]: q["series"] for q in info["inputs"] if q.get("series")}),
-            drive=frozen(info.get("drive") or {"speed": "rpm", "speed_unit": "rpm", "speed_description": "pinion speed",
-                                               "load": "T_1", "load_unit": "N m", "parameter_set": FACEGEAR,
-                                               "frequency_per_speed": None}),
+            drive=frozen(info["drive"]),
         )
 
 
@@ -253,31 +259,30 @@ def _check_number(value, what: str, rule: str = "a finite number", *, positive: 
 class Recipe:
     """What rebuilds a Model in another process (workers, Dask): plain, picklable values."""
 
-    model: str
-    values: dict
-    sources: dict
-    path: str
+    model: str  # a shipped model's name or a generated model's folder
+    params: ModelParameters  # as its parameter set resolved them
     case: object
+    own: dict  # overrides of the model file's own parameters (those the parameter set does not supply)
     backend: str
-    facegear: tuple = ()  # the face gear's [expected] and [operation] tables, and the model's own values
 
 
 class Model:
     """A generated model with its parameter values and inputs: right-hand side, Jacobian, modes.
 
-    Runs are set by a speed (`rpm` in the API; the model's drive says its name and unit: the face
-    gear's pinion rpm, the spur pair's Omega) and a load (`torque`: the parameter drive.load).
+    Runs are set by a speed and a load; the model's drive says their names and units (the face
+    gear's pinion rpm and torque T_1, the spur pair's Omega and F_m). Its parameter set
+    (`parameter_set`) resolved `params` and supplies the inputs of its `case`.
     """
 
-    def __init__(self, generated: GeneratedModel, backend, params, case: object,
-                 series: Mapping[str, FourierSeries], frequency_per_speed: float, base: Mapping[str, float],
-                 recipe: Recipe):
+    def __init__(self, generated: GeneratedModel, backend, parameter_set: ParameterSet, params: ModelParameters,
+                 case: object, inputs: Inputs, base: Mapping[str, float], recipe: Recipe):
         self.generated = generated
         self.backend = backend
+        self.parameter_set = parameter_set
         self.params = params
         self.case = case
-        self._series = dict(series)
-        self.frequency_per_speed = frequency_per_speed
+        self._series = dict(inputs.series)
+        self.frequency_per_speed = float(inputs.frequency_per_speed)
         self._base = dict(base)
         self._recipe = recipe
         self._load = generated.drive["load"]
@@ -298,6 +303,21 @@ class Model:
         """speed, speed_unit, speed_description, load, load_unit of this model's runs."""
         return self.generated.drive
 
+    # what its parameter set knows
+    @property
+    def reference(self) -> Reference | None:
+        """A published table this model is compared with (the face gear's Table 3), or None."""
+        found = self.parameter_set.reference(self.params)
+        return found if found is not None and found.applies_to(self.name) else None
+
+    @property
+    def operating_range(self) -> OperatingRange:
+        return self.parameter_set.operating_range(self.params)
+
+    @property
+    def marked_speeds(self) -> tuple[MarkedSpeed, ...]:
+        return self.parameter_set.marked_speeds()
+
     def _speed(self, rpm: float) -> float:
         d = self.generated.drive
         return _check_number(rpm, f"speed {d['speed']}", f"a finite number > 0 ({d['speed_description']}, {d['speed_unit']})",
@@ -316,18 +336,6 @@ class Model:
         if name not in self._series:
             raise ParameterError(f"input '{name}' is unknown to model '{self.name}': known are {', '.join(self._series)}")
         return self._series[name](self.mesh_phase(t, rpm))
-
-    def mesh_stiffness(self, t, rpm: float):
-        """k_m(t) in N/m for this case (eq 40, or k_0)."""
-        return self.input("k_m", t, rpm)
-
-    def arm(self, t, rpm: float):
-        """r_m(t) in m for this case (eq 36, or the mean arm)."""
-        return self.input("r_m", t, rpm)
-
-    def excitation(self, t, rpm: float):
-        """eta(t) = 1 + rho sin(2 pi f_m t) (eq 47)."""
-        return self.input("eta", t, rpm)
 
     def input_series(self) -> tuple:
         """The FourierSeries of each input, in the generated code's input order."""
@@ -413,18 +421,21 @@ class Model:
 
 
 def _rebuild(recipe: Recipe) -> "Model":
-    if recipe.facegear:
-        expected, operation, own = recipe.facegear
-        params = FaceGearParameters(frozen(recipe.values), frozen(recipe.sources), frozen(expected), frozen(operation), recipe.path)
-        return _facegear_model(GeneratedModel.read(recipe.model), params, recipe.case, own, recipe.backend)
-    params = ModelParameters(frozen(recipe.values), frozen(recipe.sources), recipe.path)
-    return load_model(params, model=recipe.model, backend=recipe.backend)
+    return load_model(recipe.params, model=recipe.model, case=recipe.case, overrides=recipe.own, backend=recipe.backend)
+
+
+def _parameter_set(generated: GeneratedModel) -> ParameterSet:
+    name = generated.drive.get("parameter_set")
+    if name is None:
+        return DeclaredValues(generated.name, generated.declared, generated.input_series,
+                              float(generated.drive["frequency_per_speed"]))
+    return parameter_sets.find(name)
 
 
 def load_model(
-    params: str | Path | FaceGearParameters | ModelParameters | None = None,
+    params: str | Path | ModelParameters | None = None,
     *,
-    model: str = FACEGEAR,
+    model: str | Path = DEFAULT_MODEL,
     case: object = None,
     overrides: Mapping[str, Any] | None = None,
     backend: str = "auto",
@@ -433,13 +444,15 @@ def load_model(
 
     Parameters
     ----------
-    params : path, parameter set or None
-        A TOML parameter file (None: the face gear's reference set, or the model file's declared
-        defaults).
-    model : str
-        A model in generated/: 'facegear' (default), 'facegear8', 'spur', ...
-    case : 1, 2, 3, 'unmodified' or None
-        The face-gear models' case (default 1: constant arm and stiffness); other models have none.
+    params : path, ModelParameters or None
+        A parameter file for the model's parameter set (None: the set's reference file, or the
+        model file's declared defaults), or values a parameter set resolved already.
+    model : str or Path
+        A shipped model's name ('facegear', the default; 'facegear8', 'spur'), or the folder of a
+        generated model (`modelgen regenerate --model FILE --out DIR` writes DIR/NAME).
+    case : object, optional
+        The parameter set's case (the face gear's 1, 2, 3 or 'unmodified'; default its first);
+        models without cases take None.
     overrides : dict, optional
         Parameter values by name, over the file's.
     backend : {'auto', 'c', 'casadi'}
@@ -461,46 +474,39 @@ def load_model(
     """
     generated = GeneratedModel.read(model)
     drive = generated.drive
-    if drive.get("parameter_set") == FACEGEAR:
-        case = check_case(1 if case is None else case)
-        allowed = drive.get("cases")
-        if allowed is not None and case not in allowed:
-            raise ParameterError(f"case {case!r} is refused for model '{model}': it allows "
-                                 f"{', '.join(map(repr, allowed))} (its model file says why)")
-        return _facegear_model(generated, params, case, overrides, backend)
-    if case is not None:
-        raise ParameterError(f"case {case!r} is refused: model '{model}' has no cases (they are the face gear's)")
-    if isinstance(params, FaceGearParameters):
-        raise ParameterError(f"model '{model}' takes its declared parameters, not the face gear's")
-    if isinstance(params, ModelParameters):
-        if overrides:
-            raise ParameterError("overrides apply to a parameter file: pass a path or None with them")
-        resolved = params
-    else:
-        resolved = resolve(generated.declared, params, overrides, model=model)
-    series = {n: evaluate_series(generated.input_series[n], resolved.values) for n in generated.inputs}
-    recipe = Recipe(model, dict(resolved.values), dict(resolved.sources), resolved.path, None, backend)
-    return Model(generated, _backend(generated, backend), resolved, None, series,
-                 float(drive["frequency_per_speed"]), resolved.values, recipe)
-
-
-def _facegear_model(generated: GeneratedModel, params, case, overrides, backend) -> Model:
-    """A model whose values come from the face gear's parameter file; parameters the file does not
-    supply (the 8DOF drive's motor and load) take the model file's defaults, or overrides."""
+    chosen = _parameter_set(generated)
+    case = chosen.check_case(case)
+    allowed = drive.get("cases")
+    if allowed is not None and case not in allowed:
+        raise ParameterError(f"case {case!r} is refused for model '{generated.name}': it allows "
+                             f"{', '.join(map(repr, allowed))} (its model file says why)")
+    # the model file's own parameters (those its parameter set does not supply, the load apart) take
+    # their declared defaults or overrides; every other override goes to the parameter set
     overrides = dict(overrides or {})
-    declared_own = tuple(d for d in generated.declared if d.default is not None)
-    own = {k: overrides.pop(k) for k in list(overrides) if k in {d.name for d in declared_own}}
-    if isinstance(params, FaceGearParameters):
+    load = drive["load"]
+    own_declared = tuple(d for d in generated.declared if d.name not in chosen.supplies and d.name != load)
+    own = {k: overrides.pop(k) for k in list(overrides) if k in {d.name for d in own_declared}}
+    if isinstance(params, ModelParameters):
+        if params.parameter_set != chosen.name:
+            raise ParameterError(f"model '{generated.name}' takes values of "
+                                 f"{repr(chosen.name) if chosen.name else 'its model file'}, "
+                                 f"these are of {repr(params.parameter_set) if params.parameter_set else 'a model file'}")
         if overrides:
             raise ParameterError("overrides apply to a parameter file: pass a path or None with them")
         resolved = params
     else:
-        resolved = load_parameters(params, overrides)
-    base = symbol_values(resolved, 0.0)
-    own_values = resolve(declared_own, None, own, model=generated.name)
-    base.update(own_values.values)
-    inputs = mesh_inputs(resolved, case)
-    recipe = Recipe(generated.name, dict(resolved.values), dict(resolved.sources), resolved.path, case, backend,
-                    (dict(resolved.expected), dict(resolved.operation), own))
-    return Model(generated, _backend(generated, backend), resolved, case, inputs.as_dict(), inputs.teeth / 60.0,
-                 base, recipe)
+        resolved = chosen.resolve(params, overrides)
+    base = dict(chosen.model_values(resolved))
+    base.update(resolve(own_declared, None, own, model=generated.name).values)
+    missing = [n for n in generated.parameters if n != load and n not in base]
+    if missing:
+        raise ParameterError(f"model '{generated.name}': parameter set {chosen.name or '(declared)'} gives no value to "
+                             f"{', '.join(missing)}, and the model file declares no default for it")
+    inputs = chosen.inputs(resolved, case)
+    unknown = [n for n in generated.inputs if n not in inputs.series]
+    if unknown:
+        raise ParameterError(f"model '{generated.name}': parameter set {chosen.name or '(declared)'} supplies no "
+                             f"input {', '.join(unknown)}")
+    shipped = isinstance(model, str) and model == generated.name
+    recipe = Recipe(model if shipped else str(generated.root.resolve()), resolved, case, own, backend)
+    return Model(generated, _backend(generated, backend), chosen, resolved, case, inputs, base, recipe)

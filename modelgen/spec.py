@@ -48,17 +48,17 @@ class Drive:
     """How a run's speed and load enter the model.
 
     The mesh (excitation) frequency is f = frequency_per_speed * speed; a run's load sets the
-    parameter `load`. `parameter_set` names a model package whose parameter file supplies the
-    parameters and the inputs (the face gear's cases); without it, the model file's defaults and
-    input series do.
+    parameter `load`. `parameter_set` names an installed parameter set (`modelgen.parameter_sets`)
+    that supplies the parameters and the inputs (the face gear's cases); without it, the model
+    file's defaults and input series do.
     """
 
-    speed: str = "rpm"
-    speed_unit: str = "rpm"
-    speed_description: str = "pinion speed"
+    speed: str = "speed"
+    speed_unit: str = "1"
+    speed_description: str = "speed"
     frequency_per_speed: float | None = None  # Hz per speed unit; None: from the parameter set
-    load: str = "T_1"
-    load_unit: str = "N m"
+    load: str = "load"
+    load_unit: str = "1"
     parameter_set: str | None = None
     cases: tuple | None = None  # the parameter set's cases this model allows (None: all)
 

@@ -23,7 +23,7 @@ def test_modes_json(capsys):
     assert main(["modes", "--json", "--case", "unmodified"]) == 0
     data = json.loads(capsys.readouterr().out)
     assert data["case"] == "unmodified"
-    assert [m["table3_hz"] for m in data["modes"]] == [967.0, 1294.0, 6515.0, 7065.0, 10430.0]
+    assert [m["reference_hz"] for m in data["modes"]] == [967.0, 1294.0, 6515.0, 7065.0, 10430.0]
     assert all(abs(m["relative_error"]) < 0.01 for m in data["modes"])
 
 

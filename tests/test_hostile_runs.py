@@ -121,8 +121,11 @@ def test_without_a_compiler_the_commands_run_and_say_so_once(tmp_path):
 
 
 def test_a_model_name_that_is_a_path_is_refused():
-    for name in ("../../etc", "a/b", "", "spur.."):
-        with pytest.raises(GeneratedFilesError, match="refused"):
+    for name in ("", "spur..", "spur; rm"):  # not a shipped model's name
+        with pytest.raises(GeneratedFilesError, match="is refused: a generated model's name is an identifier"):
+            modelgen.load_model(model=name)
+    for name in ("../../etc", "a/b", "/"):  # a folder, but not a generated model's
+        with pytest.raises(GeneratedFilesError, match="is refused: no model.json in that folder"):
             modelgen.load_model(model=name)
 
 

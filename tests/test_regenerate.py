@@ -101,7 +101,7 @@ def test_the_input_hash_covers_the_parser_spec_derivation_docs_emitter_and_templ
     from modelgen.emit import generator_sources
 
     names = {name for name, _ in generator_sources()}
-    assert {"spec.py", "derive.py", "docs.py", "emit/__init__.py", "emit/c_code.py", "emit/interface.py",
+    assert {"spec.py", "parameter_sets.py", "derive.py", "docs.py", "emit/__init__.py", "emit/c_code.py", "emit/interface.py",
             "emit/casadi_functions.py", "modelfile/loader.py", "modelfile/expressions.py"} <= names
 
 
@@ -140,12 +140,21 @@ def test_touching_any_source_the_generated_files_depend_on_makes_them_stale(touc
     import modelgen.emit as emit
 
     model = derive(SHIPPED_MODELS["spur"]())
-    fresh = emit.input_hash(model)
+    fresh = emit.input_hash(model, "document")
     _touched(monkeypatch, tmp_path / "same", "")
-    assert emit.input_hash(model) == fresh  # copies of the same bytes: the same hash
+    assert emit.input_hash(model, "document") == fresh  # copies of the same bytes: the same hash
     monkeypatch.undo()
     _touched(monkeypatch, tmp_path / "touched", touch)
-    assert emit.input_hash(model) != fresh, touch
+    assert emit.input_hash(model, "document") != fresh, touch
+
+
+def test_the_derivation_document_a_parameter_set_annotates_is_part_of_the_hash():
+    from modelgen.regenerate import SHIPPED_MODELS
+    from modelgen.derive import derive
+    import modelgen.emit as emit
+
+    model = derive(SHIPPED_MODELS["spur"]())
+    assert emit.input_hash(model, "document") != emit.input_hash(model, "document, with a note")
 
 
 def test_regenerate_check_reports_stale_files_after_spec_py_changes(copy, monkeypatch, tmp_path, capsys):

@@ -30,10 +30,10 @@ def full_system(model, torque):
 
     def rhs(t, Y, rpm):
         q, qd = Y[:6], Y[6:]
-        G = gamma(float(model.arm(t, rpm)))
-        eta = float(model.excitation(t, rpm))
+        G = gamma(float(model.input("r_m", t, rpm)))
+        eta = float(model.input("eta", t, rpm))
         F = eta * np.array([torque, 0, 0, -torque * v["r_m"] / v["R_p"], 0, 0])
-        mesh = float(model.mesh_stiffness(t, rpm)) * f(G @ q) + v["c_m"] * (G @ qd)
+        mesh = float(model.input("k_m", t, rpm)) * f(G @ q) + v["c_m"] * (G @ qd)
         return np.concatenate([qd, np.linalg.solve(M, F - K @ q - G * mesh - C @ qd)])
 
     return M, K, gamma, rhs
@@ -110,14 +110,14 @@ def test_inputs_of_each_case(reference_model):
     k0, r0 = reference_model.params["k_0"], reference_model.params["r_m"]
     for case, stiffness_varies, arm_varies in ((1, False, False), (2, False, True), (3, True, True), ("unmodified", True, False)):
         model = modelgen.load_model(case=case, backend="c")
-        k = model.mesh_stiffness(t, 3000)
+        k = model.input("k_m", t, 3000)
         assert (np.ptp(k) > 0.1 * k0) == stiffness_varies
-        arm = model.arm(t, 3000)
+        arm = model.input("r_m", t, 3000)
         assert (np.ptp(arm) > 0.05 * r0) == arm_varies  # the TCA arm of the modified drive (cases 2, 3)
         assert np.mean(arm) == pytest.approx(r0, rel=0.01)
     model = modelgen.load_model(case=2, overrides={"arm_harmonic_amplitudes": [1e-3, 0, 0, 0, 0],
                                                    "arm_harmonic_cos_amplitudes": [0.0] * 5}, backend="c")
-    assert np.ptp(model.arm(t, 3000)) == pytest.approx(2e-3, rel=1e-3)
+    assert np.ptp(model.input("r_m", t, 3000)) == pytest.approx(2e-3, rel=1e-3)
     assert model.mesh_frequency(3000) == pytest.approx(950.0)
 
 

@@ -93,7 +93,7 @@ def test_figures_match_the_sampled_series(unmodified):
     assert r.backside_periods == int(np.sum(np.any(periods < -B, axis=1)))
     assert r.separation_periods > 0 and r.backside_periods > 0  # resonance: double-sided impacts
     # force = k_m f(delta) + c_m delta_dot at the sample phases
-    k = unmodified.mesh_stiffness(np.arange(len(d)) * r.series_dt, 3000.0)
+    k = unmodified.input("k_m", np.arange(len(d)) * r.series_dt, 3000.0)
     f = np.where(d > B, d - B, np.where(d < -B, d + B, 0.0))
     assert np.allclose(F, k * f + unmodified.params["c_m"] * r.series[:, 9], rtol=1e-9, atol=1e-9 * np.abs(F).max())
     # the Poincaré points are the states at the period ends: the next period's first sample

@@ -26,7 +26,7 @@ EMITTER_VERSION = "1"
 # The generator's own source is part of the hash: a change to how a model file is read (the
 # parser, spec.py's Backlash and its piecewise force), derived, documented or printed is a change to
 # what the generated files came from. Globs relative to the package, every match hashed.
-GENERATOR_SOURCES = ("spec.py", "modelfile/*.py", "derive.py", "docs.py", "emit/*.py")
+GENERATOR_SOURCES = ("spec.py", "parameter_sets.py", "modelfile/*.py", "derive.py", "docs.py", "emit/*.py")
 
 
 def generator_sources() -> list[tuple[str, Path]]:
@@ -80,11 +80,13 @@ def mode_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
     return tuple(out)
 
 
-def input_hash(model: DerivedModel) -> str:
+def input_hash(model: DerivedModel, document: str) -> str:
     """sha256 of what the generated files come from: the spec, the templates, the generator's source
-    (`generator_sources`: the model-file parser, spec, derive, docs, emit)."""
+    (`generator_sources`: the model-file parser, spec, derive, docs, emit) and the derivation
+    document (which a parameter set's notes annotate)."""
     h = hashlib.sha256()
     h.update(model.spec.canonical_text().encode())
+    h.update(b"\nderivation document\n" + document.encode())
     h.update(f"\nemitter {EMITTER_VERSION} sympy {sp.__version__}\n".encode())
     for template in sorted(templates_dir().glob("*.j2")):
         h.update(template.name.encode() + b"\n" + template.read_bytes())
@@ -139,7 +141,7 @@ def manifest(model: DerivedModel, digest: str, functions: tuple[MatrixFunction, 
 
 def emit_model(model: DerivedModel, derivation_markdown: str) -> EmittedModel:
     """DerivedModel (+ its derivation document) -> every file of generated/NAME."""
-    digest = input_hash(model)
+    digest = input_hash(model, derivation_markdown)
     functions = model_functions(model)
     exported = interfaces(model, functions)
     info = manifest(model, digest, functions, exported)

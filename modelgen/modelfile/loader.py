@@ -9,8 +9,9 @@ sin = [...] (numbers or parameter names); [energy] kinetic, potential (velocitie
 damping, nonlinearity ("backlash" or "none"), half_backlash; [forces] virtual_work; [damping]
 rayleigh = [alpha, beta] (optional); [time] nondimensional_frequency; [drive] speed, speed_unit,
 speed_description, frequency_per_speed (Hz per unit of speed: a number or an expression of
-numbers), load (the parameter a run's load sets), load_unit, parameter_set ("facegear": the face
-gear's parameter file supplies the values and the inputs by case).
+numbers), load (the parameter a run's load sets), load_unit, parameter_set (an installed parameter
+set, `modelgen.parameter_sets`, that supplies the values and the inputs by case: the face gear's is
+"facegear"), cases (those of its cases the model allows).
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ from typing import Any
 
 import sympy as sp
 
-from modelgen.errors import ModelFileError
+from modelgen import parameter_sets
+from modelgen.errors import ModelFileError, ParameterError
 from modelgen.modelfile.expressions import ExpressionError, parse_expression
 from modelgen.modelfile.names import MESH_COORDINATE, derived_names, refusal
 from modelgen.modelfile.wellposed import check_well_posed
@@ -41,7 +43,6 @@ SECTIONS = {
     "drive": {"speed", "speed_unit", "speed_description", "frequency_per_speed", "load", "load_unit", "parameter_set",
               "cases"},
 }
-PARAMETER_SETS = {"facegear": (1, 2, 3, "unmodified")}  # parameter files that can supply a model's values, their cases
 SIGNS = {"positive": {"real": True, "positive": True}, "nonnegative": {"real": True, "nonnegative": True},
          "real": {"real": True}}
 ENTRY_KEYS = {"coordinates": {"description", "unit", "sign"},
@@ -272,9 +273,15 @@ def _drive(data: dict, path: Path, parameters: set[str]) -> Drive:
         if not isinstance(value, str):
             raise ModelFileError(f"{where} {key} must be a string")
     parameter_set = strings.get("parameter_set")
-    if parameter_set is not None and parameter_set not in PARAMETER_SETS:
-        raise ModelFileError(f"{where} parameter_set {parameter_set!r} is unknown: choose {', '.join(PARAMETER_SETS)}")
-    load = strings.get("load", "T_1")
+    known: tuple = ()
+    if parameter_set is not None:
+        try:
+            known = parameter_sets.find(parameter_set).cases
+        except ParameterError as exc:
+            raise ModelFileError(f"{where} parameter_set: {exc}") from None
+    load = strings.get("load")
+    if load is None:
+        raise ModelFileError(f"{where} needs load: the parameter a run's load sets (a torque, a force)")
     if load not in parameters:
         raise ModelFileError(f"{where} load '{load}' must name one of the [parameters] (a run's load sets it)")
     frequency = table.get("frequency_per_speed")
@@ -292,7 +299,6 @@ def _drive(data: dict, path: Path, parameters: set[str]) -> Drive:
             raise ModelFileError(f"{where} frequency_per_speed = {frequency!r} must be a finite number > 0")
     cases = table.get("cases")
     if cases is not None:
-        known = PARAMETER_SETS.get(parameter_set or "", ())
         if not (isinstance(cases, list) and cases and all(c in known and not isinstance(c, bool) for c in cases)):
             raise ModelFileError(f"{where} cases {cases!r}: a non-empty list of the parameter set's cases "
                                  f"({', '.join(map(repr, known)) or 'none without a parameter_set'})")

@@ -90,7 +90,7 @@ def test_hostile_model_file_names_the_section_and_the_reason(tmp_path, monkeypat
         ('stiffness = "k_m"', 'stiffness = "k_px"', "stiffness: must name one of the"),
         ('name = "facegear"', 'name = "face gear"', "name must be an identifier"),
         ('half_backlash = "B"', 'half_backlash = "B + 1"', "must name one parameter"),
-        ('parameter_set = "facegear"', 'parameter_set = "bevel"', "parameter_set 'bevel' is unknown"),
+        ('parameter_set = "facegear"', 'parameter_set = "bevel"', "parameter set 'bevel' is not installed"),
         ('load = "T_1"', 'load = "torque"', "load 'torque' must name one of the"),
         ('m_p = { description = "pinion mass", unit = "kg", sign = "positive" }',
          'm_p = { description = "pinion mass", unit = "kg", sign = "positive", default = -1.0 }', "contradicts its sign"),

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -19,6 +18,7 @@ from typing import Any
 from modelgen import gearing
 from modelgen.errors import ParameterError
 from modelgen.fileio import read_toml
+from modelgen.parameter_sets import ModelParameters
 from modelgen.parameters import (
     NONNEGATIVE, NONNEGATIVE_INTEGER, POSITIVE, POSITIVE_INTEGER, Rule, between, check,
 )
@@ -106,22 +106,16 @@ INFO_SECTIONS = {
 }
 
 
-@dataclass(frozen=True)
-class FaceGearParameters:
-    """A resolved, checked parameter set: every value, and where each came from."""
+class FaceGearParameters(ModelParameters):
+    """A resolved, checked face-gear parameter set; its file's [expected] and [operation] tables too."""
 
-    values: Mapping[str, Any]
-    sources: Mapping[str, str]  # "file", "override", "default" or "derived (eq ...)"
-    expected: Mapping[str, Any] = field(default_factory=dict)  # [expected] of the file, if any
-    operation: Mapping[str, Any] = field(default_factory=dict)
-    path: str = ""
+    @property
+    def expected(self) -> Mapping[str, Any]:
+        return self.tables.get("expected", {})
 
-    def __getitem__(self, key: str) -> Any:
-        return self.values[key]
-
-    def effective_mass(self) -> float:
-        """m_e = 1 / (Gamma M^-1 Gamma^T) at the mean arm: the mass the mesh spring sees."""
-        return effective_mass(self.values)
+    @property
+    def operation(self) -> Mapping[str, Any]:
+        return self.tables.get("operation", {})
 
 
 def effective_mass(v: Mapping[str, Any]) -> float:
@@ -171,10 +165,9 @@ def load_parameters(path: str | Path | None = None, overrides: Mapping[str, Any]
         rule, _, meaning = KEYS[key]
         check(key, value, rule, meaning)
     values = _complete(given, sources)
-    return FaceGearParameters(
-        values=MappingProxyType(values), sources=MappingProxyType(sources),
-        expected=MappingProxyType(expected), operation=MappingProxyType(operation), path=str(path),
-    )
+    tables = {"expected": MappingProxyType(expected), "operation": MappingProxyType(operation)}
+    return FaceGearParameters(MappingProxyType(values), MappingProxyType(sources), str(path), MappingProxyType(tables),
+                              "facegear")
 
 
 def _require(values: Mapping[str, Any], key: str, needed_for: str) -> Any:
@@ -247,8 +240,9 @@ def _support(v: Mapping[str, Any], shaft_key: str, key: str) -> float:
         _require(v, "youngs_modulus", key), steps, shaft["L_l"], shaft["L_r"], _require(v, "bearing_stiffness", key))
 
 
-def symbol_values(params: FaceGearParameters, torque: float) -> dict[str, float]:
-    """Values of the generated code's parameter symbols (the vector p), by symbol name."""
+def symbol_values(params: ModelParameters, torque: float) -> dict[str, float]:
+    """Values of the face-gear model files' parameter symbols (the vector p), by symbol name: the
+    parameter file's keys are the paper's quantities in its units, the model files' names the symbols."""
     v = params.values
     return {
         "m_p": v["m_p"], "m_g": v["m_g"], "J_p": v["J_p"], "J_g": v["J_g"], "R_p": v["R_p"],
