@@ -428,27 +428,27 @@ def parser() -> argparse.ArgumentParser:
     modes = sub.add_parser("modes", help="natural frequencies, mesh strain and damping of each mode (beside a reference table where the parameter set has one: the face gear's Table 3)")
     modes.add_argument("--params", help="parameter TOML file (default: the reference set)")
     modes.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    modes.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
+    modes.add_argument("--case", type=_case, help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)")
     modes.add_argument("--json", action="store_true", help="print JSON")
     modes.set_defaults(run=_modes, paths={"params": "file"})
 
     camp = sub.add_parser("campbell", help="Campbell diagram (modes, mesh orders, parametric resonances) and dynamic factor")
     camp.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    camp.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
+    camp.add_argument("--case", type=_case, help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)")
     camp.add_argument("--params", help="parameter TOML file (default: the reference set)")
-    camp.add_argument("--rpm", help="speed range low:high (default: the face gear's 100:10000 rpm; else up to 1.5x "
+    camp.add_argument("--speed", "--rpm", dest="rpm", metavar="SPEED", help="speed range low:high (default: the parameter file's operating range, 100:10000 rpm for the face gear; else up to 1.5x "
                       "the speed where the mesh frequency meets the highest mode)")
-    camp.add_argument("--torque", type=float, help="load of the dynamic-factor map (default: 600 N m for the face gear, "
-                      "the load's declared default otherwise)")
+    camp.add_argument("--load", "--torque", dest="torque", metavar="LOAD", type=float, help="load of the dynamic-factor map (default: the parameter file's heaviest, 600 N m for the face gear; "
+                      "else the load's declared default)")
     camp.add_argument("--points", type=int, default=400, help="speeds of the dynamic-factor map (default 400)")
     camp.add_argument("--out", default="results/campbell", help="output folder (default results/campbell)")
     camp.set_defaults(run=_campbell, paths={"params": "file", "out": "folder"})
 
     def common(p: argparse.ArgumentParser) -> None:
         p.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-        p.add_argument("--torque", type=float, required=True, help="the run's load: pinion torque T_1 in N m for the "
-                       "face gear (the model's drive.load otherwise, e.g. F_m for spur)")
-        p.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
+        p.add_argument("--load", "--torque", dest="torque", metavar="LOAD", type=float, required=True, help="the run's load, the model's drive.load (the face gear's pinion "
+                       "torque T_1 in N m, the spur's F_m)")
+        p.add_argument("--case", type=_case, help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)")
         p.add_argument("--params", help="parameter TOML file (default: the reference set)")
         p.add_argument("--transient", type=int, default=300, help="transient mesh periods (default 300)")
         p.add_argument("--record", type=int, default=100, help="recorded mesh periods (default 100)")
@@ -458,8 +458,8 @@ def parser() -> argparse.ArgumentParser:
 
     sw = sub.add_parser("sweep", help="speed sweep: Poincare sections and per-speed figures to NetCDF")
     common(sw)
-    sw.add_argument("--rpm", required=True, help="speeds, start:stop:count (e.g. 100:10000:991) or a,b,c: pinion rpm "
-                    "for the face gear, the model's drive.speed otherwise (Omega for spur)")
+    sw.add_argument("--speed", "--rpm", dest="rpm", metavar="SPEED", required=True, help="speeds, start:stop:count (e.g. 100:10000:991) or a,b,c, of the "
+                    "model's drive.speed (the face gear's pinion rpm, the spur's Omega)")
     sw.add_argument("--direction", default="independent", help="independent, up, down or both")
     sw.add_argument("--out", required=True, help="NetCDF file; an interrupted sweep resumes from it")
     sw.add_argument("--workers", type=int, help="local processes (default: all cores)")
@@ -469,7 +469,7 @@ def parser() -> argparse.ArgumentParser:
 
     sim = sub.add_parser("simulate", help="one speed: time series, phase portrait, spectrum")
     common(sim)
-    sim.add_argument("--rpm", type=float, required=True, help="speed: pinion rpm (face gear) or the model's drive.speed")
+    sim.add_argument("--speed", "--rpm", dest="rpm", metavar="SPEED", type=float, required=True, help="the model's drive.speed (the face gear's pinion rpm, the spur's Omega)")
     sim.add_argument("--out", default="results", help="output folder (default: results)")
     sim.set_defaults(run=_simulate, paths={"params": "file", "out": "folder"})
 
@@ -482,9 +482,9 @@ def parser() -> argparse.ArgumentParser:
 
     con = sub.add_parser("continue", help="periodic orbits continued in speed: branches, folds, period doublings")
     con.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    con.add_argument("--torque", type=float, required=True, help="the run's load (pinion torque T_1 in N m for the face gear)")
-    con.add_argument("--rpm", required=True, help="speed range low:high (e.g. 5500:7500)")
-    con.add_argument("--case", type=_case, help="face gear: 1 (default), 2, 3 or unmodified")
+    con.add_argument("--load", "--torque", dest="torque", metavar="LOAD", type=float, required=True, help="the run's load, the model's drive.load (the face gear's pinion torque T_1 in N m)")
+    con.add_argument("--speed", "--rpm", dest="rpm", metavar="SPEED", required=True, help="speed range low:high (e.g. 5500:7500)")
+    con.add_argument("--case", type=_case, help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)")
     con.add_argument("--params", help="parameter TOML file (default: the reference set)")
     con.add_argument("--points", type=int, default=101, help="speeds of the up and down sweeps drawn under the branches")
     con.add_argument("--transient", type=int, default=300, help="transient mesh periods of the sweeps (default 300)")
@@ -498,7 +498,7 @@ def parser() -> argparse.ArgumentParser:
     chart.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
     chart.add_argument("--case", type=_case, help="face gear: unmodified or 3 (a varying mesh stiffness), 1, 2")
     chart.add_argument("--params", help="parameter TOML file (default: the reference set)")
-    chart.add_argument("--rpm", required=True, help="speeds, start:stop:count or a,b,c")
+    chart.add_argument("--speed", "--rpm", dest="rpm", metavar="SPEED", required=True, help="speeds, start:stop:count or a,b,c")
     chart.add_argument("--variation", default="0:3:31", help="factors on the mesh stiffness's variation, start:stop:count (default 0:3:31)")
     chart.add_argument("--input", default="k_m", help="the mesh-stiffness input whose variation is scaled (default k_m)")
     chart.add_argument("--out", default="results/chart", help="output folder (default results/chart)")

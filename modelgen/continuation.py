@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from modelgen.drive_names import drive_aliases
 from modelgen.analysis.floquet import crossing, is_stable, multipliers
 from modelgen.analysis.shooting import PeriodicOrbit, shoot, state_scale
 from modelgen.errors import ModelgenError, ParameterError
@@ -130,7 +131,8 @@ def check_speed_tol(speed_tol, lo: float, hi: float) -> float:
     return float(speed_tol)
 
 
-def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, float], *,
+@drive_aliases
+def continue_orbit(model: Model, start: PeriodicOrbit, speed_range: tuple[float, float], *,
                    step: float = 0.01, max_step: float = 0.05, min_step: float = 1e-6, max_points: int = 2000,
                    tol: float = 1e-9, speed_tol: float | None = None, direction: int = 1,
                    steps: int | None = None) -> Branch:
@@ -142,8 +144,8 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
     model : Model
     start : PeriodicOrbit
         From `shoot`, at a speed inside the range.
-    rpm_range : (low, high)
-        The model's speed range to cover.
+    speed_range : (low, high)
+        The model's speed range to cover (`rpm_range=` is an alias).
     step, max_step, min_step : float
         Pseudo-arclength steps, in the scaled variables.
     max_points, tol, direction, steps :
@@ -165,6 +167,7 @@ def continue_orbit(model: Model, start: PeriodicOrbit, rpm_range: tuple[float, f
     >>> bool(branch.stable.all()), branch.bifurcations    # in mesh: the linear oscillator
     (True, ())
     """
+    rpm_range = speed_range  # the body's name for it (modelgen.drive_names)
     lo, hi = sorted(float(r) for r in rpm_range)
     if not (lo > 0 and lo < hi):
         raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")
@@ -358,12 +361,14 @@ class Traced:
         return sorted((e for b in self.branches for e in b.bifurcations), key=lambda e: e.rpm)
 
 
-def trace(model: Model, torque: float, rpm_range: tuple[float, float], *, sweep_points: int = 101,
+@drive_aliases
+def trace(model: Model, load: float, speed_range: tuple[float, float], *, sweep_points: int = 101,
           transient_periods: int = 300, record_periods: int = 32, speed_tol: float | None = None,
           max_points: int = 2000, workers: int | None = None, progress=None) -> Traced:
     """Sweep the range up and down; continue the period-1 orbit from the up sweep's first speed
     (upwards) and from the down sweep's first speed (downwards) where that is another branch; switch
     onto the period-2 branch at each period doubling and continue it across the range."""
+    rpm_range, torque = speed_range, load  # the body's names for them (modelgen.drive_names)
     lo, hi = sorted(float(r) for r in rpm_range)
     if not (lo > 0 and lo < hi):
         raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")

@@ -19,6 +19,7 @@ from functools import lru_cache
 import casadi
 import numpy as np
 
+from modelgen.drive_names import drive_aliases
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.parameters import check_integer
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_steps
@@ -36,13 +37,14 @@ class Flow:
     split_steps: int  # steps split at a backlash boundary
 
 
-def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps: int | None = None,
+@drive_aliases
+def flow(model: Model, speed: float, load: float, X0, *, periods: int = 1, steps: int | None = None,
          method: str | None = None, limits: Limits = DEFAULT_LIMITS) -> Flow:
     """The state after `periods` mesh periods from X0, and the derivative of that map.
 
     Parameters
     ----------
-    model, rpm, torque :
+    model, speed, load :
         As for `run`.
     X0 : array
         The state at mesh phase 0.
@@ -70,6 +72,7 @@ def flow(model: Model, rpm: float, torque: float, X0, *, periods: int = 1, steps
     >>> f.monodromy.shape, bool(np.allclose(f.state, r.final_state, atol=1e-8))
     ((2, 2), True)
     """
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     if method not in (None, "rk4", "cvodes"):
         raise ParameterError(f"method {method!r} is unknown: choose rk4 or cvodes")
     method, _ = resolve_method(model, method)

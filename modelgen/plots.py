@@ -37,7 +37,7 @@ def _mesh_scale(ds: xr.Dataset) -> tuple[float, str]:
 def _speed_label(ds: xr.Dataset) -> str:
     attrs = ds["rpm"].attrs
     unit = attrs.get("units", "rpm")
-    return attrs.get("long_name", "pinion speed") + ("" if unit == "1" else f" ({unit})")
+    return attrs.get("long_name", "speed") + ("" if unit == "1" else f" ({unit})")
 
 
 def _section(block: xr.Dataset, state: str | None) -> np.ndarray:
@@ -65,8 +65,8 @@ def _map(ax, ds: xr.Dataset, state: str | None, *, alpha: float = 0.8) -> list[s
 
 
 def _title(ds: xr.Dataset, what: str) -> str:
-    unit = ds.attrs.get("load_unit", "N m")
-    load = f"{ds.attrs.get('load_parameter', 'T_1')} = {ds.attrs.get('torque_Nm', '?')}" + ("" if unit == "1" else f" {unit}")
+    unit = ds.attrs.get("load_unit", "1")
+    load = f"{ds.attrs.get('load_parameter', 'load')} = {ds.attrs.get('load', '?')}" + ("" if unit == "1" else f" {unit}")
     case = ds.attrs.get("case", "None")
     return f"{what}, {ds.attrs.get('model', '')} {load}" + ("" if case == "None" else f", case {case}")
 

@@ -95,6 +95,7 @@ class GeneratedModel:
     kernels: Mapping[str, KernelInterface]  # the other exported C functions: run_rk4, flow, rhs_batch, ...
     c_header: str
     mesh_unit: str = "m"
+    state_units: tuple[str, ...] = ()
     declared: tuple[DeclaredParameter, ...] = ()
     input_series: Mapping[str, Any] = field(default_factory=dict)  # name -> {mean, cos, sin} of declared inputs
     drive: Mapping[str, Any] = field(default_factory=dict)
@@ -129,7 +130,8 @@ class GeneratedModel:
             states=tuple(s["name"] for s in info["states"]), inputs=tuple(s["name"] for s in info["inputs"]),
             parameters=tuple(s["name"] for s in info["parameters"]), mesh_coordinate=info["mesh_coordinate"],
             c_source=info["c_source"], functions=functions, kernels=kernels, c_header=info["c_header"],
-            mesh_unit=next((st.get("unit", "m") for st in info["states"] if st["name"] == info["mesh_coordinate"]), "m"),
+            mesh_unit=next((st["unit"] for st in info["states"] if st["name"] == info["mesh_coordinate"]), "m"),
+            state_units=tuple(st["unit"] for st in info["states"]),
             declared=tuple(DeclaredParameter(q["name"], q["description"], q["unit"], q.get("sign", "real"),
                                              q.get("default"), None if q.get("range") is None else tuple(q["range"]))
                            for q in info["parameters"]),

@@ -20,6 +20,7 @@ from functools import lru_cache
 import casadi
 import numpy as np
 
+from modelgen.drive_names import drive_aliases
 from modelgen.errors import ParameterError
 from modelgen.parameters import check_integer
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps
@@ -57,12 +58,14 @@ class RunResult:
     split_steps: int = 0  # crossings of +-B located in the recorded periods (locate_impacts only)
 
 
-def steps_per_period(model: Model, rpm: float, *, per_natural_period: float = STEPS_PER_NATURAL_PERIOD,
+@drive_aliases
+def steps_per_period(model: Model, speed: float, *, per_natural_period: float = STEPS_PER_NATURAL_PERIOD,
                      per_input_harmonic: float = STEPS_PER_INPUT_HARMONIC,
                      minimum: int = MIN_STEPS_PER_MESH_PERIOD) -> int:
     """RK4 steps per mesh period: `per_natural_period` steps per period of the highest natural
     frequency, `per_input_harmonic` per period of the highest harmonic of a time-varying input,
     and never fewer than `minimum`. The count is the largest of the three."""
+    rpm = speed  # the body's name for it (modelgen.drive_names)
     harmonics = max((s.harmonics for s in model.input_series() if not s.is_constant), default=0)
     natural = per_natural_period * model.highest_natural_frequency / model.mesh_frequency(rpm)
     return max(int(minimum), int(math.ceil(natural)), int(math.ceil(per_input_harmonic * harmonics)))
@@ -158,7 +161,8 @@ def check_size(model: Model, steps: int, transient_periods: int, record_periods:
         check_array(record_periods * steps / stride * (n + 2), 8, f"{what} (its series, every {stride}-th sample)", limits)
 
 
-def run(model: Model, rpm: float, torque: float, *, transient_periods: int = 300, record_periods: int = 100,
+@drive_aliases
+def run(model: Model, speed: float, load: float, *, transient_periods: int = 300, record_periods: int = 100,
         initial_state=None, method: str | None = None, steps: int | None = None, series_stride: int | None = None,
         bound: float = DIVERGENCE_BOUND, locate_impacts: bool = False, limits: Limits = DEFAULT_LIMITS) -> RunResult:
     """Integrate one speed from `initial_state` and record its steady state.
@@ -167,8 +171,9 @@ def run(model: Model, rpm: float, torque: float, *, transient_periods: int = 300
     ----------
     model : Model
         From `load_model`.
-    rpm, torque : float
-        The speed and the load (the face gear's pinion rpm and T_1; the model's drive otherwise).
+    speed, load : float
+        The speed and the load in the model's drive (`model.drive`: the face gear's pinion rpm and
+        torque T_1, the spur pair's Omega and F_m); `rpm=` and `torque=` are aliases.
     transient_periods, record_periods : int
         Mesh periods run first and thrown away, then recorded.
     initial_state : array, optional
@@ -202,6 +207,7 @@ def run(model: Model, rpm: float, torque: float, *, transient_periods: int = 300
     >>> r.poincare.shape, r.separation_periods, r.diverged
     ((4, 2), 0, False)
     """
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     if method is not None and method not in METHODS:
         raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
     method, locate_impacts = resolve_method(model, method, locate_impacts)

@@ -34,7 +34,7 @@ def test_dataset_layout_and_attributes(model):
                  "force_min", "separation_periods", "backside_periods", "diverged", "diverged_reason", "steps_per_period"):
         assert ds[name].dims == ("rpm",)
     attrs = ds.attrs
-    assert attrs["case"] == "1" and attrs["method"] == "rk4" and attrs["torque_Nm"] == 600.0
+    assert attrs["case"] == "1" and attrs["method"] == "rk4" and attrs["load"] == 600.0 and attrs["load_unit"] == "N m"
     assert attrs["model_input_hash"] == model.generated.input_hash
     assert attrs["param_m_p"] == model.params["m_p"] and "param_k_px" in attrs and attrs["modelgen_version"]
     assert (ds["steps_per_period"].values >= 96).all()
@@ -130,7 +130,7 @@ def test_runs_on_a_dask_local_cluster(model):
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
-        ({"rpm": [100.0, -5.0]}, r"rpm = -5\.0 is refused: every speed must be a finite number > 0"),
+        ({"rpm": [100.0, -5.0]}, r"speed rpm = -5\.0 is refused: every speed must be a finite number > 0"),
         ({"rpm": [100.0, 100.0]}, "the speeds must be distinct"),
         ({"rpm": []}, "non-empty"),
         ({"direction": "sideways"}, "direction 'sideways' is unknown"),

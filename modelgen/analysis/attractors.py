@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from modelgen.drive_names import drive_aliases
 from modelgen.analysis.motion import Motion, classify_motion
 from modelgen.runtime import Model
 from modelgen.sweeps import sweep_states
@@ -41,11 +42,13 @@ def _same(a: np.ndarray, b: np.ndarray, ma: Motion, mb: Motion, scale: np.ndarra
                 and np.all(np.abs(a.std(axis=0) - b.std(axis=0)) < 0.2 * spread))
 
 
-def coexisting_attractors(model: Model, rpm: float, torque: float, initial_states: Sequence, *,
+@drive_aliases
+def coexisting_attractors(model: Model, speed: float, load: float, initial_states: Sequence, *,
                           transient_periods: int = 600, record_periods: int = 64, tol: float = 1e-3,
                           workers: int | None = None, locate_impacts: bool = False) -> list[Attractor]:
     """Distinct attractors reached from `initial_states` (a grid or random set), most shared first;
     locate_impacts: runs split their steps at the crossings of +-B (accurate through impacts)."""
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     results = sweep_states(model, rpm, torque, initial_states, transient_periods=transient_periods,
                            record_periods=record_periods, workers=workers, locate_impacts=locate_impacts)
     finished = [(i, r) for i, r in enumerate(results) if not r.diverged]

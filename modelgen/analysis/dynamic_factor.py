@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from modelgen.drive_names import drive_aliases
 from modelgen.analysis.resonance import contact_state, contact_system, half_backlash
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps
@@ -131,11 +132,13 @@ def _periodic_unloading(model: Model, U: np.ndarray, p: np.ndarray, omega: np.nd
     return radius, lowest
 
 
-def dynamic_factor_map(model: Model, rpm, torque: float, *, sources: tuple[str, ...] | None = None,
+@drive_aliases
+def dynamic_factor_map(model: Model, speed, load: float, *, sources: tuple[str, ...] | None = None,
                        limits: Limits = DEFAULT_LIMITS) -> DynamicFactorMap:
     """DF against speed for all time-varying inputs together and each alone (or `sources`: input
     names and/or "all"). RK4 steps per mesh period: the sweep's rule, rounded up to a power of two
     so that neighbouring speeds share one integration."""
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     speeds = np.sort(np.asarray(rpm, dtype=float).reshape(-1))
     if speeds.size == 0:
         raise ParameterError("rpm must be a non-empty sequence of speeds")

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from modelgen.drive_names import drive_aliases
 from modelgen.runtime import Model
 from modelgen.simulate import run
 
@@ -55,10 +56,12 @@ class GearLyapunov:
     periods: int
 
 
-def lyapunov(model: Model, rpm: float, torque: float, *, transient_periods: int = 300, periods: int = 200,
+@drive_aliases
+def lyapunov(model: Model, speed: float, load: float, *, transient_periods: int = 300, periods: int = 200,
              initial_state=None, separation: float = 1e-8, seed: int = 0) -> GearLyapunov:
     """Two-trajectory estimate at one speed, renormalised every mesh period; distances are measured
     with each state scaled by its amplitude over a period of the reference trajectory."""
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     base = run(model, rpm, torque, transient_periods=transient_periods, record_periods=1,
                initial_state=initial_state, series_stride=1)
     scale = np.max(np.abs(base.series[:, : len(model.state_names)]), axis=0)

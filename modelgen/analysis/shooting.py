@@ -8,6 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from modelgen.drive_names import drive_aliases
 from modelgen.analysis.floquet import is_stable, multipliers
 from modelgen.errors import ModelgenError
 from modelgen.flow import flow
@@ -45,14 +46,15 @@ def state_scale(X: np.ndarray, floor: float = 1e-9) -> np.ndarray:
     return np.maximum(scale, floor * max(np.max(X), 1e-300))
 
 
-def shoot(model: Model, rpm: float, torque: float, guess, *, period: int = 1, steps: int | None = None,
+@drive_aliases
+def shoot(model: Model, speed: float, load: float, guess, *, period: int = 1, steps: int | None = None,
           tol: float = 1e-10, max_iterations: int = 40, scale: np.ndarray | None = None) -> PeriodicOrbit:
     """The period-`period` orbit near `guess`: damped Newton on G(X) = P^n(X) - X, with the
     Jacobian M - I from the variational equations.
 
     Parameters
     ----------
-    model, rpm, torque :
+    model, speed, load :
         As for `run`.
     guess : array
         A state near the orbit (a sweep's final state, say).
@@ -76,6 +78,7 @@ def shoot(model: Model, rpm: float, torque: float, guess, *, period: int = 1, st
     >>> orbit.stable, np.round(np.abs(orbit.multipliers), 4)   # exp(-zeta T), T = 2 pi / 1.3
     (True, array([0.7853, 0.7853]))
     """
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     X = np.asarray(guess, dtype=float).reshape(-1).copy()
     F = flow(model, rpm, torque, X, periods=period, steps=steps)
     s = state_scale(np.maximum(np.abs(X), np.abs(F.state))) if scale is None else np.asarray(scale, dtype=float)

@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from modelgen.drive_names import drive_aliases
 from modelgen.errors import Interrupted, ParameterError
 from modelgen.parameters import check_integer
 from modelgen.fileio import check_output_file
@@ -55,11 +56,13 @@ def _check(model, rpm, torque, transient_periods, record_periods, direction, ini
            locate_impacts=False, scheduler=None, store=None, limits: Limits = DEFAULT_LIMITS):
     speeds = np.asarray(rpm, dtype=float).reshape(-1) if not isinstance(rpm, str) else None
     if speeds is None or speeds.size == 0:
-        raise ParameterError("rpm must be a non-empty sequence of speeds (pinion rpm)")
+        raise ParameterError(f"speed must be a non-empty sequence of speeds ({model.drive['speed_description']}, "
+                             f"{model.drive['speed_unit']})")
     if not np.all(np.isfinite(speeds)) or np.any(speeds <= 0):
-        raise ParameterError(f"rpm = {float(speeds[~(np.isfinite(speeds) & (speeds > 0))][0])!r} is refused: every speed must be a finite number > 0")
+        raise ParameterError(f"speed {model.drive['speed']} = {float(speeds[~(np.isfinite(speeds) & (speeds > 0))][0])!r} "
+                             "is refused: every speed must be a finite number > 0")
     if len(np.unique(speeds)) != len(speeds):
-        raise ParameterError("rpm is refused: the speeds must be distinct")
+        raise ParameterError(f"speed {model.drive['speed']} is refused: the speeds must be distinct")
     if direction not in DIRECTIONS:
         raise ParameterError(f"direction {direction!r} is unknown: choose one of {', '.join(DIRECTIONS)}")
     if not (isinstance(bound, (int, float)) and not isinstance(bound, bool) and bound > 0 and math.isfinite(bound)):
@@ -83,10 +86,11 @@ def _check(model, rpm, torque, transient_periods, record_periods, direction, ini
 
 # ---- the sweep --------------------------------------------------------------------------------
 
+@drive_aliases
 def sweep(
     model: Model,
-    rpm: Sequence[float],
-    torque: float,
+    speed: Sequence[float],
+    load: float,
     *,
     transient_periods: int = 300,
     record_periods: int = 100,
@@ -107,10 +111,10 @@ def sweep(
 
     Parameters
     ----------
-    model, torque :
-        As for `run`; the same load at every speed.
-    rpm : sequence of float
-        The speeds (distinct; sorted in the result).
+    model, load :
+        As for `run`; the same load at every speed (`torque=` is an alias).
+    speed : sequence of float
+        The speeds (distinct; sorted in the result; `rpm=` is an alias).
     transient_periods, record_periods, method, locate_impacts, bound :
         As for `run`, at every speed.
     direction : {'independent', 'up', 'down', 'both'}
@@ -148,6 +152,7 @@ def sweep(
     >>> dict(ds.sizes), ds["separation_periods"].values.tolist()   # the teeth separate at 0.9
     ({'rpm': 3, 'period': 4, 'state': 2}, [0, 4, 0])
     """
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     if method is not None and method not in METHODS:
         raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
     method, locate_impacts = resolve_method(model, method, locate_impacts)
@@ -198,11 +203,13 @@ def _series_outputs(model: Model, series: Sequence[str], samples_per_period: int
 
 
 
-def sweep_states(model: Model, rpm: float, torque: float, initial_states: Sequence, *,
+@drive_aliases
+def sweep_states(model: Model, speed: float, load: float, initial_states: Sequence, *,
                  transient_periods: int = 300, record_periods: int = 100, workers: int | None = None,
                  scheduler: str | None = None, method: str | None = None, bound: float = DIVERGENCE_BOUND,
                  locate_impacts: bool = False) -> list[RunResult]:
     """One speed from many initial states, run like the speeds of an independent sweep."""
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     if method is not None and method not in METHODS:
         raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
     method, locate_impacts = resolve_method(model, method, locate_impacts)

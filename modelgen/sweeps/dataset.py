@@ -44,6 +44,7 @@ def build_dataset(model, speeds, X0, chains, results, settings, fingerprint) -> 
                 **extra,
             },
             coords={"rpm": speeds, "period": np.arange(record), "state": names,
+                    "state_unit": ("state", list(model.generated.state_units)),
                     **({"output": list(settings["series"])} if settings["series"] else {})},
         )
         blocks.append(block)
@@ -78,31 +79,43 @@ def _series_variables(model: Model, rows: list[RunResult], outputs: list[str]) -
     }
 
 
+def mesh_force_unit(mesh_unit: str) -> str:
+    """The mesh force's unit: N where the deflection is in m, 1 for a nondimensional model."""
+    return {"m": "N", "1": "1"}.get(mesh_unit, f"mesh stiffness x {mesh_unit}")
+
+
 def _describe(ds: xr.Dataset, model: Model) -> None:
-    units = {"poincare": "SI (m, m/s)", "final_state": "SI (m, m/s)", "delta": "m", "force": "N"}
-    ds["poincare"].attrs.update(long_name="state at the end of each recorded mesh period (Poincare section)", units=units["poincare"])
-    ds["final_state"].attrs.update(long_name="state at the end of the run", units=units["final_state"])
+    mesh = model.generated.mesh_unit
+    units = {"delta": mesh, "force": mesh_force_unit(mesh)}
+    by_state = "per state: the state_unit coordinate"  # states differ in unit (m, rad, m/s, ...)
+    ds["poincare"].attrs.update(long_name="state at the end of each recorded mesh period (Poincare section)",
+                                units_by_state=by_state)
+    ds["final_state"].attrs.update(long_name="state at the end of the run", units_by_state=by_state)
+    ds["state_unit"].attrs["long_name"] = "unit of each state"
     ds["poincare_deflection"].attrs.update(long_name=f"mesh deflection {model.generated.mesh_coordinate} at each Poincare point",
                                            units=model.generated.mesh_unit)
-    for q, what in (("delta", "mesh deflection delta"), ("force", "dynamic mesh force k_m f(delta) + c_m delta_dot")):
+    coordinate = model.generated.mesh_coordinate
+    for q, what in (("delta", f"mesh deflection {coordinate}"), ("force", f"dynamic mesh force k f({coordinate}) + c {coordinate}_dot")):
         for figure in FIGURES:
             ds[f"{q}_{figure}"].attrs.update(long_name=f"{figure} of the {what} over the recorded periods", units=units[q])
-    ds["separation_periods"].attrs["long_name"] = "recorded periods with tooth separation (|delta| <= B)"
-    ds["backside_periods"].attrs["long_name"] = "recorded periods with back-side contact (delta < -B)"
+    ds["separation_periods"].attrs["long_name"] = f"recorded periods with tooth separation (|{coordinate}| <= B)"
+    ds["backside_periods"].attrs["long_name"] = f"recorded periods with back-side contact ({coordinate} < -B)"
     ds["diverged"].attrs["long_name"] = "the run became non-finite or left the bound"
     drive = model.drive  # the speed coordinate keeps the name rpm; its meaning is the model's
     name = drive["speed_description"] + ("" if drive["speed"] == drive["speed_unit"] else f" ({drive['speed']})")
     ds["rpm"].attrs.update(long_name=name, units=drive["speed_unit"])
     if "series" in ds:
         ds["series"].attrs["long_name"] = "sampled outputs over the recorded periods (sample k at k * series_dt)"
-        ds["series_dt"].attrs.update(long_name="time between series samples", units="s")
+        ds["series_dt"].attrs.update(long_name="time between series samples", units="s" if mesh == "m" else "1")
 
 
 def _attributes(model: Model, X0, settings, fingerprint) -> dict:
     attrs = {
         "title": f"modelgen speed sweep of {model.generated.title}",
         "model": model.name, "model_input_hash": model.generated.input_hash, "case": str(model.case),
-        "torque_Nm": settings["torque"], "load_parameter": model.drive["load"], "load_unit": model.drive["load_unit"],
+        "load": settings["torque"], "load_parameter": model.drive["load"], "load_unit": model.drive["load_unit"],
+        "speed_parameter": model.drive["speed"], "speed_unit": model.drive["speed_unit"],
+        "parameter_set": model.parameter_set.name,
         "direction": settings["direction"], "method": settings["method"],
         "locate_impacts": int(settings["locate_impacts"]),  # 1: steps split at the crossings of +-B (NetCDF has no bool)
         "transient_periods": settings["transient_periods"], "record_periods": settings["record_periods"],
