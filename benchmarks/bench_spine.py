@@ -14,7 +14,6 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import time
 
 import casadi
 import numpy as np
@@ -29,8 +28,6 @@ from modelgen.regenerate import generate_all
 from modelgen.runtime import CasadiBackend, CBackend
 
 
-
-
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--n", type=int, default=20000, help="states per batch")
@@ -39,22 +36,34 @@ def main() -> None:
     args = ap.parse_args()
 
     regen = [best(generate_all, 1) for _ in range(3)]
-    print(f"regenerate in memory (derive + docs + C + CasADi): median {statistics.median(regen):.2f} s over 3 runs")
+    print(
+        f"regenerate in memory (derive + docs + C + CasADi): median {statistics.median(regen):.2f} s over 3 runs"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         command = [sys.executable, "-m", "modelgen.cli", "regenerate", "--out", tmp]
         whole = [best(lambda: subprocess.run(command, check=True, capture_output=True), 1) for _ in range(3)]
-    print(f"`modelgen regenerate` as a command (with interpreter start and imports): median {statistics.median(whole):.2f} s (goal < 10 s)")
+    print(
+        "`modelgen regenerate` as a command (with interpreter start and imports): median "
+        f"{statistics.median(whole):.2f} s (goal < 10 s)"
+    )
 
     model = modelgen.load_model(case=3, backend="c")
     rng = np.random.default_rng(0)
     n = args.n
-    X = np.ascontiguousarray(np.c_[rng.normal(size=(n, 4)) * 1e-5, rng.uniform(-2e-4, 2e-4, n), rng.normal(size=(n, 5)) * 1e-2])
+    X = np.ascontiguousarray(
+        np.c_[rng.normal(size=(n, 4)) * 1e-5, rng.uniform(-2e-4, 2e-4, n), rng.normal(size=(n, 5)) * 1e-2]
+    )
     u = np.ascontiguousarray(np.c_[rng.uniform(2e8, 4e8, n), np.full(n, 0.0524), rng.uniform(0.8, 1.2, n)])
     p = model.parameter_vector(600.0)
 
     c = CBackend(model.generated)
     out = np.empty_like(X)
-    t_c = best(lambda: c.rhs_batch(n, X.ctypes.data, u.ctypes.data, p.ctypes.data, out.ctypes.data), args.repeat) / n
+    t_c = (
+        best(
+            lambda: c.rhs_batch(n, X.ctypes.data, u.ctypes.data, p.ctypes.data, out.ctypes.data), args.repeat
+        )
+        / n
+    )
 
     cas = CasadiBackend(model.generated).function("rhs")
     mapped = cas.map(n, "serial")
@@ -78,7 +87,11 @@ def main() -> None:
 
     print(f"\nns per rhs evaluation, facegear (10 states), best of {args.repeat}:")
     print(f"{'backend':<28}{'batched (n=%d)' % n:>18}{'x C':>8}{'per Python call':>18}{'x C':>8}")
-    for name, tb, t1 in (("compiled C (ctypes)", t_c, t_c1), ("CasADi Function", t_cas, t_cas1), ("numpy lambdify (cse)", t_np, t_np1)):
+    for name, tb, t1 in (
+        ("compiled C (ctypes)", t_c, t_c1),
+        ("CasADi Function", t_cas, t_cas1),
+        ("numpy lambdify (cse)", t_np, t_np1),
+    ):
         print(f"{name:<28}{tb * 1e9:>18.1f}{tb / t_c:>8.1f}{t1 * 1e9:>18.0f}{t1 / t_c1:>8.1f}")
     print(f"(numpy and C outputs agree to {agreement:.1e} of each output's largest magnitude)")
 

@@ -31,15 +31,25 @@ def spur() -> None:
 
     def sweeps():
         omega = np.round(np.arange(0.6, 1.2000001, 1e-3), 6)
-        ds = modelgen.sweep(m, omega, 0.1, direction="both", transient_periods=400, record_periods=40,
-                            initial_state=[1.1, 0.0], workers=1)
+        ds = modelgen.sweep(
+            m,
+            omega,
+            0.1,
+            direction="both",
+            transient_periods=400,
+            record_periods=40,
+            initial_state=[1.1, 0.0],
+            workers=1,
+        )
         ds["amplitude"] = (ds["delta_max"] - ds["delta_min"]) / 2
         windows[:] = jump_windows(ds, "amplitude", rtol=0.1)
 
     t_c, t_s = best(continuation, 3), best(sweeps, 1)
     w = windows[0]
     print(f"spur: continuation {t_c:.2f} s, folds at Omega = {folds[0]:.6f}, {folds[1]:.6f} (to 1e-6)")
-    print(f"spur: up/down sweeps of 601 speeds {t_s:.2f} s, jumps at {w.jump_down_rpm:.3f}, {w.jump_up_rpm:.3f} (to 1e-3)")
+    print(
+        f"spur: up/down sweeps of 601 speeds {t_s:.2f} s, jumps at {w.jump_down_rpm:.3f}, {w.jump_up_rpm:.3f} (to 1e-3)"
+    )
     print(f"spur: sweeps / continuation = {t_s / t_c:.1f}")
 
 
@@ -53,12 +63,21 @@ def face_gear() -> None:
         count[:] = [len(branch.rpm)]
 
     def sweeps():
-        modelgen.sweep(m, np.linspace(5500.0, 7500.0, 101), 600.0, direction="both", transient_periods=300,
-                       record_periods=32, workers=1)
+        modelgen.sweep(
+            m,
+            np.linspace(5500.0, 7500.0, 101),
+            600.0,
+            direction="both",
+            transient_periods=300,
+            record_periods=32,
+            workers=1,
+        )
 
     t_c, t_s = best(continuation, 1), best(sweeps, 1)
-    print(f"face gear 600 N m case 2: continuation of {count[0]} orbits over 5500-7500 rpm {t_c:.2f} s; "
-          f"up/down sweep of 101 speeds {t_s:.2f} s (1 core each); ratio {t_s / t_c:.2f}")
+    print(
+        f"face gear 600 N m case 2: continuation of {count[0]} orbits over 5500-7500 rpm {t_c:.2f} s; "
+        f"up/down sweep of 101 speeds {t_s:.2f} s (1 core each); ratio {t_s / t_c:.2f}"
+    )
 
 
 if __name__ == "__main__":

@@ -29,14 +29,23 @@ def main() -> None:
     out = {}
     t_all = best(lambda: out.update(df=dynamic_factor_map(model, speeds, 600.0, sources=("all",))), repeat=2)
     t_sources = best(lambda: dynamic_factor_map(model, speeds, 600.0), repeat=2)
-    t_sweep = best(lambda: out.update(ds=sweep(model, speeds, 600.0, direction="up", transient_periods=300,
-                                               record_periods=20, workers=1)), repeat=2)
+    t_sweep = best(
+        lambda: out.update(
+            ds=sweep(
+                model, speeds, 600.0, direction="up", transient_periods=300, record_periods=20, workers=1
+            )
+        ),
+        repeat=2,
+    )
     df, ds = out["df"], out["ds"]
     print(f"face gear unmodified, 600 N m, {len(speeds)} speeds 5000-7500 rpm, 1 core:")
     print(f"dynamic-factor map (all inputs): {t_all:.2f} s; by source (all, k_m, eta): {t_sources:.2f} s")
     print(f"up sweep, 300 + 20 mesh periods per speed: {t_sweep:.2f} s; sweep / map = {t_sweep / t_all:.1f}")
     print(f"teeth separate (DF rises through 1) at: {', '.join(f'{s:.0f}' for s in df.reaching(1.0))} rpm")
-    print(f"up sweep first separates at: {', '.join(f'{s:.0f}' for s in onsets(ds['rpm'].values, ds['separation_periods'].values > 0))} rpm")
+    print(
+        "up sweep first separates at: "
+        f"{', '.join(f'{s:.0f}' for s in onsets(ds['rpm'].values, ds['separation_periods'].values > 0))} rpm"
+    )
 
 
 if __name__ == "__main__":

@@ -20,18 +20,32 @@ from modelgen.errors import BuildError, DerivationError, GeneratedFilesError, Mo
 from modelgen.version import __version__
 
 _LAZY = {  # name -> the module that defines it
-    "Model": "modelgen.runtime", "load_model": "modelgen.runtime",
-    "RunResult": "modelgen.simulate", "run": "modelgen.simulate",
-    "sweep": "modelgen.sweeps", "sweep_states": "modelgen.sweeps",
-    "PeriodicOrbit": "modelgen.analysis.shooting", "shoot": "modelgen.analysis.shooting",
-    "Branch": "modelgen.continuation", "continue_orbit": "modelgen.continuation", "trace": "modelgen.continuation",
-    "PeriodDoubling": "modelgen.analysis.bifurcations", "up_down_classes": "modelgen.analysis.bifurcations",
-    "period_doublings": "modelgen.analysis.bifurcations", "chaos_onsets": "modelgen.analysis.bifurcations",
+    "Model": "modelgen.runtime",
+    "load_model": "modelgen.runtime",
+    "RunResult": "modelgen.simulate",
+    "run": "modelgen.simulate",
+    "sweep": "modelgen.sweeps",
+    "sweep_states": "modelgen.sweeps",
+    "PeriodicOrbit": "modelgen.analysis.shooting",
+    "shoot": "modelgen.analysis.shooting",
+    "Branch": "modelgen.continuation",
+    "continue_orbit": "modelgen.continuation",
+    "trace": "modelgen.continuation",
+    "PeriodDoubling": "modelgen.analysis.bifurcations",
+    "up_down_classes": "modelgen.analysis.bifurcations",
+    "period_doublings": "modelgen.analysis.bifurcations",
+    "chaos_onsets": "modelgen.analysis.bifurcations",
     "jump_windows": "modelgen.analysis.jumps",
 }
 
 __all__ = [
-    "BuildError", "DerivationError", "GeneratedFilesError", "ModelgenError", "ParameterError", "__version__", *_LAZY,
+    "BuildError",
+    "DerivationError",
+    "GeneratedFilesError",
+    "ModelgenError",
+    "ParameterError",
+    "__version__",
+    *_LAZY,
 ]
 
 

@@ -100,7 +100,9 @@ def _check_cache_folder(folder: Path) -> None:
     try:
         check_output_folder(folder, what)
     except PathError as exc:
-        raise PathError(f"{exc} (the compiled models are kept there: set MODELGEN_CACHE_DIR to a writable folder)") from None
+        raise PathError(
+            f"{exc} (the compiled models are kept there: set MODELGEN_CACHE_DIR to a writable folder)"
+        ) from None
 
 
 def build(source: str, name: str, headers: Mapping[str, str] | None = None) -> Path:
@@ -115,8 +117,11 @@ def build(source: str, name: str, headers: Mapping[str, str] | None = None) -> P
         if data is not None:
             return target
         if _checksum_path(target).exists():  # a library built before checksums were kept is rebuilt quietly
-            warnings.warn(f"modelgen: the cached library {target} is damaged ({damage}): it is compiled again",
-                          RuntimeWarning, stacklevel=2)
+            warnings.warn(
+                f"modelgen: the cached library {target} is damaged ({damage}): it is compiled again",
+                RuntimeWarning,
+                stacklevel=2,
+            )
     _check_cache_folder(target.parent)
     target.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(dir=target.parent, prefix=f".{name}-build-") as tmp:

@@ -29,7 +29,13 @@ import numpy as np
 
 from modelgen.analysis import jump_windows
 from modelgen.analysis.bifurcations import (
-    chaotic_speeds, first_impact, matched, motion_classes, period_doublings, up_down_classes, windows_at,
+    chaotic_speeds,
+    first_impact,
+    matched,
+    motion_classes,
+    period_doublings,
+    up_down_classes,
+    windows_at,
 )
 from modelgen.analysis.dynamic_factor import dynamic_factor_map
 from modelgen.errors import ParameterError
@@ -50,8 +56,16 @@ SCREEN_SPACE = {
     "load_ratio": (0.1, 0.2, 0.3),
 }
 BACKLASH = (20e-6, 50e-6, 100e-6)
-REFERENCE = {"case": 2, "contact_ratio": 1.506, "mesh_stiffness_harmonics": 5, "alpha_scale": 1.0, "beta_scale": 1.0,
-             "mesh_damping_ratio": 0.02, "load_ratio": 0.2, "half_backlash": 50e-6}
+REFERENCE = {
+    "case": 2,
+    "contact_ratio": 1.506,
+    "mesh_stiffness_harmonics": 5,
+    "alpha_scale": 1.0,
+    "beta_scale": 1.0,
+    "mesh_damping_ratio": 0.02,
+    "load_ratio": 0.2,
+    "half_backlash": 50e-6,
+}
 CALIBRATION_FILE = Path(__file__).resolve().parent / "models" / "facegear" / "calibration.json"
 SPEED_TOL = 0.02  # "at the paper's speed": within 2 %
 RANGE = (5000.0, 7500.0)
@@ -112,7 +126,9 @@ def screen(choice: dict, *, points: int = 51) -> float:
     df = dynamic_factor_map(model, np.linspace(*RANGE, points), 600.0, sources=("all",))
     separation = df.reaching(1.0)
     backside = df.reaching(df.backside_level)
-    return _closeness(separation[:1], 5631.0) + max(_closeness(backside, 6545.0), _closeness(backside, 6585.0))
+    return _closeness(separation[:1], 5631.0) + max(
+        _closeness(backside, 6545.0), _closeness(backside, 6585.0)
+    )
 
 
 def _graded(found, paper) -> float:
@@ -121,17 +137,39 @@ def _graded(found, paper) -> float:
     return 0.5 if len(found) else 0.0
 
 
-def score(choice: dict, *, speeds: int = 51, transient: int = 1000, record: int = 100, workers: int | None = None,
-          screened: float = math.nan) -> Candidate:
+def score(
+    choice: dict,
+    *,
+    speeds: int = 51,
+    transient: int = 1000,
+    record: int = 100,
+    workers: int | None = None,
+    screened: float = math.nan,
+) -> Candidate:
     """The phenomena a parameter choice shows at the paper's speeds, from diagnostic sweeps."""
     reference = load_model().params
     overrides = _overrides(reference, choice)
     light = load_model(case="unmodified", overrides=overrides)
-    low = sweep(light, np.linspace(300, 2400, 5), 10.0, transient_periods=transient, record_periods=record, workers=workers)
+    low = sweep(
+        light,
+        np.linspace(300, 2400, 5),
+        10.0,
+        transient_periods=transient,
+        record_periods=record,
+        workers=workers,
+    )
     periodic_low = all(m.kind == "period-n" for m in motion_classes(low))
     model = load_model(case=choice["case"], overrides=overrides)
-    zoom = sweep(model, np.linspace(*RANGE, speeds), 600.0, direction="both", transient_periods=transient,
-                 record_periods=record, workers=workers, locate_impacts=True)
+    zoom = sweep(
+        model,
+        np.linspace(*RANGE, speeds),
+        600.0,
+        direction="both",
+        transient_periods=transient,
+        record_periods=record,
+        workers=workers,
+        locate_impacts=True,
+    )
     rpm = zoom["rpm"].values
     windows = jump_windows(zoom)
     if windows_at(windows, *PAPER_JUMP, SPEED_TOL):
@@ -157,7 +195,10 @@ def combinations(space: dict) -> list[dict]:
     for values in itertools.product(*(space[n] for n in names)):
         choice = dict(zip(names, values))
         if choice["case"] in (1, 2):
-            choice["contact_ratio"], choice["mesh_stiffness_harmonics"] = REFERENCE["contact_ratio"], REFERENCE["mesh_stiffness_harmonics"]
+            choice["contact_ratio"], choice["mesh_stiffness_harmonics"] = (
+                REFERENCE["contact_ratio"],
+                REFERENCE["mesh_stiffness_harmonics"],
+            )
         key = tuple(sorted(choice.items(), key=lambda kv: kv[0]))
         if key not in seen:
             seen.add(key)
@@ -170,9 +211,18 @@ def is_baseline(values: dict) -> bool:
     return all(values.get(k) == v for k, v in REFERENCE.items() if k != "case")
 
 
-def calibrate(space: dict | None = None, backlash: tuple[float, ...] = BACKLASH, *, top: int = 4, confirm: int = 3,
-              confirm_speeds: int = 251, confirm_transient: int = 2000, workers: int | None = None,
-              log: Callable[[str], None] = lambda _: None, **options) -> list[Candidate]:
+def calibrate(
+    space: dict | None = None,
+    backlash: tuple[float, ...] = BACKLASH,
+    *,
+    top: int = 4,
+    confirm: int = 3,
+    confirm_speeds: int = 251,
+    confirm_transient: int = 2000,
+    workers: int | None = None,
+    log: Callable[[str], None] = lambda _: None,
+    **options,
+) -> list[Candidate]:
     """Screen every combination; sweep the `top` screened ones with every backlash, and the
     reference values on every case of the space (the baselines); then score again the best
     `confirm` candidates and every baseline on the paper's grid (`confirm_speeds` speeds, 10 rpm by
@@ -208,21 +258,38 @@ def calibrate(space: dict | None = None, backlash: tuple[float, ...] = BACKLASH,
     again = [c for c in candidates if not is_baseline(c.values)][:confirm]
     again += [c for c in candidates if is_baseline(c.values)] if confirm else []
     if again:
-        log(f"confirming {len(again)} candidates on {confirm_speeds} speeds, {confirm_transient} transient periods")
+        log(
+            f"confirming {len(again)} candidates on {confirm_speeds} speeds, {confirm_transient} transient periods"
+        )
     confirmed = []
     for c in again:
-        confirmed.append(score(c.values, workers=workers, screened=c.screen, speeds=confirm_speeds,
-                               transient=confirm_transient, **{k: v for k, v in options.items() if k == "record"}))
+        confirmed.append(
+            score(
+                c.values,
+                workers=workers,
+                screened=c.screen,
+                speeds=confirm_speeds,
+                transient=confirm_transient,
+                **{k: v for k, v in options.items() if k == "record"},
+            )
+        )
         log(f"  {confirmed[-1].score:.2f} (coarse {c.score:.2f}): {c.values}")
     return order(confirmed) + [c for c in candidates if c not in again]
 
 
-def write_outcome(candidates: list[Candidate], path, space: dict | None = None, screened: int | None = None) -> object:
+def write_outcome(
+    candidates: list[Candidate], path, space: dict | None = None, screened: int | None = None
+) -> object:
     """The whole search as JSON (what `modelgen reproduce` reports)."""
     space = SCREEN_SPACE if space is None else space
-    data = {"phenomena": list(PHENOMENA), "space": {k: list(v) for k, v in space.items()},
-            "backlash": list(BACKLASH), "screened": screened, "reference": REFERENCE,
-            "speed_tolerance": SPEED_TOL,
-            "candidates": [dict(asdict(c), score=c.score) for c in candidates]}
+    data = {
+        "phenomena": list(PHENOMENA),
+        "space": {k: list(v) for k, v in space.items()},
+        "backlash": list(BACKLASH),
+        "screened": screened,
+        "reference": REFERENCE,
+        "speed_tolerance": SPEED_TOL,
+        "candidates": [dict(asdict(c), score=c.score) for c in candidates],
+    }
     write_atomic(path, json.dumps(data, indent=1) + "\n")
     return path

@@ -16,8 +16,10 @@ from modelgen.fileio import check_input_file, check_output_file, check_output_fo
 from modelgen.limits import check_array
 from modelgen.resources import DEFAULT_MODEL, generated_dir
 
-MODEL_HELP = (f"a shipped model (facegear, facegear8, spur; default {DEFAULT_MODEL}) or the folder of a generated model "
-              "(what `modelgen regenerate --model FILE --out DIR` writes as DIR/NAME)")
+MODEL_HELP = (
+    f"a shipped model (facegear, facegear8, spur; default {DEFAULT_MODEL}) or the folder of a generated model "
+    "(what `modelgen regenerate --model FILE --out DIR` writes as DIR/NAME)"
+)
 
 
 def _case(text: str) -> object:
@@ -35,7 +37,9 @@ def speeds_from_text(text: str, option: str = "--rpm") -> np.ndarray:
             return np.linspace(float(start), float(stop), int(float(count)))
         return np.array([float(x) for x in text.split(",")])
     except ValueError:
-        raise ParameterError(f"{option} {text!r} is refused: give start:stop:count (e.g. 100:10000:991) or a list a,b,c") from None
+        raise ParameterError(
+            f"{option} {text!r} is refused: give start:stop:count (e.g. 100:10000:991) or a list a,b,c"
+        ) from None
 
 
 def _regenerate(args: argparse.Namespace) -> int:
@@ -54,7 +58,9 @@ def _regenerate(args: argparse.Namespace) -> int:
         return 0
     changed = write(out, emitted)
     for model in emitted:
-        print(f"{model.name}: {len(model.files)} files in {out / model.name} (input hash {model.input_hash[:12]})")
+        print(
+            f"{model.name}: {len(model.files)} files in {out / model.name} (input hash {model.input_hash[:12]})"
+        )
     print(f"{len(changed)} file(s) changed" if changed else "no file changed")
     return 0
 
@@ -70,20 +76,40 @@ def _modes(args: argparse.Namespace) -> int:
     rows = []
     for i, m in enumerate(found):
         ref = table[i] if i < len(table) else None
-        rows.append({"mode": m.number, "frequency_hz": float(m.frequency), "reference_hz": ref,
-                     "relative_error": None if ref is None else float((m.frequency - ref) / ref),
-                     "mesh_participation": None if np.isnan(m.mesh_participation) else float(m.mesh_participation),
-                     "damping_ratio": None if np.isnan(m.damping_ratio) else float(m.damping_ratio)})
+        rows.append(
+            {
+                "mode": m.number,
+                "frequency_hz": float(m.frequency),
+                "reference_hz": ref,
+                "relative_error": None if ref is None else float((m.frequency - ref) / ref),
+                "mesh_participation": None if np.isnan(m.mesh_participation) else float(m.mesh_participation),
+                "damping_ratio": None if np.isnan(m.damping_ratio) else float(m.damping_ratio),
+            }
+        )
     if args.json:
-        print(json.dumps({"model": model.name, "case": model.case, "backend": model.backend.name,
-                          "parameters": model.params.path, "reference": reference.label if reference else None,
-                          "modes": rows}, indent=2))
+        print(
+            json.dumps(
+                {
+                    "model": model.name,
+                    "case": model.case,
+                    "backend": model.backend.name,
+                    "parameters": model.params.path,
+                    "reference": reference.label if reference else None,
+                    "modes": rows,
+                },
+                indent=2,
+            )
+        )
         return 0
     physical = model.generated.mesh_unit == "m"
-    print(f"Natural frequencies of {model.name} (linearised in mesh contact at the inputs' means; backend {model.backend.name})")
+    print(
+        f"Natural frequencies of {model.name} (linearised in mesh contact at the inputs' means; backend {model.backend.name})"
+    )
     ref_head = f"  {reference.label + ' (Hz)':>12}  {'rel. error':>10}" if table else ""
-    print(f"{'mode':>4}  {'model (Hz)' if physical else 'frequency':>11}{ref_head}  {'mesh strain':>11}  {'damping':>8}"
-          + ("" if physical else "   (nondimensional: per unit time)"))
+    print(
+        f"{'mode':>4}  {'model (Hz)' if physical else 'frequency':>11}{ref_head}  {'mesh strain':>11}  {'damping':>8}"
+        + ("" if physical else "   (nondimensional: per unit time)")
+    )
     for row in rows:
         value = f"{row['frequency_hz']:11.1f}" if physical else f"{row['frequency_hz']:11.5g}"
         ref = ""
@@ -111,7 +137,9 @@ def _speed_range(text: str) -> tuple[float, float]:
         if not (0 < lo < hi) or not np.isfinite(hi):
             raise ValueError
     except ValueError:
-        raise ParameterError(f"--rpm {text!r} is refused: give low:high with 0 < low < high (e.g. 5500:7500)") from None
+        raise ParameterError(
+            f"--rpm {text!r} is refused: give low:high with 0 < low < high (e.g. 5500:7500)"
+        ) from None
     return lo, hi
 
 
@@ -144,42 +172,83 @@ def _campbell(args: argparse.Namespace) -> int:
     marks = tuple((m.speed, f"{m.speed:g}") for m in model.marked_speeds)
     out = Path(args.out)
     orders = max((c.order for c in crossings), default=1)
-    png = campbell_diagram(found, crossings, drive, model.frequency_per_speed, (lo, hi), out / "campbell.png",
-                           orders=orders, dynamic_factor=df, marks=marks)
+    png = campbell_diagram(
+        found,
+        crossings,
+        drive,
+        model.frequency_per_speed,
+        (lo, hi),
+        out / "campbell.png",
+        orders=orders,
+        dynamic_factor=df,
+        marks=marks,
+    )
     unit = drive["speed_unit"]
     lines = [f"speed_{unit.replace(' ', '')},order,kind,modes,frequency,weight"]
-    lines += [f"{c.speed:.8g},{c.order},{c.kind},{' '.join(map(str, c.modes))},{c.frequency:.8g},{c.weight:.6g}" for c in crossings]
+    lines += [
+        f"{c.speed:.8g},{c.order},{c.kind},{' '.join(map(str, c.modes))},{c.frequency:.8g},{c.weight:.6g}"
+        for c in crossings
+    ]
     write_atomic(out / "crossings.csv", "\n".join(lines) + "\n")
     if df is not None:
         head = ",".join(f"DF_{s},radius_{s}" for s in df.sources)
-        rows = [f"{s:.8g}," + ",".join(f"{df.factor[k, j]:.6g},{df.radius[k, j]:.8g}" for k in range(len(df.sources)))
-                for j, s in enumerate(df.speeds)]
-        write_atomic(out / "dynamic-factor.csv", f"speed_{unit.replace(' ', '')},{head}\n" + "\n".join(rows) + "\n")
+        rows = [
+            f"{s:.8g},"
+            + ",".join(f"{df.factor[k, j]:.6g},{df.radius[k, j]:.8g}" for k in range(len(df.sources)))
+            for j, s in enumerate(df.speeds)
+        ]
+        write_atomic(
+            out / "dynamic-factor.csv", f"speed_{unit.replace(' ', '')},{head}\n" + "\n".join(rows) + "\n"
+        )
     case = "" if model.case is None else f", case {model.case}"
-    print(f"Campbell diagram of {model.name}{case}, {drive['speed']} {lo:g}..{hi:g} {unit}: {len(crossings)} crossings "
-          f"(mesh orders 1..{orders})")
+    print(
+        f"Campbell diagram of {model.name}{case}, {drive['speed']} {lo:g}..{hi:g} {unit}: {len(crossings)} crossings "
+        f"(mesh orders 1..{orders})"
+    )
     weightless = [c for c in crossings if c.weight <= 1e-12]
     print(f"{'speed':>10}  {'order':>5}  {'kind':<11}  {'modes':<6}  {'frequency':>10}  {'weight':>9}")
     for c in crossings:
         if c.weight <= 1e-12:
             continue
-        print(f"{c.speed:10.5g}  {c.order:5d}  {c.kind:<11}  {' '.join(map(str, c.modes)):<6}  {c.frequency:10.5g}  {c.weight:9.3g}")
+        print(
+            f"{c.speed:10.5g}  {c.order:5d}  {c.kind:<11}  {' '.join(map(str, c.modes)):<6}  {c.frequency:10.5g}  {c.weight:9.3g}"
+        )
     if weightless:
-        print(f"(and {len(weightless)} crossings of weight 0, in crossings.csv: modes without mesh strain, or no parametric input)")
+        print(
+            f"(and {len(weightless)} crossings of weight 0, in crossings.csv: modes without mesh strain, or no parametric input)"
+        )
     if model.marked_speeds:
         print("the speeds its source names (marked):")
         for mark in model.marked_speeds:
-            near = min(crossings, key=lambda c: abs(c.speed - mark.speed) if c.weight > 1e-12 else np.inf, default=None)
-            hint = "" if near is None else (f"; nearest weighted crossing {near.speed:.0f} ({near.kind}, order {near.order}, "
-                                            f"mode {' + '.join(map(str, near.modes))}, {100 * (near.speed / mark.speed - 1):+.1f} %)")
+            near = min(
+                crossings,
+                key=lambda c: abs(c.speed - mark.speed) if c.weight > 1e-12 else np.inf,
+                default=None,
+            )
+            hint = (
+                ""
+                if near is None
+                else (
+                    f"; nearest weighted crossing {near.speed:.0f} ({near.kind}, order {near.order}, "
+                    f"mode {' + '.join(map(str, near.modes))}, {100 * (near.speed / mark.speed - 1):+.1f} %)"
+                )
+            )
             print(f"  {mark.speed:6.0f} {unit} {mark.where}: {mark.what}{hint}")
     if df is not None:
-        for level, what in ((df.separation_level, "teeth separate"), (df.backside_level, "back-side contact")):
+        for level, what in (
+            (df.separation_level, "teeth separate"),
+            (df.backside_level, "back-side contact"),
+        ):
             for k, source in enumerate(df.sources):
                 speeds = df.reaching(level, source)
-                print(f"DF of {source if source != 'all' else 'all inputs'} reaches {level:.3g} ({what}) at: "
-                      + (", ".join(f"{s:.5g}" for s in speeds) or "no speed in the range"))
-    print(f"figure -> {png}\ncrossings -> {out / 'crossings.csv'}" + ("" if df is None else f"\ndynamic factor -> {out / 'dynamic-factor.csv'}"))
+                print(
+                    f"DF of {source if source != 'all' else 'all inputs'} reaches {level:.3g} ({what}) at: "
+                    + (", ".join(f"{s:.5g}" for s in speeds) or "no speed in the range")
+                )
+    print(
+        f"figure -> {png}\ncrossings -> {out / 'crossings.csv'}"
+        + ("" if df is None else f"\ndynamic factor -> {out / 'dynamic-factor.csv'}")
+    )
     return 0
 
 
@@ -195,8 +264,13 @@ def _sweep(args: argparse.Namespace) -> int:
         scheduler_address(args.scheduler)
     model = load_model(args.params, model=args.model, case=args.case)
     total = len(speeds) * (2 if args.direction == "both" else 1)
-    with tqdm(total=total, unit="speed", desc=f"sweep {model.drive['load']} = {args.torque:g}", smoothing=0.1,
-              disable=None) as bar:  # None: no bar where stderr is no terminal (a log, a pipe)
+    with tqdm(
+        total=total,
+        unit="speed",
+        desc=f"sweep {model.drive['load']} = {args.torque:g}",
+        smoothing=0.1,
+        disable=None,
+    ) as bar:  # None: no bar where stderr is no terminal (a log, a pipe)
         saved = []
 
         def progress(count: int) -> None:
@@ -204,12 +278,25 @@ def _sweep(args: argparse.Namespace) -> int:
             bar.update(count)
 
         try:
-            ds = sweep(model, speeds, args.torque, transient_periods=args.transient, record_periods=args.record,
-                       direction=args.direction, workers=args.workers, store=args.out, scheduler=args.scheduler,
-                       method=args.method, locate_impacts=args.locate_impacts, progress=progress)
+            ds = sweep(
+                model,
+                speeds,
+                args.torque,
+                transient_periods=args.transient,
+                record_periods=args.record,
+                direction=args.direction,
+                workers=args.workers,
+                store=args.out,
+                scheduler=args.scheduler,
+                method=args.method,
+                locate_impacts=args.locate_impacts,
+                progress=progress,
+            )
         except Interrupted:
-            raise Interrupted(f"sweep interrupted: {sum(saved)} of {total} speeds are saved in {args.out}.partial; "
-                              f"run the same command again (same --out {args.out}) to resume from them") from None
+            raise Interrupted(
+                f"sweep interrupted: {sum(saved)} of {total} speeds are saved in {args.out}.partial; "
+                f"run the same command again (same --out {args.out}) to resume from them"
+            ) from None
     diverged = int(ds["diverged"].values.sum())
     print(f"{total} speeds done -> {args.out}" + (f" ({diverged} diverged)" if diverged else ""))
     if args.plot:
@@ -217,8 +304,10 @@ def _sweep(args: argparse.Namespace) -> int:
             png = bifurcation_map(ds, Path(args.plot))
         except Exception as exc:  # noqa: BLE001 (whatever failed, the NetCDF is safe and the user must hear both)
             reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-            raise PathError(f"--plot {args.plot} could not be written ({reason}); the NetCDF {args.out} is kept "
-                            "(run the same command again to draw the map from it)") from None
+            raise PathError(
+                f"--plot {args.plot} could not be written ({reason}); the NetCDF {args.out} is kept "
+                "(run the same command again to draw the map from it)"
+            ) from None
         print(f"bifurcation map -> {png}")
     return 0
 
@@ -229,8 +318,16 @@ def _simulate(args: argparse.Namespace) -> int:
     from modelgen.simulate import run
 
     model = load_model(args.params, model=args.model, case=args.case)
-    result = run(model, args.rpm, args.torque, transient_periods=args.transient, record_periods=args.record,
-                 method=args.method, locate_impacts=args.locate_impacts, series_stride=1)
+    result = run(
+        model,
+        args.rpm,
+        args.torque,
+        transient_periods=args.transient,
+        record_periods=args.record,
+        method=args.method,
+        locate_impacts=args.locate_impacts,
+        series_stride=1,
+    )
     if result.diverged:
         raise ModelgenError(f"the run diverged: {result.reason}")
     out = Path(args.out)
@@ -241,20 +338,38 @@ def _simulate(args: argparse.Namespace) -> int:
     stem = f"simulate-{args.rpm:g}{speed_tag}-{args.torque:g}{load_tag}{case}"
     speed_unit = "" if drive["speed_unit"] == "1" else f" {drive['speed_unit']}"
     load_unit = "" if drive["load_unit"] == "1" else f" {drive['load_unit']}"
-    title = (f"{model.name}{'' if model.case is None else f', case {model.case}'}: {drive['speed']} = {args.rpm:g}{speed_unit}, "
-             f"{drive['load']} = {args.torque:g}{load_unit} ({result.method}, {result.steps_per_period} steps per mesh period)")
-    png = run_panels(result, model.mesh_frequency(args.rpm), model.state_names, out / f"{stem}.png",
-                     mesh_coordinate=model.generated.mesh_coordinate, mesh_unit=model.generated.mesh_unit, title=title)
+    title = (
+        f"{model.name}{'' if model.case is None else f', case {model.case}'}: {drive['speed']} = {args.rpm:g}{speed_unit}, "
+        f"{drive['load']} = {args.torque:g}{load_unit} ({result.method}, {result.steps_per_period} steps per mesh period)"
+    )
+    png = run_panels(
+        result,
+        model.mesh_frequency(args.rpm),
+        model.state_names,
+        out / f"{stem}.png",
+        mesh_coordinate=model.generated.mesh_coordinate,
+        mesh_unit=model.generated.mesh_unit,
+        title=title,
+    )
     names = [*model.state_names, "mesh_deflection", "mesh_force"]
-    table = "time_s," + ",".join(names) + "\n" + "\n".join(
-        f"{k * result.series_dt:.9e}," + ",".join(f"{v:.9e}" for v in row) for k, row in enumerate(result.series))
+    table = (
+        "time_s,"
+        + ",".join(names)
+        + "\n"
+        + "\n".join(
+            f"{k * result.series_dt:.9e}," + ",".join(f"{v:.9e}" for v in row)
+            for k, row in enumerate(result.series)
+        )
+    )
     write_atomic(out / f"{stem}.csv", table + "\n")
     rms, mean, mx, mn = result.delta
     scale, unit = (1e6, "um") if model.generated.mesh_unit == "m" else (1.0, model.generated.mesh_unit)
-    print(f"{drive['speed']} {args.rpm:g} {drive['speed_unit']}, {drive['load']} {args.torque:g} {drive['load_unit']}"
-          f"{'' if model.case is None else f', case {model.case}'}: {model.generated.mesh_coordinate} rms "
-          f"{rms * scale:.4g} {unit}, mean {mean * scale:.4g} {unit}, range [{mn * scale:.4g}, {mx * scale:.4g}] {unit}; "
-          f"separation in {result.separation_periods} and back-side contact in {result.backside_periods} of {args.record} periods")
+    print(
+        f"{drive['speed']} {args.rpm:g} {drive['speed_unit']}, {drive['load']} {args.torque:g} {drive['load_unit']}"
+        f"{'' if model.case is None else f', case {model.case}'}: {model.generated.mesh_coordinate} rms "
+        f"{rms * scale:.4g} {unit}, mean {mean * scale:.4g} {unit}, range [{mn * scale:.4g}, {mx * scale:.4g}] {unit}; "
+        f"separation in {result.separation_periods} and back-side contact in {result.backside_periods} of {args.record} periods"
+    )
     print(f"panels -> {png}\ntime series -> {out / (stem + '.csv')}")
     return 0
 
@@ -271,39 +386,63 @@ def _tca(args: argparse.Namespace) -> int:
     values = dict(params.values)
     if args.calibrate:
         cal = calibrate_modification(values)
-        print(f"calibrated profile_modification_per_mm = {cal.modification:.4g} (arm {cal.arm_range[0]:.2f} .. "
-              f"{cal.arm_range[1]:.2f} mm against the target {cal.target[0]} .. {cal.target[1]} mm, rms misfit {cal.misfit:.2f} mm)")
+        print(
+            f"calibrated profile_modification_per_mm = {cal.modification:.4g} (arm {cal.arm_range[0]:.2f} .. "
+            f"{cal.arm_range[1]:.2f} mm against the target {cal.target[0]} .. {cal.target[1]} mm, rms misfit {cal.misfit:.2f} mm)"
+        )
         values["profile_modification_per_mm"] = cal.modification
     design = checked_design(values, modified=args.modified)
     limits = check_radial_limits(design)
     result = tooth_contact_analysis(design)
     kind = "modified" if args.modified else "standard"
-    print(f"{kind} drive: N_p = {design.teeth_pinion}, N_s = {design.teeth_shaper}, N_g = {design.teeth_face_gear}, "
-          f"modification a = {design.modification:g} /mm; {result.contact} contact")
-    print(f"face width {design.inner_radius:g} .. {design.outer_radius:g} mm; limits: undercut below "
-          f"{limits.undercut_radius:.3f} mm, pointed beyond {limits.pointed_radius:.3f} mm")
+    print(
+        f"{kind} drive: N_p = {design.teeth_pinion}, N_s = {design.teeth_shaper}, N_g = {design.teeth_face_gear}, "
+        f"modification a = {design.modification:g} /mm; {result.contact} contact"
+    )
+    print(
+        f"face width {design.inner_radius:g} .. {design.outer_radius:g} mm; limits: undercut below "
+        f"{limits.undercut_radius:.3f} mm, pointed beyond {limits.pointed_radius:.3f} mm"
+    )
     lo, hi = result.active
     print(f"active cycle: pinion rotation {np.degrees(lo):.3f} .. {np.degrees(hi):.3f} deg")
     print(f"{'phi_1 (deg)':>11} {'TE (urad)':>10} {'r_m (mm)':>9} {'z_2 (mm)':>9}  edge")
     active = result.in_active()
     for p, keep in list(zip(result.points, active))[:: max(1, len(result.points) // 25)]:
         if keep:
-            print(f"{np.degrees(p.phi_1):11.3f} {p.transmission_error * 1e6:10.2f} {p.arm:9.3f} {p.face_point[2]:9.3f}  {', '.join(p.edges)}")
+            print(
+                f"{np.degrees(p.phi_1):11.3f} {p.transmission_error * 1e6:10.2f} {p.arm:9.3f} "
+                f"{p.face_point[2]:9.3f}  {', '.join(p.edges)}"
+            )
     arms = result.arm[active]
-    print(f"arm of meshing force over the active cycle: {arms.min():.3f} .. {arms.max():.3f} mm (mean {arms.mean():.3f})")
+    print(
+        f"arm of meshing force over the active cycle: {arms.min():.3f} .. {arms.max():.3f} mm (mean {arms.mean():.3f})"
+    )
     edges = result.edge_contacts()
-    print("edge contact: " + (", ".join(sorted({e for _, e in edges})) if edges else "none in the active cycle"))
-    fit = fit_arm(result, params["contact_ratio"], params["arm_harmonics"]) if result.contact == "point" else None
+    print(
+        "edge contact: " + (", ".join(sorted({e for _, e in edges})) if edges else "none in the active cycle")
+    )
+    fit = (
+        fit_arm(result, params["contact_ratio"], params["arm_harmonics"])
+        if result.contact == "point"
+        else None
+    )
     if fit is not None:
         mean = params["r_m"]
-        print(f"eq 36 series with {params['arm_harmonics']} harmonics (TCA mean {fit.series.mean:.3f} mm; the model keeps r_m = {mean * 1e3:g} mm):")
+        print(
+            f"eq 36 series with {params['arm_harmonics']} harmonics (TCA mean {fit.series.mean:.3f} mm; the "
+            f"model keeps r_m = {mean * 1e3:g} mm):"
+        )
         print("arm_harmonic_amplitudes = [" + ", ".join(f"{s * 1e-3:.6e}" for s in fit.series.sin) + "]")
         print("arm_harmonic_cos_amplitudes = [" + ", ".join(f"{c * 1e-3:.6e}" for c in fit.series.cos) + "]")
-        print(f"fit error over the cycle: max {100 * fit.max_error:.2f} %, rms {100 * fit.rms_error:.2f} % of the mean arm"
-              " (the arm jumps at the transfer to the next pair; a finite series overshoots there)")
+        print(
+            f"fit error over the cycle: max {100 * fit.max_error:.2f} %, rms {100 * fit.rms_error:.2f} % of the mean arm"
+            " (the arm jumps at the transfer to the next pair; a finite series overshoots there)"
+        )
     out = Path(args.out)
-    print(f"figures -> {contact_path(result, out / f'fig3a-contact-{kind}.png')}, "
-          f"{arm_of_meshing_force(result, fit, out / f'fig3b-arm-{kind}.png')}")
+    print(
+        f"figures -> {contact_path(result, out / f'fig3a-contact-{kind}.png')}, "
+        f"{arm_of_meshing_force(result, fit, out / f'fig3b-arm-{kind}.png')}"
+    )
     return 0
 
 
@@ -318,22 +457,49 @@ def _continue(args: argparse.Namespace) -> int:
     check_speed_tol(args.speed_tol, lo, hi)
     model = load_model(args.params, model=args.model, case=args.case)
     out = Path(args.out)
-    with tqdm(total=2 * args.points, unit="speed", desc="sweep up and down", smoothing=0.1, disable=None) as bar:
-        traced = trace(model, args.torque, (lo, hi), sweep_points=args.points, transient_periods=args.transient,
-                       record_periods=args.record, speed_tol=args.speed_tol, workers=args.workers, progress=bar.update)
+    with tqdm(
+        total=2 * args.points, unit="speed", desc="sweep up and down", smoothing=0.1, disable=None
+    ) as bar:
+        traced = trace(
+            model,
+            args.torque,
+            (lo, hi),
+            sweep_points=args.points,
+            transient_periods=args.transient,
+            record_periods=args.record,
+            speed_tol=args.speed_tol,
+            workers=args.workers,
+            progress=bar.update,
+        )
     drive = model.drive
     width = max((b.period for b in traced.branches), default=1)
-    rows = [",".join(["branch", "period", "point", "speed", "stable", "max_abs_multiplier"]
-                     + [f"section{j}_{model.generated.mesh_coordinate}" for j in range(width)] + list(model.state_names))]
+    rows = [
+        ",".join(
+            ["branch", "period", "point", "speed", "stable", "max_abs_multiplier"]
+            + [f"section{j}_{model.generated.mesh_coordinate}" for j in range(width)]
+            + list(model.state_names)
+        )
+    ]
     drawn = []
     for i, b in enumerate(traced.branches):
         deflection = section_deflections(model, b, args.torque)
         drawn.append((b.rpm, deflection, b.stable, b.period))
         for k in range(len(b.rpm)):
             sections = list(deflection[k]) + [float("nan")] * (width - b.period)
-            rows.append(",".join([str(i), str(b.period), str(k), f"{b.rpm[k]:.10g}", str(int(b.stable[k])),
-                                  f"{abs(b.multipliers[k][0]):.8g}"] + [f"{v:.9e}" for v in sections]
-                                 + [f"{v:.9e}" for v in b.states[k]]))
+            rows.append(
+                ",".join(
+                    [
+                        str(i),
+                        str(b.period),
+                        str(k),
+                        f"{b.rpm[k]:.10g}",
+                        str(int(b.stable[k])),
+                        f"{abs(b.multipliers[k][0]):.8g}",
+                    ]
+                    + [f"{v:.9e}" for v in sections]
+                    + [f"{v:.9e}" for v in b.states[k]]
+                )
+            )
     write_atomic(out / "branches.csv", "\n".join(rows) + "\n")
     events = traced.bifurcations
     lines = ["kind,period,speed,max_abs_multiplier,multipliers"]
@@ -348,16 +514,22 @@ def _continue(args: argparse.Namespace) -> int:
     write_atomic(out / "bifurcations.csv", "\n".join(lines) + "\n")
     write_atomic(out / "sweep.nc", traced.sweep.to_netcdf(None, engine="scipy"))
     png = continuation_map(traced.sweep, drawn, marks, out / "continuation.png")
-    print(f"{len(traced.branches)} branch(es), {sum(len(b.rpm) for b in traced.branches)} orbits; "
-          f"{len(events)} bifurcation(s):")
+    print(
+        f"{len(traced.branches)} branch(es), {sum(len(b.rpm) for b in traced.branches)} orbits; "
+        f"{len(events)} bifurcation(s):"
+    )
     unit = "" if drive["speed_unit"] == "1" else f" {drive['speed_unit']}"
     for kind, speed, d in marks:
         print(f"  {kind:16s} at {drive['speed']} = {speed:.6g}{unit}")
     for i, b in enumerate(traced.branches):
-        print(f"  branch {i}: period-{b.period}, {b.rpm.min():.6g}..{b.rpm.max():.6g}, {int(b.stable.sum())} of "
-              f"{len(b.rpm)} orbits stable; {b.stopped}")
-    print(f"branches -> {out / 'branches.csv'}\nbifurcations -> {out / 'bifurcations.csv'}\n"
-          f"sweeps -> {out / 'sweep.nc'}\nfigure -> {png}")
+        print(
+            f"  branch {i}: period-{b.period}, {b.rpm.min():.6g}..{b.rpm.max():.6g}, {int(b.stable.sum())} of "
+            f"{len(b.rpm)} orbits stable; {b.stopped}"
+        )
+    print(
+        f"branches -> {out / 'branches.csv'}\nbifurcations -> {out / 'bifurcations.csv'}\n"
+        f"sweeps -> {out / 'sweep.nc'}\nfigure -> {png}"
+    )
     return 0
 
 
@@ -370,7 +542,9 @@ def _chart(args: argparse.Namespace) -> int:
     speeds = speeds_from_text(args.rpm)
     variation = speeds_from_text(args.variation, "--variation")
     if np.any(variation < 0) or not np.all(np.isfinite(variation)):
-        raise ParameterError(f"--variation {args.variation!r} is refused: the factors must be finite and >= 0")
+        raise ParameterError(
+            f"--variation {args.variation!r} is refused: the factors must be finite and >= 0"
+        )
     chart = parametric_chart(model, speeds, variation, stiffness_input=args.input)
     out = Path(args.out)
     lines = ["variation," + ",".join(f"{s:.10g}" for s in speeds)]
@@ -378,12 +552,16 @@ def _chart(args: argparse.Namespace) -> int:
     write_atomic(out / "stability-chart.csv", "\n".join(lines) + "\n")
     png = stability_chart(chart, model.drive, out / "stability-chart.png")
     unstable = chart.unstable
-    print(f"{int(unstable.sum())} of {unstable.size} (variation, speed) points parametrically unstable "
-          f"(spectral radius > 1); largest radius {chart.radius.max():.4g}")
+    print(
+        f"{int(unstable.sum())} of {unstable.size} (variation, speed) points parametrically unstable "
+        f"(spectral radius > 1); largest radius {chart.radius.max():.4g}"
+    )
     for e, row in zip(variation, unstable):
         if row.any():
             runs = np.split(np.nonzero(row)[0], np.nonzero(np.diff(np.nonzero(row)[0]) > 1)[0] + 1)
-            spans = [f"{speeds[r[0]]:g}" if len(r) == 1 else f"{speeds[r[0]]:g}-{speeds[r[-1]]:g}" for r in runs]
+            spans = [
+                f"{speeds[r[0]]:g}" if len(r) == 1 else f"{speeds[r[0]]:g}-{speeds[r[-1]]:g}" for r in runs
+            ]
             print(f"  variation {e:g}: unstable at {'; '.join(spans)}")
     print(f"chart -> {png}\nradii -> {out / 'stability-chart.csv'}")
     return 0
@@ -398,20 +576,34 @@ def _reproduce(args: argparse.Namespace) -> int:
 
 
 def _calibrate(args: argparse.Namespace) -> int:
-    from modelgen.calibration import CALIBRATION_FILE, PHENOMENA, SCREEN_SPACE, calibrate, combinations, is_baseline
+    from modelgen.calibration import (
+        CALIBRATION_FILE,
+        PHENOMENA,
+        SCREEN_SPACE,
+        calibrate,
+        combinations,
+        is_baseline,
+    )
     from modelgen.calibration import write_outcome
 
-    candidates = calibrate(top=args.top, confirm=args.confirm, transient=args.transient, workers=args.workers, log=print)
+    candidates = calibrate(
+        top=args.top, confirm=args.confirm, transient=args.transient, workers=args.workers, log=print
+    )
     best = candidates[0]
-    print(f"{len(candidates)} candidates swept; best scores {best.score:.2f} of {len(PHENOMENA)} on {best.speeds} speeds "
-          f"with {best.values}")
+    print(
+        f"{len(candidates)} candidates swept; best scores {best.score:.2f} of {len(PHENOMENA)} on {best.speeds} speeds "
+        f"with {best.values}"
+    )
     for c in candidates:
         if is_baseline(c.values):
-            print(f"  the reference values on case {c.values['case']} score {c.score:.2f} on {c.speeds} speeds")
+            print(
+                f"  the reference values on case {c.values['case']} score {c.score:.2f} on {c.speeds} speeds"
+            )
     for name, shown in zip(PHENOMENA, best.shown):
         print(f"  {shown:.1f}  {name}")
-    path = write_outcome(candidates, Path(args.out) if args.out else CALIBRATION_FILE,
-                         screened=len(combinations(SCREEN_SPACE)))
+    path = write_outcome(
+        candidates, Path(args.out) if args.out else CALIBRATION_FILE, screened=len(combinations(SCREEN_SPACE))
+    )
     print(f"search -> {path}")
     return 0
 
@@ -420,46 +612,107 @@ def parser() -> argparse.ArgumentParser:
     top = argparse.ArgumentParser(prog="modelgen", description=__doc__)
     top.add_argument("-v", "--verbose", action="store_true", help="log the time of each stage")
     sub = top.add_subparsers(dest="command", required=True)
-    regen = sub.add_parser("regenerate", help="rewrite generated/ (derivation docs, C, CasADi) deterministically")
+    regen = sub.add_parser(
+        "regenerate", help="rewrite generated/ (derivation docs, C, CasADi) deterministically"
+    )
     regen.add_argument("--check", action="store_true", help="write nothing; exit 1 naming the stale files")
     regen.add_argument("--out", help=f"output folder (default: {generated_dir()})")
-    regen.add_argument("--model", action="append", help="a model file (TOML) to generate instead of the shipped models; repeatable")
+    regen.add_argument(
+        "--model",
+        action="append",
+        help="a model file (TOML) to generate instead of the shipped models; repeatable",
+    )
     regen.set_defaults(run=_regenerate, paths={"model": "file", "out": "folder"})
-    modes = sub.add_parser("modes", help="natural frequencies, mesh strain and damping of each mode (beside a reference table where the parameter set has one: the face gear's Table 3)")
+    modes = sub.add_parser(
+        "modes",
+        help="natural frequencies, mesh strain and damping of each mode (beside a reference table where the "
+        "parameter set has one: the face gear's Table 3)",
+    )
     modes.add_argument("--params", help="parameter TOML file (default: the reference set)")
     modes.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    modes.add_argument("--case", type=_case, help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)")
+    modes.add_argument(
+        "--case",
+        type=_case,
+        help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
+    )
     modes.add_argument("--json", action="store_true", help="print JSON")
     modes.set_defaults(run=_modes, paths={"params": "file"})
 
-    camp = sub.add_parser("campbell", help="Campbell diagram (modes, mesh orders, parametric resonances) and dynamic factor")
+    camp = sub.add_parser(
+        "campbell", help="Campbell diagram (modes, mesh orders, parametric resonances) and dynamic factor"
+    )
     camp.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    camp.add_argument("--case", type=_case, help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)")
+    camp.add_argument(
+        "--case",
+        type=_case,
+        help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
+    )
     camp.add_argument("--params", help="parameter TOML file (default: the reference set)")
-    camp.add_argument("--speed", "--rpm", dest="rpm", metavar="SPEED", help="speed range low:high (default: the parameter file's operating range, 100:10000 rpm for the face gear; else up to 1.5x "
-                      "the speed where the mesh frequency meets the highest mode)")
-    camp.add_argument("--load", "--torque", dest="torque", metavar="LOAD", type=float, help="load of the dynamic-factor map (default: the parameter file's heaviest, 600 N m for the face gear; "
-                      "else the load's declared default)")
-    camp.add_argument("--points", type=int, default=400, help="speeds of the dynamic-factor map (default 400)")
+    camp.add_argument(
+        "--speed",
+        "--rpm",
+        dest="rpm",
+        metavar="SPEED",
+        help="speed range low:high (default: the parameter file's operating range, 100:10000 rpm for the "
+        "face gear; else up to 1.5x "
+        "the speed where the mesh frequency meets the highest mode)",
+    )
+    camp.add_argument(
+        "--load",
+        "--torque",
+        dest="torque",
+        metavar="LOAD",
+        type=float,
+        help="load of the dynamic-factor map (default: the parameter file's heaviest, 600 N m for the face gear; "
+        "else the load's declared default)",
+    )
+    camp.add_argument(
+        "--points", type=int, default=400, help="speeds of the dynamic-factor map (default 400)"
+    )
     camp.add_argument("--out", default="results/campbell", help="output folder (default results/campbell)")
     camp.set_defaults(run=_campbell, paths={"params": "file", "out": "folder"})
 
     def common(p: argparse.ArgumentParser) -> None:
         p.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-        p.add_argument("--load", "--torque", dest="torque", metavar="LOAD", type=float, required=True, help="the run's load, the model's drive.load (the face gear's pinion "
-                       "torque T_1 in N m, the spur's F_m)")
-        p.add_argument("--case", type=_case, help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)")
+        p.add_argument(
+            "--load",
+            "--torque",
+            dest="torque",
+            metavar="LOAD",
+            type=float,
+            required=True,
+            help="the run's load, the model's drive.load (the face gear's pinion "
+            "torque T_1 in N m, the spur's F_m)",
+        )
+        p.add_argument(
+            "--case",
+            type=_case,
+            help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
+        )
         p.add_argument("--params", help="parameter TOML file (default: the reference set)")
         p.add_argument("--transient", type=int, default=300, help="transient mesh periods (default 300)")
         p.add_argument("--record", type=int, default=100, help="recorded mesh periods (default 100)")
-        p.add_argument("--method", default="rk4", help="rk4 (generated C, default) or cvodes (CasADi, adaptive)")
-        p.add_argument("--locate-impacts", action="store_true", help="rk4: split each step where delta crosses +-B at "
-                       "the crossing (accurate through impacts; about 1.1-1.3x the cost)")
+        p.add_argument(
+            "--method", default="rk4", help="rk4 (generated C, default) or cvodes (CasADi, adaptive)"
+        )
+        p.add_argument(
+            "--locate-impacts",
+            action="store_true",
+            help="rk4: split each step where delta crosses +-B at "
+            "the crossing (accurate through impacts; about 1.1-1.3x the cost)",
+        )
 
     sw = sub.add_parser("sweep", help="speed sweep: Poincare sections and per-speed figures to NetCDF")
     common(sw)
-    sw.add_argument("--speed", "--rpm", dest="rpm", metavar="SPEED", required=True, help="speeds, start:stop:count (e.g. 100:10000:991) or a,b,c, of the "
-                    "model's drive.speed (the face gear's pinion rpm, the spur's Omega)")
+    sw.add_argument(
+        "--speed",
+        "--rpm",
+        dest="rpm",
+        metavar="SPEED",
+        required=True,
+        help="speeds, start:stop:count (e.g. 100:10000:991) or a,b,c, of the "
+        "model's drive.speed (the face gear's pinion rpm, the spur's Omega)",
+    )
     sw.add_argument("--direction", default="independent", help="independent, up, down or both")
     sw.add_argument("--out", required=True, help="NetCDF file; an interrupted sweep resumes from it")
     sw.add_argument("--workers", type=int, help="local processes (default: all cores)")
@@ -469,38 +722,100 @@ def parser() -> argparse.ArgumentParser:
 
     sim = sub.add_parser("simulate", help="one speed: time series, phase portrait, spectrum")
     common(sim)
-    sim.add_argument("--speed", "--rpm", dest="rpm", metavar="SPEED", type=float, required=True, help="the model's drive.speed (the face gear's pinion rpm, the spur's Omega)")
+    sim.add_argument(
+        "--speed",
+        "--rpm",
+        dest="rpm",
+        metavar="SPEED",
+        type=float,
+        required=True,
+        help="the model's drive.speed (the face gear's pinion rpm, the spur's Omega)",
+    )
     sim.add_argument("--out", default="results", help="output folder (default: results)")
     sim.set_defaults(run=_simulate, paths={"params": "file", "out": "folder"})
 
-    tca = sub.add_parser("tca", help="tooth contact analysis: contact path, arm of meshing force, eq 36 series")
-    tca.add_argument("--modified", action="store_true", help="the modified drive (shaper N_s, profile modification)")
-    tca.add_argument("--calibrate", action="store_true", help="first calibrate the modification to the paper's arm range")
+    tca = sub.add_parser(
+        "tca", help="tooth contact analysis: contact path, arm of meshing force, eq 36 series"
+    )
+    tca.add_argument(
+        "--modified", action="store_true", help="the modified drive (shaper N_s, profile modification)"
+    )
+    tca.add_argument(
+        "--calibrate", action="store_true", help="first calibrate the modification to the paper's arm range"
+    )
     tca.add_argument("--params", help="parameter TOML file (default: the reference set)")
     tca.add_argument("--out", default="results/tca", help="folder for the Fig 3a/3b analogs")
     tca.set_defaults(run=_tca, paths={"params": "file", "out": "folder"})
 
-    con = sub.add_parser("continue", help="periodic orbits continued in speed: branches, folds, period doublings")
+    con = sub.add_parser(
+        "continue", help="periodic orbits continued in speed: branches, folds, period doublings"
+    )
     con.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    con.add_argument("--load", "--torque", dest="torque", metavar="LOAD", type=float, required=True, help="the run's load, the model's drive.load (the face gear's pinion torque T_1 in N m)")
-    con.add_argument("--speed", "--rpm", dest="rpm", metavar="SPEED", required=True, help="speed range low:high (e.g. 5500:7500)")
-    con.add_argument("--case", type=_case, help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)")
+    con.add_argument(
+        "--load",
+        "--torque",
+        dest="torque",
+        metavar="LOAD",
+        type=float,
+        required=True,
+        help="the run's load, the model's drive.load (the face gear's pinion torque T_1 in N m)",
+    )
+    con.add_argument(
+        "--speed",
+        "--rpm",
+        dest="rpm",
+        metavar="SPEED",
+        required=True,
+        help="speed range low:high (e.g. 5500:7500)",
+    )
+    con.add_argument(
+        "--case",
+        type=_case,
+        help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
+    )
     con.add_argument("--params", help="parameter TOML file (default: the reference set)")
-    con.add_argument("--points", type=int, default=101, help="speeds of the up and down sweeps drawn under the branches")
-    con.add_argument("--transient", type=int, default=300, help="transient mesh periods of the sweeps (default 300)")
-    con.add_argument("--record", type=int, default=32, help="recorded mesh periods of the sweeps (default 32)")
-    con.add_argument("--speed-tol", type=float, help="tolerance of the located bifurcation speeds (default 1e-4 of the range)")
+    con.add_argument(
+        "--points", type=int, default=101, help="speeds of the up and down sweeps drawn under the branches"
+    )
+    con.add_argument(
+        "--transient", type=int, default=300, help="transient mesh periods of the sweeps (default 300)"
+    )
+    con.add_argument(
+        "--record", type=int, default=32, help="recorded mesh periods of the sweeps (default 32)"
+    )
+    con.add_argument(
+        "--speed-tol",
+        type=float,
+        help="tolerance of the located bifurcation speeds (default 1e-4 of the range)",
+    )
     con.add_argument("--workers", type=int, help="local processes for the sweeps (default: all cores)")
     con.add_argument("--out", default="results/continue", help="output folder (default results/continue)")
     con.set_defaults(run=_continue, paths={"params": "file", "out": "folder"})
 
-    chart = sub.add_parser("chart", help="parametric-instability chart of the linear time-varying model (Floquet)")
+    chart = sub.add_parser(
+        "chart", help="parametric-instability chart of the linear time-varying model (Floquet)"
+    )
     chart.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    chart.add_argument("--case", type=_case, help="face gear: unmodified or 3 (a varying mesh stiffness), 1, 2")
+    chart.add_argument(
+        "--case", type=_case, help="face gear: unmodified or 3 (a varying mesh stiffness), 1, 2"
+    )
     chart.add_argument("--params", help="parameter TOML file (default: the reference set)")
-    chart.add_argument("--speed", "--rpm", dest="rpm", metavar="SPEED", required=True, help="speeds, start:stop:count or a,b,c")
-    chart.add_argument("--variation", default="0:3:31", help="factors on the mesh stiffness's variation, start:stop:count (default 0:3:31)")
-    chart.add_argument("--input", default="k_m", help="the mesh-stiffness input whose variation is scaled (default k_m)")
+    chart.add_argument(
+        "--speed",
+        "--rpm",
+        dest="rpm",
+        metavar="SPEED",
+        required=True,
+        help="speeds, start:stop:count or a,b,c",
+    )
+    chart.add_argument(
+        "--variation",
+        default="0:3:31",
+        help="factors on the mesh stiffness's variation, start:stop:count (default 0:3:31)",
+    )
+    chart.add_argument(
+        "--input", default="k_m", help="the mesh-stiffness input whose variation is scaled (default k_m)"
+    )
     chart.add_argument("--out", default="results/chart", help="output folder (default results/chart)")
     chart.set_defaults(run=_chart, paths={"params": "file", "out": "folder"})
 
@@ -510,13 +825,27 @@ def parser() -> argparse.ArgumentParser:
     rep.add_argument("--workers", type=int, help="local processes (default: all cores)")
     rep.set_defaults(run=_reproduce, paths={"out": "folder"})
 
-    cal = sub.add_parser("calibrate", help="search of case, contact ratio, stiffness harmonics, damping, load ratio and "
-                         "backlash against the speeds of Sect. 3.3 (dynamic-factor screen, then sweeps)")
+    cal = sub.add_parser(
+        "calibrate",
+        help="search of case, contact ratio, stiffness harmonics, damping, load ratio and "
+        "backlash against the speeds of Sect. 3.3 (dynamic-factor screen, then sweeps)",
+    )
     cal.add_argument("--out", help="where the search is written (default: the package's calibration.json)")
-    cal.add_argument("--transient", type=int, default=1000, help="transient mesh periods of each diagnostic run (default 1000)")
-    cal.add_argument("--top", type=int, default=4, help="screened combinations swept, each with every backlash (default 4)")
-    cal.add_argument("--confirm", type=int, default=3, help="best candidates swept again on the 10 rpm grid, with the "
-                     "reference values (default 3; 0: none)")
+    cal.add_argument(
+        "--transient",
+        type=int,
+        default=1000,
+        help="transient mesh periods of each diagnostic run (default 1000)",
+    )
+    cal.add_argument(
+        "--top", type=int, default=4, help="screened combinations swept, each with every backlash (default 4)"
+    )
+    cal.add_argument(
+        "--confirm",
+        type=int,
+        default=3,
+        help="best candidates swept again on the 10 rpm grid, with the reference values (default 3; 0: none)",
+    )
     cal.add_argument("--workers", type=int, help="local processes (default: all cores)")
     cal.set_defaults(run=_calibrate, paths={"out": "output"})
     return top
@@ -526,10 +855,14 @@ def _check_paths(args: argparse.Namespace) -> None:
     """Refuse an unusable path before any work: inputs readable files, outputs writable (see `paths=`)."""
     for option, kind in args.paths.items():
         value = getattr(args, option)
-        if value is None or (kind != "file" and getattr(args, "check", False)):  # regenerate --check writes nothing
+        if value is None or (
+            kind != "file" and getattr(args, "check", False)
+        ):  # regenerate --check writes nothing
             continue
         for item in value if isinstance(value, list) else [value]:
-            {"file": check_input_file, "folder": check_output_folder, "output": check_output_file}[kind](item, f"--{option}")
+            {"file": check_input_file, "folder": check_output_folder, "output": check_output_file}[kind](
+                item, f"--{option}"
+            )
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
@@ -554,8 +887,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"modelgen: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
-        said = f"modelgen: {exc}" if isinstance(exc, Interrupted) and args.command == "sweep" else (
-            f"modelgen: {args.command} interrupted: its outputs may be incomplete; run it again")
+        said = (
+            f"modelgen: {exc}"
+            if isinstance(exc, Interrupted) and args.command == "sweep"
+            else (f"modelgen: {args.command} interrupted: its outputs may be incomplete; run it again")
+        )
         print(said, file=sys.stderr)
         return INTERRUPTED
     finally:

@@ -61,7 +61,14 @@ class _Point:
 
 class _Problem:
     def __init__(self, model: Model, torque: float, period: int, steps: int, xs: np.ndarray, ss: float):
-        self.model, self.torque, self.period, self.steps, self.xs, self.ss = model, torque, period, steps, xs, ss
+        self.model, self.torque, self.period, self.steps, self.xs, self.ss = (
+            model,
+            torque,
+            period,
+            steps,
+            xs,
+            ss,
+        )
 
     def unscale(self, y: np.ndarray) -> tuple[np.ndarray, float]:
         return y[:-1] * self.xs, float(y[-1] * self.ss)
@@ -92,6 +99,7 @@ class _Problem:
         """Damped Newton on [G(y) = 0, t0 . (y - y0) = step] from the predictor y0 + step t0. Near
         an orbit that grazes |delta| = B the map is not smooth and a full Newton step can overshoot:
         steps that raise the residual are halved."""
+
         def residual(y, G):
             return max(np.max(np.abs(G)), abs(t0 @ (y - y0) - step))
 
@@ -118,8 +126,12 @@ class _Problem:
 
 
 def _positive(value) -> bool:
-    return isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool) \
-        and math.isfinite(value) and value > 0
+    return (
+        isinstance(value, (int, float, np.floating, np.integer))
+        and not isinstance(value, bool)
+        and math.isfinite(value)
+        and value > 0
+    )
 
 
 def check_speed_tol(speed_tol, lo: float, hi: float) -> float:
@@ -127,15 +139,27 @@ def check_speed_tol(speed_tol, lo: float, hi: float) -> float:
     if speed_tol is None:
         return 1e-4 * (hi - lo)
     if not _positive(speed_tol):
-        raise ParameterError(f"speed_tol = {speed_tol!r} is refused: it must be a finite number > 0 (a speed)")
+        raise ParameterError(
+            f"speed_tol = {speed_tol!r} is refused: it must be a finite number > 0 (a speed)"
+        )
     return float(speed_tol)
 
 
 @drive_aliases
-def continue_orbit(model: Model, start: PeriodicOrbit, speed_range: tuple[float, float], *,
-                   step: float = 0.01, max_step: float = 0.05, min_step: float = 1e-6, max_points: int = 2000,
-                   tol: float = 1e-9, speed_tol: float | None = None, direction: int = 1,
-                   steps: int | None = None) -> Branch:
+def continue_orbit(
+    model: Model,
+    start: PeriodicOrbit,
+    speed_range: tuple[float, float],
+    *,
+    step: float = 0.01,
+    max_step: float = 0.05,
+    min_step: float = 1e-6,
+    max_points: int = 2000,
+    tol: float = 1e-9,
+    speed_tol: float | None = None,
+    direction: int = 1,
+    steps: int | None = None,
+) -> Branch:
     """Continue `start` (from `shoot`) in speed across `rpm_range`, through folds, locating each
     bifurcation (fold, period doubling, Neimark-Sacker, branch point, corner).
 
@@ -180,11 +204,16 @@ def continue_orbit(model: Model, start: PeriodicOrbit, speed_range: tuple[float,
         if not _positive(value):
             raise ParameterError(f"{name} = {value!r} is refused: it must be a finite number > 0")
     if not min_step <= step <= max_step:
-        raise ParameterError(f"step = {step!r} is refused: it must lie in [min_step, max_step] = [{min_step!r}, {max_step!r}]")
+        raise ParameterError(
+            f"step = {step!r} is refused: it must lie in [min_step, max_step] = [{min_step!r}, {max_step!r}]"
+        )
     check_integer("max_points", max_points, 2)
     steps = steps or max(start.steps, steps_per_period(model, lo))
-    orbit = start if steps == start.steps else shoot(model, start.rpm, start.torque, start.state,
-                                                     period=start.period, steps=steps)
+    orbit = (
+        start
+        if steps == start.steps
+        else shoot(model, start.rpm, start.torque, start.state, period=start.period, steps=steps)
+    )
     problem = _Problem(model, start.torque, start.period, steps, orbit_scale(model, orbit), hi - lo)
     y = np.concatenate([orbit.state / problem.xs, [orbit.rpm / problem.ss]])
     _, J, M = problem.evaluate(y)
@@ -192,7 +221,9 @@ def continue_orbit(model: Model, start: PeriodicOrbit, speed_range: tuple[float,
     points = [_Point(y, t, M, multipliers(M))]
     events: list[Bifurcation] = []
     stopped = f"reached {max_points} points"
-    corner: tuple[int, Bifurcation, int] | None = None  # a corner not yet passed: (points, event, events) before it
+    corner: tuple[int, Bifurcation, int] | None = (
+        None  # a corner not yet passed: (points, event, events) before it
+    )
     h = step
     while len(points) < max_points:
         here = points[-1]
@@ -216,10 +247,12 @@ def continue_orbit(model: Model, start: PeriodicOrbit, speed_range: tuple[float,
             corner = (len(points), Bifurcation("corner", s_c, X_c, here.mu, problem.period), len(events))
         else:
             events += _locate(problem, here, point, speed_tol, tol)
-        if corner is not None and _retraces(points[:corner[0]], y_new):
-            stopped = (f"came back along itself after a corner at speed {corner[1].rpm:g}, which it could not "
-                       "pass (such as grazing of |delta| = B)")
-            points, events, corner = points[:corner[0]], events[:corner[2]], None
+        if corner is not None and _retraces(points[: corner[0]], y_new):
+            stopped = (
+                f"came back along itself after a corner at speed {corner[1].rpm:g}, which it could not "
+                "pass (such as grazing of |delta| = B)"
+            )
+            points, events, corner = points[: corner[0]], events[: corner[2]], None
             break
         points.append(point)
         X_new, speed = problem.unscale(y_new)
@@ -227,7 +260,9 @@ def continue_orbit(model: Model, start: PeriodicOrbit, speed_range: tuple[float,
             stopped = f"left the range at speed {speed:g}"
             break
         if problem.period % 2 == 0 and _halved(problem, X_new, speed):
-            stopped = f"merged into the period-{problem.period // 2} orbit at speed {speed:g} (a period doubling)"
+            stopped = (
+                f"merged into the period-{problem.period // 2} orbit at speed {speed:g} (a period doubling)"
+            )
             break
         h = min(max_step, h * 1.5) if iterations <= 3 else h * (0.7 if iterations > 6 else 1.0)
     if corner is not None:
@@ -235,7 +270,9 @@ def continue_orbit(model: Model, start: PeriodicOrbit, speed_range: tuple[float,
     X = np.array([problem.unscale(p.y)[0] for p in points])
     speeds = np.array([problem.unscale(p.y)[1] for p in points])
     mus = np.array([p.mu for p in points])
-    return Branch(start.period, speeds, X, mus, np.array([is_stable(m) for m in mus]), tuple(events), steps, stopped)
+    return Branch(
+        start.period, speeds, X, mus, np.array([is_stable(m) for m in mus]), tuple(events), steps, stopped
+    )
 
 
 def _through(speeds: np.ndarray, states: np.ndarray, speed: float) -> list[np.ndarray]:
@@ -257,15 +294,25 @@ def _retraces(points: list, y: np.ndarray, tol: float = 1e-4) -> bool:
 
 def _halved(problem: _Problem, X: np.ndarray, speed: float) -> bool:
     """Whether a period-2n orbit has become the period-n one (its two section points met)."""
-    half = flow(problem.model, speed, problem.torque, X, periods=problem.period // 2, steps=problem.steps).state
+    half = flow(
+        problem.model, speed, problem.torque, X, periods=problem.period // 2, steps=problem.steps
+    ).state
     return bool(np.max(np.abs(half - X) / problem.xs) < 1e-5)
 
 
 def orbit_scale(model: Model, orbit: PeriodicOrbit) -> np.ndarray:
     """A size per coordinate: its largest |value| over the orbit (never below 1e-3 of the largest
     of its half: displacements, velocities), so that every coordinate counts alike in arclength."""
-    r = run(model, orbit.rpm, orbit.torque, transient_periods=0, record_periods=orbit.period,
-            initial_state=orbit.state, steps=orbit.steps, series_stride=1)
+    r = run(
+        model,
+        orbit.rpm,
+        orbit.torque,
+        transient_periods=0,
+        record_periods=orbit.period,
+        initial_state=orbit.state,
+        steps=orbit.steps,
+        series_stride=1,
+    )
     n = len(orbit.state)
     return state_scale(np.max(np.abs(r.series[:, :n]), axis=0))
 
@@ -319,8 +366,9 @@ def _complex_radius(mu: np.ndarray) -> float:
     return float(np.max(np.abs(complex_))) if len(complex_) else 0.0
 
 
-def switch_at_period_doubling(model: Model, event: Bifurcation, torque: float, *,
-                              steps: int | None = None) -> PeriodicOrbit:
+def switch_at_period_doubling(
+    model: Model, event: Bifurcation, torque: float, *, steps: int | None = None
+) -> PeriodicOrbit:
     """The period-2n orbit born at a period doubling: shooting on P^2n from the period-n orbit
     displaced along the eigenvector of the multiplier -1, a little to either side of the
     bifurcation speed (the new orbit's distance grows like the square root of the offset)."""
@@ -335,14 +383,24 @@ def switch_at_period_doubling(model: Model, event: Bifurcation, torque: float, *
             for amplitude in (0.01, 0.03, 0.1, 0.3):
                 for sign in (1.0, -1.0):
                     try:
-                        orbit = shoot(model, speed, torque, event.state + sign * amplitude * v,
-                                      period=2 * event.period, steps=steps)
+                        orbit = shoot(
+                            model,
+                            speed,
+                            torque,
+                            event.state + sign * amplitude * v,
+                            period=2 * event.period,
+                            steps=steps,
+                        )
                     except ModelgenError:
                         continue
-                    half = flow(model, speed, torque, orbit.state, periods=event.period, steps=orbit.steps).state
+                    half = flow(
+                        model, speed, torque, orbit.state, periods=event.period, steps=orbit.steps
+                    ).state
                     if np.max(np.abs(half - orbit.state) / scale) > 1e-4:  # its two section points differ
                         return orbit
-    raise ModelgenError(f"no period-{2 * event.period} orbit was found next to the period doubling at {event.rpm:g}")
+    raise ModelgenError(
+        f"no period-{2 * event.period} orbit was found next to the period doubling at {event.rpm:g}"
+    )
 
 
 def _monodromy_at(model: Model, event: Bifurcation, torque: float, steps: int | None) -> np.ndarray:
@@ -362,9 +420,19 @@ class Traced:
 
 
 @drive_aliases
-def trace(model: Model, load: float, speed_range: tuple[float, float], *, sweep_points: int = 101,
-          transient_periods: int = 300, record_periods: int = 32, speed_tol: float | None = None,
-          max_points: int = 2000, workers: int | None = None, progress=None) -> Traced:
+def trace(
+    model: Model,
+    load: float,
+    speed_range: tuple[float, float],
+    *,
+    sweep_points: int = 101,
+    transient_periods: int = 300,
+    record_periods: int = 32,
+    speed_tol: float | None = None,
+    max_points: int = 2000,
+    workers: int | None = None,
+    progress=None,
+) -> Traced:
     """Sweep the range up and down; continue the period-1 orbit from the up sweep's first speed
     (upwards) and from the down sweep's first speed (downwards) where that is another branch; switch
     onto the period-2 branch at each period doubling and continue it across the range."""
@@ -375,8 +443,16 @@ def trace(model: Model, load: float, speed_range: tuple[float, float], *, sweep_
     check_integer("sweep_points", sweep_points, 2)
     check_speed_tol(speed_tol, lo, hi)
     speeds = np.linspace(lo, hi, sweep_points)
-    ds = sweep(model, speeds, torque, direction="both", transient_periods=transient_periods,
-               record_periods=record_periods, workers=workers, progress=progress)
+    ds = sweep(
+        model,
+        speeds,
+        torque,
+        direction="both",
+        transient_periods=transient_periods,
+        record_periods=record_periods,
+        workers=workers,
+        progress=progress,
+    )
     branches: list[Branch] = []
     for direction, index in (("up", 0), ("down", -1)):
         start_state = ds["final_state"].sel(direction=direction).values[index]
@@ -387,8 +463,16 @@ def trace(model: Model, load: float, speed_range: tuple[float, float], *, sweep_
             continue  # no period-1 orbit there (the sweep is not periodic at that end)
         if any(_on_branch(model, b, orbit) for b in branches):
             continue
-        branches.append(continue_orbit(model, orbit, (lo, hi), direction=1 if direction == "up" else -1,
-                                       speed_tol=speed_tol, max_points=max_points))
+        branches.append(
+            continue_orbit(
+                model,
+                orbit,
+                (lo, hi),
+                direction=1 if direction == "up" else -1,
+                speed_tol=speed_tol,
+                max_points=max_points,
+            )
+        )
     for branch in list(branches):
         for event in branch.bifurcations:
             if event.kind != "period-doubling":
@@ -400,8 +484,15 @@ def trace(model: Model, load: float, speed_range: tuple[float, float], *, sweep_
             if any(_on_branch(model, b, doubled) for b in branches):
                 continue
             for direction in (1, -1):
-                part = continue_orbit(model, doubled, (lo, hi), direction=direction, speed_tol=speed_tol,
-                                      max_points=max_points, steps=branch.steps)
+                part = continue_orbit(
+                    model,
+                    doubled,
+                    (lo, hi),
+                    direction=direction,
+                    speed_tol=speed_tol,
+                    max_points=max_points,
+                    steps=branch.steps,
+                )
                 branches.append(part)
     return Traced(ds, tuple(branches))
 
@@ -414,8 +505,11 @@ def _on_branch(model: Model, branch: Branch, orbit: PeriodicOrbit, tol: float = 
     sections = [orbit.state]
     for _ in range(orbit.period - 1):
         sections.append(flow(model, orbit.rpm, orbit.torque, sections[-1], steps=orbit.steps).state)
-    return any(np.max(np.abs(state - x) / scale) < tol
-               for state in _through(branch.rpm, branch.states, orbit.rpm) for x in sections)
+    return any(
+        np.max(np.abs(state - x) / scale) < tol
+        for state in _through(branch.rpm, branch.states, orbit.rpm)
+        for x in sections
+    )
 
 
 def section_deflections(model: Model, branch: Branch, torque: float) -> np.ndarray:

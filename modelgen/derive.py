@@ -114,7 +114,6 @@ def lagrange(spec: ModelSpec) -> FullSystem:
     t = spec.time
     qf = [c.function for c in spec.coordinates]
     qdf = [sp.diff(f, t) for f in qf]
-    qddf = [sp.diff(f, t, 2) for f in qf]
     delta = spec.mesh_coordinate
     gamma_f = [sp.diff(delta, f) for f in qf]  # eq 6
     if any(g.has(*qf) for g in gamma_f):
@@ -127,8 +126,11 @@ def lagrange(spec: ModelSpec) -> FullSystem:
     equations = []
     for f, v in zip(qf, qdf):
         lhs = (
-            sp.diff(sp.diff(spec.kinetic_energy, v), t) - sp.diff(spec.kinetic_energy, f)
-            + sp.diff(potential, f) + sp.diff(dissipation, v) - sp.diff(spec.virtual_work, f)
+            sp.diff(sp.diff(spec.kinetic_energy, v), t)
+            - sp.diff(spec.kinetic_energy, f)
+            + sp.diff(potential, f)
+            + sp.diff(dissipation, v)
+            - sp.diff(spec.virtual_work, f)
         )
         equations.append(sp.expand(lhs))
 
@@ -198,25 +200,34 @@ def reduce_to_mesh_coordinate(spec: ModelSpec, full: FullSystem) -> ReducedSyste
         delta_xd = sum(d * xi for d, xi in zip(d_delta, xd))
         row = Matrix([list(d_delta)])
         return ReducedSystem(
-            reduced=reduced, reason=reason, coordinates=tuple(x), velocities=tuple(xd),
-            eliminated=tuple(names), mass=Matrix(Mr), stiffness=Matrix(Kr), psi=psi,
-            mesh_column=Matrix(col), force=Matrix(Fr), damping=C,
+            reduced=reduced,
+            reason=reason,
+            coordinates=tuple(x),
+            velocities=tuple(xd),
+            eliminated=tuple(names),
+            mass=Matrix(Mr),
+            stiffness=Matrix(Kr),
+            psi=psi,
+            mesh_column=Matrix(col),
+            force=Matrix(Fr),
+            damping=C,
             linear_stiffness=Matrix(Kr + k_m * Matrix(col) * row),
             linear_damping=Matrix(C + c_m * Matrix(col) * row),
-            mesh_coordinate=delta_x, mesh_velocity=delta_xd,
+            mesh_coordinate=delta_x,
+            mesh_velocity=delta_xd,
         )
 
     gamma_e = [G[i] for i in eliminated]
     coupled = any(M[i, j] != 0 for i in retained for j in eliminated)
     if not eliminated or all(g == 0 for g in gamma_e) or coupled:
         why = (
-            "every coordinate carries support stiffness" if not eliminated
+            "every coordinate carries support stiffness"
+            if not eliminated
             else "the stiffness-free coordinates do not enter the mesh coordinate"
             if all(g == 0 for g in gamma_e)
             else "the mass matrix couples the stiffness-free coordinates to the others"
         )
-        return finish(q, qd, M, K, 0, G.T, F, list(G), False,
-                      f"The full coordinates are kept: {why}.", [])
+        return finish(q, qd, M, K, 0, G.T, F, list(G), False, f"The full coordinates are kept: {why}.", [])
 
     Minv = _inverse(spec, M, "the mass matrix (eq 9)")
     g = sp.simplify((G * Minv * G.T)[0, 0])
@@ -251,10 +262,12 @@ def reduce_to_mesh_coordinate(spec: ModelSpec, full: FullSystem) -> ReducedSyste
 def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> StateEquation:
     """Stage 4: X = (x, x') (eq 27); X' = A X + B (F - NF) (eqs 26, 28)."""
     x, xd = Matrix(red.coordinates), Matrix(red.velocities)
-    mesh = full.mesh_force.xreplace({
-        sp.Symbol("delta", real=True): red.mesh_coordinate,
-        sp.Symbol("delta_dot", real=True): red.mesh_velocity,
-    })
+    mesh = full.mesh_force.xreplace(
+        {
+            sp.Symbol("delta", real=True): red.mesh_coordinate,
+            sp.Symbol("delta_dot", real=True): red.mesh_velocity,
+        }
+    )
     Minv = _inverse(spec, red.mass, "the reduced mass matrix (eq 20)")
     acc = Minv * (red.force - red.mesh_column * mesh - red.damping * xd - red.stiffness * x)
     rhs = Matrix([*xd, *acc])
@@ -271,12 +284,22 @@ def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> Sta
     if spec.nonlinearity is not None:  # the right-hand side on each side of the backlash, smooth beyond it
         delta_s = sp.Symbol("delta", real=True)
         for branch in spec.nonlinearity.branches(delta_s):
-            forced = full.mesh_force.xreplace({spec.nonlinearity(delta_s): branch}).xreplace({
-                delta_s: red.mesh_coordinate, sp.Symbol("delta_dot", real=True): red.mesh_velocity})
-            side = Matrix([*xd, *(Minv * (red.force - red.mesh_column * forced - red.damping * xd - red.stiffness * x))])
+            forced = full.mesh_force.xreplace({spec.nonlinearity(delta_s): branch}).xreplace(
+                {delta_s: red.mesh_coordinate, sp.Symbol("delta_dot", real=True): red.mesh_velocity}
+            )
+            side = Matrix(
+                [*xd, *(Minv * (red.force - red.mesh_column * forced - red.damping * xd - red.stiffness * x))]
+            )
             modes.append((side, Matrix(side.jacobian(X))))
-    return StateEquation(state=X, mesh_force=mesh, rhs=rhs, jacobian=Matrix(rhs.jacobian(X)), A_tau=Matrix(A),
-                         B_tau=Matrix(B), modes=tuple(modes))
+    return StateEquation(
+        state=X,
+        mesh_force=mesh,
+        rhs=rhs,
+        jacobian=Matrix(rhs.jacobian(X)),
+        A_tau=Matrix(A),
+        B_tau=Matrix(B),
+        modes=tuple(modes),
+    )
 
 
 def _inverse(spec: ModelSpec, matrix: Matrix, what: str) -> Matrix:
@@ -284,25 +307,35 @@ def _inverse(spec: ModelSpec, matrix: Matrix, what: str) -> Matrix:
     try:
         return matrix.inv()
     except NonInvertibleMatrixError:
-        raise DerivationError(f"model '{spec.name}': {what} is singular (its determinant is 0): every coordinate "
-                              "needs kinetic energy of its own") from None
+        raise DerivationError(
+            f"model '{spec.name}': {what} is singular (its determinant is 0): every coordinate "
+            "needs kinetic energy of its own"
+        ) from None
 
 
 def _check_constants(spec: ModelSpec, state: StateEquation, red: ReducedSystem) -> None:
     """Every number of the derived equations is a double the C compiler accepts: combining the
     energies can make one the file's own constants were not (1e-300 mass, 1e300 force)."""
     big, small = sys.float_info.max, sys.float_info.min
-    matrices = {"rhs": state.rhs, "jacobian": state.jacobian, "mass matrix": red.mass,
-                "stiffness matrix": red.linear_stiffness, "damping matrix": red.linear_damping,
-                "mesh force": Matrix([state.mesh_force]), "mesh deflection": Matrix([red.mesh_coordinate])}
+    matrices = {
+        "rhs": state.rhs,
+        "jacobian": state.jacobian,
+        "mass matrix": red.mass,
+        "stiffness matrix": red.linear_stiffness,
+        "damping matrix": red.linear_damping,
+        "mesh force": Matrix([state.mesh_force]),
+        "mesh deflection": Matrix([red.mesh_coordinate]),
+    }
     for i, (rhs, jac) in enumerate(state.modes):
         matrices[f"rhs ({i})"], matrices[f"jacobian ({i})"] = rhs, jac
     for what, matrix in matrices.items():
         for number in matrix.atoms(sp.Number):
             parts = (number.p, number.q) if number.is_Rational else (number,)
             if any(abs(x) > big or (x != 0 and abs(x) < small) for x in (*parts, number)):
-                raise DerivationError(f"model '{spec.name}': the derived {what} holds the constant {sp.N(number, 3)}, "
-                                      "outside the range of a double: rescale the model's units")
+                raise DerivationError(
+                    f"model '{spec.name}': the derived {what} holds the constant {sp.N(number, 3)}, "
+                    "outside the range of a double: rescale the model's units"
+                )
 
 
 def derive(spec: ModelSpec) -> DerivedModel:
@@ -319,8 +352,15 @@ def derive(spec: ModelSpec) -> DerivedModel:
         rows.append((s.name, desc, unit))
     for s in red.coordinates:
         desc, unit = described[s.name]
-        rows.append((s.name + "_dot", f"rate of {s.name}", "1" if unit == "1" else unit + "/s"))  # nondimensional: per unit time
+        rows.append(
+            (s.name + "_dot", f"rate of {s.name}", "1" if unit == "1" else unit + "/s")
+        )  # nondimensional: per unit time
     return DerivedModel(
-        spec=spec, full=full, reduced=red, state=state, parameters=spec.parameters,
-        inputs=tuple(qty for _, qty in spec.inputs), state_descriptions=tuple(rows),
+        spec=spec,
+        full=full,
+        reduced=red,
+        state=state,
+        parameters=spec.parameters,
+        inputs=tuple(qty for _, qty in spec.inputs),
+        state_descriptions=tuple(rows),
     )

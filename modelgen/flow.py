@@ -38,8 +38,17 @@ class Flow:
 
 
 @drive_aliases
-def flow(model: Model, speed: float, load: float, X0, *, periods: int = 1, steps: int | None = None,
-         method: str | None = None, limits: Limits = DEFAULT_LIMITS) -> Flow:
+def flow(
+    model: Model,
+    speed: float,
+    load: float,
+    X0,
+    *,
+    periods: int = 1,
+    steps: int | None = None,
+    method: str | None = None,
+    limits: Limits = DEFAULT_LIMITS,
+) -> Flow:
     """The state after `periods` mesh periods from X0, and the derivative of that map.
 
     Parameters
@@ -91,8 +100,18 @@ def flow(model: Model, speed: float, load: float, X0, *, periods: int = 1, steps
         return _flow_cvodes(model, X0, p, omega, int(periods), steps)
     coef, H = input_coefficients(model)
     X, Phi, counts = np.empty(n), np.empty((n, n)), np.zeros(1, dtype=np.int64)
-    code = model.backend.kernels["flow"](X0=X0, coef=coef, H=H, omega=omega, p=p, steps=steps, n_periods=int(periods),
-                                         X_final=X, Phi=Phi, counts=counts)
+    code = model.backend.kernels["flow"](
+        X0=X0,
+        coef=coef,
+        H=H,
+        omega=omega,
+        p=p,
+        steps=steps,
+        n_periods=int(periods),
+        X_final=X,
+        Phi=Phi,
+        counts=counts,
+    )
     if code:
         raise ModelgenError(f"the flow became non-finite at speed {rpm:g} from the given state")
     return Flow(X, Phi, steps, int(counts[0]))
@@ -110,8 +129,16 @@ def _cvodes_flow_function(model: Model, periods: int, rtol: float, atol: float) 
     return casadi.Function("flow", [x0, p], [xf, casadi.jacobian(xf, x0)])
 
 
-def _flow_cvodes(model: Model, X0: np.ndarray, p: np.ndarray, omega: float, periods: int, steps: int | None,
-                 rtol: float = 1e-12, atol: float = 1e-16) -> Flow:
+def _flow_cvodes(
+    model: Model,
+    X0: np.ndarray,
+    p: np.ndarray,
+    omega: float,
+    periods: int,
+    steps: int | None,
+    rtol: float = 1e-12,
+    atol: float = 1e-16,
+) -> Flow:
     try:
         xf, jac = _cvodes_flow_function(model, periods, rtol, atol)(X0, np.r_[p, omega])
     except RuntimeError as exc:

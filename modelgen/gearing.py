@@ -82,10 +82,7 @@ def equivalent_diameter(steps: Sequence[tuple[float, float]], span: float) -> fl
 def shaft_bending_stiffness(youngs_modulus: float, diameter: float, L_l: float, L_r: float) -> float:
     """Eq 41: lateral stiffness at the gear of a shaft on two bearings at distances L_l, L_r."""
     inertia = math.pi * (diameter / 2.0) ** 4 / 4.0
-    return (
-        3.0 * youngs_modulus * inertia * (L_l + L_r) / (L_l * L_r) ** 3
-        * ((L_l - L_r) ** 2 + L_l * L_r)
-    )
+    return 3.0 * youngs_modulus * inertia * (L_l + L_r) / (L_l * L_r) ** 3 * ((L_l - L_r) ** 2 + L_l * L_r)
 
 
 def support_stiffness(

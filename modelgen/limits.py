@@ -24,14 +24,18 @@ DEFAULT_LIMITS = Limits()
 def check_steps(steps: int, what: str, limits: Limits = DEFAULT_LIMITS) -> None:
     """Refuse a computation of more than limits.max_steps RK4 steps."""
     if steps > limits.max_steps:
-        raise ResourceLimitError(f"{what} would take {steps:.3g} RK4 steps, more than the limit of {limits.max_steps:.3g} "
-                                 "(raise it with limits=Limits(max_steps=...), or ask for fewer periods or a higher speed)")
+        raise ResourceLimitError(
+            f"{what} would take {steps:.3g} RK4 steps, more than the limit of {limits.max_steps:.3g} "
+            "(raise it with limits=Limits(max_steps=...), or ask for fewer periods or a higher speed)"
+        )
 
 
 def check_array(count: float, item_bytes: int, what: str, limits: Limits = DEFAULT_LIMITS) -> None:
     """Refuse an array of `count` items of `item_bytes` beyond limits.max_array_bytes."""
     need = float(count) * item_bytes
     if need > limits.max_array_bytes:
-        raise ResourceLimitError(f"{what} would need {need / 1024**3:.3g} GiB, more than the limit of "
-                                 f"{limits.max_array_bytes / 1024**3:.3g} GiB (raise it with limits=Limits(max_array_bytes=...), "
-                                 "or ask for less)")
+        raise ResourceLimitError(
+            f"{what} would need {need / 1024**3:.3g} GiB, more than the limit of "
+            f"{limits.max_array_bytes / 1024**3:.3g} GiB (raise it with limits=Limits(max_array_bytes=...), "
+            "or ask for less)"
+        )

@@ -37,8 +37,10 @@ class DeclaredParameter:
         if self.bounds is None:
             return sign
         within = between(*self.bounds, closed_low=True, closed_high=True)
-        return Rule(f"{sign.text} and in [{self.bounds[0]:g}, {self.bounds[1]:g}]",
-                    lambda v: sign.test(v) and within.test(v))
+        return Rule(
+            f"{sign.text} and in [{self.bounds[0]:g}, {self.bounds[1]:g}]",
+            lambda v: sign.test(v) and within.test(v),
+        )
 
     def check(self, value: Any) -> float:
         check(self.name, value, self.rule(), f"{self.description}, {self.unit}")
@@ -50,8 +52,13 @@ def read_values_file(path: str | Path) -> dict[str, Any]:
     return read_toml(path, "parameter file")
 
 
-def resolve(declared: tuple[DeclaredParameter, ...], path: str | Path | None = None,
-            overrides: Mapping[str, Any] | None = None, *, model: str = "") -> ModelParameters:
+def resolve(
+    declared: tuple[DeclaredParameter, ...],
+    path: str | Path | None = None,
+    overrides: Mapping[str, Any] | None = None,
+    *,
+    model: str = "",
+) -> ModelParameters:
     """Defaults, then the file's values, then the overrides; unknown names, missing values and
     values outside their sign or range are refused, naming the parameter and the rule."""
     by_name = {d.name: d for d in declared}
@@ -60,36 +67,51 @@ def resolve(declared: tuple[DeclaredParameter, ...], path: str | Path | None = N
     for d in declared:
         if d.default is not None:
             values[d.name], sources[d.name] = d.default, "default"
-    for origin, given in (("file", read_values_file(path) if path is not None else {}), ("override", overrides or {})):
+    for origin, given in (
+        ("file", read_values_file(path) if path is not None else {}),
+        ("override", overrides or {}),
+    ):
         for name, value in given.items():
             if name not in by_name:
-                raise ParameterError(f"parameter '{name}' ({origin}) is unknown to model '{model}': known are "
-                                     f"{', '.join(by_name)}")
+                raise ParameterError(
+                    f"parameter '{name}' ({origin}) is unknown to model '{model}': known are "
+                    f"{', '.join(by_name)}"
+                )
             values[name], sources[name] = by_name[name].check(value), origin
     missing = [d.name for d in declared if d.name not in values]
     if missing:
-        raise ParameterError(f"model '{model}' has no default for {', '.join(missing)}: give "
-                             f"{'it' if len(missing) == 1 else 'them'} in a parameter file or as overrides")
+        raise ParameterError(
+            f"model '{model}' has no default for {', '.join(missing)}: give "
+            f"{'it' if len(missing) == 1 else 'them'} in a parameter file or as overrides"
+        )
     return ModelParameters(values, sources, str(path or ""))
 
 
 def evaluate_series(series: Mapping[str, Any], values: Mapping[str, float]) -> FourierSeries:
     """An input's series from model.json, its parameter-named coefficients replaced by values."""
+
     def term(t: Any) -> float:
         value = values[t] if isinstance(t, str) else float(t)
         if not math.isfinite(value):
             raise ParameterError(f"input series coefficient {t!r} = {value!r} is not finite")
         return float(value)
 
-    return FourierSeries(term(series["mean"]), tuple(map(term, series.get("cos", ()))), tuple(map(term, series.get("sin", ()))))
+    return FourierSeries(
+        term(series["mean"]), tuple(map(term, series.get("cos", ()))), tuple(map(term, series.get("sin", ())))
+    )
 
 
 class DeclaredValues(ParameterSet):
     """The parameter set of a model file that names none: its declared defaults (a flat TOML file
     or overrides over them) and its input series, no cases."""
 
-    def __init__(self, model: str, declared: tuple[DeclaredParameter, ...], series: Mapping[str, Any],
-                 frequency_per_speed: float):
+    def __init__(
+        self,
+        model: str,
+        declared: tuple[DeclaredParameter, ...],
+        series: Mapping[str, Any],
+        frequency_per_speed: float,
+    ):
         self.model = model
         self.declared = declared
         self.series = series
@@ -98,8 +120,10 @@ class DeclaredValues(ParameterSet):
 
     def check_case(self, case: object) -> object:
         if case is not None:
-            raise ParameterError(f"case {case!r} is refused: model '{self.model}' has no cases (its model file "
-                                 "names no parameter set that has them)")
+            raise ParameterError(
+                f"case {case!r} is refused: model '{self.model}' has no cases (its model file "
+                "names no parameter set that has them)"
+            )
         return None
 
     def resolve(self, path: str | Path | None, overrides: Mapping[str, Any] | None) -> ModelParameters:
@@ -110,4 +134,6 @@ class DeclaredValues(ParameterSet):
 
     def inputs(self, params: ModelParameters, case: object) -> Inputs:
         self.check_case(case)
-        return Inputs({n: evaluate_series(s, params.values) for n, s in self.series.items()}, self.frequency_per_speed)
+        return Inputs(
+            {n: evaluate_series(s, params.values) for n, s in self.series.items()}, self.frequency_per_speed
+        )

@@ -43,7 +43,9 @@ class ModelParameters:
     ([expected], [operation], ...: information, not parameters)."""
 
     values: Mapping[str, Any]
-    sources: Mapping[str, str] = field(default_factory=dict)  # "default", "file", "override", "derived (eq ...)"
+    sources: Mapping[str, str] = field(
+        default_factory=dict
+    )  # "default", "file", "override", "derived (eq ...)"
     path: str = ""
     tables: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     parameter_set: str = ""  # the parameter set that resolved it ("": a model file's declared values)
@@ -53,8 +55,10 @@ class ModelParameters:
 
     def __reduce__(self):
         """Picklable (workers, Dask): the read-only views travel as plain dicts."""
-        return (type(self), (_plain(self.values), _plain(self.sources), self.path, _plain(self.tables),
-                             self.parameter_set))
+        return (
+            type(self),
+            (_plain(self.values), _plain(self.sources), self.path, _plain(self.tables), self.parameter_set),
+        )
 
 
 @dataclass(frozen=True)
@@ -123,7 +127,11 @@ class ParameterSet:
         case = self.default_case if case is None else case
         if not self.cases:
             if case is not None:
-                owner = f"parameter set '{self.name}'" if self.name else "a model whose model file names no parameter set"
+                owner = (
+                    f"parameter set '{self.name}'"
+                    if self.name
+                    else "a model whose model file names no parameter set"
+                )
                 raise ParameterError(f"case {case!r} is refused: {owner} has no cases")
             return None
         if isinstance(case, (bool, float)) or case not in self.cases:
@@ -168,8 +176,10 @@ def available() -> tuple[str, ...]:
 def _load(name: str, value: str) -> ParameterSet:
     found = _entry_points(tuple(sys.path))[name].load()
     if not isinstance(found, ParameterSet):
-        raise ParameterError(f"parameter set '{name}' ({value}) is not a modelgen.parameter_sets.ParameterSet "
-                             f"but {type(found).__name__}")
+        raise ParameterError(
+            f"parameter set '{name}' ({value}) is not a modelgen.parameter_sets.ParameterSet "
+            f"but {type(found).__name__}"
+        )
     return found
 
 
@@ -178,6 +188,8 @@ def find(name: str) -> ParameterSet:
     points = _entry_points(tuple(sys.path))
     if name not in points:
         known = ", ".join(sorted(points)) or "none"
-        raise ParameterError(f"parameter set '{name}' is not installed: installed are {known} "
-                             f"(a package declares one as an entry point of the group '{GROUP}')")
+        raise ParameterError(
+            f"parameter set '{name}' is not installed: installed are {known} "
+            f"(a package declares one as an entry point of the group '{GROUP}')"
+        )
     return _load(name, points[name].value)

@@ -41,9 +41,11 @@ def between(low: float, high: float, *, closed_low: bool = False, closed_high: b
     hi = "]" if closed_high else ")"
     return Rule(
         f"must be a finite number in {lo}{low}, {high}{hi}",
-        lambda v: REAL.test(v)
-        and (v >= low if closed_low else v > low)
-        and (v <= high if closed_high else v < high),
+        lambda v: (
+            REAL.test(v)
+            and (v >= low if closed_low else v > low)
+            and (v <= high if closed_high else v < high)
+        ),
     )
 
 
@@ -59,5 +61,8 @@ def check_integer(name: str, value: Any, minimum: int, note: str = "") -> int:
     bool); `note` is added to the rule, e.g. '(0: no series)'."""
     ok = isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_)) and value >= minimum
     if not ok:
-        raise ParameterError(f"{name} = {value!r} is refused: it must be an integer >= {minimum}" + (f" {note}" if note else ""))
+        raise ParameterError(
+            f"{name} = {value!r} is refused: it must be an integer >= {minimum}"
+            + (f" {note}" if note else "")
+        )
     return int(value)

@@ -44,20 +44,33 @@ def _section(block: xr.Dataset, state: str | None) -> np.ndarray:
     """(rpm, period) Poincaré values of `state`; None: the mesh deflection (a stored variable, or
     the state delta of a sweep written before it was stored)."""
     if state is None:
-        return block["poincare_deflection"].values if "poincare_deflection" in block else \
-            block["poincare"].sel(state="delta").values
+        return (
+            block["poincare_deflection"].values
+            if "poincare_deflection" in block
+            else block["poincare"].sel(state="delta").values
+        )
     return block["poincare"].sel(state=state).values
 
 
 def _map(ax, ds: xr.Dataset, state: str | None, *, alpha: float = 0.8) -> list[str]:
     scale, _ = _mesh_scale(ds)
-    directions = list(ds["direction"].values) if "direction" in ds.dims else [ds.attrs.get("direction", "independent")]
+    directions = (
+        list(ds["direction"].values) if "direction" in ds.dims else [ds.attrs.get("direction", "independent")]
+    )
     for direction in directions:
         block = ds.sel(direction=direction) if "direction" in ds.dims else ds
         points = _section(block, state) * scale  # (rpm, period)
         rpm = np.repeat(block["rpm"].values[:, None], points.shape[1], axis=1)
-        ax.plot(rpm.ravel(), points.ravel(), ".", ms=1.5, color=COLORS.get(str(direction), "k"), alpha=alpha,
-                label=f"{direction} sweep" if len(directions) > 1 else None, rasterized=True)
+        ax.plot(
+            rpm.ravel(),
+            points.ravel(),
+            ".",
+            ms=1.5,
+            color=COLORS.get(str(direction), "k"),
+            alpha=alpha,
+            label=f"{direction} sweep" if len(directions) > 1 else None,
+            rasterized=True,
+        )
         bad = block["diverged"].values
         if bad.any():
             ax.plot(block["rpm"].values[bad], np.zeros(bad.sum()), "x", color="tab:orange", label="diverged")
@@ -66,7 +79,9 @@ def _map(ax, ds: xr.Dataset, state: str | None, *, alpha: float = 0.8) -> list[s
 
 def _title(ds: xr.Dataset, what: str) -> str:
     unit = ds.attrs.get("load_unit", "1")
-    load = f"{ds.attrs.get('load_parameter', 'load')} = {ds.attrs.get('load', '?')}" + ("" if unit == "1" else f" {unit}")
+    load = f"{ds.attrs.get('load_parameter', 'load')} = {ds.attrs.get('load', '?')}" + (
+        "" if unit == "1" else f" {unit}"
+    )
     case = ds.attrs.get("case", "None")
     return f"{what}, {ds.attrs.get('model', '')} {load}" + ("" if case == "None" else f", case {case}")
 
@@ -90,14 +105,30 @@ def _dynamic_factor_panel(bx, df, *, log: bool) -> None:
     floor = 1e-3
     for k, source in enumerate(df.sources):
         values = np.maximum(df.factor[k], floor) if log else df.factor[k]
-        bx.plot(df.speeds, values, lw=1.6 if source == "all" else 0.9, color="k" if source == "all" else None,
-                label="all inputs" if source == "all" else f"{source} alone")
+        bx.plot(
+            df.speeds,
+            values,
+            lw=1.6 if source == "all" else 0.9,
+            color="k" if source == "all" else None,
+            label="all inputs" if source == "all" else f"{source} alone",
+        )
         unstable = df.radius[k] >= 1.0
         if unstable.any():
-            bx.plot(df.speeds[unstable], np.full(unstable.sum(), 1.5 * floor if log else 0.0), "|", color="tab:orange",
-                    label="linear system unstable" if k == 0 else None)
+            bx.plot(
+                df.speeds[unstable],
+                np.full(unstable.sum(), 1.5 * floor if log else 0.0),
+                "|",
+                color="tab:orange",
+                label="linear system unstable" if k == 0 else None,
+            )
     bx.axhline(df.separation_level, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
-    bx.axhline(df.backside_level, color="tab:purple", ls=":", lw=1, label=f"back-side contact (DF = {df.backside_level:.2f})")
+    bx.axhline(
+        df.backside_level,
+        color="tab:purple",
+        ls=":",
+        lw=1,
+        label=f"back-side contact (DF = {df.backside_level:.2f})",
+    )
     if log:
         bx.set_yscale("log")
         bx.set_ylim(floor, max(10.0, 1.5 * float(np.nanmax(df.factor))))
@@ -114,12 +145,26 @@ def _speed_marks(axes, marks, lo: float, hi: float) -> None:
         a.grid(alpha=0.3)
     for speed, label in marks:
         if lo <= speed <= hi:
-            axes[0].annotate(label, (speed, 1.0), xycoords=("data", "axes fraction"), rotation=90, fontsize=6,
-                             color="tab:orange", va="top", ha="right")
+            axes[0].annotate(
+                label,
+                (speed, 1.0),
+                xycoords=("data", "axes fraction"),
+                rotation=90,
+                fontsize=6,
+                color="tab:orange",
+                va="top",
+                ha="right",
+            )
 
 
-def map_with_dynamic_factor(ds: xr.Dataset, dynamic_factor, path: Path, *, state: str | None = None,
-                            marks: tuple[tuple[float, str], ...] = ()) -> Path:
+def map_with_dynamic_factor(
+    ds: xr.Dataset,
+    dynamic_factor,
+    path: Path,
+    *,
+    state: str | None = None,
+    marks: tuple[tuple[float, str], ...] = (),
+) -> Path:
     """A bifurcation map with, beneath it on the same speed axis, the dynamic factor by source and
     its separation and back-side levels: each band of impacts beside the source that unloads the mesh."""
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
@@ -137,8 +182,13 @@ def map_with_dynamic_factor(ds: xr.Dataset, dynamic_factor, path: Path, *, state
     return save_figure(fig, path)
 
 
-def continuation_map(ds: xr.Dataset, branches: list[tuple[np.ndarray, np.ndarray, np.ndarray, int]],
-                     bifurcations: list[tuple[str, float, float]], path: Path, state: str | None = None) -> Path:
+def continuation_map(
+    ds: xr.Dataset,
+    branches: list[tuple[np.ndarray, np.ndarray, np.ndarray, int]],
+    bifurcations: list[tuple[str, float, float]],
+    path: Path,
+    state: str | None = None,
+) -> Path:
     """The sweep's bifurcation map with the continued branches over it: each branch as (speed,
     deflections (points, n), stable, period), stable solid and unstable dashed; folds, period
     doublings and Neimark-Sacker points (kind, speed, deflection) marked."""
@@ -153,10 +203,21 @@ def continuation_map(ds: xr.Dataset, branches: list[tuple[np.ndarray, np.ndarray
             for run in runs:
                 idx = np.r_[run[0] - 1, run] if run[0] > 0 else run  # join to the previous run
                 flag = bool(stable[run[0]])
-                ax.plot(speed[idx], y[idx], "-" if flag else "--", color=colours.get(period, "tab:gray"), lw=1.3,
-                        label=f"period-{period} {'stable' if flag else 'unstable'}")
-    markers = {"fold": ("o", "tab:orange"), "period-doubling": ("s", "tab:purple"), "neimark-sacker": ("^", "tab:cyan"),
-               "branch-point": ("D", "tab:brown"), "corner": ("v", "tab:red")}
+                ax.plot(
+                    speed[idx],
+                    y[idx],
+                    "-" if flag else "--",
+                    color=colours.get(period, "tab:gray"),
+                    lw=1.3,
+                    label=f"period-{period} {'stable' if flag else 'unstable'}",
+                )
+    markers = {
+        "fold": ("o", "tab:orange"),
+        "period-doubling": ("s", "tab:purple"),
+        "neimark-sacker": ("^", "tab:cyan"),
+        "branch-point": ("D", "tab:brown"),
+        "corner": ("v", "tab:red"),
+    }
     for kind, speed, deflection in bifurcations:
         marker, colour = markers[kind]
         ax.plot([speed], [deflection * scale], marker, color=colour, ms=7, mfc="none", mew=1.6)
@@ -179,8 +240,15 @@ def stability_chart(chart, drive, path: Path) -> Path:
     (radius > 1) shaded, its boundary drawn."""
     fig, ax = plt.subplots(figsize=(8, 4.8))
     radius = np.log10(np.maximum(chart.radius, 1e-12))
-    mesh = ax.pcolormesh(chart.speeds, chart.variation, radius, shading="nearest", cmap="RdBu_r", vmin=-0.05, vmax=0.05)
-    if chart.unstable.any() and (~chart.unstable).any() and len(chart.variation) > 1 and len(chart.speeds) > 1:
+    mesh = ax.pcolormesh(
+        chart.speeds, chart.variation, radius, shading="nearest", cmap="RdBu_r", vmin=-0.05, vmax=0.05
+    )
+    if (
+        chart.unstable.any()
+        and (~chart.unstable).any()
+        and len(chart.variation) > 1
+        and len(chart.speeds) > 1
+    ):
         ax.contour(chart.speeds, chart.variation, chart.radius, levels=[1.0], colors="w", linewidths=1.2)
     fig.colorbar(mesh, ax=ax, label="log10 spectral radius (> 0: unstable; clipped)", extend="both")
     unit = drive["speed_unit"]
@@ -191,9 +259,17 @@ def stability_chart(chart, drive, path: Path) -> Path:
     return save_figure(fig, path)
 
 
-def run_panels(result: RunResult, mesh_frequency: float, state_names: tuple[str, ...], path: Path,
-               periods_shown: int = 5, *, mesh_coordinate: str = "delta", mesh_unit: str = "m",
-               title: str | None = None) -> Path:
+def run_panels(
+    result: RunResult,
+    mesh_frequency: float,
+    state_names: tuple[str, ...],
+    path: Path,
+    periods_shown: int = 5,
+    *,
+    mesh_coordinate: str = "delta",
+    mesh_unit: str = "m",
+    title: str | None = None,
+) -> Path:
     """Time series, phase portrait (with Poincaré points) and spectrum of the mesh deflection of
     one run: the series' mesh-deflection column, so that any model works (a reduced one has it as
     a state; one in full coordinates, such as the 8DOF drive, only as an output); its velocity is
@@ -221,7 +297,9 @@ def run_panels(result: RunResult, mesh_frequency: float, state_names: tuple[str,
     axes[0].set_ylabel(f"{symbol} ({unit})")
     axes[0].set_title(f"last {periods_shown} mesh periods")
     axes[1].plot(delta, delta_dot, "k-", lw=0.5)
-    axes[1].plot(delta[sections], delta_dot[sections], "o", mfc="none", color="tab:red", label="Poincaré points")
+    axes[1].plot(
+        delta[sections], delta_dot[sections], "o", mfc="none", color="tab:red", label="Poincaré points"
+    )
     axes[1].set_xlabel(f"{symbol} ({unit})")
     axes[1].set_ylabel(f"d{symbol}/dt ({rate_unit})")
     axes[1].set_title("phase portrait")
@@ -234,8 +312,11 @@ def run_panels(result: RunResult, mesh_frequency: float, state_names: tuple[str,
     axes[2].set_title("spectrum")
     for ax in axes:
         ax.grid(alpha=0.3)
-    fig.suptitle(title or f"{result.rpm:g} rpm, {result.torque:g} N m ({result.method}, "
-                 f"{result.steps_per_period} steps per mesh period)")
+    fig.suptitle(
+        title
+        or f"{result.rpm:g} rpm, {result.torque:g} N m ({result.method}, "
+        f"{result.steps_per_period} steps per mesh period)"
+    )
     fig.tight_layout()
     return save_figure(fig, path)
 
@@ -276,8 +357,12 @@ def arm_of_meshing_force(result, fit, path: Path) -> Path:
     axes[0].legend(loc="best")
     if fit is not None:
         axes[1].plot(fit.theta / (2 * np.pi), fit.arm, "b-", lw=2, label="TCA, one mesh cycle")
-        axes[1].plot(fit.theta / (2 * np.pi), fit.series(fit.theta), "k--",
-                     label=f"{fit.series.harmonics}-term series (max err {100 * fit.max_error:.1f} %)")
+        axes[1].plot(
+            fit.theta / (2 * np.pi),
+            fit.series(fit.theta),
+            "k--",
+            label=f"{fit.series.harmonics}-term series (max err {100 * fit.max_error:.1f} %)",
+        )
         axes[1].set_xlabel("mesh phase (periods)")
         axes[1].set_ylabel("arm r_m (mm)")
         axes[1].legend(loc="best")
@@ -287,39 +372,82 @@ def arm_of_meshing_force(result, fit, path: Path) -> Path:
     return save_figure(fig, path)
 
 
-def campbell_diagram(found, crossings, drive, frequency_per_speed: float, speed_range, path: Path, *, orders: int,
-                     dynamic_factor=None, marks: tuple[tuple[float, str], ...] = ()) -> Path:
+def campbell_diagram(
+    found,
+    crossings,
+    drive,
+    frequency_per_speed: float,
+    speed_range,
+    path: Path,
+    *,
+    orders: int,
+    dynamic_factor=None,
+    marks: tuple[tuple[float, str], ...] = (),
+) -> Path:
     """The Campbell diagram: natural frequencies (line width by mesh participation), mesh orders
     n f_m, the crossings (direct, parametric, combination) sized by weight; below it, the dynamic
     factor by source with the separation and back-side levels; `marks` (speed, label) drawn on both."""
     lo, hi = speed_range
     rows = 2 if dynamic_factor is not None else 1
-    fig, axes = plt.subplots(rows, 1, figsize=(11, 8.5 if rows == 2 else 5.5), sharex=True, squeeze=False,
-                             gridspec_kw={"height_ratios": [3, 2][:rows]})
+    fig, axes = plt.subplots(
+        rows,
+        1,
+        figsize=(11, 8.5 if rows == 2 else 5.5),
+        sharex=True,
+        squeeze=False,
+        gridspec_kw={"height_ratios": [3, 2][:rows]},
+    )
     ax = axes[0, 0]
     unit = drive["speed_unit"]
     speed_label = drive["speed_description"] + ("" if unit == "1" else f" ({unit})")
     freq_unit = "Hz" if unit != "1" else "per unit time"
     per_speed = frequency_per_speed
-    top = max(max(c.frequency for c in crossings) if crossings else 0.0, max(m.frequency for m in found)) * 1.08
+    top = (
+        max(max(c.frequency for c in crossings) if crossings else 0.0, max(m.frequency for m in found)) * 1.08
+    )
     speeds = np.array([lo, hi])
     for n in range(1, orders + 1):
         ax.plot(speeds, n * per_speed * speeds, "-", color="0.55", lw=0.8)
         end = min(hi, top / (n * per_speed))
-        ax.annotate(f"{n}×", (end, n * per_speed * end), fontsize=8, color="0.4", xytext=(2, -8), textcoords="offset points")
+        ax.annotate(
+            f"{n}×",
+            (end, n * per_speed * end),
+            fontsize=8,
+            color="0.4",
+            xytext=(2, -8),
+            textcoords="offset points",
+        )
     for m in found:
         share = 0.0 if np.isnan(m.mesh_participation) else max(m.mesh_participation, 0.0)
         ax.axhline(m.frequency, color="tab:blue", lw=0.6 + 3.0 * share, alpha=0.35 + 0.65 * share)
-        ax.annotate(f"mode {m.number}: {m.frequency:.4g} {freq_unit}, mesh {100 * share:.1f} %, ζ {100 * m.damping_ratio:.2f} %",
-                    (lo, m.frequency), fontsize=7, color="tab:blue", xytext=(2, 2), textcoords="offset points")
-    styles = {"direct": ("o", "tab:red"), "parametric": ("s", "tab:green"), "combination": ("D", "tab:purple")}
+        ax.annotate(
+            f"mode {m.number}: {m.frequency:.4g} {freq_unit}, mesh {100 * share:.1f} %, ζ {100 * m.damping_ratio:.2f} %",
+            (lo, m.frequency),
+            fontsize=7,
+            color="tab:blue",
+            xytext=(2, 2),
+            textcoords="offset points",
+        )
+    styles = {
+        "direct": ("o", "tab:red"),
+        "parametric": ("s", "tab:green"),
+        "combination": ("D", "tab:purple"),
+    }
     heaviest = max((c.weight for c in crossings), default=0.0) or 1.0
     for kind, (marker, color) in styles.items():
         chosen = [c for c in crossings if c.kind == kind]
         if chosen:
-            ax.scatter([c.speed for c in chosen], [c.frequency for c in chosen], s=[8 + 160 * c.weight / heaviest for c in chosen],
-                       marker=marker, facecolors="none", edgecolors=color, label=f"{kind} (n f_m = "
-                       + {"direct": "f_i", "parametric": "2 f_i", "combination": "f_i + f_j"}[kind] + ")")
+            ax.scatter(
+                [c.speed for c in chosen],
+                [c.frequency for c in chosen],
+                s=[8 + 160 * c.weight / heaviest for c in chosen],
+                marker=marker,
+                facecolors="none",
+                edgecolors=color,
+                label=f"{kind} (n f_m = "
+                + {"direct": "f_i", "parametric": "2 f_i", "combination": "f_i + f_j"}[kind]
+                + ")",
+            )
     ax.set_ylim(0, top)
     ax.set_ylabel(f"frequency ({freq_unit})")
     ax.set_title("Campbell diagram: markers sized by mesh participation × input harmonic")

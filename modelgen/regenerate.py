@@ -24,7 +24,8 @@ log = logging.getLogger(__name__)
 MODELS_DIR = Path(__file__).resolve().parent / "models"
 # The shipped models, each from its model file: modelgen/models/NAME/model.toml
 SHIPPED_MODELS: dict[str, Callable[[], ModelSpec]] = {
-    path.parent.name: (lambda path=path: load_model_file(path)) for path in sorted(MODELS_DIR.glob("*/model.toml"))
+    path.parent.name: (lambda path=path: load_model_file(path))
+    for path in sorted(MODELS_DIR.glob("*/model.toml"))
 }
 
 
@@ -83,5 +84,7 @@ def stale_files(out_dir: Path, emitted: list[EmittedModel]) -> list[str]:
             elif path.read_bytes() != data:
                 problems.append(f"{path} (differs)")
         if root.is_dir():
-            problems += [f"{p} (not generated)" for p in sorted(root.rglob("*")) if p.is_file() and p not in wanted]
+            problems += [
+                f"{p} (not generated)" for p in sorted(root.rglob("*")) if p.is_file() and p not in wanted
+            ]
     return problems

@@ -20,7 +20,14 @@ import xarray as xr  # noqa: E402
 
 from modelgen.analysis import coexisting_attractors, impact_class, jump_windows, mesh_harmonics, spectrum  # noqa: E402
 from modelgen.analysis.bifurcations import (  # noqa: E402
-    chaos_onsets, chaotic_indices, matched, motion_classes, near, period_doublings, up_down_classes, windows_at,
+    chaos_onsets,
+    chaotic_indices,
+    matched,
+    motion_classes,
+    near,
+    period_doublings,
+    up_down_classes,
+    windows_at,
 )
 from modelgen.analysis.dynamic_factor import DynamicFactorMap, dynamic_factor_map  # noqa: E402
 from modelgen.analysis.lyapunov import lyapunov  # noqa: E402
@@ -59,13 +66,33 @@ class Grids:
 
     @staticmethod
     def quick() -> "Grids":
-        return Grids(np.linspace(100, 10000, 100), np.linspace(*ZOOM_RPM, 41), np.linspace(1000, 10000, 46),
-                     800, 32, 16, 4, 800, 2, (2,))
+        return Grids(
+            np.linspace(100, 10000, 100),
+            np.linspace(*ZOOM_RPM, 41),
+            np.linspace(1000, 10000, 46),
+            800,
+            32,
+            16,
+            4,
+            800,
+            2,
+            (2,),
+        )
 
     @staticmethod
     def paper() -> "Grids":
-        return Grids(np.linspace(100, 10000, 991), np.linspace(*ZOOM_RPM, 501), np.linspace(100, 10000, 496),
-                     2000, 100, 32, 32, 4000, 6, (2, "unmodified"))
+        return Grids(
+            np.linspace(100, 10000, 991),
+            np.linspace(*ZOOM_RPM, 501),
+            np.linspace(100, 10000, 496),
+            2000,
+            100,
+            32,
+            32,
+            4000,
+            6,
+            (2, "unmodified"),
+        )
 
 
 @dataclass(frozen=True)
@@ -93,7 +120,11 @@ def _harmonics(ds: xr.Dataset, per_speed: float) -> np.ndarray:
     for k, rpm in enumerate(ds["rpm"].values):
         x = ds["series"].isel(rpm=k, output=0).values
         x = x[np.isfinite(x)]
-        out.append(mesh_harmonics(x, float(ds["series_dt"].values[k]), per_speed * rpm) if len(x) > 16 else np.full(8, np.nan))
+        out.append(
+            mesh_harmonics(x, float(ds["series_dt"].values[k]), per_speed * rpm)
+            if len(x) > 16
+            else np.full(8, np.nan)
+        )
     return np.array(out)
 
 
@@ -113,16 +144,22 @@ def _tag(case) -> str:
     return "unmodified" if case == "unmodified" else f"case{case}"
 
 
-def reproduce(out: Path, *, quick: bool = False, workers: int | None = None,
-              log: Callable[[str], None] = print) -> Path:
+def reproduce(
+    out: Path, *, quick: bool = False, workers: int | None = None, log: Callable[[str], None] = print
+) -> Path:
     """Run the sweeps, write Figs 6-15 analogs and report.md into `out`; return the report's path."""
     grids = Grids.quick() if quick else Grids.paper()
     out = Path(out)
     t0 = time.perf_counter()
     unmodified = load_model(case="unmodified")
     per_speed = unmodified.frequency_per_speed  # f_m per rpm: N_p / 60
-    common = dict(transient_periods=grids.transient, record_periods=grids.record, workers=workers,
-                  series=("delta",), samples_per_period=grids.samples_per_period)
+    common = dict(
+        transient_periods=grids.transient,
+        record_periods=grids.record,
+        workers=workers,
+        series=("delta",),
+        samples_per_period=grids.samples_per_period,
+    )
     log(f"sweeps 100..10000 rpm ({len(grids.full_rpm)} speeds), unmodified, 10 and 600 N m")
     light = sweep(unmodified, grids.full_rpm, 10.0, **common)
     heavy = sweep(unmodified, grids.full_rpm, 600.0, **common)
@@ -134,30 +171,61 @@ def reproduce(out: Path, *, quick: bool = False, workers: int | None = None,
 
     figures = {}
     figures["fig06"] = bifurcation_map(light, out / "fig06-bifurcation-10Nm.png")
-    figures["fig07"] = map_with_dynamic_factor(heavy, findings["unmodified"].dynamic_factor, out / "fig07-bifurcation-600Nm.png",
-                                               marks=_marks())
+    figures["fig07"] = map_with_dynamic_factor(
+        heavy, findings["unmodified"].dynamic_factor, out / "fig07-bifurcation-600Nm.png", marks=_marks()
+    )
     h_light, h_heavy = _harmonics(light, per_speed), _harmonics(heavy, per_speed)
     figures["fig08"] = _harmonic_map(light["rpm"].values, h_light, "10 N m", out / "fig08-harmonics-10Nm.png")
-    figures["fig09"] = _harmonic_map(heavy["rpm"].values, h_heavy, "600 N m", out / "fig09-harmonics-600Nm.png")
+    figures["fig09"] = _harmonic_map(
+        heavy["rpm"].values, h_heavy, "600 N m", out / "fig09-harmonics-600Nm.png"
+    )
     figures["fig10"] = _force_extremes(heavy, cases[3], out / "fig10-force-extremes.png")
     figures["fig11"] = _rms_mean(cases, out / "fig11-rms-mean-cases.png")
     h_cases = {c: _harmonics(ds, per_speed) for c, ds in cases.items()}
     figures["fig12"] = _case_harmonics(grids.full_rpm, h_cases, out / "fig12-harmonics-cases.png")
     for case, f in findings.items():
-        figures[f"fig13-{_tag(case)}"] = _hysteresis(f.zoom, f.impacts, _label(case), out / f"fig13-rms-mean-up-down-{_tag(case)}.png")
-        figures[f"fig14-{_tag(case)}"] = _coexisting(f.model, f.searches, per_speed, _label(case),
-                                                     out / f"fig14-coexisting-{_tag(case)}.png")
-        figures[f"fig15-{_tag(case)}"] = map_with_dynamic_factor(f.zoom, f.dynamic_factor, out / f"fig15-bifurcation-zoom-{_tag(case)}.png",
-                                                                 marks=_marks())
+        figures[f"fig13-{_tag(case)}"] = _hysteresis(
+            f.zoom, f.impacts, _label(case), out / f"fig13-rms-mean-up-down-{_tag(case)}.png"
+        )
+        figures[f"fig14-{_tag(case)}"] = _coexisting(
+            f.model, f.searches, per_speed, _label(case), out / f"fig14-coexisting-{_tag(case)}.png"
+        )
+        figures[f"fig15-{_tag(case)}"] = map_with_dynamic_factor(
+            f.zoom, f.dynamic_factor, out / f"fig15-bifurcation-zoom-{_tag(case)}.png", marks=_marks()
+        )
         figures[f"campbell-{_tag(case)}"] = campbell_diagram(
-            f.modes, f.crossings, unmodified.drive, per_speed, (float(grids.df_rpm[0]), float(grids.df_rpm[-1])),
-            out / f"campbell-{_tag(case)}.png", orders=max((c.order for c in f.crossings), default=1),
-            dynamic_factor=f.dynamic_factor, marks=_marks())
+            f.modes,
+            f.crossings,
+            unmodified.drive,
+            per_speed,
+            (float(grids.df_rpm[0]), float(grids.df_rpm[-1])),
+            out / f"campbell-{_tag(case)}.png",
+            orders=max((c.order for c in f.crossings), default=1),
+            dynamic_factor=f.dynamic_factor,
+            marks=_marks(),
+        )
 
     seconds = time.perf_counter() - t0
-    report = _report(grids, claims(FullSweeps(grids, light, heavy, cases, h_light, per_speed, unmodified,
-                                              motion_classes(light), motion_classes(heavy)), findings), findings, figures,
-                     seconds)
+    report = _report(
+        grids,
+        claims(
+            FullSweeps(
+                grids,
+                light,
+                heavy,
+                cases,
+                h_light,
+                per_speed,
+                unmodified,
+                motion_classes(light),
+                motion_classes(heavy),
+            ),
+            findings,
+        ),
+        findings,
+        figures,
+        seconds,
+    )
     path = out / "report.md"
     write_atomic(path, report)
     return path
@@ -172,9 +240,19 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
     period doublings, chaos confirmed by the Lyapunov exponent, coexisting-attractor searches at
     the paper's speeds and where the sweeps disagree, and the period-1 branch's continuation."""
     model = load_model(case=case)
-    log(f"up and down sweeps {ZOOM_RPM[0]:.0f}..{ZOOM_RPM[1]:.0f} rpm ({len(grids.zoom_rpm)} speeds), {_label(case)}, 600 N m")
-    zoom = sweep(model, grids.zoom_rpm, 600.0, direction="both", transient_periods=grids.transient,
-                 record_periods=grids.record, workers=workers, locate_impacts=True)
+    log(
+        f"up and down sweeps {ZOOM_RPM[0]:.0f}..{ZOOM_RPM[1]:.0f} rpm ({len(grids.zoom_rpm)} speeds), {_label(case)}, 600 N m"
+    )
+    zoom = sweep(
+        model,
+        grids.zoom_rpm,
+        600.0,
+        direction="both",
+        transient_periods=grids.transient,
+        record_periods=grids.record,
+        workers=workers,
+        locate_impacts=True,
+    )
     log(f"dynamic factor and Campbell crossings, {_label(case)}")
     df = dynamic_factor_map(model, grids.df_rpm, 600.0)
     found = modes(model)
@@ -186,7 +264,10 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
     doublings = [(p.rpm, d, p.text) for d, motions in classes.items() for p in period_doublings(rpm, motions)]
     chaos = []
     for d, motions in classes.items():
-        chaos += [(r, d, ly) for r, ly in _confirm_chaos(model, zoom.sel(direction=d), motions, 600.0, grids.lyapunov_checks)]
+        chaos += [
+            (r, d, ly)
+            for r, ly in _confirm_chaos(model, zoom.sel(direction=d), motions, 600.0, grids.lyapunov_checks)
+        ]
     # searches: the paper's three speeds, and the speed of largest up/down difference in each window
     speeds = [5651.0, 5781.0, 6585.0]
     for w in windows:
@@ -201,14 +282,27 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
     for speed in dict.fromkeys(speeds):
         k = int(np.argmin(np.abs(rpm - speed)))
         starts = [zoom.sel(direction=d)["final_state"].values[k] for d in ("up", "down")]
-        starts += [np.r_[np.zeros(4), rng.uniform(-2 * B, 4 * B), np.zeros(4), rng.uniform(-3, 3)] for _ in range(grids.starts)]
-        searches[speed] = coexisting_attractors(model, speed, 600.0, starts, transient_periods=grids.search_transient,
-                                                record_periods=grids.record, workers=workers, locate_impacts=True)
+        starts += [
+            np.r_[np.zeros(4), rng.uniform(-2 * B, 4 * B), np.zeros(4), rng.uniform(-3, 3)]
+            for _ in range(grids.starts)
+        ]
+        searches[speed] = coexisting_attractors(
+            model,
+            speed,
+            600.0,
+            starts,
+            transient_periods=grids.search_transient,
+            record_periods=grids.record,
+            workers=workers,
+            locate_impacts=True,
+        )
     branch = None
     if case in grids.continuation:
         log(f"continuation of the period-1 orbit {rpm[0]:.0f}..{rpm[-1]:.0f} rpm, {_label(case)}, 600 N m")
         branch = _continuation(model, zoom)
-    return ZoomFindings(case, model, found, zoom, df, crossings, windows, impacts, classes, doublings, chaos, searches, branch)
+    return ZoomFindings(
+        case, model, found, zoom, df, crossings, windows, impacts, classes, doublings, chaos, searches, branch
+    )
 
 
 def _confirm_chaos(model, ds: xr.Dataset, motions, torque: float, most: int) -> list[tuple[float, float]]:
@@ -218,7 +312,9 @@ def _confirm_chaos(model, ds: xr.Dataset, motions, torque: float, most: int) -> 
     out = []
     for k in candidates[:: max(1, len(candidates) // max(most, 1))][:most]:
         rpm = float(ds["rpm"].values[k])
-        ly = lyapunov(model, rpm, torque, transient_periods=100, periods=200, initial_state=ds["final_state"].values[k])
+        ly = lyapunov(
+            model, rpm, torque, transient_periods=100, periods=200, initial_state=ds["final_state"].values[k]
+        )
         out.append((rpm, ly.per_mesh_period))
     return out
 
@@ -243,11 +339,14 @@ def _branch_text(branch: Branch | str | None) -> str:
     if isinstance(branch, str):
         return branch
     events = ", ".join(f"{e.kind} at {e.rpm:.1f} rpm" for e in branch.bifurcations) or "no bifurcation"
-    return (f"continuation: {len(branch.rpm)} period-1 orbits {branch.rpm.min():.0f}-{branch.rpm.max():.0f} rpm, "
-            f"{int(branch.stable.sum())} stable (largest multiplier modulus {np.max(np.abs(branch.multipliers[:, 0])):.3f}); {events}")
+    return (
+        f"continuation: {len(branch.rpm)} period-1 orbits {branch.rpm.min():.0f}-{branch.rpm.max():.0f} rpm, "
+        f"{int(branch.stable.sum())} stable (largest multiplier modulus {np.max(np.abs(branch.multipliers[:, 0])):.3f}); {events}"
+    )
 
 
 # ---- figures ----------------------------------------------------------------------------------
+
 
 def _harmonic_map(rpm, harmonics, load, path):
     fig, ax = plt.subplots(figsize=(9, 4.5))
@@ -312,13 +411,22 @@ def _hysteresis(zoom, impacts, label, path):
     for direction, color in (("up", "tab:red"), ("down", "tab:blue")):
         block = zoom.sel(direction=direction)
         for ax, what in zip(axes, ("rms", "mean")):
-            ax.plot(block["rpm"], block[f"delta_{what}"] * 1e6, "-", color=color, lw=1, label=f"{direction} sweep")
+            ax.plot(
+                block["rpm"], block[f"delta_{what}"] * 1e6, "-", color=color, lw=1, label=f"{direction} sweep"
+            )
             labels = impacts.sel(direction=direction).values
             for name, marker in marks.items():
                 sel = labels == name
                 if sel.any():
-                    ax.plot(block["rpm"].values[sel], block[f"delta_{what}"].values[sel] * 1e6, marker, color=color,
-                            mfc="none", ms=4, label=f"{name} ({direction})")
+                    ax.plot(
+                        block["rpm"].values[sel],
+                        block[f"delta_{what}"].values[sel] * 1e6,
+                        marker,
+                        color=color,
+                        mfc="none",
+                        ms=4,
+                        label=f"{name} ({direction})",
+                    )
     for ax, what in zip(axes, ("rms", "mean")):
         ax.set_xlabel("pinion speed (rpm)")
         ax.set_ylabel(f"{what} of δ (µm)")
@@ -334,8 +442,17 @@ def _coexisting(model, searches, per_speed, label, path):
     for col, (rpm, found) in enumerate(searches.items()):
         for attractor in found[:2]:
             start = attractor.poincare[-1]
-            r = run(model, rpm, 600.0, transient_periods=0, record_periods=16, initial_state=start, series_stride=1)
-            label = f"{attractor.motion.kind}{'' if attractor.motion.period is None else ' ' + str(attractor.motion.period)} ({100 * attractor.share:.0f} %)"
+            r = run(
+                model,
+                rpm,
+                600.0,
+                transient_periods=0,
+                record_periods=16,
+                initial_state=start,
+                series_stride=1,
+            )
+            period = "" if attractor.motion.period is None else f" {attractor.motion.period}"
+            label = f"{attractor.motion.kind}{period} ({100 * attractor.share:.0f} %)"
             axes[0, col].plot(r.series[:, 4] * 1e6, r.series[:, 9], lw=0.6, label=label)
             axes[0, col].plot(r.poincare[:, 4] * 1e6, r.poincare[:, 9], "o", mfc="none", ms=5)
             orders, amp = spectrum(r.series[:, 4], r.series_dt, per_speed * rpm)
@@ -356,6 +473,7 @@ def _coexisting(model, searches, per_speed, label, path):
 
 # ---- the report -------------------------------------------------------------------------------
 
+
 def _calibration_section() -> list[str]:
     """The calibration search (written by `modelgen calibrate`) and its outcome."""
     if not CALIBRATION_FILE.is_file():
@@ -363,7 +481,10 @@ def _calibration_section() -> list[str]:
     data = json.loads(CALIBRATION_FILE.read_text())
     candidates, phenomena = data["candidates"], data["phenomena"]
     if "reference" not in data:  # a search of the earlier format
-        return ["\n## Calibration\n", "The stored calibration is of an earlier format: run `modelgen calibrate`.\n"]
+        return [
+            "\n## Calibration\n",
+            "The stored calibration is of an earlier format: run `modelgen calibrate`.\n",
+        ]
     best = candidates[0]
 
     def baseline(c) -> bool:  # the reference values, on any case
@@ -381,20 +502,43 @@ def _calibration_section() -> list[str]:
         f"(column speeds); each phenomenon scores 1 at the paper's speed (within {100 * data['speed_tolerance']:.0f} %), "
         "0.5 in kind at another speed, 0 absent. Every candidate keeps Table 3 (the levers do not move the undamped "
         f"frequencies; largest deviation {100 * max(c['table3_deviation'] for c in candidates):.3f} %).\n",
-        "| candidate | screen | speeds | " + " | ".join(phenomena) + " | score |", "|---" * (len(phenomena) + 4) + "|",
+        "| candidate | screen | speeds | " + " | ".join(phenomena) + " | score |",
+        "|---" * (len(phenomena) + 4) + "|",
     ]
     for c in candidates:
-        tag = f"reference values, case {c['values']['case']}" if baseline(c) else ", ".join(
-            f"{k} {v}" for k, v in c["values"].items() if data["reference"].get(k) != v or k == "case")
-        lines.append(f"| {tag} | {c['screen']:.2f} | {c.get('speeds', '?')} | " + " | ".join(f"{v:.2f}" for v in c["shown"])
-                     + f" | {c['score']:.2f} |")
-    clearly = reference is not None and best["score"] >= reference["score"] + 1.5 and sum(v == 1.0 for v in best["shown"]) >= 3
-    lines.append(f"\nBest on the finest grid ({finest} speeds): {best['score']:.2f} of {len(phenomena)} with {best['values']}"
-                 + ("" if reference is None else f"; the reference values score at best {reference['score']:.2f} "
-                                                  f"(case {reference['values']['case']})") + ". "
-                 + ("It is clearly better at the paper's speeds (1.5 points more, three phenomena at the paper's speed)."
-                    if clearly else "No set is clearly better at the paper's speeds (1.5 points and three phenomena at "
-                    "the paper's speed), so the reference values are kept."))
+        tag = (
+            f"reference values, case {c['values']['case']}"
+            if baseline(c)
+            else ", ".join(
+                f"{k} {v}" for k, v in c["values"].items() if data["reference"].get(k) != v or k == "case"
+            )
+        )
+        lines.append(
+            f"| {tag} | {c['screen']:.2f} | {c.get('speeds', '?')} | "
+            + " | ".join(f"{v:.2f}" for v in c["shown"])
+            + f" | {c['score']:.2f} |"
+        )
+    clearly = (
+        reference is not None
+        and best["score"] >= reference["score"] + 1.5
+        and sum(v == 1.0 for v in best["shown"]) >= 3
+    )
+    lines.append(
+        f"\nBest on the finest grid ({finest} speeds): {best['score']:.2f} of {len(phenomena)} with {best['values']}"
+        + (
+            ""
+            if reference is None
+            else f"; the reference values score at best {reference['score']:.2f} "
+            f"(case {reference['values']['case']})"
+        )
+        + ". "
+        + (
+            "It is clearly better at the paper's speeds (1.5 points more, three phenomena at the paper's speed)."
+            if clearly
+            else "No set is clearly better at the paper's speeds (1.5 points and three phenomena at "
+            "the paper's speed), so the reference values are kept."
+        )
+    )
     return lines
 
 
@@ -426,7 +570,9 @@ def _source_of(f: ZoomFindings, speed: float) -> str:
     text = []
     if weighted:
         c = min(weighted, key=lambda c: abs(c.speed - speed))
-        text.append(f"nearest resonance {c.kind} order {c.order} of mode {' + '.join(map(str, c.modes))} at {c.speed:.0f} rpm")
+        text.append(
+            f"nearest resonance {c.kind} order {c.order} of mode {' + '.join(map(str, c.modes))} at {c.speed:.0f} rpm"
+        )
     df = f.dynamic_factor
     j = int(np.argmin(np.abs(df.speeds - speed)))
     alone = [src for k, src in enumerate(df.sources) if src != "all" and df.factor[k, j] >= 1.0]
@@ -441,9 +587,13 @@ def _mechanism(f: ZoomFindings) -> str:
     k = int(np.argmax(df.factor[0][inside]))
     peak, at = float(df.factor[0][inside][k]), float(df.speeds[inside][k])
     if peak < 1.0 and not np.any(df.radius[0][inside] >= 1.0):
-        by = ", ".join(f"{src} {df.factor[i][inside].max():.3f}" for i, src in enumerate(df.sources) if src != "all")
-        return (f"the dynamic factor stays below 1 over {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm (largest {peak:.3f} at {at:.0f} rpm; "
-                f"alone: {by}): the teeth never separate, so the response is that of a linear system, unique and period-1")
+        by = ", ".join(
+            f"{src} {df.factor[i][inside].max():.3f}" for i, src in enumerate(df.sources) if src != "all"
+        )
+        return (
+            f"the dynamic factor stays below 1 over {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm (largest {peak:.3f} at {at:.0f} rpm; "
+            f"alone: {by}): the teeth never separate, so the response is that of a linear system, unique and period-1"
+        )
     return f"the teeth do separate (dynamic factor up to {peak:.2f} at {at:.0f} rpm), yet the phenomenon was not found"
 
 
@@ -511,30 +661,45 @@ def _light_periodic_claim(s: FullSweeps) -> Claim:
     below = s.rpm < LIGHT_PERIODIC_BELOW
     periodic_below = [m for m, b in zip(classes, below) if b and m.kind == "period-n"]
     share = len(periodic_below) / max(below.sum(), 1)
-    return Claim("Light load (10 N m): periodic motion below 2500 rpm", "unmodified (Fig 6)", FULL, "below 2500",
-                 f"{len(periodic_below)} of {below.sum()} speeds periodic ({_describe_classes([m for m, b in zip(classes, below) if b])})",
-                 _verdict(share > PERIODIC_SHARE))
+    return Claim(
+        "Light load (10 N m): periodic motion below 2500 rpm",
+        "unmodified (Fig 6)",
+        FULL,
+        "below 2500",
+        f"{len(periodic_below)} of {below.sum()} speeds periodic ({_describe_classes([m for m, b in zip(classes, below) if b])})",
+        _verdict(share > PERIODIC_SHARE),
+    )
 
 
 def _resonance_claim(s: FullSweeps) -> Claim:
     rpm, light = s.rpm, s.light
     window = (rpm > RESONANCE_SEARCH[0]) & (rpm < RESONANCE_SEARCH[1])
-    peak = float(rpm[window][np.argmax(light["delta_rms"].values[window] - light["delta_mean"].values[window])])
+    peak = float(
+        rpm[window][np.argmax(light["delta_rms"].values[window] - light["delta_mean"].values[window])]
+    )
     band = (rpm > RESONANCE_BAND[0]) & (rpm < RESONANCE_BAND[1])
     classes_band = [m for m, b in zip(s.light_classes, band) if b]
     unmodified = s.model
-    checks = _confirm_chaos(unmodified, light.isel(rpm=np.nonzero(band)[0]), classes_band, 10.0, s.grids.lyapunov_checks)
+    checks = _confirm_chaos(
+        unmodified, light.isel(rpm=np.nonzero(band)[0]), classes_band, 10.0, s.grids.lyapunov_checks
+    )
     has_both = any(m.kind == "period-n" for m in classes_band) and any(ly > 0 for _, ly in checks)
     h = s.light_harmonics[band]
     low = h[:, :LOW_ORDERS].sum(axis=1) / np.nansum(h, axis=1)
     first = modes(unmodified)[0].frequency
     ok = abs(peak - RESONANCE_RPM) < RESONANCE_TOL and has_both and np.nanmedian(low) > LOW_ORDERS_SHARE
-    return Claim("Resonance near 3000 rpm (10 N m) with periodic and chaotic motion; harmonics 1-5 dominant", "unmodified (Figs 6, 8)",
-                 FULL + ", Campbell diagram", f"{peak:.0f}",
-                 f"largest fluctuation at {peak:.0f} rpm (mode 1, {first:.0f} Hz, meets the mesh frequency at {first / s.per_speed:.0f} rpm); "
-                 f"{RESONANCE_BAND[0]:.0f}-{RESONANCE_BAND[1]:.0f} rpm: {_describe_classes(classes_band)}; Lyapunov exponents per mesh period of chaotic speeds: "
-                 f"{_lyapunov_text(checks)}; orders 1-{LOW_ORDERS} carry {100 * np.nanmedian(low):.0f} % of the order 1-8 amplitude",
-                 REPRODUCED if ok and _near(peak, RESONANCE_RPM) else (SHIFTED if ok else NOT))
+    return Claim(
+        "Resonance near 3000 rpm (10 N m) with periodic and chaotic motion; harmonics 1-5 dominant",
+        "unmodified (Figs 6, 8)",
+        FULL + ", Campbell diagram",
+        f"{peak:.0f}",
+        f"largest fluctuation at {peak:.0f} rpm (mode 1, {first:.0f} Hz, meets the mesh frequency at "
+        f"{first / s.per_speed:.0f} rpm); "
+        f"{RESONANCE_BAND[0]:.0f}-{RESONANCE_BAND[1]:.0f} rpm: {_describe_classes(classes_band)}; Lyapunov "
+        "exponents per mesh period of chaotic speeds: "
+        f"{_lyapunov_text(checks)}; orders 1-{LOW_ORDERS} carry {100 * np.nanmedian(low):.0f} % of the order 1-8 amplitude",
+        REPRODUCED if ok and _near(peak, RESONANCE_RPM) else (SHIFTED if ok else NOT),
+    )
 
 
 def _light_chaos_claim(s: FullSweeps) -> Claim:
@@ -542,37 +707,57 @@ def _light_chaos_claim(s: FullSweeps) -> Claim:
     classes_above = [m for m, b in zip(s.light_classes, above) if b]
     non_periodic = sum(m.kind != "period-n" for m in classes_above)
     sub = [_sub_mesh_share(s.light, s.per_speed, k) for k in np.nonzero(above)[0]]
-    checks = _confirm_chaos(s.model, s.light.isel(rpm=np.nonzero(above)[0]), classes_above, 10.0,
-                            s.grids.lyapunov_checks)
-    return Claim("Light load: chaos above 6000 rpm with frequencies below the mesh frequency", "unmodified (Fig 6)", FULL, "above 6000",
-                 f"{non_periodic} of {len(classes_above)} speeds non-periodic ({_describe_classes(classes_above)}); "
-                 f"median share of sub-mesh spectral energy {100 * np.median(sub):.1f} %; Lyapunov exponents per mesh period "
-                 f"of chaotic speeds: {_lyapunov_text(checks)}",
-                 _verdict(non_periodic > NON_PERIODIC_SHARE * len(classes_above) and any(ly > 0 for _, ly in checks)))
+    checks = _confirm_chaos(
+        s.model, s.light.isel(rpm=np.nonzero(above)[0]), classes_above, 10.0, s.grids.lyapunov_checks
+    )
+    return Claim(
+        "Light load: chaos above 6000 rpm with frequencies below the mesh frequency",
+        "unmodified (Fig 6)",
+        FULL,
+        "above 6000",
+        f"{non_periodic} of {len(classes_above)} speeds non-periodic ({_describe_classes(classes_above)}); "
+        f"median share of sub-mesh spectral energy {100 * np.median(sub):.1f} %; Lyapunov exponents per mesh period "
+        f"of chaotic speeds: {_lyapunov_text(checks)}",
+        _verdict(non_periodic > NON_PERIODIC_SHARE * len(classes_above) and any(ly > 0 for _, ly in checks)),
+    )
 
 
 def _heavy_periodic_claim(s: FullSweeps) -> Claim:
     above = s.rpm > CHAOS_ABOVE
     heavy_above = [m for m, b in zip(s.heavy_classes, above) if b]
     periodic = sum(m.kind == "period-n" for m in heavy_above)
-    return Claim("Heavy load (600 N m): periodic motion above 6000 rpm (Sect. 3.1; Fig 15 shows doubling and chaos there)",
-                 "unmodified (Fig 7)", FULL, "above 6000",
-                 f"{periodic} of {len(heavy_above)} speeds periodic ({_describe_classes(heavy_above)})",
-                 _verdict(periodic > PERIODIC_SHARE * len(heavy_above)))
+    return Claim(
+        "Heavy load (600 N m): periodic motion above 6000 rpm (Sect. 3.1; Fig 15 shows doubling and chaos there)",
+        "unmodified (Fig 7)",
+        FULL,
+        "above 6000",
+        f"{periodic} of {len(heavy_above)} speeds periodic ({_describe_classes(heavy_above)})",
+        _verdict(periodic > PERIODIC_SHARE * len(heavy_above)),
+    )
 
 
 def _modification_claim(s: FullSweeps) -> Claim:
     def change(ds, ref):
-        return float(np.median(np.abs(ds["delta_rms"].values - ref["delta_rms"].values) / ref["delta_rms"].values))
+        return float(
+            np.median(np.abs(ds["delta_rms"].values - ref["delta_rms"].values) / ref["delta_rms"].values)
+        )
 
     cases = s.cases
-    arm_only, arm_with_stiffness, stiffness = change(cases[2], cases[1]), change(cases[3], s.heavy), change(cases[3], cases[2])
-    return Claim("The modification (time-varying arm) changes the response slightly", "cases 1-3, unmodified (Figs 10-12)", FULL,
-                 "100-10000",
-                 f"median relative change of rms(δ) from the time-varying arm: {100 * arm_only:.2f} % (case 2 against 1), "
-                 f"{100 * arm_with_stiffness:.2f} % (case 3 against unmodified); from the time-varying stiffness: "
-                 f"{100 * stiffness:.2f} % (case 3 against 2)",
-                 _verdict(max(arm_only, arm_with_stiffness) < SLIGHT_CHANGE))
+    arm_only, arm_with_stiffness, stiffness = (
+        change(cases[2], cases[1]),
+        change(cases[3], s.heavy),
+        change(cases[3], cases[2]),
+    )
+    return Claim(
+        "The modification (time-varying arm) changes the response slightly",
+        "cases 1-3, unmodified (Figs 10-12)",
+        FULL,
+        "100-10000",
+        f"median relative change of rms(δ) from the time-varying arm: {100 * arm_only:.2f} % (case 2 against 1), "
+        f"{100 * arm_with_stiffness:.2f} % (case 3 against unmodified); from the time-varying stiffness: "
+        f"{100 * stiffness:.2f} % (case 3 against 2)",
+        _verdict(max(arm_only, arm_with_stiffness) < SLIGHT_CHANGE),
+    )
 
 
 def _zoom_case(f: ZoomFindings) -> str:
@@ -583,56 +768,102 @@ def _zoom_case(f: ZoomFindings) -> str:
 def _jump_claim(f: ZoomFindings) -> Claim:
     rpm = f.zoom["rpm"].values
     up_impacts = f.impacts.sel(direction="up").values
-    text = "; ".join(f"{w.start_rpm:.0f}-{w.end_rpm:.0f} rpm (up jumps after {w.jump_up_rpm:.0f}, down drops below "
-                     f"{w.jump_down_rpm:.0f}; impacts there: {', '.join(sorted({str(v) for v in up_impacts[(rpm >= w.start_rpm) & (rpm <= w.end_rpm)]}))})"
-                     for w in f.windows) or "no hysteresis window"
+    text = (
+        "; ".join(
+            f"{w.start_rpm:.0f}-{w.end_rpm:.0f} rpm (up jumps after {w.jump_up_rpm:.0f}, down drops below "
+            f"{w.jump_down_rpm:.0f}; impacts there: "
+            f"{', '.join(sorted({str(v) for v in up_impacts[(rpm >= w.start_rpm) & (rpm <= w.end_rpm)]}))})"
+            for w in f.windows
+        )
+        or "no hysteresis window"
+    )
     at_paper = windows_at(f.windows, *PAPER_JUMP, SPEED_TOL)
     if at_paper:
         verdict, found = REPRODUCED, f"{at_paper[0].start_rpm:.0f}-{at_paper[0].end_rpm:.0f}"
     elif f.windows:
         w = min(f.windows, key=lambda w: abs(w.start_rpm - PAPER_JUMP[0]))
-        verdict, found = SHIFTED, f"{w.start_rpm:.0f}-{w.end_rpm:.0f} ({100 * (w.start_rpm / PAPER_JUMP[0] - 1):+.1f} %)"
+        verdict, found = (
+            SHIFTED,
+            f"{w.start_rpm:.0f}-{w.end_rpm:.0f} ({100 * (w.start_rpm / PAPER_JUMP[0] - 1):+.1f} %)",
+        )
         text += f"; the window nearest the paper's: {_source_of(f, w.start_rpm)}"
     else:
         verdict, found = NOT, "none"
         text += f"; {_mechanism(f)}"
-    return Claim("Jump window 5631-5701 rpm with single-sided impact (600 N m)", _zoom_case(f),
-                 "up/down sweeps with located impacts, 5 rpm (quick: 62.5 rpm)", found,
-                 f"hysteresis windows: {text}; {_branch_text(f.branch)}", verdict)
+    return Claim(
+        "Jump window 5631-5701 rpm with single-sided impact (600 N m)",
+        _zoom_case(f),
+        "up/down sweeps with located impacts, 5 rpm (quick: 62.5 rpm)",
+        found,
+        f"hysteresis windows: {text}; {_branch_text(f.branch)}",
+        verdict,
+    )
 
 
 def _coexisting_claim(f: ZoomFindings) -> Claim:
     def kinds(found):
-        return ", ".join(f"{a.motion.kind}{'' if a.motion.period is None else ' ' + str(a.motion.period)} ({100 * a.share:.0f} %)" for a in found)
+        return ", ".join(
+            f"{a.motion.kind}{'' if a.motion.period is None else ' ' + str(a.motion.period)} ({100 * a.share:.0f} %)"
+            for a in found
+        )
 
     def periods(found):
         return sorted(a.motion.period or 0 for a in found[:2])
 
     expected = PAPER_COEXISTING
-    exact = [s for s, pair in expected.items() if len(f.searches.get(s, [])) >= 2 and periods(f.searches[s]) == pair]
+    exact = [
+        s
+        for s, pair in expected.items()
+        if len(f.searches.get(s, [])) >= 2 and periods(f.searches[s]) == pair
+    ]
     coexist = [s for s, found in f.searches.items() if len(found) >= 2]
-    shown = "; ".join(f"{s:.0f} rpm: {len(found)} attractor(s) [{kinds(found)}]" for s, found in f.searches.items())
+    shown = "; ".join(
+        f"{s:.0f} rpm: {len(found)} attractor(s) [{kinds(found)}]" for s, found in f.searches.items()
+    )
     if exact:
         verdict, found = REPRODUCED, ", ".join(f"{s:.0f}" for s in exact)
     elif coexist:
         verdict = SHIFTED
-        found = ", ".join(f"{s:.0f}" + (" (the paper's speed; other periods)" if s in expected else
-                                        f" ({100 * (s / min(expected, key=lambda e: abs(e - s)) - 1):+.1f} %)") for s in coexist)
+        found = ", ".join(
+            f"{s:.0f}"
+            + (
+                " (the paper's speed; other periods)"
+                if s in expected
+                else f" ({100 * (s / min(expected, key=lambda e: abs(e - s)) - 1):+.1f} %)"
+            )
+            for s in coexist
+        )
         shown += f"; near {coexist[0]:.0f} rpm: {_source_of(f, coexist[0])}"
     else:
         verdict, found = NOT, "none"
         shown += f"; {_mechanism(f)}"
-    return Claim("Coexisting solutions at 5651, 5781, 6585 rpm (P1/P1, P2/P1, P1/P3)", _zoom_case(f),
-                 "attractor search from the up and down states and random starts", found, shown, verdict)
+    return Claim(
+        "Coexisting solutions at 5651, 5781, 6585 rpm (P1/P1, P2/P1, P1/P3)",
+        _zoom_case(f),
+        "attractor search from the up and down states and random starts",
+        found,
+        shown,
+        verdict,
+    )
 
 
 def _doubling_claim(f: ZoomFindings) -> Claim:
-    events = [] if not isinstance(f.branch, Branch) else [e for e in f.branch.bifurcations if e.kind == "period-doubling"]
+    events = (
+        []
+        if not isinstance(f.branch, Branch)
+        else [e for e in f.branch.bifurcations if e.kind == "period-doubling"]
+    )
     speeds = [r for r, _, _ in f.doublings] + [e.rpm for e in events]
     at_paper = matched(speeds, PAPER_DOUBLINGS, SPEED_TOL)
-    shown = ((", ".join(f"{r:.0f} rpm ({d}, {t})" for r, d, t in f.doublings) or "no doubling in the sweeps")
-             + "; continuation of the period-1 branch: "
-             + ("not run" if f.branch is None else ", ".join(f"{e.rpm:.1f} rpm" for e in events) or "no multiplier through -1"))
+    shown = (
+        (", ".join(f"{r:.0f} rpm ({d}, {t})" for r, d, t in f.doublings) or "no doubling in the sweeps")
+        + "; continuation of the period-1 branch: "
+        + (
+            "not run"
+            if f.branch is None
+            else ", ".join(f"{e.rpm:.1f} rpm" for e in events) or "no multiplier through -1"
+        )
+    )
     if at_paper:
         verdict = REPRODUCED
     elif speeds:
@@ -644,9 +875,16 @@ def _doubling_claim(f: ZoomFindings) -> Claim:
         verdict = NOT
         shown += f"; {_mechanism(f)}"
     found = (", ".join(f"{s:.0f}" for s in sorted(speeds)) or "none") + (
-        f" (at the paper's: {', '.join(f'{p:.0f}' for p in at_paper)})" if at_paper else "")
-    return Claim("Period doubling at 5762, 6545, 6947, 7068 rpm", _zoom_case(f),
-                 "up/down sweeps (P_n -> P_2n), continuation (multiplier -1)", found, shown, verdict)
+        f" (at the paper's: {', '.join(f'{p:.0f}' for p in at_paper)})" if at_paper else ""
+    )
+    return Claim(
+        "Period doubling at 5762, 6545, 6947, 7068 rpm",
+        _zoom_case(f),
+        "up/down sweeps (P_n -> P_2n), continuation (multiplier -1)",
+        found,
+        shown,
+        verdict,
+    )
 
 
 def _chaos_claim(f: ZoomFindings) -> Claim:
@@ -655,23 +893,37 @@ def _chaos_claim(f: ZoomFindings) -> Claim:
     confirmed = [(r, d, ly) for r, d, ly in f.chaos if ly > 0]
     lyap = "; ".join(f"{r:.0f} rpm ({d}): {ly:+.3f}" for r, d, ly in f.chaos) or "no chaotic speed to test"
     at_paper = matched([r for r, _ in onsets], PAPER_CHAOS, SPEED_TOL)
-    shown = (", ".join(f"{r:.0f} rpm ({d})" for r, d in onsets) or "no chaotic speed") + \
-        f"; largest Lyapunov exponent per mesh period: {lyap}"
+    shown = (
+        ", ".join(f"{r:.0f} rpm ({d})" for r, d in onsets) or "no chaotic speed"
+    ) + f"; largest Lyapunov exponent per mesh period: {lyap}"
     if at_paper and confirmed:
         verdict = REPRODUCED
     elif onsets and confirmed:
         verdict = SHIFTED
         first = min(r for r, _ in onsets)
-        shown += f"; the first is {100 * (first / PAPER_CHAOS[0] - 1):+.1f} % from {PAPER_CHAOS[0]:.0f} rpm: {_source_of(f, first)}"
+        shown += (
+            f"; the first is {100 * (first / PAPER_CHAOS[0] - 1):+.1f} % from {PAPER_CHAOS[0]:.0f} rpm: "
+            f"{_source_of(f, first)}"
+        )
     else:
         verdict = NOT
         shown += "; no positive exponent confirms the irregular speeds" if onsets else f"; {_mechanism(f)}"
-    return Claim("Chaos onset near 6033 and 6143 rpm", _zoom_case(f),
-                 "motion class of the Poincaré sequence, confirmed by the Lyapunov exponent",
-                 ", ".join(f"{r:.0f}" for r, _ in onsets) or "none", shown, verdict)
+    return Claim(
+        "Chaos onset near 6033 and 6143 rpm",
+        _zoom_case(f),
+        "motion class of the Poincaré sequence, confirmed by the Lyapunov exponent",
+        ", ".join(f"{r:.0f}" for r, _ in onsets) or "none",
+        shown,
+        verdict,
+    )
 
 
-ZOOM_CLAIMS = (_jump_claim, _coexisting_claim, _doubling_claim, _chaos_claim)  # Sect. 3.3, on each of ZOOM_CASES
+ZOOM_CLAIMS = (
+    _jump_claim,
+    _coexisting_claim,
+    _doubling_claim,
+    _chaos_claim,
+)  # Sect. 3.3, on each of ZOOM_CASES
 
 
 def claims(s: FullSweeps, findings: dict) -> list[Claim]:
@@ -683,8 +935,10 @@ def claims(s: FullSweeps, findings: dict) -> list[Claim]:
 
 def _claims_table(rows: list[Claim]) -> list[str]:
     """The claims as one Markdown table (a '|' inside a cell becomes '/')."""
-    lines = ["| claim of the paper | case (why) | tool | speed found (rpm) | what this model shows | verdict |",
-             "|---|---|---|---|---|---|"]
+    lines = [
+        "| claim of the paper | case (why) | tool | speed found (rpm) | what this model shows | verdict |",
+        "|---|---|---|---|---|---|",
+    ]
     for c in rows:
         cells = (c.claim, c.case, c.tool, c.found, c.shown, c.verdict)
         lines.append("| " + " | ".join(str(v).replace("|", "/") for v in cells) + " |")
@@ -697,8 +951,10 @@ def _report(grids: Grids, rows: list[Claim], findings: dict, figures: dict, seco
     lines = [
         "# The paper's Sect. 3 beside this model\n",
         f"Generated by `modelgen reproduce{' --quick' if quick else ''}` in {seconds:.0f} s: "
-        f"{grids.full_rpm.size} speeds 100-10000 rpm, {grids.zoom_rpm.size} speeds {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm up and down "
-        f"(the paper's {PAPER_ZOOM[0]:.0f}-{PAPER_ZOOM[1]:.0f} rpm, widened to see shifted phenomena) for case 2 and the unmodified "
+        f"{grids.full_rpm.size} speeds 100-10000 rpm, {grids.zoom_rpm.size} speeds "
+        f"{ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm up and down "
+        f"(the paper's {PAPER_ZOOM[0]:.0f}-{PAPER_ZOOM[1]:.0f} rpm, widened to see shifted phenomena) for "
+        "case 2 and the unmodified "
         f"drive, {grids.transient} transient + {grids.record} recorded mesh periods, reference parameter set "
         "(a reconstruction of the paper's Tables 1-2; for damping, load ratio and backlash see the calibration below). "
         f"Verdicts: {REPRODUCED} at the paper's speed (within {100 * SPEED_TOL:.0f} %); {SHIFTED} at another speed, with the "
@@ -717,18 +973,24 @@ def _report(grids: Grids, rows: list[Claim], findings: dict, figures: dict, seco
 
 
 def _dynamic_factor_section(findings) -> list[str]:
-    lines = ["\n## What unloads the mesh: the dynamic factor beside the impacts\n",
-             "DF = (δ_static − min δ) / (δ_static − B) of the linear steady state in contact (`modelgen campbell`); the teeth "
-             "separate at DF = 1 whatever B, and reach the back flank at DF = 1 + 2B/(δ_static − B). Under eq 47 the mean and the "
-             "fluctuating load both scale with T_1, so DF, and the speeds where the teeth separate, do not depend on the load.\n",
-             "| case | DF reaches 1 at (rpm) | back-side level reached at (rpm) | bands with separation in the up sweep (rpm) |",
-             "|---|---|---|---|"]
+    lines = [
+        "\n## What unloads the mesh: the dynamic factor beside the impacts\n",
+        "DF = (δ_static − min δ) / (δ_static − B) of the linear steady state in contact (`modelgen campbell`); the teeth "
+        "separate at DF = 1 whatever B, and reach the back flank at DF = 1 + 2B/(δ_static − B). Under eq 47 the mean and the "
+        "fluctuating load both scale with T_1, so DF, and the speeds where the teeth separate, do not depend on the load.\n",
+        "| case | DF reaches 1 at (rpm) | back-side level reached at (rpm) | bands with separation in the up sweep (rpm) |",
+        "|---|---|---|---|",
+    ]
     for case, f in findings.items():
         df = f.dynamic_factor
-        by_source = "; ".join(f"{src}: " + (", ".join(f"{s:.0f}" for s in df.reaching(1.0, src)) or "never")
-                              for src in df.sources)
-        back = "; ".join(f"{src}: " + (", ".join(f"{s:.0f}" for s in df.reaching(df.backside_level, src)) or "never")
-                         for src in df.sources)
+        by_source = "; ".join(
+            f"{src}: " + (", ".join(f"{s:.0f}" for s in df.reaching(1.0, src)) or "never")
+            for src in df.sources
+        )
+        back = "; ".join(
+            f"{src}: " + (", ".join(f"{s:.0f}" for s in df.reaching(df.backside_level, src)) or "never")
+            for src in df.sources
+        )
         up = f.zoom.sel(direction="up")
         bands = _bands(up["rpm"].values, up["separation_periods"].values > 0)
         shown = ", ".join(f"{a:.0f}-{b:.0f}" for a, b in bands) or "none"
@@ -737,12 +999,14 @@ def _dynamic_factor_section(findings) -> list[str]:
 
 
 def _contradictions_section() -> list[str]:
-    return ["\n## Where the paper contradicts itself\n",
-            "- Sect. 3.1 says the heavily loaded (600 N m) drive is periodic above 6000 rpm; Fig 15, captioned an enlargement of "
-            "Fig 7 (600 N m), shows period doubling and chaos at 6033-7068 rpm.",
-            "- Sect. 3.3 says its jump, coexisting solutions and period doublings are for case 2 (time-varying arm, constant "
-            "stiffness); Fig 15's caption names Fig 7, the unmodified drive with the eq 40 time-varying stiffness. Each claim is "
-            "therefore tested on both above."]
+    return [
+        "\n## Where the paper contradicts itself\n",
+        "- Sect. 3.1 says the heavily loaded (600 N m) drive is periodic above 6000 rpm; Fig 15, captioned an enlargement of "
+        "Fig 7 (600 N m), shows period doubling and chaos at 6033-7068 rpm.",
+        "- Sect. 3.3 says its jump, coexisting solutions and period doublings are for case 2 (time-varying arm, constant "
+        "stiffness); Fig 15's caption names Fig 7, the unmodified drive with the eq 40 time-varying stiffness. Each claim is "
+        "therefore tested on both above.",
+    ]
 
 
 def _overturned_section(findings) -> list[str]:
@@ -753,14 +1017,16 @@ def _overturned_section(findings) -> list[str]:
     peak2 = float(case2.dynamic_factor.factor[0][inside].max())
     lines = ["\n## Statements of the README this report overturns\n"]
     if separates:
-        lines.append("- \"With half backlash 50 µm and a static mesh deflection of 93 µm at 600 N m the teeth never separate, so the "
-                     "response is linear\": the teeth separate where the dynamic factor reaches 1, which B does not enter. In case 2 "
-                     f"DF stays at or below {peak2:.2f} in {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm (hence no Sect. 3.3 phenomenon "
-                     "there); the unmodified drive's stiffness harmonics lift DF past 1 and its sweeps separate and impact (table above).")
-        lines.append("- \"No combination [of the calibration] shows the jump, the single-sided impact, period doubling or chaos of "
-                     "Sect. 3.3\": the calibration searched case 2 only; with the eq 40 stiffness the reference values show them in kind.")
+        lines.append(
+            '- "With half backlash 50 µm and a static mesh deflection of 93 µm at 600 N m the teeth never separate, so the '
+            'response is linear": the teeth separate where the dynamic factor reaches 1, which B does not enter. In case 2 '
+            f"DF stays at or below {peak2:.2f} in {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm (hence no Sect. 3.3 phenomenon "
+            "there); the unmodified drive's stiffness harmonics lift DF past 1 and its sweeps separate and impact (table above)."
+        )
+        lines.append(
+            '- "No combination [of the calibration] shows the jump, the single-sided impact, period doubling or chaos of '
+            'Sect. 3.3": the calibration searched case 2 only; with the eq 40 stiffness the reference values show them in kind.'
+        )
     else:
         lines.append("- none: the unmodified drive does not separate in the zoom range either.")
     return lines
-
-

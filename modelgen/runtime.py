@@ -26,7 +26,14 @@ from modelgen import build
 from modelgen.errors import BuildError, GeneratedFilesError, ModelgenError, ParameterError
 from modelgen import parameter_sets
 from modelgen.model_values import DeclaredParameter, DeclaredValues, resolve
-from modelgen.parameter_sets import Inputs, MarkedSpeed, ModelParameters, OperatingRange, ParameterSet, Reference
+from modelgen.parameter_sets import (
+    Inputs,
+    MarkedSpeed,
+    ModelParameters,
+    OperatingRange,
+    ParameterSet,
+    Reference,
+)
 from modelgen.resources import DEFAULT_MODEL, generated_dir
 
 
@@ -39,7 +46,9 @@ class KernelArgument:
     ctype: str  # the ctypes type it is passed as
     dtype: str | None  # a pointer's element type (numpy name); None for a scalar
     role: str  # "in" or "out"
-    length: tuple[int | str, ...] | None  # least elements: a product of integers and scalar arguments; None unchecked
+    length: (
+        tuple[int | str, ...] | None
+    )  # least elements: a product of integers and scalar arguments; None unchecked
     optional: bool
 
     @property
@@ -60,11 +69,23 @@ class KernelInterface:
     @staticmethod
     def from_json(info: Mapping[str, Any]) -> "KernelInterface":
         return KernelInterface(
-            info["name"], info["c_symbol"], info["restype"],
-            tuple(KernelArgument(a["name"], a["c_type"], a["ctype"], a["dtype"], a["role"],
-                                 None if a["length"] is None else tuple(a["length"]), a["optional"])
-                  for a in info["arguments"]),
-            frozen({int(c["code"]): c["meaning"] for c in info["return_codes"]}))
+            info["name"],
+            info["c_symbol"],
+            info["restype"],
+            tuple(
+                KernelArgument(
+                    a["name"],
+                    a["c_type"],
+                    a["ctype"],
+                    a["dtype"],
+                    a["role"],
+                    None if a["length"] is None else tuple(a["length"]),
+                    a["optional"],
+                )
+                for a in info["arguments"]
+            ),
+            frozen({int(c["code"]): c["meaning"] for c in info["return_codes"]}),
+        )
 
 
 @dataclass(frozen=True)
@@ -97,44 +118,79 @@ class GeneratedModel:
     mesh_unit: str = "m"
     state_units: tuple[str, ...] = ()
     declared: tuple[DeclaredParameter, ...] = ()
-    input_series: Mapping[str, Any] = field(default_factory=dict)  # name -> {mean, cos, sin} of declared inputs
+    input_series: Mapping[str, Any] = field(
+        default_factory=dict
+    )  # name -> {mean, cos, sin} of declared inputs
     drive: Mapping[str, Any] = field(default_factory=dict)
 
     @staticmethod
     def read(name: str | Path, root: Path | None = None) -> "GeneratedModel":
         """A shipped model by name (in generated/, or `root`), or any generated model by its folder
         (what `modelgen regenerate --model FILE --out DIR` wrote: DIR/NAME, holding model.json)."""
-        if isinstance(name, Path) or (isinstance(name, str) and ("/" in name or "\\" in name or name in (".", ".."))):
+        if isinstance(name, Path) or (
+            isinstance(name, str) and ("/" in name or "\\" in name or name in (".", ".."))
+        ):
             root = Path(name)
             if not (root / "model.json").is_file():
-                raise GeneratedFilesError(f"model {str(name)!r} is refused: no model.json in that folder (a generated model's "
-                                          "folder is what `modelgen regenerate --out DIR` writes as DIR/NAME)")
+                raise GeneratedFilesError(
+                    f"model {str(name)!r} is refused: no model.json in that folder (a generated model's "
+                    "folder is what `modelgen regenerate --out DIR` writes as DIR/NAME)"
+                )
         elif not isinstance(name, str) or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
-            raise GeneratedFilesError(f"model name {name!r} is refused: a generated model's name is an identifier "
-                                      "(letters, digits, _), such as facegear, facegear8 or spur, or a path to a "
-                                      "generated model's folder")
+            raise GeneratedFilesError(
+                f"model name {name!r} is refused: a generated model's name is an identifier "
+                "(letters, digits, _), such as facegear, facegear8 or spur, or a path to a "
+                "generated model's folder"
+            )
         else:
             root = (root or generated_dir()) / name
         try:
             info = json.loads((root / "model.json").read_text())
         except FileNotFoundError:
-            raise GeneratedFilesError(f"no generated model '{name}' in {root.parent}: run `modelgen regenerate`") from None
+            raise GeneratedFilesError(
+                f"no generated model '{name}' in {root.parent}: run `modelgen regenerate`"
+            ) from None
         functions = {
-            f["name"]: GeneratedFunction(f["name"], f["c_symbol"], tuple(f["arguments"]), f["output"],
-                                         tuple(f["shape"]), f["casadi"], KernelInterface.from_json(f["interface"]))
+            f["name"]: GeneratedFunction(
+                f["name"],
+                f["c_symbol"],
+                tuple(f["arguments"]),
+                f["output"],
+                tuple(f["shape"]),
+                f["casadi"],
+                KernelInterface.from_json(f["interface"]),
+            )
             for f in info["functions"]
         }
         kernels = frozen({k["name"]: KernelInterface.from_json(k) for k in info["kernels"]})
         return GeneratedModel(
-            name=info["name"], title=info["title"], input_hash=info["input_hash"], root=root,
-            states=tuple(s["name"] for s in info["states"]), inputs=tuple(s["name"] for s in info["inputs"]),
-            parameters=tuple(s["name"] for s in info["parameters"]), mesh_coordinate=info["mesh_coordinate"],
-            c_source=info["c_source"], functions=functions, kernels=kernels, c_header=info["c_header"],
-            mesh_unit=next((st["unit"] for st in info["states"] if st["name"] == info["mesh_coordinate"]), "m"),
+            name=info["name"],
+            title=info["title"],
+            input_hash=info["input_hash"],
+            root=root,
+            states=tuple(s["name"] for s in info["states"]),
+            inputs=tuple(s["name"] for s in info["inputs"]),
+            parameters=tuple(s["name"] for s in info["parameters"]),
+            mesh_coordinate=info["mesh_coordinate"],
+            c_source=info["c_source"],
+            functions=functions,
+            kernels=kernels,
+            c_header=info["c_header"],
+            mesh_unit=next(
+                (st["unit"] for st in info["states"] if st["name"] == info["mesh_coordinate"]), "m"
+            ),
             state_units=tuple(st["unit"] for st in info["states"]),
-            declared=tuple(DeclaredParameter(q["name"], q["description"], q["unit"], q.get("sign", "real"),
-                                             q.get("default"), None if q.get("range") is None else tuple(q["range"]))
-                           for q in info["parameters"]),
+            declared=tuple(
+                DeclaredParameter(
+                    q["name"],
+                    q["description"],
+                    q["unit"],
+                    q.get("sign", "real"),
+                    q.get("default"),
+                    None if q.get("range") is None else tuple(q["range"]),
+                )
+                for q in info["parameters"]
+            ),
             input_series=frozen({q["name"]: q["series"] for q in info["inputs"] if q.get("series")}),
             drive=frozen(info["drive"]),
         )
@@ -159,8 +215,12 @@ class Kernel:
         if unknown or missing:
             raise TypeError(f"{interface.c_symbol}: unknown arguments {sorted(unknown)}, missing {missing}")
         scalars = {a.name: values[a.name] for a in interface.arguments if not a.pointer}
-        return self.cfunction(*(self._pass(a, values[a.name], scalars) if a.pointer else values[a.name]
-                                for a in interface.arguments))
+        return self.cfunction(
+            *(
+                self._pass(a, values[a.name], scalars) if a.pointer else values[a.name]
+                for a in interface.arguments
+            )
+        )
 
     def _pass(self, argument: KernelArgument, value, scalars: Mapping[str, Any]):
         where = f"{self.interface.c_symbol}({argument.name})"
@@ -188,12 +248,16 @@ class CBackend:
         source = (generated.root / generated.c_source).read_text()
         header = (generated.root / generated.c_header).read_text()
         if generated.input_hash not in source or generated.input_hash not in header:
-            raise GeneratedFilesError(f"{generated.c_source} or {generated.c_header} does not match model.json: "
-                                      "run `modelgen regenerate`")
+            raise GeneratedFilesError(
+                f"{generated.c_source} or {generated.c_header} does not match model.json: "
+                "run `modelgen regenerate`"
+            )
         self.library_path = build.build(source, generated.name, {generated.c_header: header})
         self._lib = build.load(self.library_path)
-        self._functions = {fn.name: (Kernel(self._lib, fn.interface).cfunction, fn.shape)
-                           for fn in generated.functions.values()}
+        self._functions = {
+            fn.name: (Kernel(self._lib, fn.interface).cfunction, fn.shape)
+            for fn in generated.functions.values()
+        }
         # NAME_run_rk4, NAME_run_rk4_located, NAME_flow, NAME_rhs_batch, ..., called by argument name
         self.kernels = frozen({name: Kernel(self._lib, k) for name, k in generated.kernels.items()})
         self.rhs_batch = self.kernels["rhs_batch"].cfunction  # bare, for per-call benchmarks
@@ -241,9 +305,12 @@ def _backend(generated: GeneratedModel, choice: str):
         return CBackend(generated)
     except BuildError as exc:
         if not _warned_no_compiler:
-            warnings.warn(f"modelgen: the generated C could not be built, so models run through CasADi "
-                          f"(slower; method 'rk4' runs as 'cvodes'). Reason: {str(exc).splitlines()[0]}",
-                          RuntimeWarning, stacklevel=3)
+            warnings.warn(
+                f"modelgen: the generated C could not be built, so models run through CasADi "
+                f"(slower; method 'rk4' runs as 'cvodes'). Reason: {str(exc).splitlines()[0]}",
+                RuntimeWarning,
+                stacklevel=3,
+            )
             _warned_no_compiler = True
         backend = CasadiBackend(generated)
         backend.fallback = True  # said once already: runs need not say it again
@@ -251,7 +318,11 @@ def _backend(generated: GeneratedModel, choice: str):
 
 
 def _check_number(value, what: str, rule: str = "a finite number", *, positive: bool = False) -> float:
-    ok = isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool) and math.isfinite(value)
+    ok = (
+        isinstance(value, (int, float, np.floating, np.integer))
+        and not isinstance(value, bool)
+        and math.isfinite(value)
+    )
     if not ok or (positive and value <= 0):
         raise ParameterError(f"{what} = {value!r} is refused: it must be {rule}")
     return float(value)
@@ -276,8 +347,17 @@ class Model:
     (`parameter_set`) resolved `params` and supplies the inputs of its `case`.
     """
 
-    def __init__(self, generated: GeneratedModel, backend, parameter_set: ParameterSet, params: ModelParameters,
-                 case: object, inputs: Inputs, base: Mapping[str, float], recipe: Recipe):
+    def __init__(
+        self,
+        generated: GeneratedModel,
+        backend,
+        parameter_set: ParameterSet,
+        params: ModelParameters,
+        case: object,
+        inputs: Inputs,
+        base: Mapping[str, float],
+        recipe: Recipe,
+    ):
         self.generated = generated
         self.backend = backend
         self.parameter_set = parameter_set
@@ -322,8 +402,12 @@ class Model:
 
     def _speed(self, rpm: float) -> float:
         d = self.generated.drive
-        return _check_number(rpm, f"speed {d['speed']}", f"a finite number > 0 ({d['speed_description']}, {d['speed_unit']})",
-                             positive=True)
+        return _check_number(
+            rpm,
+            f"speed {d['speed']}",
+            f"a finite number > 0 ({d['speed_description']}, {d['speed_unit']})",
+            positive=True,
+        )
 
     # inputs
     def mesh_frequency(self, rpm: float) -> float:
@@ -336,7 +420,9 @@ class Model:
     def input(self, name: str, t, rpm: float):
         """The input `name` at times t (a model's k_m, r_m, eta, ...)."""
         if name not in self._series:
-            raise ParameterError(f"input '{name}' is unknown to model '{self.name}': known are {', '.join(self._series)}")
+            raise ParameterError(
+                f"input '{name}' is unknown to model '{self.name}': known are {', '.join(self._series)}"
+            )
         return self._series[name](self.mesh_phase(t, rpm))
 
     def input_series(self) -> tuple:
@@ -377,7 +463,9 @@ class Model:
     def _state(self, X) -> np.ndarray:
         X = np.ascontiguousarray(X, dtype=float)
         if X.shape != (len(self.state_names),):
-            raise ParameterError(f"state X has shape {X.shape}: it must be ({len(self.state_names)},), ordered {', '.join(self.state_names)}")
+            raise ParameterError(
+                f"state X has shape {X.shape}: it must be ({len(self.state_names)},), ordered {', '.join(self.state_names)}"
+            )
         return X
 
     def rhs(self, t: float, X, rpm: float, torque: float) -> np.ndarray:
@@ -386,7 +474,9 @@ class Model:
 
     def jacobian(self, t: float, X, rpm: float, torque: float) -> np.ndarray:
         """d(dX/dt)/dX at (t, X)."""
-        return self.backend("jacobian", self._state(X), self.input_vector(t, rpm), self.parameter_vector(torque))
+        return self.backend(
+            "jacobian", self._state(X), self.input_vector(t, rpm), self.parameter_vector(torque)
+        )
 
     def mesh_deflection_coefficients(self, u, p) -> tuple[np.ndarray, float]:
         """(c, d) of delta = c . X + d at inputs u and parameters p: the mesh deflection is affine
@@ -400,37 +490,51 @@ class Model:
         """({M}, K_lin, C_lin) at inputs u (default: k_0 and the mean arm)."""
         u = self.mean_input_vector() if u is None else np.asarray(u, dtype=float)
         p = self.parameter_vector(0.0)
-        return tuple(np.atleast_2d(self.backend(f"{m}_matrix", u, p)) for m in ("mass", "stiffness", "damping"))
+        return tuple(
+            np.atleast_2d(self.backend(f"{m}_matrix", u, p)) for m in ("mass", "stiffness", "damping")
+        )
 
     def natural_frequencies(self) -> np.ndarray:
         """Undamped natural frequencies in Hz (per unit time), ascending, of the system linearised at
         the inputs' means (k_0, the mean arm); a rigid-body mode (a free drivetrain rotation) is 0."""
         M, K, _ = self.linear_matrices()
         if not (np.all(np.isfinite(M)) and np.all(np.isfinite(K))):
-            raise ModelgenError(f"model '{self.name}': the mass or stiffness matrix is not finite at these parameter values "
-                                "(a value too large or too small for double precision?)")
+            raise ModelgenError(
+                f"model '{self.name}': the mass or stiffness matrix is not finite at these parameter values "
+                "(a value too large or too small for double precision?)"
+            )
         condition = np.linalg.cond(M)
         if not np.isfinite(condition) or condition > 1e12:
             weakest = self.state_names[int(np.argmin(np.abs(np.diag(M))))]
-            raise ModelgenError(f"model '{self.name}': the mass matrix is singular to working precision (condition number "
-                                f"{condition:.3g}; smallest along '{weakest}'): check the masses and inertias")
+            raise ModelgenError(
+                f"model '{self.name}': the mass matrix is singular to working precision (condition number "
+                f"{condition:.3g}; smallest along '{weakest}'): check the masses and inertias"
+            )
         eigenvalues = np.linalg.eigvals(np.linalg.solve(M, K))
         scale = np.max(np.abs(eigenvalues))
         rigid = np.abs(eigenvalues) <= 1e-12 * scale
         if np.max(np.abs(eigenvalues.imag)) > 1e-9 * scale or np.any((eigenvalues.real <= 0) & ~rigid):
-            raise ModelgenError(f"the linearised system is not a stable undamped oscillator: eigenvalues {eigenvalues}")
+            raise ModelgenError(
+                f"the linearised system is not a stable undamped oscillator: eigenvalues {eigenvalues}"
+            )
         return np.sort(np.sqrt(np.where(rigid, 0.0, eigenvalues.real))) / (2.0 * math.pi)
 
 
 def _rebuild(recipe: Recipe) -> "Model":
-    return load_model(recipe.params, model=recipe.model, case=recipe.case, overrides=recipe.own, backend=recipe.backend)
+    return load_model(
+        recipe.params, model=recipe.model, case=recipe.case, overrides=recipe.own, backend=recipe.backend
+    )
 
 
 def _parameter_set(generated: GeneratedModel) -> ParameterSet:
     name = generated.drive.get("parameter_set")
     if name is None:
-        return DeclaredValues(generated.name, generated.declared, generated.input_series,
-                              float(generated.drive["frequency_per_speed"]))
+        return DeclaredValues(
+            generated.name,
+            generated.declared,
+            generated.input_series,
+            float(generated.drive["frequency_per_speed"]),
+        )
     return parameter_sets.find(name)
 
 
@@ -480,8 +584,10 @@ def load_model(
     case = chosen.check_case(case)
     allowed = drive.get("cases")
     if allowed is not None and case not in allowed:
-        raise ParameterError(f"case {case!r} is refused for model '{generated.name}': it allows "
-                             f"{', '.join(map(repr, allowed))} (its model file says why)")
+        raise ParameterError(
+            f"case {case!r} is refused for model '{generated.name}': it allows "
+            f"{', '.join(map(repr, allowed))} (its model file says why)"
+        )
     # the model file's own parameters (those its parameter set does not supply, the load apart) take
     # their declared defaults or overrides; every other override goes to the parameter set
     overrides = dict(overrides or {})
@@ -490,9 +596,11 @@ def load_model(
     own = {k: overrides.pop(k) for k in list(overrides) if k in {d.name for d in own_declared}}
     if isinstance(params, ModelParameters):
         if params.parameter_set != chosen.name:
-            raise ParameterError(f"model '{generated.name}' takes values of "
-                                 f"{repr(chosen.name) if chosen.name else 'its model file'}, "
-                                 f"these are of {repr(params.parameter_set) if params.parameter_set else 'a model file'}")
+            raise ParameterError(
+                f"model '{generated.name}' takes values of "
+                f"{repr(chosen.name) if chosen.name else 'its model file'}, "
+                f"these are of {repr(params.parameter_set) if params.parameter_set else 'a model file'}"
+            )
         if overrides:
             raise ParameterError("overrides apply to a parameter file: pass a path or None with them")
         resolved = params
@@ -502,13 +610,17 @@ def load_model(
     base.update(resolve(own_declared, None, own, model=generated.name).values)
     missing = [n for n in generated.parameters if n != load and n not in base]
     if missing:
-        raise ParameterError(f"model '{generated.name}': parameter set {chosen.name or '(declared)'} gives no value to "
-                             f"{', '.join(missing)}, and the model file declares no default for it")
+        raise ParameterError(
+            f"model '{generated.name}': parameter set {chosen.name or '(declared)'} gives no value to "
+            f"{', '.join(missing)}, and the model file declares no default for it"
+        )
     inputs = chosen.inputs(resolved, case)
     unknown = [n for n in generated.inputs if n not in inputs.series]
     if unknown:
-        raise ParameterError(f"model '{generated.name}': parameter set {chosen.name or '(declared)'} supplies no "
-                             f"input {', '.join(unknown)}")
+        raise ParameterError(
+            f"model '{generated.name}': parameter set {chosen.name or '(declared)'} supplies no "
+            f"input {', '.join(unknown)}"
+        )
     shipped = isinstance(model, str) and model == generated.name
     recipe = Recipe(model if shipped else str(generated.root.resolve()), resolved, case, own, backend)
     return Model(generated, _backend(generated, backend), chosen, resolved, case, inputs, base, recipe)

@@ -59,9 +59,14 @@ class RunResult:
 
 
 @drive_aliases
-def steps_per_period(model: Model, speed: float, *, per_natural_period: float = STEPS_PER_NATURAL_PERIOD,
-                     per_input_harmonic: float = STEPS_PER_INPUT_HARMONIC,
-                     minimum: int = MIN_STEPS_PER_MESH_PERIOD) -> int:
+def steps_per_period(
+    model: Model,
+    speed: float,
+    *,
+    per_natural_period: float = STEPS_PER_NATURAL_PERIOD,
+    per_input_harmonic: float = STEPS_PER_INPUT_HARMONIC,
+    minimum: int = MIN_STEPS_PER_MESH_PERIOD,
+) -> int:
     """RK4 steps per mesh period: `per_natural_period` steps per period of the highest natural
     frequency, `per_input_harmonic` per period of the highest harmonic of a time-varying input,
     and never fewer than `minimum`. The count is the largest of the three."""
@@ -91,15 +96,24 @@ def input_coefficients(model: Model) -> tuple[np.ndarray, int]:
     coef = np.zeros((max(len(series), 1), 1 + 2 * H))
     for i, s in enumerate(series):
         coef[i, 0] = s.mean
-        coef[i, 1:1 + len(s.cos)] = s.cos
-        coef[i, 1 + H:1 + H + len(s.sin)] = s.sin
+        coef[i, 1 : 1 + len(s.cos)] = s.cos
+        coef[i, 1 + H : 1 + H + len(s.sin)] = s.sin
     coef = np.ascontiguousarray(coef)
     coef.flags.writeable = False
     return coef, H
 
 
-def check_run(model: Model, rpm, torque, transient_periods, record_periods, initial_state, method, *,
-              locate_impacts: bool = False) -> np.ndarray:
+def check_run(
+    model: Model,
+    rpm,
+    torque,
+    transient_periods,
+    record_periods,
+    initial_state,
+    method,
+    *,
+    locate_impacts: bool = False,
+) -> np.ndarray:
     """Refuse bad run arguments before any work; return the initial state (zeros by default)."""
     model.mesh_frequency(rpm)  # refuses a bad speed
     model.parameter_vector(torque)  # refuses a bad torque
@@ -110,19 +124,36 @@ def check_run(model: Model, rpm, torque, transient_periods, record_periods, init
     if not isinstance(locate_impacts, (bool, np.bool_)):
         raise ParameterError(f"locate_impacts = {locate_impacts!r} is refused: it must be True or False")
     if locate_impacts and method != "rk4":
-        raise ParameterError(f"locate_impacts applies to method 'rk4' (the fixed-step kernel), not {method!r}, "
-                             "which adapts its step by itself")
+        raise ParameterError(
+            f"locate_impacts applies to method 'rk4' (the fixed-step kernel), not {method!r}, "
+            "which adapts its step by itself"
+        )
     n = len(model.state_names)
     X0 = np.zeros(n) if initial_state is None else np.array(initial_state, dtype=float).reshape(-1)
     if X0.shape != (n,) or not np.all(np.isfinite(X0)):
-        raise ParameterError(f"initial_state must be {n} finite numbers ordered {', '.join(model.state_names)}")
+        raise ParameterError(
+            f"initial_state must be {n} finite numbers ordered {', '.join(model.state_names)}"
+        )
     return X0
 
 
 def _diverged(rpm, torque, method, steps, poincare, final, reason, locate_impacts=False) -> RunResult:
     nan4 = (math.nan,) * 4
-    return RunResult(float(rpm), float(torque), method, steps, poincare, final, nan4, nan4, 0, 0, True, reason,
-                     locate_impacts=bool(locate_impacts))
+    return RunResult(
+        float(rpm),
+        float(torque),
+        method,
+        steps,
+        poincare,
+        final,
+        nan4,
+        nan4,
+        0,
+        0,
+        True,
+        reason,
+        locate_impacts=bool(locate_impacts),
+    )
 
 
 def _figures(total: np.ndarray, count: int) -> tuple[float, float, float, float]:
@@ -142,15 +173,25 @@ def resolve_method(model: Model, method: str | None, locate_impacts: bool = Fals
         return ("rk4", locate_impacts) if isinstance(model.backend, CBackend) else ("cvodes", False)
     if method == "rk4" and not isinstance(model.backend, CBackend):
         if not _warned_fallback and not getattr(model.backend, "fallback", False):
-            warnings.warn("modelgen: no compiled C for this model, so method 'rk4' runs as 'cvodes' (CasADi, adaptive, "
-                          "slower; locate_impacts does not apply)", RuntimeWarning, stacklevel=3)
+            warnings.warn(
+                "modelgen: no compiled C for this model, so method 'rk4' runs as 'cvodes' (CasADi, adaptive, "
+                "slower; locate_impacts does not apply)",
+                RuntimeWarning,
+                stacklevel=3,
+            )
             _warned_fallback = True
         return "cvodes", False
     return method, locate_impacts
 
 
-def check_size(model: Model, steps: int, transient_periods: int, record_periods: int, stride: int,
-               limits: Limits = DEFAULT_LIMITS) -> None:
+def check_size(
+    model: Model,
+    steps: int,
+    transient_periods: int,
+    record_periods: int,
+    stride: int,
+    limits: Limits = DEFAULT_LIMITS,
+) -> None:
     """Refuse a run whose steps or arrays exceed `limits`, before anything is allocated."""
     n = len(model.state_names)
     what = f"a run of {transient_periods} + {record_periods} mesh periods of {steps} steps"
@@ -158,13 +199,30 @@ def check_size(model: Model, steps: int, transient_periods: int, record_periods:
     check_array(2 * steps * max(len(model.generated.inputs), 1), 8, f"{what} (its input table)", limits)
     check_array(record_periods * n, 8, f"{what} (its Poincaré points)", limits)
     if stride:
-        check_array(record_periods * steps / stride * (n + 2), 8, f"{what} (its series, every {stride}-th sample)", limits)
+        check_array(
+            record_periods * steps / stride * (n + 2),
+            8,
+            f"{what} (its series, every {stride}-th sample)",
+            limits,
+        )
 
 
 @drive_aliases
-def run(model: Model, speed: float, load: float, *, transient_periods: int = 300, record_periods: int = 100,
-        initial_state=None, method: str | None = None, steps: int | None = None, series_stride: int | None = None,
-        bound: float = DIVERGENCE_BOUND, locate_impacts: bool = False, limits: Limits = DEFAULT_LIMITS) -> RunResult:
+def run(
+    model: Model,
+    speed: float,
+    load: float,
+    *,
+    transient_periods: int = 300,
+    record_periods: int = 100,
+    initial_state=None,
+    method: str | None = None,
+    steps: int | None = None,
+    series_stride: int | None = None,
+    bound: float = DIVERGENCE_BOUND,
+    locate_impacts: bool = False,
+    limits: Limits = DEFAULT_LIMITS,
+) -> RunResult:
     """Integrate one speed from `initial_state` and record its steady state.
 
     Parameters
@@ -211,16 +269,41 @@ def run(model: Model, speed: float, load: float, *, transient_periods: int = 300
     if method is not None and method not in METHODS:
         raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
     method, locate_impacts = resolve_method(model, method, locate_impacts)
-    X0 = check_run(model, rpm, torque, transient_periods, record_periods, initial_state, method,
-                   locate_impacts=locate_impacts)
+    X0 = check_run(
+        model,
+        rpm,
+        torque,
+        transient_periods,
+        record_periods,
+        initial_state,
+        method,
+        locate_impacts=locate_impacts,
+    )
     steps = steps_per_period(model, rpm) if steps is None else steps
     steps = check_integer("steps", steps, 2, "(steps per mesh period)")
     if series_stride is not None:
         check_integer("series_stride", series_stride, 0, "(0: no series)")
     # CVODES keeps every sample of the record, as a series of stride 1
-    check_size(model, steps, transient_periods, record_periods, int(series_stride or 0) if method == "rk4" else 1, limits)
+    check_size(
+        model,
+        steps,
+        transient_periods,
+        record_periods,
+        int(series_stride or 0) if method == "rk4" else 1,
+        limits,
+    )
     if method == "cvodes":
-        return _run_cvodes(model, float(rpm), float(torque), transient_periods, record_periods, X0, steps, series_stride, bound)
+        return _run_cvodes(
+            model,
+            float(rpm),
+            float(torque),
+            transient_periods,
+            record_periods,
+            X0,
+            steps,
+            series_stride,
+            bound,
+        )
     backend = model.backend
     n = len(model.state_names)
     table = stage_table(model, steps)
@@ -232,9 +315,22 @@ def run(model: Model, speed: float, load: float, *, transient_periods: int = 300
     counts = np.zeros(4, dtype=np.int64)  # the plain kernel fills the first 3
     stride = int(series_stride) if series_stride else 0
     series = np.full(((record_periods * steps + stride - 1) // stride if stride else 1, n + 2), np.nan)
-    arguments = dict(X0=X0, u_table=table, p=p, steps=steps, h=h, n_transient=int(transient_periods),
-                     n_record=int(record_periods), bound=float(bound), X_final=X_final, poincare=poincare,
-                     stats=stats, counts=counts, series=series if stride else None, stride=stride or 1)
+    arguments = dict(
+        X0=X0,
+        u_table=table,
+        p=p,
+        steps=steps,
+        h=h,
+        n_transient=int(transient_periods),
+        n_record=int(record_periods),
+        bound=float(bound),
+        X_final=X_final,
+        poincare=poincare,
+        stats=stats,
+        counts=counts,
+        series=series if stride else None,
+        stride=stride or 1,
+    )
     if locate_impacts:
         coef, H = input_coefficients(model)
         code = backend.kernels["run_rk4_located"](coef=coef, H=H, **arguments)
@@ -249,10 +345,20 @@ def run(model: Model, speed: float, load: float, *, transient_periods: int = 300
     if code:
         return _diverged(rpm, torque, "rk4", steps, poincare, X_final, reason, locate_impacts)
     return RunResult(
-        float(rpm), float(torque), "rk4", steps, poincare, X_final, _figures(stats[:4], samples),
-        _figures(stats[4:], samples), int(counts[0]), int(counts[1]),
-        series=series if stride else None, series_dt=h * stride if stride else 0.0,
-        locate_impacts=bool(locate_impacts), split_steps=int(counts[3]),
+        float(rpm),
+        float(torque),
+        "rk4",
+        steps,
+        poincare,
+        X_final,
+        _figures(stats[:4], samples),
+        _figures(stats[4:], samples),
+        int(counts[0]),
+        int(counts[1]),
+        series=series if stride else None,
+        series_dt=h * stride if stride else 0.0,
+        locate_impacts=bool(locate_impacts),
+        split_steps=int(counts[3]),
     )
 
 
@@ -268,22 +374,46 @@ def phase_dae(model: Model) -> dict:
 
 
 @lru_cache(maxsize=32)
-def _cvodes_integrators(model: Model, n_transient: int, n_record: int, samples_per_period: int, rtol: float, atol: float):
+def _cvodes_integrators(
+    model: Model, n_transient: int, n_record: int, samples_per_period: int, rtol: float, atol: float
+):
     """CVODES in the mesh phase (`phase_dae`)."""
     cas = CasadiBackend(model.generated)
     dae = phase_dae(model)
     opts = {"reltol": rtol, "abstol": atol, "max_num_steps": 10**8}
     two_pi = 2.0 * math.pi
-    transient = casadi.integrator("transient", "cvodes", dae, 0.0, [two_pi * n_transient], opts) if n_transient else None
+    transient = (
+        casadi.integrator("transient", "cvodes", dae, 0.0, [two_pi * n_transient], opts)
+        if n_transient
+        else None
+    )
     grid = two_pi * (n_transient + np.arange(1, n_record * samples_per_period + 1) / samples_per_period)
     record = casadi.integrator("record", "cvodes", dae, two_pi * n_transient, list(grid), opts)
-    return transient, record, cas.function("mesh_deflection").map(n_record * samples_per_period), \
-        cas.function("mesh_force").map(n_record * samples_per_period), cas.function("half_backlash")
+    return (
+        transient,
+        record,
+        cas.function("mesh_deflection").map(n_record * samples_per_period),
+        cas.function("mesh_force").map(n_record * samples_per_period),
+        cas.function("half_backlash"),
+    )
 
 
-def _run_cvodes(model: Model, rpm, torque, n_transient, n_record, X0, samples, series_stride, bound,
-                rtol: float = 1e-10, atol: float = 1e-14) -> RunResult:
-    transient, record, deflection, force, half_backlash = _cvodes_integrators(model, n_transient, n_record, samples, rtol, atol)
+def _run_cvodes(
+    model: Model,
+    rpm,
+    torque,
+    n_transient,
+    n_record,
+    X0,
+    samples,
+    series_stride,
+    bound,
+    rtol: float = 1e-10,
+    atol: float = 1e-14,
+) -> RunResult:
+    transient, record, deflection, force, half_backlash = _cvodes_integrators(
+        model, n_transient, n_record, samples, rtol, atol
+    )
     p = model.parameter_vector(torque)
     omega = 2.0 * math.pi * model.mesh_frequency(rpm)
     P = np.r_[p, omega]
@@ -292,8 +422,15 @@ def _run_cvodes(model: Model, rpm, torque, n_transient, n_record, X0, samples, s
         X = np.asarray(transient(x0=X0, p=P)["xf"]).reshape(-1) if transient is not None else X0
         grid = np.asarray(record(x0=X, p=P)["xf"])  # (n, n_record * samples), at the end of each sample
     except RuntimeError as exc:
-        return _diverged(rpm, torque, "cvodes", samples, np.full((n_record, n), np.nan), X0,
-                         f"CVODES failed: {str(exc).splitlines()[-1][:200]}")
+        return _diverged(
+            rpm,
+            torque,
+            "cvodes",
+            samples,
+            np.full((n_record, n), np.nan),
+            X0,
+            f"CVODES failed: {str(exc).splitlines()[-1][:200]}",
+        )
     # samples at the start of each step: the record's initial state, then all but the last grid point
     starts = np.concatenate([X[:, None], grid[:, :-1]], axis=1)
     theta = 2.0 * math.pi * np.arange(n_record * samples) / samples
@@ -302,14 +439,33 @@ def _run_cvodes(model: Model, rpm, torque, n_transient, n_record, X0, samples, s
     d = np.asarray(deflection(starts, U, Pm)).reshape(-1)
     F = np.asarray(force(starts, U, Pm)).reshape(-1)
     B = float(np.asarray(half_backlash(p)).reshape(-1)[0])
-    poincare = grid[:, samples - 1::samples].T.copy()
+    poincare = grid[:, samples - 1 :: samples].T.copy()
     final = grid[:, -1].copy()
     if not np.all(np.isfinite(grid)) or np.max(np.abs(grid)) > bound:
-        return _diverged(rpm, torque, "cvodes", samples, poincare, final, f"|state| exceeded {bound:g} or became non-finite")
+        return _diverged(
+            rpm,
+            torque,
+            "cvodes",
+            samples,
+            poincare,
+            final,
+            f"|state| exceeded {bound:g} or became non-finite",
+        )
     per_period = lambda mask: int(np.sum(np.any(mask.reshape(n_record, samples), axis=1)))  # noqa: E731
     stride = int(series_stride) if series_stride else 0
     series = np.c_[starts.T, d, F][::stride] if stride else None
     stat = lambda v: (float(np.sqrt(np.mean(v * v))), float(np.mean(v)), float(np.max(v)), float(np.min(v)))  # noqa: E731
-    return RunResult(rpm, torque, "cvodes", samples, poincare, final, stat(d), stat(F),
-                     per_period(np.abs(d) <= B), per_period(d < -B), series=series,
-                     series_dt=stride / (samples * model.mesh_frequency(rpm)) if stride else 0.0)
+    return RunResult(
+        rpm,
+        torque,
+        "cvodes",
+        samples,
+        poincare,
+        final,
+        stat(d),
+        stat(F),
+        per_period(np.abs(d) <= B),
+        per_period(d < -B),
+        series=series,
+        series_dt=stride / (samples * model.mesh_frequency(rpm)) if stride else 0.0,
+    )

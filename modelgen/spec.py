@@ -127,17 +127,25 @@ class ModelSpec:
     def canonical_text(self) -> str:
         """A stable text of everything the derivation reads, for the hash of generated code."""
         parts = [
-            self.name, self.title, self.source, sp.srepr(self.time),
+            self.name,
+            self.title,
+            self.source,
+            sp.srepr(self.time),
             *(sp.srepr(c.function) + c.description + c.unit for c in self.coordinates),
-            sp.srepr(self.kinetic_energy), sp.srepr(self.support_potential),
-            sp.srepr(self.mesh_coordinate), sp.srepr(self.mesh_stiffness),
+            sp.srepr(self.kinetic_energy),
+            sp.srepr(self.support_potential),
+            sp.srepr(self.mesh_coordinate),
+            sp.srepr(self.mesh_stiffness),
             sp.srepr(self.mesh_damping),
             "none" if self.nonlinearity is None else sp.srepr(self.nonlinearity.half_backlash),
-            sp.srepr(self.virtual_work), *map(sp.srepr, self.rayleigh),
+            sp.srepr(self.virtual_work),
+            *map(sp.srepr, self.rayleigh),
             sp.srepr(self.nondimensional_frequency),
             *(q.text() for q in self.parameters),
             *(sp.srepr(f) + q.text() for f, q in self.inputs),
-            self.mesh_coordinate_name, self.mesh_coordinate_description, self.mesh_coordinate_unit,
+            self.mesh_coordinate_name,
+            self.mesh_coordinate_description,
+            self.mesh_coordinate_unit,
             repr(self.drive),
         ]
         return "\n".join(parts)

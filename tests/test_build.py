@@ -55,7 +55,9 @@ def test_two_processes_building_at_once_both_get_a_working_library(tmp_path):
 def test_compile_error_is_reported_with_the_compiler_message(tmp_path, monkeypatch):
     monkeypatch.setenv("MODELGEN_CACHE_DIR", str(tmp_path))
     with pytest.raises(BuildError, match=r"(?s)compiling broken failed .*unused variable"):
-        build.build("static int unused_thing(void) { return 0; }\nvoid f(void) { int unused = 1; }\n", "broken")
+        build.build(
+            "static int unused_thing(void) { return 0; }\nvoid f(void) { int unused = 1; }\n", "broken"
+        )
     assert not any(p.suffix == ".so" for p in tmp_path.iterdir())
 
 

@@ -9,7 +9,9 @@ from modelgen.errors import ParameterError
 def test_reference_choice_is_scored_per_phenomenon_and_keeps_table_3():
     c = score(REFERENCE, speeds=5, transient=100, record=16, workers=1)
     assert len(c.shown) == len(PHENOMENA) and c.score == sum(c.shown)
-    assert set(c.shown) <= {0.0, 0.5, 1.0} or 0 < c.shown[3] <= 1  # graded: 1, 0.5, 0 (doubling: matched share)
+    assert (
+        set(c.shown) <= {0.0, 0.5, 1.0} or 0 < c.shown[3] <= 1
+    )  # graded: 1, 0.5, 0 (doubling: matched share)
     assert c.shown[0] == 1.0  # light load is periodic below 2500 rpm
     assert c.table3_deviation < 0.002
 
@@ -28,10 +30,27 @@ def test_constant_stiffness_cases_do_not_repeat_the_stiffness_levers():
 
 
 def test_search_orders_best_first_and_includes_the_reference():
-    space = {"case": (2, "unmodified"), "contact_ratio": (1.506,), "mesh_stiffness_harmonics": (5,), "alpha_scale": (1.0,),
-             "beta_scale": (1.0,), "mesh_damping_ratio": (0.02,), "load_ratio": (0.2,)}
-    found = calibrate(space, (50e-6,), top=1, confirm=1, confirm_speeds=4, confirm_transient=60, speeds=3,
-                      transient=50, record=8, workers=1)
+    space = {
+        "case": (2, "unmodified"),
+        "contact_ratio": (1.506,),
+        "mesh_stiffness_harmonics": (5,),
+        "alpha_scale": (1.0,),
+        "beta_scale": (1.0,),
+        "mesh_damping_ratio": (0.02,),
+        "load_ratio": (0.2,),
+    }
+    found = calibrate(
+        space,
+        (50e-6,),
+        top=1,
+        confirm=1,
+        confirm_speeds=4,
+        confirm_transient=60,
+        speeds=3,
+        transient=50,
+        record=8,
+        workers=1,
+    )
     assert [c.score for c in found] == sorted((c.score for c in found), reverse=True)
     assert any(c.values == REFERENCE for c in found)
     if found[0].score == found[-1].score:  # ties go to the smallest change from the reference

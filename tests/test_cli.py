@@ -39,7 +39,22 @@ def test_modes_reports_mesh_participation_and_damping(capsys):
 
 
 def test_campbell_writes_the_diagram_crossings_and_dynamic_factor(tmp_path, capsys):
-    assert main(["campbell", "--case", "unmodified", "--rpm", "2000:7000", "--points", "12", "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "campbell",
+                "--case",
+                "unmodified",
+                "--rpm",
+                "2000:7000",
+                "--points",
+                "12",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert (tmp_path / "campbell.png").stat().st_size > 10_000
     rows = (tmp_path / "crossings.csv").read_text().splitlines()
@@ -58,8 +73,9 @@ def test_campbell_writes_the_diagram_crossings_and_dynamic_factor(tmp_path, caps
 def test_bad_parameter_file_is_one_line_and_exit_code_2(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text("[system]\nm_p = -1.0\n")
-    run = subprocess.run([sys.executable, "-m", "modelgen.cli", "modes", "--params", str(bad)],
-                         capture_output=True, text=True)
+    run = subprocess.run(
+        [sys.executable, "-m", "modelgen.cli", "modes", "--params", str(bad)], capture_output=True, text=True
+    )
     assert run.returncode == 2
     assert run.stderr.strip().count("\n") == 0
     assert "parameter 'm_p' = -1.0 is refused" in run.stderr
@@ -81,8 +97,32 @@ def test_sweep_command_writes_netcdf_and_the_map(tmp_path, capsys):
     import xarray as xr
 
     out, png = tmp_path / "s.nc", tmp_path / "map.png"
-    assert main(["sweep", "--torque", "600", "--rpm", "7000:8000:3", "--case", "1", "--direction", "both",
-                 "--transient", "20", "--record", "4", "--workers", "1", "--out", str(out), "--plot", str(png)]) == 0
+    assert (
+        main(
+            [
+                "sweep",
+                "--torque",
+                "600",
+                "--rpm",
+                "7000:8000:3",
+                "--case",
+                "1",
+                "--direction",
+                "both",
+                "--transient",
+                "20",
+                "--record",
+                "4",
+                "--workers",
+                "1",
+                "--out",
+                str(out),
+                "--plot",
+                str(png),
+            ]
+        )
+        == 0
+    )
     ds = xr.load_dataset(out, engine="scipy")
     assert ds.sizes == {"direction": 2, "rpm": 3, "period": 4, "state": 10}
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -90,8 +130,26 @@ def test_sweep_command_writes_netcdf_and_the_map(tmp_path, capsys):
 
 
 def test_simulate_command_writes_panels_and_series(tmp_path, capsys):
-    assert main(["simulate", "--rpm", "5651", "--torque", "600", "--case", "2", "--transient", "30",
-                 "--record", "10", "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--rpm",
+                "5651",
+                "--torque",
+                "600",
+                "--case",
+                "2",
+                "--transient",
+                "30",
+                "--record",
+                "10",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     png = tmp_path / "simulate-5651rpm-600Nm-case2.png"
     csv = tmp_path / "simulate-5651rpm-600Nm-case2.csv"
     assert png.read_bytes()[:4] == b"\x89PNG"
@@ -118,35 +176,142 @@ def test_sweep_and_simulate_take_any_generated_model(tmp_path):
     import xarray as xr
 
     out = tmp_path / "spur.nc"
-    assert main(["sweep", "--model", "spur", "--rpm", "0.8:1.0:5", "--torque", "0.1", "--transient", "50",
-                 "--record", "10", "--out", str(out), "--workers", "1"]) == 0
+    assert (
+        main(
+            [
+                "sweep",
+                "--model",
+                "spur",
+                "--rpm",
+                "0.8:1.0:5",
+                "--torque",
+                "0.1",
+                "--transient",
+                "50",
+                "--record",
+                "10",
+                "--out",
+                str(out),
+                "--workers",
+                "1",
+            ]
+        )
+        == 0
+    )
     with xr.open_dataset(out) as ds:
         assert ds["rpm"].attrs["long_name"].endswith("(Omega)") and ds.attrs["load_parameter"] == "F_m"
         assert ds.sizes["rpm"] == 5 and not ds["diverged"].any()
-    assert main(["simulate", "--model", "spur", "--rpm", "0.85", "--torque", "0.1", "--transient", "50",
-                 "--record", "10", "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--model",
+                "spur",
+                "--rpm",
+                "0.85",
+                "--torque",
+                "0.1",
+                "--transient",
+                "50",
+                "--record",
+                "10",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     assert (tmp_path / "simulate-0.85Omega-0.1F_m.csv").exists()
     # the 8DOF drive keeps full coordinates: its mesh deflection is an output, not a state
-    assert main(["simulate", "--model", "facegear8", "--rpm", "3000", "--torque", "600", "--transient", "20",
-                 "--record", "3", "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--model",
+                "facegear8",
+                "--rpm",
+                "3000",
+                "--torque",
+                "600",
+                "--transient",
+                "20",
+                "--record",
+                "3",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     assert (tmp_path / "simulate-3000rpm-600Nm-case1.png").stat().st_size > 10_000
     out8 = tmp_path / "eight.nc"
-    assert main(["sweep", "--model", "facegear8", "--rpm", "3000:3100:2", "--torque", "600", "--transient", "10",
-                 "--record", "3", "--workers", "1", "--out", str(out8), "--plot", str(tmp_path / "eight.png")]) == 0
+    assert (
+        main(
+            [
+                "sweep",
+                "--model",
+                "facegear8",
+                "--rpm",
+                "3000:3100:2",
+                "--torque",
+                "600",
+                "--transient",
+                "10",
+                "--record",
+                "3",
+                "--workers",
+                "1",
+                "--out",
+                str(out8),
+                "--plot",
+                str(tmp_path / "eight.png"),
+            ]
+        )
+        == 0
+    )
     with xr.open_dataset(out8) as ds:  # its map plots the mesh deflection at the Poincaré points, not a state
         assert ds["poincare_deflection"].shape == (2, 3) and np.all(ds["poincare_deflection"].values > 1e-4)
     assert (tmp_path / "eight.png").stat().st_size > 10_000
 
 
 def test_continue_writes_branches_bifurcations_and_the_map(tmp_path, capsys):
-    assert main(["continue", "--model", "spur", "--torque", "0.1", "--rpm", "0.7:1.0", "--points", "7",
-                 "--transient", "100", "--record", "8", "--workers", "1", "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "continue",
+                "--model",
+                "spur",
+                "--torque",
+                "0.1",
+                "--rpm",
+                "0.7:1.0",
+                "--points",
+                "7",
+                "--transient",
+                "100",
+                "--record",
+                "8",
+                "--workers",
+                "1",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     printed = capsys.readouterr().out
     assert printed.count("fold") == 2 and "branch 0: period-1" in printed
     rows = (tmp_path / "bifurcations.csv").read_text().splitlines()
     assert rows[0].startswith("kind,period,speed") and [r.split(",")[0] for r in rows[1:]] == ["fold", "fold"]
     branches = (tmp_path / "branches.csv").read_text().splitlines()
-    assert branches[0].split(",")[:6] == ["branch", "period", "point", "speed", "stable", "max_abs_multiplier"]
+    assert branches[0].split(",")[:6] == [
+        "branch",
+        "period",
+        "point",
+        "speed",
+        "stable",
+        "max_abs_multiplier",
+    ]
     assert len(branches) > 50
     assert (tmp_path / "continuation.png").read_bytes()[:4] == b"\x89PNG"
     assert (tmp_path / "sweep.nc").exists()
@@ -159,8 +324,22 @@ def test_continue_refuses_a_bad_range(tmp_path, capsys):
 
 
 def test_chart_writes_the_parametric_instability_chart(tmp_path, capsys):
-    assert main(["chart", "--case", "unmodified", "--rpm", "5900,6000,6100", "--variation", "0,1,2",
-                 "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "chart",
+                "--case",
+                "unmodified",
+                "--rpm",
+                "5900,6000,6100",
+                "--variation",
+                "0,1,2",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     printed = capsys.readouterr().out
     assert "variation 2: unstable at 6000" in printed and "variation 1:" not in printed
     rows = (tmp_path / "stability-chart.csv").read_text().splitlines()
@@ -168,8 +347,13 @@ def test_chart_writes_the_parametric_instability_chart(tmp_path, capsys):
     assert (tmp_path / "stability-chart.png").read_bytes()[:4] == b"\x89PNG"
 
 
-@pytest.mark.parametrize(("variation", "message"), [("0:2", "--variation '0:2' is refused: give start:stop:count"),
-                                                    ("-1,1", "the factors must be finite and >= 0")])
+@pytest.mark.parametrize(
+    ("variation", "message"),
+    [
+        ("0:2", "--variation '0:2' is refused: give start:stop:count"),
+        ("-1,1", "the factors must be finite and >= 0"),
+    ],
+)
 def test_chart_refuses_bad_variation(tmp_path, capsys, variation, message):
     assert main(["chart", "--rpm", "6000", f"--variation={variation}", "--out", str(tmp_path)]) == 2
     assert message in capsys.readouterr().err

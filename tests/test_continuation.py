@@ -20,8 +20,16 @@ def spur():
 def test_the_folds_bracket_the_sweeps_jump_window(spur):
     step = 0.02
     omega = np.round(np.arange(0.60, 1.2001, step), 4)
-    ds = modelgen.sweep(spur, omega, 0.1, direction="both", transient_periods=400, record_periods=40,
-                        initial_state=[1.1, 0.0], workers=1)
+    ds = modelgen.sweep(
+        spur,
+        omega,
+        0.1,
+        direction="both",
+        transient_periods=400,
+        record_periods=40,
+        initial_state=[1.1, 0.0],
+        workers=1,
+    )
     ds["amplitude"] = (ds["delta_max"] - ds["delta_min"]) / 2
     (window,) = jump_windows(ds, "amplitude", rtol=0.1)
     branch = continue_orbit(spur, shoot(spur, 0.6, 0.1, [1.1, 0.0]), (0.6, 1.2), speed_tol=1e-5)
@@ -33,8 +41,8 @@ def test_the_folds_bracket_the_sweeps_jump_window(spur):
     assert window.jump_up_rpm <= high < window.jump_up_rpm + step
     # stable up to the first fold, unstable between them, stable after
     turns = np.nonzero(np.diff(np.sign(np.diff(branch.rpm))))[0]
-    assert not branch.stable[turns[0] + 2: turns[1]].any()
-    assert branch.stable[: turns[0] - 1].all() and branch.stable[turns[1] + 2:].all()
+    assert not branch.stable[turns[0] + 2 : turns[1]].any()
+    assert branch.stable[: turns[0] - 1].all() and branch.stable[turns[1] + 2 :].all()
 
 
 def test_period_doubling_is_located_and_the_period_2_branch_found():
@@ -47,16 +55,22 @@ def test_period_doubling_is_located_and_the_period_2_branch_found():
     assert doubled.period == 2 and doubled.stable and doubled.rpm < pd.rpm  # supercritical, below the speed
     # a simulation there settles on it: period-2, through both of its section points. The sweep
     # kernel steps across |delta| = B without splitting (error O(h^2) there), hence its finer step.
-    r = modelgen.run(m, doubled.rpm, 0.1, transient_periods=1000, record_periods=8, initial_state=doubled.state,
-                     steps=1280)
+    r = modelgen.run(
+        m, doubled.rpm, 0.1, transient_periods=1000, record_periods=8, initial_state=doubled.state, steps=1280
+    )
     motion = classify_motion(r.poincare)
     assert (motion.kind, motion.period) == ("period-n", 2)
-    assert min(np.max(np.abs(r.poincare[-1] - doubled.state)), np.max(np.abs(r.poincare[-2] - doubled.state))) < 5e-5
+    assert (
+        min(np.max(np.abs(r.poincare[-1] - doubled.state)), np.max(np.abs(r.poincare[-2] - doubled.state)))
+        < 5e-5
+    )
 
 
 def test_trace_on_the_face_gear_keeps_one_stable_branch():
     m = modelgen.load_model(case=2)
-    traced = trace(m, 600.0, (5900.0, 6100.0), sweep_points=5, transient_periods=200, record_periods=4, workers=1)
+    traced = trace(
+        m, 600.0, (5900.0, 6100.0), sweep_points=5, transient_periods=200, record_periods=4, workers=1
+    )
     (branch,) = traced.branches
     assert branch.stable.all() and traced.bifurcations == []
     # the branch passes through the sweep's attractors

@@ -51,7 +51,9 @@ def test_nondimensional_state_matrices_scale_with_varpi(derived):
     w = derived.spec.nondimensional_frequency
     A = derived.state.A_tau
     assert A[:5, 5:] == sp.eye(5)
-    assert sp.simplify(A[5:, :5] * w**2 + derived.reduced.mass.inv() * derived.reduced.stiffness) == sp.zeros(5, 5)
+    assert sp.simplify(A[5:, :5] * w**2 + derived.reduced.mass.inv() * derived.reduced.stiffness) == sp.zeros(
+        5, 5
+    )
 
 
 def test_nonlinear_mesh_coordinate_is_refused(derived):

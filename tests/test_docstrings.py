@@ -7,7 +7,14 @@ import pytest
 import modelgen
 from modelgen.flow import flow
 
-ENTRY_POINTS = [modelgen.load_model, modelgen.run, modelgen.sweep, flow, modelgen.shoot, modelgen.continue_orbit]
+ENTRY_POINTS = [
+    modelgen.load_model,
+    modelgen.run,
+    modelgen.sweep,
+    flow,
+    modelgen.shoot,
+    modelgen.continue_orbit,
+]
 
 
 @pytest.mark.parametrize("function", ENTRY_POINTS, ids=lambda f: f.__name__)

@@ -18,7 +18,9 @@ def test_speed_and_load_or_their_aliases_give_the_same_run(spur):
     np.testing.assert_array_equal(by_name.poincare, by_alias.poincare)
     with pytest.raises(TypeError, match="got speed and its alias rpm"):
         modelgen.run(spur, speed=1.1, rpm=1.1, load=0.1)
-    swept = modelgen.sweep(spur, speed=[0.9, 1.1], load=0.1, transient_periods=20, record_periods=4, workers=1)
+    swept = modelgen.sweep(
+        spur, speed=[0.9, 1.1], load=0.1, transient_periods=20, record_periods=4, workers=1
+    )
     np.testing.assert_array_equal(swept["poincare"].values[1], by_name.poincare)
 
 
@@ -27,7 +29,11 @@ def test_a_nondimensional_sweep_says_its_own_units(spur):
     assert list(ds["state_unit"].values) == ["1", "1"]
     assert ds["delta_rms"].attrs["units"] == "1" and ds["force_rms"].attrs["units"] == "1"
     assert ds["rpm"].attrs["units"] == "1" and "Omega" in ds["rpm"].attrs["long_name"]
-    assert ds.attrs["speed_parameter"] == "Omega" and ds.attrs["load_parameter"] == "F_m" and ds.attrs["load"] == 0.1
+    assert (
+        ds.attrs["speed_parameter"] == "Omega"
+        and ds.attrs["load_parameter"] == "F_m"
+        and ds.attrs["load"] == 0.1
+    )
     text = " ".join(str(v) for var in ds.variables.values() for v in var.attrs.values()) + str(ds.attrs)
     assert "SI" not in text and "pinion" not in text and "N m" not in text
 
@@ -37,4 +43,8 @@ def test_the_face_gears_sweep_says_its_units():
     ds = modelgen.sweep(model, [3000.0], 600.0, transient_periods=10, record_periods=2, workers=1)
     units = dict(zip(ds["state"].values, ds["state_unit"].values))
     assert units["delta"] == "m" and units["delta_dot"] == "m/s"
-    assert ds["force_max"].attrs["units"] == "N" and ds.attrs["load_unit"] == "N m" and ds.attrs["parameter_set"] == "facegear"
+    assert (
+        ds["force_max"].attrs["units"] == "N"
+        and ds.attrs["load_unit"] == "N m"
+        and ds.attrs["parameter_set"] == "facegear"
+    )

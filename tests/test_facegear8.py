@@ -6,7 +6,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import sympy as sp
 
 from modelgen.derive import derive
 from modelgen.modelfile.loader import load_model_file
@@ -27,7 +26,9 @@ def _frequencies(model, values, u):
 
 @pytest.fixture(scope="module")
 def models():
-    return derive(load_model_file(ROOT / "facegear8" / "model.toml")), derive(load_model_file(ROOT / "facegear" / "model.toml"))
+    return derive(load_model_file(ROOT / "facegear8" / "model.toml")), derive(
+        load_model_file(ROOT / "facegear" / "model.toml")
+    )
 
 
 def test_full_coordinates_are_kept_with_their_reason(models):
@@ -59,16 +60,26 @@ def test_the_8dof_drive_runs_like_any_model():
     import modelgen
     from modelgen.analysis.shooting import shoot
 
-    model = modelgen.load_model(model="facegear8", case="unmodified", overrides={"J_1": 4e-4, "half_backlash": 60e-6})
+    model = modelgen.load_model(
+        model="facegear8", case="unmodified", overrides={"J_1": 4e-4, "half_backlash": 60e-6}
+    )
     assert model.params["half_backlash"] == 60e-6  # the face gear's parameter file took this one
     values = dict(zip(model.generated.parameters, model.parameter_vector(10.0)))
-    assert values["J_1"] == 4e-4 and values["k_t2"] == 1.047e5 and values["T_1"] == 10.0 and values["B"] == 60e-6
+    assert (
+        values["J_1"] == 4e-4 and values["k_t2"] == 1.047e5 and values["T_1"] == 10.0 and values["B"] == 60e-6
+    )
     f = model.natural_frequencies()
     assert len(f) == 8 and 5 < f[0] < 30  # the speed controller's mode, far below the gear modes
-    ds = modelgen.sweep(model, [1000.0, 2000.0, 3000.0], 10.0, transient_periods=20, record_periods=4, workers=2)
-    serial = modelgen.sweep(model, [1000.0, 2000.0, 3000.0], 10.0, transient_periods=20, record_periods=4, workers=1)
+    ds = modelgen.sweep(
+        model, [1000.0, 2000.0, 3000.0], 10.0, transient_periods=20, record_periods=4, workers=2
+    )
+    serial = modelgen.sweep(
+        model, [1000.0, 2000.0, 3000.0], 10.0, transient_periods=20, record_periods=4, workers=1
+    )
     assert not ds["diverged"].any()
-    np.testing.assert_array_equal(ds["poincare"].values, serial["poincare"].values)  # rebuilt in workers alike
+    np.testing.assert_array_equal(
+        ds["poincare"].values, serial["poincare"].values
+    )  # rebuilt in workers alike
     # shooting finds its periodic orbit (the controller leaves no free rotation to drift)
     heavy = modelgen.load_model(model="facegear8")
     r = modelgen.run(heavy, 6000.0, 600.0, transient_periods=3000, record_periods=1)
@@ -76,5 +87,7 @@ def test_the_8dof_drive_runs_like_any_model():
     assert orbit.stable and np.max(np.abs(orbit.state - r.final_state)) < 1e-6 * np.max(np.abs(orbit.state))
     with pytest.raises(modelgen.ParameterError, match=r"parameter 'J_1' = -1.0 is refused"):
         modelgen.load_model(model="facegear8", overrides={"J_1": -1.0})
-    with pytest.raises(modelgen.ParameterError, match="case 2 is refused for model 'facegear8': it allows 1, 'unmodified'"):
+    with pytest.raises(
+        modelgen.ParameterError, match="case 2 is refused for model 'facegear8': it allows 1, 'unmodified'"
+    ):
         modelgen.load_model(model="facegear8", case=2)

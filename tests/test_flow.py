@@ -29,7 +29,9 @@ def mismatch(model, rpm, torque, X, steps=None):
     FD, scale = fd_monodromy(model, rpm, torque, X, steps=steps)
     S = np.diag(scale)
     scaled = np.linalg.solve(S, F.monodromy) @ S
-    return float(np.max(np.abs(np.linalg.solve(S, FD - F.monodromy) @ S)) / np.max(np.abs(scaled))), F.split_steps
+    return float(
+        np.max(np.abs(np.linalg.solve(S, FD - F.monodromy) @ S)) / np.max(np.abs(scaled))
+    ), F.split_steps
 
 
 @pytest.fixture(scope="module")
@@ -80,11 +82,14 @@ def test_flow_refuses_bad_arguments():
         flow(m, 0.0, 0.1, [1.0, 0.0])
 
 
-@pytest.mark.parametrize(("side", "overrides", "load", "X0"), [
-    ("above", {}, 0.1, [1.1, 0.0]),                       # in mesh: delta > b
-    ("gap", {"b": 50.0, "F_a": 0.02}, 0.0, [0.0, 0.0]),   # free flight inside the backlash
-    ("below", {}, -0.5, [-1.5, 0.0]),                     # back-side contact: delta < -b
-])
+@pytest.mark.parametrize(
+    ("side", "overrides", "load", "X0"),
+    [
+        ("above", {}, 0.1, [1.1, 0.0]),  # in mesh: delta > b
+        ("gap", {"b": 50.0, "F_a": 0.02}, 0.0, [0.0, 0.0]),  # free flight inside the backlash
+        ("below", {}, -0.5, [-1.5, 0.0]),  # back-side contact: delta < -b
+    ],
+)
 def test_each_sides_generated_rhs_is_the_models_on_that_side(side, overrides, load, X0):
     # the flow integrates the per-side functions (rhs_above/gap/below), the sweep kernel the
     # piecewise rhs: where the orbit stays on one side the two runs agree to rounding
@@ -96,11 +101,14 @@ def test_each_sides_generated_rhs_is_the_models_on_that_side(side, overrides, lo
     np.testing.assert_allclose(F.state, r.final_state, rtol=1e-12, atol=1e-14)
 
 
-@pytest.mark.parametrize(("name", "kwargs", "rpm", "load", "X0", "rtol"), [
-    ("spur", {"overrides": {"F_a": 0.3}}, 0.5, 0.1, [1.1, 0.0], 1e-7),   # double-sided impacts
-    ("facegear", {"case": 2}, 6000.0, 600.0, None, 1e-7),                # in mesh, time-varying arm
-    ("facegear", {"case": 1}, 3000.0, 10.0, None, 1e-5),                 # impacts
-])
+@pytest.mark.parametrize(
+    ("name", "kwargs", "rpm", "load", "X0", "rtol"),
+    [
+        ("spur", {"overrides": {"F_a": 0.3}}, 0.5, 0.1, [1.1, 0.0], 1e-7),  # double-sided impacts
+        ("facegear", {"case": 2}, 6000.0, 600.0, None, 1e-7),  # in mesh, time-varying arm
+        ("facegear", {"case": 1}, 3000.0, 10.0, None, 1e-5),  # impacts
+    ],
+)
 def test_monodromy_equals_cvodes_sensitivities(name, kwargs, rpm, load, X0, rtol):
     # an independent evaluation: CasADi's CVODES on the generated CasADi Functions, the monodromy from
     # its forward sensitivities (no variational equation of ours, no step splitting)
@@ -110,14 +118,19 @@ def test_monodromy_equals_cvodes_sensitivities(name, kwargs, rpm, load, X0, rtol
     reference = flow(m, rpm, load, X, method="cvodes")
     S = np.diag(state_scale(X))
     scaled = lambda M: np.linalg.solve(S, M) @ S  # noqa: E731
-    assert np.max(np.abs(scaled(ours.monodromy - reference.monodromy))) < rtol * np.max(np.abs(scaled(reference.monodromy)))
+    assert np.max(np.abs(scaled(ours.monodromy - reference.monodromy))) < rtol * np.max(
+        np.abs(scaled(reference.monodromy))
+    )
     assert np.max(np.abs(ours.state - reference.state) / state_scale(X)) < 100 * rtol
 
 
 def test_shooting_without_a_compiler_goes_through_cvodes():
     from modelgen.analysis.shooting import shoot
 
-    c, cas = modelgen.load_model(model="spur", backend="c"), modelgen.load_model(model="spur", backend="casadi")
+    c, cas = (
+        modelgen.load_model(model="spur", backend="c"),
+        modelgen.load_model(model="spur", backend="casadi"),
+    )
     a = shoot(c, 1.3, 0.1, [1.1, 0.0], steps=640)
     b = shoot(cas, 1.3, 0.1, [1.1, 0.0])
     np.testing.assert_allclose(b.state, a.state, rtol=1e-8)

@@ -24,7 +24,9 @@ def test_formative_gears_of_a_90_degree_drive():
         r = m * N / 2
         return N * (math.tan(math.acos(r * math.cos(a) / (r + m))) - math.tan(a))
 
-    assert gearing.tregold_contact_ratio(Np, Ng, 2.5, 25.0, 90.0, 1.0) == pytest.approx((term(Nvp) + term(Nvg)) / (2 * math.pi), rel=1e-12)
+    assert gearing.tregold_contact_ratio(Np, Ng, 2.5, 25.0, 90.0, 1.0) == pytest.approx(
+        (term(Nvp) + term(Nvg)) / (2 * math.pi), rel=1e-12
+    )
 
 
 def test_support_stiffness_matches_reference_notes():

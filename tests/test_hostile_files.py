@@ -68,13 +68,39 @@ def _closed_port() -> int:
 
 # ---- class 4: paths and files -----------------------------------------------------------------
 
-SWEEP = ["sweep", "--torque", "600", "--rpm", "7000,7500", "--transient", "5", "--record", "2", "--workers", "1"]
+SWEEP = [
+    "sweep",
+    "--torque",
+    "600",
+    "--rpm",
+    "7000,7500",
+    "--transient",
+    "5",
+    "--record",
+    "2",
+    "--workers",
+    "1",
+]
 
 
-@pytest.mark.parametrize("case", ["params-folder", "params-missing", "model-folder", "regenerate-out-file",
-                                  "simulate-out-under-file", "sweep-out-folder", "sweep-out-read-only",
-                                  "plot-read-only", "campbell-out-read-only", "scheduler-no-address",
-                                  "scheduler-no-answer", "cache-dir-file", "cache-dir-read-only"])
+@pytest.mark.parametrize(
+    "case",
+    [
+        "params-folder",
+        "params-missing",
+        "model-folder",
+        "regenerate-out-file",
+        "simulate-out-under-file",
+        "sweep-out-folder",
+        "sweep-out-read-only",
+        "plot-read-only",
+        "campbell-out-read-only",
+        "scheduler-no-address",
+        "scheduler-no-answer",
+        "cache-dir-file",
+        "cache-dir-read-only",
+    ],
+)
 def test_unusable_paths_are_refused_before_any_work(case, tmp_path, read_only, capsys, monkeypatch):
     folder, file = tmp_path / "folder", tmp_path / "file.txt"
     folder.mkdir()
@@ -84,20 +110,33 @@ def test_unusable_paths_are_refused_before_any_work(case, tmp_path, read_only, c
     argv, words = {
         "params-folder": (["modes", "--params", str(folder)], [f"--params {folder} is a folder"]),
         "params-missing": (["modes", "--params", str(tmp_path / "nope.toml")], ["nope.toml does not exist"]),
-        "model-folder": (["regenerate", "--model", str(folder), "--out", str(tmp_path / "gen")],
-                         [f"--model {folder} is a folder"]),
-        "regenerate-out-file": (["regenerate", "--out", str(file)], [f"--out {file}", "is a file, not a folder"]),
-        "simulate-out-under-file": (["simulate", "--rpm", "5000", "--torque", "600", "--out", str(file / "sub")],
-                                    [f"{file} is a file, not a folder"]),
+        "model-folder": (
+            ["regenerate", "--model", str(folder), "--out", str(tmp_path / "gen")],
+            [f"--model {folder} is a folder"],
+        ),
+        "regenerate-out-file": (
+            ["regenerate", "--out", str(file)],
+            [f"--out {file}", "is a file, not a folder"],
+        ),
+        "simulate-out-under-file": (
+            ["simulate", "--rpm", "5000", "--torque", "600", "--out", str(file / "sub")],
+            [f"{file} is a file, not a folder"],
+        ),
         "sweep-out-folder": ([*SWEEP, "--out", str(folder)], [f"--out {folder}", "is a folder"]),
         "sweep-out-read-only": ([*SWEEP, "--out", str(read_only / "s.nc")], [str(read_only), "not writable"]),
-        "plot-read-only": ([*SWEEP, "--out", str(store), "--plot", str(read_only / "map.png")],
-                           ["--plot", str(read_only), "not writable"]),
+        "plot-read-only": (
+            [*SWEEP, "--out", str(store), "--plot", str(read_only / "map.png")],
+            ["--plot", str(read_only), "not writable"],
+        ),
         "campbell-out-read-only": (["campbell", "--out", str(read_only / "c")], ["--out", "not writable"]),
-        "scheduler-no-address": ([*SWEEP, "--out", str(store), "--scheduler", "bogus"],
-                                 ["scheduler 'bogus' is refused", "tcp://host:port"]),
-        "scheduler-no-answer": ([*SWEEP, "--out", str(store), "--scheduler", f"tcp://127.0.0.1:{port}"],
-                                [f"scheduler tcp://127.0.0.1:{port} does not answer"]),
+        "scheduler-no-address": (
+            [*SWEEP, "--out", str(store), "--scheduler", "bogus"],
+            ["scheduler 'bogus' is refused", "tcp://host:port"],
+        ),
+        "scheduler-no-answer": (
+            [*SWEEP, "--out", str(store), "--scheduler", f"tcp://127.0.0.1:{port}"],
+            [f"scheduler tcp://127.0.0.1:{port} does not answer"],
+        ),
         "cache-dir-file": (["modes"], [f"MODELGEN_CACHE_DIR {file}", "is a file, not a folder"]),
         "cache-dir-read-only": (["modes"], ["MODELGEN_CACHE_DIR", "not writable"]),
     }[case]
@@ -121,8 +160,12 @@ def test_a_plot_that_fails_after_the_netcdf_says_so_and_keeps_it(tmp_path, capsy
         return drawn(ds, path, *args, **kwargs)
 
     monkeypatch.setattr(plots, "bifurcation_map", path_taken_meanwhile)
-    err = _one_line_error(capsys, main([*SWEEP, "--out", str(store), "--plot", str(png)]),
-                          f"--plot {png} could not be written", f"the NetCDF {store} is kept")
+    err = _one_line_error(
+        capsys,
+        main([*SWEEP, "--out", str(store), "--plot", str(png)]),
+        f"--plot {png} could not be written",
+        f"the NetCDF {store} is kept",
+    )
     assert "cannot be written" in err
     assert xr.load_dataset(store, engine="scipy").sizes["rpm"] == 2
 
@@ -143,11 +186,16 @@ def _flip_a_byte(path: Path) -> None:
     path.write_bytes(bytes(data))
 
 
-@pytest.mark.parametrize(("damage", "words"), [
-    (_cut_short, "bytes where"), (lambda p: p.write_bytes(b""), "0 bytes where"),
-    (_flip_a_byte, "its sha256 differs"), (lambda p: Path(str(p) + ".sha256").write_text("garbage"), "bytes where"),
-    (lambda p: Path(str(p) + ".sha256").unlink(), None),  # a cache from before checksums: rebuilt quietly
-])
+@pytest.mark.parametrize(
+    ("damage", "words"),
+    [
+        (_cut_short, "bytes where"),
+        (lambda p: p.write_bytes(b""), "0 bytes where"),
+        (_flip_a_byte, "its sha256 differs"),
+        (lambda p: Path(str(p) + ".sha256").write_text("garbage"), "bytes where"),
+        (lambda p: Path(str(p) + ".sha256").unlink(), None),  # a cache from before checksums: rebuilt quietly
+    ],
+)
 def test_a_damaged_cached_library_is_rebuilt_not_loaded(damage, words, tmp_path, monkeypatch):
     monkeypatch.setenv("MODELGEN_CACHE_DIR", str(tmp_path))
     library = build.build(SOURCE, "facegear", HEADERS)
@@ -174,7 +222,9 @@ def test_a_run_over_a_damaged_cache_goes_on_and_says_so_in_one_line(tmp_path):
     subprocess.run([sys.executable, "-m", "modelgen.cli", "modes"], env=env, capture_output=True, check=True)
     (library,) = tmp_path.glob("facegear-*.so")
     _cut_short(library)
-    run = subprocess.run([sys.executable, "-m", "modelgen.cli", "modes"], env=env, capture_output=True, text=True)
+    run = subprocess.run(
+        [sys.executable, "-m", "modelgen.cli", "modes"], env=env, capture_output=True, text=True
+    )
     assert run.returncode == 0 and "Traceback" not in run.stderr and run.stderr.strip().count("\n") == 0
     assert f"the cached library {library} is damaged" in run.stderr and "backend c" in run.stdout
 
@@ -204,7 +254,9 @@ def _interrupted(model, store: Path, torque: float = 600.0, after: int = 3) -> P
         if sum(seen) >= after:
             raise KeyboardInterrupt
 
-    with pytest.raises(Interrupted, match=rf"sweep interrupted: {after} of 6 speeds are saved in .*run the same sweep"):
+    with pytest.raises(
+        Interrupted, match=rf"sweep interrupted: {after} of 6 speeds are saved in .*run the same sweep"
+    ):
         sweep(model, SPEEDS, torque, store=store, progress=progress, **RUN)
     partial = store.with_name(store.name + ".partial")
     assert len(list(partial.glob("*.npz"))) == after
@@ -217,14 +269,19 @@ def _junk(partial: Path) -> Path:
     return path
 
 
-@pytest.mark.parametrize(("harm", "outcome"), [
-    (lambda p: _cut_short(p / "independent-000001.npz"), "damaged"),
-    (lambda p: _flip_a_byte(p / "independent-000001.npz"), "damaged"),
-    (_junk, "damaged"),
-    (lambda p: (p / "notes.txt").write_text("mine"), "stray"),
-    (lambda p: (p / "independent-000099.npz").write_bytes(b"x"), "stray"),
-])
-def test_a_damaged_or_stray_store_file_is_named_and_its_speed_computed_again(harm, outcome, model, whole, tmp_path):
+@pytest.mark.parametrize(
+    ("harm", "outcome"),
+    [
+        (lambda p: _cut_short(p / "independent-000001.npz"), "damaged"),
+        (lambda p: _flip_a_byte(p / "independent-000001.npz"), "damaged"),
+        (_junk, "damaged"),
+        (lambda p: (p / "notes.txt").write_text("mine"), "stray"),
+        (lambda p: (p / "independent-000099.npz").write_bytes(b"x"), "stray"),
+    ],
+)
+def test_a_damaged_or_stray_store_file_is_named_and_its_speed_computed_again(
+    harm, outcome, model, whole, tmp_path
+):
     store = tmp_path / "s.nc"
     partial = _interrupted(model, store)
     harm(partial)
@@ -250,10 +307,29 @@ def test_a_store_file_of_another_sweep_is_refused_by_name(model, tmp_path, capsy
     foreign = _interrupted(model, tmp_path / "light.nc", torque=10.0, after=5)
     partial = _interrupted(model, tmp_path / "s.nc")
     shutil.copy(foreign / "independent-000004.npz", partial / "independent-000004.npz")
-    with pytest.raises(StoreError, match=rf"{partial / 'independent-000004.npz'} belongs to another sweep .*remove that file"):
+    with pytest.raises(
+        StoreError, match=rf"{partial / 'independent-000004.npz'} belongs to another sweep .*remove that file"
+    ):
         sweep(model, SPEEDS, 600.0, store=tmp_path / "s.nc", **RUN)
-    code = main(["sweep", "--torque", "600", "--rpm", ",".join(f"{s:g}" for s in SPEEDS), "--transient", "10",
-                 "--record", "3", "--workers", "1", "--case", "1", "--out", str(tmp_path / "s.nc")])
+    code = main(
+        [
+            "sweep",
+            "--torque",
+            "600",
+            "--rpm",
+            ",".join(f"{s:g}" for s in SPEEDS),
+            "--transient",
+            "10",
+            "--record",
+            "3",
+            "--workers",
+            "1",
+            "--case",
+            "1",
+            "--out",
+            str(tmp_path / "s.nc"),
+        ]
+    )
     _one_line_error(capsys, code, "independent-000004.npz belongs to another sweep")
     # and a finished store that is no sweep names itself and the remedy
     (tmp_path / "broken.nc").write_bytes(b"CDF\x01 cut short")
@@ -266,13 +342,31 @@ def test_a_store_file_of_another_sweep_is_refused_by_name(model, tmp_path, capsy
 KILL_SPEEDS = "400:700:16"
 # long enough a speed (about 0.25 s) that the sweep is still running when the signal comes
 KILL_TRANSIENT = 1500
-KILL_RUN = ["--torque", "600", "--transient", str(KILL_TRANSIENT), "--record", "5", "--direction", "both", "--case", "1"]
+KILL_RUN = [
+    "--torque",
+    "600",
+    "--transient",
+    str(KILL_TRANSIENT),
+    "--record",
+    "5",
+    "--direction",
+    "both",
+    "--case",
+    "1",
+]
 
 
 @pytest.fixture(scope="module")
 def uninterrupted(model):
-    return sweep(model, np.linspace(400, 700, 16), 600.0, transient_periods=KILL_TRANSIENT, record_periods=5, direction="both",
-                 workers=1)
+    return sweep(
+        model,
+        np.linspace(400, 700, 16),
+        600.0,
+        transient_periods=KILL_TRANSIENT,
+        record_periods=5,
+        direction="both",
+        workers=1,
+    )
 
 
 def _group_alive(pgid: int) -> list[int]:
@@ -294,12 +388,30 @@ def _start_and_stop(store: Path, sig: int) -> subprocess.CompletedProcess:
     """Start a two-worker sweep in its own process group, wait for 4 speeds, send `sig` as a terminal would."""
     partial = store.with_name(store.name + ".partial")
     env = dict(os.environ, PYTHONPATH=str(ROOT))
-    proc = subprocess.Popen([sys.executable, "-m", "modelgen.cli", "sweep", "--rpm", KILL_SPEEDS, *KILL_RUN,
-                             "--workers", "2", "--out", str(store)], env=env, cwd=ROOT, start_new_session=True,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            # as from a terminal: a test run started in the background (bash without job
-                            # control) ignores SIGINT, and a child would inherit that
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "modelgen.cli",
+            "sweep",
+            "--rpm",
+            KILL_SPEEDS,
+            *KILL_RUN,
+            "--workers",
+            "2",
+            "--out",
+            str(store),
+        ],
+        env=env,
+        cwd=ROOT,
+        start_new_session=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        # as from a terminal: a test run started in the background (bash without job
+        # control) ignores SIGINT, and a child would inherit that
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     try:
         deadline = time.time() + 60
         while time.time() < deadline and len(list(partial.glob("*.npz"))) < 4:
@@ -326,21 +438,39 @@ def _start_and_stop(store: Path, sig: int) -> subprocess.CompletedProcess:
 
 
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGINT], ids=["SIGKILL", "SIGINT"])
-def test_a_stopped_sweep_leaves_no_process_and_resumes_to_the_same_numbers(sig, model, uninterrupted, tmp_path):
+def test_a_stopped_sweep_leaves_no_process_and_resumes_to_the_same_numbers(
+    sig, model, uninterrupted, tmp_path
+):
     store = tmp_path / "stopped.nc"
     done = _start_and_stop(store, sig)
     saved = len(list(store.with_name("stopped.nc.partial").glob("*.npz")))
-    assert 4 <= saved < 32 and not store.exists(), (saved, store.exists(), done.returncode, done.stderr[-2000:])
+    assert 4 <= saved < 32 and not store.exists(), (
+        saved,
+        store.exists(),
+        done.returncode,
+        done.stderr[-2000:],
+    )
     if sig == signal.SIGKILL:
         assert done.returncode == -signal.SIGKILL
     else:
         err = done.stderr.strip()
         assert done.returncode == 130 and "Traceback" not in err and err.count("\n") == 0, err
-        assert err == (f"modelgen: sweep interrupted: {saved} of 32 speeds are saved in {store}.partial; "
-                       f"run the same command again (same --out {store}) to resume from them")
+        assert err == (
+            f"modelgen: sweep interrupted: {saved} of 32 speeds are saved in {store}.partial; "
+            f"run the same command again (same --out {store}) to resume from them"
+        )
     count = []
-    resumed = sweep(model, np.linspace(400, 700, 16), 600.0, transient_periods=KILL_TRANSIENT, record_periods=5,
-                    direction="both", workers=1, store=store, progress=count.append)
+    resumed = sweep(
+        model,
+        np.linspace(400, 700, 16),
+        600.0,
+        transient_periods=KILL_TRANSIENT,
+        record_periods=5,
+        direction="both",
+        workers=1,
+        store=store,
+        progress=count.append,
+    )
     assert count[0] == saved
     for name in ("poincare", "final_state", "delta_rms", "force_max", "separation_periods"):
         assert np.array_equal(resumed[name].values, uninterrupted[name].values), name

@@ -9,6 +9,7 @@ LINT = "import sys; from importlinter.cli import lint_imports; sys.exit(lint_imp
 
 
 def test_import_contracts_are_kept():
-    run = subprocess.run([sys.executable, "-c", LINT, str(ROOT / ".importlinter")],
-                         capture_output=True, text=True, cwd=ROOT)
+    run = subprocess.run(
+        [sys.executable, "-c", LINT, str(ROOT / ".importlinter")], capture_output=True, text=True, cwd=ROOT
+    )
     assert run.returncode == 0, run.stdout + run.stderr

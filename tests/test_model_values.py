@@ -23,14 +23,20 @@ def test_defaults_then_file_then_overrides(tmp_path):
     assert dict(p.sources) == {"zeta": "default", "k": "file", "F": "override"}
 
 
-@pytest.mark.parametrize(("overrides", "message"), [
-    ({"k": 1.0, "zeta": 1.5}, r"parameter 'zeta' = 1.5 is refused: it must be a finite number >= 0 and in \[0, 1\]"),
-    ({"k": -1.0}, r"parameter 'k' = -1.0 is refused: it must be a finite number > 0 \(stiffness, N/m\)"),
-    ({"k": 1.0, "F": float("nan")}, "parameter 'F' = nan is refused"),
-    ({"k": 1.0, "F": "2"}, "parameter 'F' = '2' is refused"),
-    ({"k": 1.0, "G": 1.0}, "parameter 'G' .override. is unknown to model 'm': known are zeta, k, F"),
-    ({}, "model 'm' has no default for k: give it"),
-])
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (
+            {"k": 1.0, "zeta": 1.5},
+            r"parameter 'zeta' = 1.5 is refused: it must be a finite number >= 0 and in \[0, 1\]",
+        ),
+        ({"k": -1.0}, r"parameter 'k' = -1.0 is refused: it must be a finite number > 0 \(stiffness, N/m\)"),
+        ({"k": 1.0, "F": float("nan")}, "parameter 'F' = nan is refused"),
+        ({"k": 1.0, "F": "2"}, "parameter 'F' = '2' is refused"),
+        ({"k": 1.0, "G": 1.0}, "parameter 'G' .override. is unknown to model 'm': known are zeta, k, F"),
+        ({}, "model 'm' has no default for k: give it"),
+    ],
+)
 def test_bad_values_are_refused_by_name(overrides, message):
     with pytest.raises(ParameterError, match=message):
         resolve(DECLARED, None, overrides, model="m")

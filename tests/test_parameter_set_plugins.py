@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 import math
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -77,7 +76,7 @@ class GearPair(ParameterSet):
 PARAMETER_SET = GearPair()
 '''
 
-MODEL = '''
+MODEL = """
 [model]
 name = "gearpair"
 title = "One gear mesh with backlash, SI units (a user's model)"
@@ -118,7 +117,7 @@ speed_description = "pinion speed"
 load = "F"
 load_unit = "N"
 parameter_set = "gearpair"
-'''
+"""
 
 
 @pytest.fixture(scope="module")
@@ -128,14 +127,20 @@ def installed(tmp_path_factory):
     site = root / "site"
     (site / "gearpair_set-0.1.dist-info").mkdir(parents=True)
     (site / "gearpair_set.py").write_text(PLUGIN)
-    (site / "gearpair_set-0.1.dist-info" / "METADATA").write_text("Metadata-Version: 2.1\nName: gearpair-set\nVersion: 0.1\n")
+    (site / "gearpair_set-0.1.dist-info" / "METADATA").write_text(
+        "Metadata-Version: 2.1\nName: gearpair-set\nVersion: 0.1\n"
+    )
     (site / "gearpair_set-0.1.dist-info" / "entry_points.txt").write_text(
-        "[modelgen.parameter_sets]\ngearpair = gearpair_set:PARAMETER_SET\n")
+        "[modelgen.parameter_sets]\ngearpair = gearpair_set:PARAMETER_SET\n"
+    )
     (root / "gearpair.toml").write_text(MODEL)
     (root / "pair.toml").write_text("mass_kg = 2.0\nstiffness_N_per_m = 2.0e8\n")
     sys.path.insert(0, str(site))
     try:
-        assert main(["regenerate", "--model", str(root / "gearpair.toml"), "--out", str(root / "generated")]) == 0
+        assert (
+            main(["regenerate", "--model", str(root / "gearpair.toml"), "--out", str(root / "generated")])
+            == 0
+        )
         yield root
     finally:
         sys.path.remove(str(site))
@@ -167,11 +172,33 @@ def _linear_amplitude(rpm: float, *, m=1.0, k=1.0e8, zeta=0.05, force=500.0, rho
     return force * rho / abs(k - m * w**2 + 2j * zeta * math.sqrt(k * m) * w)
 
 
-def test_sweep_of_the_users_model_matches_the_closed_form_and_runs_in_worker_processes(installed, tmp_path, capsys):
+def test_sweep_of_the_users_model_matches_the_closed_form_and_runs_in_worker_processes(
+    installed, tmp_path, capsys
+):
     folder = str(installed / "generated" / "gearpair")
     out = tmp_path / "sweep.nc"
-    assert main(["sweep", "--model", folder, "--rpm", "3000,4775,6000", "--torque", "500", "--transient", "200",
-                 "--record", "20", "--out", str(out), "--workers", "2"]) == 0
+    assert (
+        main(
+            [
+                "sweep",
+                "--model",
+                folder,
+                "--rpm",
+                "3000,4775,6000",
+                "--torque",
+                "500",
+                "--transient",
+                "200",
+                "--record",
+                "20",
+                "--out",
+                str(out),
+                "--workers",
+                "2",
+            ]
+        )
+        == 0
+    )
     ds = xr.load_dataset(out)
     assert ds.attrs["case"] == "smooth" and ds.attrs["load_parameter"] == "F"
     assert ds.attrs["source_c"] == "derived (2 zeta sqrt(k m))"
@@ -182,15 +209,39 @@ def test_sweep_of_the_users_model_matches_the_closed_form_and_runs_in_worker_pro
     assert int(ds["separation_periods"].sum()) == 0
     # the API, with a worker process that rebuilds the model from its recipe
     model = modelgen.load_model(model=folder, case="ripple")
-    swept = modelgen.sweep(model, [4000.0, 9000.0], 500.0, transient_periods=100, record_periods=10, workers=2)
+    swept = modelgen.sweep(
+        model, [4000.0, 9000.0], 500.0, transient_periods=100, record_periods=10, workers=2
+    )
     alone = modelgen.run(model, 9000.0, 500.0, transient_periods=100, record_periods=10)
     np.testing.assert_allclose(swept["poincare"].values[1], alone.poincare, rtol=1e-12, atol=1e-18)
 
 
 def test_continue_on_the_users_model(installed, tmp_path, capsys):
     folder = str(installed / "generated" / "gearpair")
-    assert main(["continue", "--model", folder, "--torque", "500", "--rpm", "4000:5500", "--points", "7",
-                 "--transient", "100", "--record", "8", "--workers", "1", "--out", str(tmp_path)]) == 0
+    assert (
+        main(
+            [
+                "continue",
+                "--model",
+                folder,
+                "--torque",
+                "500",
+                "--rpm",
+                "4000:5500",
+                "--points",
+                "7",
+                "--transient",
+                "100",
+                "--record",
+                "8",
+                "--workers",
+                "1",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "branch" in out.lower()
     assert any(tmp_path.iterdir())
@@ -213,5 +264,7 @@ def test_an_uninstalled_parameter_set_is_refused_by_name(tmp_path):
     from modelgen.errors import ModelFileError
     from modelgen.modelfile.loader import load_model_file
 
-    with pytest.raises(ModelFileError, match=r"parameter set 'nosuchset' is not installed: installed are .*facegear"):
+    with pytest.raises(
+        ModelFileError, match=r"parameter set 'nosuchset' is not installed: installed are .*facegear"
+    ):
         load_model_file(tmp_path / "m.toml")

@@ -29,7 +29,9 @@ def test_two_runs_write_identical_bytes_across_processes_and_hash_seeds():
     digests = set()
     for seed in ("0", "12345"):
         env = dict(os.environ, PYTHONHASHSEED=seed)
-        out = subprocess.run([sys.executable, "-c", _DIGEST], capture_output=True, text=True, env=env, check=True)
+        out = subprocess.run(
+            [sys.executable, "-c", _DIGEST], capture_output=True, text=True, env=env, check=True
+        )
         digests.add(out.stdout.strip())
     assert len(digests) == 1
 
@@ -89,11 +91,29 @@ def test_generated_c_header_names_model_states_parameters_and_hash():
 
 def test_derivation_document_has_every_stage():
     text = dict(generate_all()[0].files)["derivation.md"].decode()
-    for heading in ("Coordinates and energies", "Lagrange's equations", "Reduction to the relative coordinate",
-                    "Proportional damping", "State equation", "Linearisation"):
+    for heading in (
+        "Coordinates and energies",
+        "Lagrange's equations",
+        "Reduction to the relative coordinate",
+        "Proportional damping",
+        "State equation",
+        "Linearisation",
+    ):
         assert heading in text
-    for tag in ("\\tag{2}", "\\tag{3}", "\\tag{4}", "\\tag{6}", "\\tag{9}", "\\tag{10}", "\\tag{20}",
-                "\\tag{21}", "\\tag{22}", "\\tag{24}", "\\tag{25}", "\\tag{28}"):
+    for tag in (
+        "\\tag{2}",
+        "\\tag{3}",
+        "\\tag{4}",
+        "\\tag{6}",
+        "\\tag{9}",
+        "\\tag{10}",
+        "\\tag{20}",
+        "\\tag{21}",
+        "\\tag{22}",
+        "\\tag{24}",
+        "\\tag{25}",
+        "\\tag{28}",
+    ):
         assert tag in text, tag
 
 
@@ -101,8 +121,18 @@ def test_the_input_hash_covers_the_parser_spec_derivation_docs_emitter_and_templ
     from modelgen.emit import generator_sources
 
     names = {name for name, _ in generator_sources()}
-    assert {"spec.py", "parameter_sets.py", "derive.py", "docs.py", "emit/__init__.py", "emit/c_code.py", "emit/interface.py",
-            "emit/casadi_functions.py", "modelfile/loader.py", "modelfile/expressions.py"} <= names
+    assert {
+        "spec.py",
+        "parameter_sets.py",
+        "derive.py",
+        "docs.py",
+        "emit/__init__.py",
+        "emit/c_code.py",
+        "emit/interface.py",
+        "emit/casadi_functions.py",
+        "modelfile/loader.py",
+        "modelfile/expressions.py",
+    } <= names
 
 
 def _touched(monkeypatch, folder: Path, touch: str) -> None:

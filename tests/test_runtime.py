@@ -48,11 +48,19 @@ def test_natural_frequencies_within_1_percent_of_table_3(reference_model):
 
 def _random_overrides(rng):
     return {
-        "m_p": rng.uniform(0.05, 5), "m_g": rng.uniform(0.05, 5), "J_p": 10 ** rng.uniform(-5, -2),
-        "J_g": 10 ** rng.uniform(-4, -1), "R_p": rng.uniform(0.01, 0.1), "r_m": rng.uniform(0.03, 0.2),
-        "k_0": 10 ** rng.uniform(7, 9.5), "k_px": 10 ** rng.uniform(6, 10), "k_py": 10 ** rng.uniform(6, 10),
-        "k_gz": 10 ** rng.uniform(6, 10), "k_gy": 10 ** rng.uniform(6, 10),
-        "pressure_angle_deg": rng.uniform(10, 35), "contact_ratio": 1.5,
+        "m_p": rng.uniform(0.05, 5),
+        "m_g": rng.uniform(0.05, 5),
+        "J_p": 10 ** rng.uniform(-5, -2),
+        "J_g": 10 ** rng.uniform(-4, -1),
+        "R_p": rng.uniform(0.01, 0.1),
+        "r_m": rng.uniform(0.03, 0.2),
+        "k_0": 10 ** rng.uniform(7, 9.5),
+        "k_px": 10 ** rng.uniform(6, 10),
+        "k_py": 10 ** rng.uniform(6, 10),
+        "k_gz": 10 ** rng.uniform(6, 10),
+        "k_gy": 10 ** rng.uniform(6, 10),
+        "pressure_angle_deg": rng.uniform(10, 35),
+        "contact_ratio": 1.5,
     }
 
 
@@ -87,10 +95,16 @@ def test_full_6dof_integration_gives_the_reduced_delta(label, overrides, torque,
     t_end = periods / model.mesh_frequency(rpm)
     t_eval = np.linspace(0, t_end, 400)
     opts = dict(method="DOP853", rtol=1e-11, t_eval=t_eval)
-    full = solve_ivp(rhs_full, (0, t_end), np.zeros(12), args=(rpm,),
-                     atol=np.r_[[1e-16] * 6, [1e-12] * 6], **opts)
-    reduced = solve_ivp(lambda t, X: model.rhs(t, X, rpm, torque), (0, t_end), np.zeros(10),
-                        atol=np.r_[[1e-16] * 5, [1e-12] * 5], **opts)
+    full = solve_ivp(
+        rhs_full, (0, t_end), np.zeros(12), args=(rpm,), atol=np.r_[[1e-16] * 6, [1e-12] * 6], **opts
+    )
+    reduced = solve_ivp(
+        lambda t, X: model.rhs(t, X, rpm, torque),
+        (0, t_end),
+        np.zeros(10),
+        atol=np.r_[[1e-16] * 5, [1e-12] * 5],
+        **opts,
+    )
     assert full.success and reduced.success
     G = gamma(model.params["r_m"])
     delta_full = full.y[:6].T @ G
@@ -108,15 +122,23 @@ def test_full_6dof_integration_gives_the_reduced_delta(label, overrides, torque,
 def test_inputs_of_each_case(reference_model):
     t = np.linspace(0, 2 / reference_model.mesh_frequency(3000), 50)
     k0, r0 = reference_model.params["k_0"], reference_model.params["r_m"]
-    for case, stiffness_varies, arm_varies in ((1, False, False), (2, False, True), (3, True, True), ("unmodified", True, False)):
+    for case, stiffness_varies, arm_varies in (
+        (1, False, False),
+        (2, False, True),
+        (3, True, True),
+        ("unmodified", True, False),
+    ):
         model = modelgen.load_model(case=case, backend="c")
         k = model.input("k_m", t, 3000)
         assert (np.ptp(k) > 0.1 * k0) == stiffness_varies
         arm = model.input("r_m", t, 3000)
         assert (np.ptp(arm) > 0.05 * r0) == arm_varies  # the TCA arm of the modified drive (cases 2, 3)
         assert np.mean(arm) == pytest.approx(r0, rel=0.01)
-    model = modelgen.load_model(case=2, overrides={"arm_harmonic_amplitudes": [1e-3, 0, 0, 0, 0],
-                                                   "arm_harmonic_cos_amplitudes": [0.0] * 5}, backend="c")
+    model = modelgen.load_model(
+        case=2,
+        overrides={"arm_harmonic_amplitudes": [1e-3, 0, 0, 0, 0], "arm_harmonic_cos_amplitudes": [0.0] * 5},
+        backend="c",
+    )
     assert np.ptp(model.input("r_m", t, 3000)) == pytest.approx(2e-3, rel=1e-3)
     assert model.mesh_frequency(3000) == pytest.approx(950.0)
 
@@ -143,7 +165,9 @@ def test_bad_speed_is_refused(reference_model, rpm):
 def test_bad_torque_and_state_are_refused(reference_model):
     with pytest.raises(ParameterError, match=r"load T_1 \(torque\) = nan is refused"):
         reference_model.rhs(0.0, np.zeros(10), 3000, float("nan"))
-    with pytest.raises(ParameterError, match=r"state X has shape \(9,\): it must be \(10,\), ordered x_p, y_p"):
+    with pytest.raises(
+        ParameterError, match=r"state X has shape \(9,\): it must be \(10,\), ordered x_p, y_p"
+    ):
         reference_model.rhs(0.0, np.zeros(9), 3000, 10.0)
 
 
@@ -161,5 +185,7 @@ def test_jacobian_matches_finite_differences_away_from_the_backlash_corners(refe
         h = 1e-7 * max(abs(X[j]), 1e-5)
         e = np.zeros(10)
         e[j] = h
-        fd = (reference_model.rhs(1e-4, X + e, 3000, 600.0) - reference_model.rhs(1e-4, X - e, 3000, 600.0)) / (2 * h)
+        fd = (
+            reference_model.rhs(1e-4, X + e, 3000, 600.0) - reference_model.rhs(1e-4, X - e, 3000, 600.0)
+        ) / (2 * h)
         assert np.allclose(J[:, j], fd, rtol=1e-6, atol=1e-6 * np.max(np.abs(J)))

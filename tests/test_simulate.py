@@ -20,7 +20,11 @@ def unmodified():
 
 def numpy_rk4(derived, model, rpm, torque, periods, steps, X0):
     """RK4 written in numpy over a lambdify of the derived right-hand side, same stage table."""
-    syms = [*derived.state.state, *(q.symbol for q in derived.inputs), *(q.symbol for q in derived.parameters)]
+    syms = [
+        *derived.state.state,
+        *(q.symbol for q in derived.inputs),
+        *(q.symbol for q in derived.parameters),
+    ]
     f = sp.lambdify(syms, list(derived.state.rhs), modules="numpy")
     p = model.parameter_vector(torque)
     g = lambda X, u: np.array(f(*X, *u, *p), dtype=float)  # noqa: E731
@@ -51,7 +55,10 @@ def test_c_rk4_equals_numpy_rk4_of_the_same_expressions(derived, unmodified):
 
 
 def _change(P, Q):
-    return max(np.max(np.abs(P[:5] - Q[:5])) / np.max(np.abs(Q[:5])), np.max(np.abs(P[5:] - Q[5:])) / np.max(np.abs(Q[5:])))
+    return max(
+        np.max(np.abs(P[:5] - Q[:5])) / np.max(np.abs(Q[:5])),
+        np.max(np.abs(P[5:] - Q[5:])) / np.max(np.abs(Q[5:])),
+    )
 
 
 @pytest.mark.parametrize("case", [1, "unmodified"])
@@ -95,9 +102,13 @@ def test_figures_match_the_sampled_series(unmodified):
     # force = k_m f(delta) + c_m delta_dot at the sample phases
     k = unmodified.input("k_m", np.arange(len(d)) * r.series_dt, 3000.0)
     f = np.where(d > B, d - B, np.where(d < -B, d + B, 0.0))
-    assert np.allclose(F, k * f + unmodified.params["c_m"] * r.series[:, 9], rtol=1e-9, atol=1e-9 * np.abs(F).max())
+    assert np.allclose(
+        F, k * f + unmodified.params["c_m"] * r.series[:, 9], rtol=1e-9, atol=1e-9 * np.abs(F).max()
+    )
     # the Poincaré points are the states at the period ends: the next period's first sample
-    assert np.allclose(r.poincare[:-1], r.series[r.steps_per_period::r.steps_per_period, :n], rtol=0, atol=0)
+    assert np.allclose(
+        r.poincare[:-1], r.series[r.steps_per_period :: r.steps_per_period, :n], rtol=0, atol=0
+    )
 
 
 def test_an_unstable_step_is_reported_as_diverged(unmodified):

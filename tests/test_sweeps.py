@@ -28,13 +28,41 @@ def test_dataset_layout_and_attributes(model):
     ds = sweep(model, [9000.0, 8000.0, 8500.0], 600.0, transient_periods=20, record_periods=5, workers=1)
     assert ds["poincare"].dims == ("rpm", "period", "state")
     assert list(ds["rpm"].values) == [8000.0, 8500.0, 9000.0]
-    assert list(ds["state"].values) == ["x_p", "y_p", "z_g", "y_g", "delta",
-                                        "x_p_dot", "y_p_dot", "z_g_dot", "y_g_dot", "delta_dot"]
-    for name in ("delta_rms", "delta_mean", "delta_max", "delta_min", "force_rms", "force_mean", "force_max",
-                 "force_min", "separation_periods", "backside_periods", "diverged", "diverged_reason", "steps_per_period"):
+    assert list(ds["state"].values) == [
+        "x_p",
+        "y_p",
+        "z_g",
+        "y_g",
+        "delta",
+        "x_p_dot",
+        "y_p_dot",
+        "z_g_dot",
+        "y_g_dot",
+        "delta_dot",
+    ]
+    for name in (
+        "delta_rms",
+        "delta_mean",
+        "delta_max",
+        "delta_min",
+        "force_rms",
+        "force_mean",
+        "force_max",
+        "force_min",
+        "separation_periods",
+        "backside_periods",
+        "diverged",
+        "diverged_reason",
+        "steps_per_period",
+    ):
         assert ds[name].dims == ("rpm",)
     attrs = ds.attrs
-    assert attrs["case"] == "1" and attrs["method"] == "rk4" and attrs["load"] == 600.0 and attrs["load_unit"] == "N m"
+    assert (
+        attrs["case"] == "1"
+        and attrs["method"] == "rk4"
+        and attrs["load"] == 600.0
+        and attrs["load_unit"] == "N m"
+    )
     assert attrs["model_input_hash"] == model.generated.input_hash
     assert attrs["param_m_p"] == model.params["m_p"] and "param_k_px" in attrs and attrs["modelgen_version"]
     assert (ds["steps_per_period"].values >= 96).all()
@@ -48,7 +76,15 @@ def test_parallel_independent_equals_serial(model):
 
 
 def test_up_and_down_agree_where_the_response_is_unique(model):
-    ds = sweep(model, np.linspace(8000, 9000, 6), 600.0, transient_periods=600, record_periods=5, direction="both", workers=2)
+    ds = sweep(
+        model,
+        np.linspace(8000, 9000, 6),
+        600.0,
+        transient_periods=600,
+        record_periods=5,
+        direction="both",
+        workers=2,
+    )
     assert list(ds["direction"].values) == ["up", "down"]
     up, down = ds["poincare"].sel(direction="up"), ds["poincare"].sel(direction="down")
     scale = np.abs(up).max(("rpm", "period"))
@@ -56,14 +92,24 @@ def test_up_and_down_agree_where_the_response_is_unique(model):
     # and the chains really were continued: the up chain's first speed started from rest, its
     # second from the first's final state (a run from rest there differs in the transient)
     fresh = sweep(model, [8200.0], 600.0, transient_periods=1, record_periods=1, workers=1)
-    chained = sweep(model, [8000.0, 8200.0], 600.0, transient_periods=1, record_periods=1, direction="up", workers=1)
+    chained = sweep(
+        model, [8000.0, 8200.0], 600.0, transient_periods=1, record_periods=1, direction="up", workers=1
+    )
     assert not np.allclose(fresh["final_state"].values[0], chained["final_state"].values[1])
 
 
 def test_a_diverging_speed_is_marked_and_the_sweep_goes_on():
     model = modelgen.load_model(case="unmodified", backend="c")
-    ds = sweep(model, np.linspace(2000, 4000, 11), 600.0, transient_periods=40, record_periods=5, bound=10.0,
-               direction="up", workers=1)
+    ds = sweep(
+        model,
+        np.linspace(2000, 4000, 11),
+        600.0,
+        transient_periods=40,
+        record_periods=5,
+        bound=10.0,
+        direction="up",
+        workers=1,
+    )
     bad = ds["diverged"].values
     assert bad.any() and not bad.all()
     assert all("exceeded 10" in r and "mesh period" in r for r in ds["diverged_reason"].values[bad])
@@ -75,7 +121,9 @@ def test_store_is_written_whole_and_reloaded(model, tmp_path):
     ds = sweep(model, [7000.0, 7500.0], 600.0, transient_periods=10, record_periods=3, store=path, workers=1)
     assert path.is_file() and not (tmp_path / "out" / "s.nc.partial").exists()
     xr.testing.assert_identical(xr.load_dataset(path, engine="scipy"), ds)
-    again = sweep(model, [7000.0, 7500.0], 600.0, transient_periods=10, record_periods=3, store=path, workers=1)
+    again = sweep(
+        model, [7000.0, 7500.0], 600.0, transient_periods=10, record_periods=3, store=path, workers=1
+    )
     xr.testing.assert_identical(again, ds)
     with pytest.raises(ModelgenError, match="holds a different sweep"):
         sweep(model, [7000.0, 7500.0], 10.0, transient_periods=10, record_periods=3, store=path, workers=1)
@@ -108,11 +156,27 @@ def test_a_killed_sweep_resumes_and_ends_with_the_same_numbers(model, tmp_path):
     finished = len(list(partial.glob("*.npz")))
     assert 4 <= finished < 24 and not store.exists()
     count = []
-    resumed = sweep(model, np.linspace(400, 700, 24), 600.0, transient_periods=300, record_periods=10,
-                    direction="up", workers=1, store=store, progress=count.append)
+    resumed = sweep(
+        model,
+        np.linspace(400, 700, 24),
+        600.0,
+        transient_periods=300,
+        record_periods=10,
+        direction="up",
+        workers=1,
+        store=store,
+        progress=count.append,
+    )
     assert count[0] == finished  # the stored speeds were not run again
-    whole = sweep(model, np.linspace(400, 700, 24), 600.0, transient_periods=300, record_periods=10,
-                  direction="up", workers=1)
+    whole = sweep(
+        model,
+        np.linspace(400, 700, 24),
+        600.0,
+        transient_periods=300,
+        record_periods=10,
+        direction="up",
+        workers=1,
+    )
     for name in ("poincare", "final_state", "delta_rms", "force_max", "separation_periods"):
         assert np.array_equal(resumed[name].values, whole[name].values), name
 
@@ -122,8 +186,12 @@ def test_runs_on_a_dask_local_cluster(model):
 
     speeds = np.linspace(6000, 7000, 4)
     local = sweep(model, speeds, 600.0, transient_periods=20, record_periods=4, workers=1)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
-        remote = sweep(model, speeds, 600.0, transient_periods=20, record_periods=4, scheduler=cluster.scheduler_address)
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        remote = sweep(
+            model, speeds, 600.0, transient_periods=20, record_periods=4, scheduler=cluster.scheduler_address
+        )
     xr.testing.assert_identical(local, remote)
 
 
@@ -148,9 +216,21 @@ def test_bad_sweep_arguments_are_refused_before_any_work(model, kwargs, message)
 
 def test_time_series_of_chosen_outputs_on_request(model, tmp_path):
     speeds = [3000.0, 9000.0]
-    ds = sweep(model, speeds, 600.0, transient_periods=10, record_periods=3, series=("delta", "mesh_force"),
-               samples_per_period=16, workers=1, store=tmp_path / "series.nc")
-    assert ds["series"].dims == ("rpm", "sample", "output") and list(ds["output"].values) == ["delta", "mesh_force"]
+    ds = sweep(
+        model,
+        speeds,
+        600.0,
+        transient_periods=10,
+        record_periods=3,
+        series=("delta", "mesh_force"),
+        samples_per_period=16,
+        workers=1,
+        store=tmp_path / "series.nc",
+    )
+    assert ds["series"].dims == ("rpm", "sample", "output") and list(ds["output"].values) == [
+        "delta",
+        "mesh_force",
+    ]
     from modelgen.simulate import run, steps_per_period
 
     for k, rpm in enumerate(speeds):
@@ -158,7 +238,7 @@ def test_time_series_of_chosen_outputs_on_request(model, tmp_path):
         r = run(model, rpm, 600.0, transient_periods=10, record_periods=3, series_stride=stride)
         got = ds["series"].isel(rpm=k).values
         assert np.array_equal(got[: len(r.series)], r.series[:, [4, 11]])
-        assert np.isnan(got[len(r.series):]).all()
+        assert np.isnan(got[len(r.series) :]).all()
         assert ds["series_dt"].values[k] == pytest.approx(r.series_dt)
     with pytest.raises(ParameterError, match="series output 'torque' is unknown"):
         sweep(model, speeds, 600.0, series=("torque",))
@@ -174,7 +254,9 @@ def test_the_store_fingerprint_sees_every_value_the_code_receives():
     settings = {"torque": 10.0, "transient_periods": 10, "record_periods": 2}
     speeds, X0 = np.array([1000.0]), np.zeros(16)
     assert _fingerprint(a, speeds, X0, settings) != _fingerprint(b, speeds, X0, settings)
-    assert _fingerprint(a, speeds, X0, settings) == _fingerprint(modelgen.load_model(model="facegear8"), speeds, X0, settings)
+    assert _fingerprint(a, speeds, X0, settings) == _fingerprint(
+        modelgen.load_model(model="facegear8"), speeds, X0, settings
+    )
 
 
 def test_the_mesh_deflection_at_the_poincare_points_is_the_reduced_models_delta_state():

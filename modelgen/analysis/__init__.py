@@ -11,7 +11,13 @@ spectra     spectra in mesh orders and the amplitudes of mesh harmonics
 
 from modelgen.analysis.attractors import Attractor, coexisting_attractors
 from modelgen.analysis.bifurcations import (
-    PeriodDoubling, chaos_onsets, chaotic_speeds, first_impact, motion_classes, period_doublings, up_down_classes,
+    PeriodDoubling,
+    chaos_onsets,
+    chaotic_speeds,
+    first_impact,
+    motion_classes,
+    period_doublings,
+    up_down_classes,
 )
 from modelgen.analysis.impacts import impact_class
 from modelgen.analysis.jumps import JumpWindow, jump_windows
@@ -20,7 +26,22 @@ from modelgen.analysis.motion import Motion, classify_motion
 from modelgen.analysis.spectra import mesh_harmonics, spectrum
 
 __all__ = [
-    "Attractor", "JumpWindow", "Motion", "PeriodDoubling", "chaos_onsets", "chaotic_speeds", "classify_motion",
-    "coexisting_attractors", "first_impact", "impact_class", "jump_windows", "lyapunov", "lyapunov_exponent",
-    "mesh_harmonics", "motion_classes", "period_doublings", "spectrum", "up_down_classes",
+    "Attractor",
+    "JumpWindow",
+    "Motion",
+    "PeriodDoubling",
+    "chaos_onsets",
+    "chaotic_speeds",
+    "classify_motion",
+    "coexisting_attractors",
+    "first_impact",
+    "impact_class",
+    "jump_windows",
+    "lyapunov",
+    "lyapunov_exponent",
+    "mesh_harmonics",
+    "motion_classes",
+    "period_doublings",
+    "spectrum",
+    "up_down_classes",
 ]

@@ -38,19 +38,38 @@ def _same(a: np.ndarray, b: np.ndarray, ma: Motion, mb: Motion, scale: np.ndarra
         return False
     spread = np.maximum(a.std(axis=0), b.std(axis=0))
     spread[spread == 0] = 1.0
-    return bool(np.all(np.abs(a.mean(axis=0) - b.mean(axis=0)) < 0.1 * spread)
-                and np.all(np.abs(a.std(axis=0) - b.std(axis=0)) < 0.2 * spread))
+    return bool(
+        np.all(np.abs(a.mean(axis=0) - b.mean(axis=0)) < 0.1 * spread)
+        and np.all(np.abs(a.std(axis=0) - b.std(axis=0)) < 0.2 * spread)
+    )
 
 
 @drive_aliases
-def coexisting_attractors(model: Model, speed: float, load: float, initial_states: Sequence, *,
-                          transient_periods: int = 600, record_periods: int = 64, tol: float = 1e-3,
-                          workers: int | None = None, locate_impacts: bool = False) -> list[Attractor]:
+def coexisting_attractors(
+    model: Model,
+    speed: float,
+    load: float,
+    initial_states: Sequence,
+    *,
+    transient_periods: int = 600,
+    record_periods: int = 64,
+    tol: float = 1e-3,
+    workers: int | None = None,
+    locate_impacts: bool = False,
+) -> list[Attractor]:
     """Distinct attractors reached from `initial_states` (a grid or random set), most shared first;
     locate_impacts: runs split their steps at the crossings of +-B (accurate through impacts)."""
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    results = sweep_states(model, rpm, torque, initial_states, transient_periods=transient_periods,
-                           record_periods=record_periods, workers=workers, locate_impacts=locate_impacts)
+    results = sweep_states(
+        model,
+        rpm,
+        torque,
+        initial_states,
+        transient_periods=transient_periods,
+        record_periods=record_periods,
+        workers=workers,
+        locate_impacts=locate_impacts,
+    )
     finished = [(i, r) for i, r in enumerate(results) if not r.diverged]
     if not finished:
         return []
@@ -67,7 +86,13 @@ def coexisting_attractors(model: Model, speed: float, load: float, initial_state
         else:
             groups.append([i])
     attractors = [
-        Attractor(motions[g[0]], results[g[0]].poincare, results[g[0]].delta[0], len(g) / len(initial_states), tuple(g))
+        Attractor(
+            motions[g[0]],
+            results[g[0]].poincare,
+            results[g[0]].delta[0],
+            len(g) / len(initial_states),
+            tuple(g),
+        )
         for g in groups
     ]
     return sorted(attractors, key=lambda a: -a.share)

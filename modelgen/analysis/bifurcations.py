@@ -10,7 +10,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-import numpy as np
 import xarray as xr
 
 from modelgen.analysis.impacts import impact_class
@@ -46,8 +45,11 @@ def up_down_classes(ds: xr.Dataset) -> dict[str, list[Motion]]:
 def period_doublings(rpm: Sequence[float], motions: Sequence[Motion]) -> list[PeriodDoubling]:
     """P_n -> P_2n between neighbouring speeds, in the order of `rpm` (the sweep's order)."""
     periods = [m.period if m.kind == "period-n" else None for m in motions]
-    return [PeriodDoubling(float(rpm[k]), periods[k - 1], periods[k]) for k in range(1, len(periods))
-            if periods[k - 1] and periods[k] and periods[k] == 2 * periods[k - 1]]
+    return [
+        PeriodDoubling(float(rpm[k]), periods[k - 1], periods[k])
+        for k in range(1, len(periods))
+        if periods[k - 1] and periods[k] and periods[k] == 2 * periods[k - 1]
+    ]
 
 
 def chaotic_indices(motions: Sequence[Motion]) -> list[int]:

@@ -108,8 +108,15 @@ def _deflection_rows(model: Model, U: np.ndarray, p: np.ndarray) -> tuple[np.nda
     return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
 
 
-def _periodic_unloading(model: Model, U: np.ndarray, p: np.ndarray, omega: np.ndarray, steps: int,
-                        X_contact: np.ndarray, sign: float) -> tuple[np.ndarray, np.ndarray]:
+def _periodic_unloading(
+    model: Model,
+    U: np.ndarray,
+    p: np.ndarray,
+    omega: np.ndarray,
+    steps: int,
+    X_contact: np.ndarray,
+    sign: float,
+) -> tuple[np.ndarray, np.ndarray]:
     """For a batch of speeds (mesh angular frequencies omega) sharing the inputs U at the 2 steps
     half-step phases: the spectral radius of the linear system's monodromy, and sign * the least
     mesh deflection of its periodic solution over the period (at the step starts)."""
@@ -128,13 +135,21 @@ def _periodic_unloading(model: Model, U: np.ndarray, p: np.ndarray, omega: np.nd
     def unloading(j, Yv):
         np.minimum(lowest, sign * (np.einsum("i,si->s", c[j], Yv[:, :n, 0]) + d[j]), out=lowest)
 
-    _batch_rk4(table, omega, steps, np.concatenate([X0, np.ones((len(omega), 1))], axis=1)[..., None], unloading)
+    _batch_rk4(
+        table, omega, steps, np.concatenate([X0, np.ones((len(omega), 1))], axis=1)[..., None], unloading
+    )
     return radius, lowest
 
 
 @drive_aliases
-def dynamic_factor_map(model: Model, speed, load: float, *, sources: tuple[str, ...] | None = None,
-                       limits: Limits = DEFAULT_LIMITS) -> DynamicFactorMap:
+def dynamic_factor_map(
+    model: Model,
+    speed,
+    load: float,
+    *,
+    sources: tuple[str, ...] | None = None,
+    limits: Limits = DEFAULT_LIMITS,
+) -> DynamicFactorMap:
     """DF against speed for all time-varying inputs together and each alone (or `sources`: input
     names and/or "all"). RK4 steps per mesh period: the sweep's rule, rounded up to a power of two
     so that neighbouring speeds share one integration."""
@@ -150,8 +165,10 @@ def dynamic_factor_map(model: Model, speed, load: float, *, sources: tuple[str, 
     sources = (ALL, *varying) if sources is None else tuple(sources)
     for s in sources:
         if s != ALL and s not in varying:
-            raise ParameterError(f"source {s!r} is not a time-varying input of model '{model.name}': "
-                                 f"choose from {', '.join((ALL, *varying))}")
+            raise ParameterError(
+                f"source {s!r} is not a time-varying input of model '{model.name}': "
+                f"choose from {', '.join((ALL, *varying))}"
+            )
     B = half_backlash(model, p)
     mean = model.mean_input_vector()
     X_contact = contact_state(model, mean, p, depth=3.0)
@@ -160,8 +177,10 @@ def dynamic_factor_map(model: Model, speed, load: float, *, sources: tuple[str, 
     c0, d0 = model.mesh_deflection_coefficients(mean, p)
     delta_static = float(c0 @ X_static + d0)
     if abs(delta_static) - B <= 1e-9 * max(B, abs(delta_static)):
-        raise ModelgenError(f"at {model.drive['load']} = {torque:g} the static mesh deflection {delta_static:.4g} lies in the "
-                            f"backlash (|delta| <= B = {B:.4g}): the teeth are not loaded, so there is no dynamic factor")
+        raise ModelgenError(
+            f"at {model.drive['load']} = {torque:g} the static mesh deflection {delta_static:.4g} lies in the "
+            f"backlash (|delta| <= B = {B:.4g}): the teeth are not loaded, so there is no dynamic factor"
+        )
     sign = 1.0 if delta_static > 0 else -1.0
     elastic = sign * delta_static - B
     factor = np.full((len(sources), len(speeds)), np.nan)
@@ -169,9 +188,17 @@ def dynamic_factor_map(model: Model, speed, load: float, *, sources: tuple[str, 
     rule = np.array([steps_per_period(model, float(s)) for s in speeds])
     buckets = 2 ** np.ceil(np.log2(rule)).astype(int)
     n = len(model.state_names)
-    check_array(2 * int(buckets.max()) * (n + 1) ** 2, 8, f"a dynamic-factor map at {int(buckets.max())} steps per period "
-                "(from its lowest speed)", limits)
-    check_steps(int(np.sum(buckets)) * 2 * len(sources) * (n + 1), "a dynamic-factor map (its batched RK4 steps)", limits)
+    check_array(
+        2 * int(buckets.max()) * (n + 1) ** 2,
+        8,
+        f"a dynamic-factor map at {int(buckets.max())} steps per period (from its lowest speed)",
+        limits,
+    )
+    check_steps(
+        int(np.sum(buckets)) * 2 * len(sources) * (n + 1),
+        "a dynamic-factor map (its batched RK4 steps)",
+        limits,
+    )
     omega_all = 2.0 * math.pi * np.array([model.mesh_frequency(float(s)) for s in speeds])
     for steps in np.unique(buckets):
         where = np.nonzero(buckets == steps)[0]

@@ -37,6 +37,7 @@ def is_stable(mu: np.ndarray, tol: float = UNIT_CIRCLE_TOL) -> bool:
 def crossing(before: np.ndarray, after: np.ndarray, tol: float = UNIT_CIRCLE_TOL) -> str | None:
     """How multipliers crossed the unit circle between two orbits of a branch: 'fold' (through +1),
     'period-doubling' (through -1), 'neimark-sacker' (a complex pair), or None."""
+
     def outside(mu):
         out = mu[np.abs(mu) > 1.0 + tol]
         real = out[np.abs(out.imag) <= 1e-9 * np.maximum(1.0, np.abs(out))]
@@ -101,8 +102,15 @@ class StabilityChart:
         return self.radius > 1.0 + 1e-9
 
 
-def parametric_chart(model: Model, speeds, variation, *, stiffness_input: str = "k_m",
-                     steps: int | None = None, limits: Limits = DEFAULT_LIMITS) -> StabilityChart:
+def parametric_chart(
+    model: Model,
+    speeds,
+    variation,
+    *,
+    stiffness_input: str = "k_m",
+    steps: int | None = None,
+    limits: Limits = DEFAULT_LIMITS,
+) -> StabilityChart:
     """The gear's parametric-instability chart: the model linearised about delta (no backlash), its
     mesh stiffness k(theta) = k_0 + e (k_m(theta) - k_0) for each factor e of `variation`, the
     other inputs as in the model; Floquet multipliers over one mesh period at each speed. RK4 steps
@@ -112,21 +120,31 @@ def parametric_chart(model: Model, speeds, variation, *, stiffness_input: str = 
     if speeds.size == 0 or variation.size == 0:
         raise ParameterError("a parametric chart needs at least one speed and one variation factor")
     if not np.all(np.isfinite(variation)) or np.any(variation < 0):
-        raise ParameterError(f"variation is refused: the factors must be finite and >= 0 (got {variation.tolist()[:5]}...)")
+        raise ParameterError(
+            f"variation is refused: the factors must be finite and >= 0 (got {variation.tolist()[:5]}...)"
+        )
     for s in speeds:
         model.mesh_frequency(float(s))  # refuses a bad speed
     names = model.generated.inputs
     if stiffness_input not in names:
-        raise ParameterError(f"input '{stiffness_input}' is not one of model '{model.name}''s inputs: "
-                             f"{', '.join(names) or 'it has none'}")
+        raise ParameterError(
+            f"input '{stiffness_input}' is not one of model '{model.name}''s inputs: "
+            f"{', '.join(names) or 'it has none'}"
+        )
     k_index = names.index(stiffness_input)
     if model.input_series()[k_index].is_constant:
-        raise ParameterError(f"input '{stiffness_input}' of model '{model.name}' is constant in this case: there is no "
-                             "variation for a parametric chart to scale")
+        raise ParameterError(
+            f"input '{stiffness_input}' of model '{model.name}' is constant in this case: there is no "
+            "variation for a parametric chart to scale"
+        )
     steps = steps_per_period(model, float(np.min(speeds))) if steps is None else int(steps)
     n2 = len(model.state_names)
-    check_array(len(variation) * 2 * steps * n2 * n2, 8,
-                f"a parametric chart of {len(variation)} variations at {steps} steps per period (from its lowest speed)", limits)
+    check_array(
+        len(variation) * 2 * steps * n2 * n2,
+        8,
+        f"a parametric chart of {len(variation)} variations at {steps} steps per period (from its lowest speed)",
+        limits,
+    )
     theta = np.pi * np.arange(2 * steps) / steps
     u = model.inputs_at_phase(theta)
     k_series: FourierSeries = model.input_series()[k_index]

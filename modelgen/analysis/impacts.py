@@ -13,5 +13,10 @@ def impact_class(ds: xr.Dataset) -> xr.DataArray:
     separation = ds["separation_periods"].values
     backside = ds["backside_periods"].values
     labels = np.where(backside > 0, DOUBLE_SIDED, np.where(separation > 0, SINGLE_SIDED, NO_IMPACT))
-    return xr.DataArray(labels, coords=ds["separation_periods"].coords, dims=ds["separation_periods"].dims,
-                        name="impact", attrs={"long_name": "impact class of the recorded periods"})
+    return xr.DataArray(
+        labels,
+        coords=ds["separation_periods"].coords,
+        dims=ds["separation_periods"].dims,
+        name="impact",
+        attrs={"long_name": "impact class of the recorded periods"},
+    )

@@ -34,7 +34,19 @@ def jump_windows(ds: xr.Dataset, quantity: str = "delta_rms", rtol: float = 0.02
         j = k
         while j + 1 < len(rpm) and differ[j + 1]:
             j += 1
-        windows.append(JumpWindow(float(rpm[k]), float(rpm[j]), float(rpm[j]), float(rpm[k]),
-                                  float(np.max(np.abs(up[k:j + 1] - down[k:j + 1]) / np.maximum(np.abs(up[k:j + 1]), np.abs(down[k:j + 1]))))))
+        windows.append(
+            JumpWindow(
+                float(rpm[k]),
+                float(rpm[j]),
+                float(rpm[j]),
+                float(rpm[k]),
+                float(
+                    np.max(
+                        np.abs(up[k : j + 1] - down[k : j + 1])
+                        / np.maximum(np.abs(up[k : j + 1]), np.abs(down[k : j + 1]))
+                    )
+                ),
+            )
+        )
         k = j + 1
     return windows

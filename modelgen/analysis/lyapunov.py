@@ -18,8 +18,9 @@ from modelgen.runtime import Model
 from modelgen.simulate import run
 
 
-def lyapunov_exponent(rhs: Callable, jacobian: Callable, x0, *, dt: float, steps: int,
-                      transient_steps: int = 0, t0: float = 0.0) -> float:
+def lyapunov_exponent(
+    rhs: Callable, jacobian: Callable, x0, *, dt: float, steps: int, transient_steps: int = 0, t0: float = 0.0
+) -> float:
     """Largest exponent (1/time unit of rhs) of x' = rhs(t, x), J = jacobian(t, x)."""
     x = np.array(x0, dtype=float)
     n = len(x)
@@ -57,13 +58,29 @@ class GearLyapunov:
 
 
 @drive_aliases
-def lyapunov(model: Model, speed: float, load: float, *, transient_periods: int = 300, periods: int = 200,
-             initial_state=None, separation: float = 1e-8, seed: int = 0) -> GearLyapunov:
+def lyapunov(
+    model: Model,
+    speed: float,
+    load: float,
+    *,
+    transient_periods: int = 300,
+    periods: int = 200,
+    initial_state=None,
+    separation: float = 1e-8,
+    seed: int = 0,
+) -> GearLyapunov:
     """Two-trajectory estimate at one speed, renormalised every mesh period; distances are measured
     with each state scaled by its amplitude over a period of the reference trajectory."""
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    base = run(model, rpm, torque, transient_periods=transient_periods, record_periods=1,
-               initial_state=initial_state, series_stride=1)
+    base = run(
+        model,
+        rpm,
+        torque,
+        transient_periods=transient_periods,
+        record_periods=1,
+        initial_state=initial_state,
+        series_stride=1,
+    )
     scale = np.max(np.abs(base.series[:, : len(model.state_names)]), axis=0)
     scale[scale == 0] = 1.0
     rng = np.random.default_rng(seed)

@@ -87,14 +87,18 @@ def _as_sequence(samples) -> np.ndarray:
     try:
         raw = np.asarray(samples, dtype=float)
     except (TypeError, ValueError) as error:
-        raise ModelgenError(f"classify_motion needs a numeric sequence of Poincaré points ({error})") \
-            from None
+        raise ModelgenError(
+            f"classify_motion needs a numeric sequence of Poincaré points ({error})"
+        ) from None
     if raw.ndim not in (1, 2):
-        raise ModelgenError(f"classify_motion needs a sequence of points, shape (points,) or (points, "
-                            f"coordinates), not an array of shape {raw.shape}")
+        raise ModelgenError(
+            f"classify_motion needs a sequence of points, shape (points,) or (points, "
+            f"coordinates), not an array of shape {raw.shape}"
+        )
     if len(raw) < 2 or raw.size == 0:
-        raise ModelgenError(f"classify_motion needs at least two Poincaré points with a coordinate, "
-                            f"got shape {raw.shape}")
+        raise ModelgenError(
+            f"classify_motion needs at least two Poincaré points with a coordinate, got shape {raw.shape}"
+        )
     return raw.reshape(len(raw), -1)
 
 
@@ -115,7 +119,7 @@ def _distinct(raw: np.ndarray, tol: float) -> int:
 def delay_embed(x: np.ndarray, dimension: int) -> np.ndarray:
     """Rows (x_k, x_{k+1}, ..., x_{k+dimension-1}) of a (points, coordinates) sequence."""
     n = len(x) - dimension + 1
-    return np.hstack([x[i:i + n] for i in range(dimension)])
+    return np.hstack([x[i : i + n] for i in range(dimension)])
 
 
 def false_neighbours(x: np.ndarray, dimension: int, ratio: float = 10.0, spread: float = 2.0) -> float:
@@ -147,8 +151,9 @@ def embedding_dimension(x: np.ndarray) -> tuple[int, float]:
     return m + 1, shares[m]
 
 
-def divergence_rate(x: np.ndarray, horizon: int = DIVERGENCE_HORIZON,
-                    exclude: int = 3) -> tuple[float, float]:
+def divergence_rate(
+    x: np.ndarray, horizon: int = DIVERGENCE_HORIZON, exclude: int = 3
+) -> tuple[float, float]:
     """Mean slope of log(separation) of nearest-neighbour pairs (apart by more than `exclude`
     iterations) over `horizon` iterations, and its standard error over the pairs."""
     n = len(x) - horizon
@@ -176,11 +181,11 @@ def zero_one_k(phi: np.ndarray, *, c_values: int = 64, seed: int = 0) -> float:
     z = np.cumsum(phi * np.exp(1j * np.outer(c, np.arange(1, N + 1))), axis=1)  # p_c + i q_c
     power = np.concatenate([np.zeros((c_values, 1)), np.cumsum(np.abs(z) ** 2, axis=1)], axis=1)
     spectrum = np.fft.fft(z, 2 * N, axis=1)
-    cross = np.fft.ifft(spectrum * np.conj(spectrum), axis=1).real[:, 1:cut + 1]  # sum_j z_{j+n} z_j*
+    cross = np.fft.ifft(spectrum * np.conj(spectrum), axis=1).real[:, 1 : cut + 1]  # sum_j z_{j+n} z_j*
     n = np.arange(1, cut + 1)
-    mean_square = (power[:, N - n] + power[:, N:N + 1] - power[:, n] - 2 * cross) / (N - n)  # M_c(n)
+    mean_square = (power[:, N - n] + power[:, N : N + 1] - power[:, n] - 2 * cross) / (N - n)  # M_c(n)
     centred = mean_square - mean_square.mean(axis=1, keepdims=True)
-    spread = np.sqrt(np.sum(centred ** 2, axis=1))
+    spread = np.sqrt(np.sum(centred**2, axis=1))
     k = centred @ (n - n.mean()) / (np.maximum(spread, 1e-300) * np.linalg.norm(n - n.mean()))
     return float(np.median(k))
 
@@ -240,17 +245,23 @@ def _geometric_decay(d: np.ndarray) -> _Decay | None:
     slope, intercept = np.polyfit(at, logs, 1)
     residual = logs - (slope * at + intercept)
     total = np.sum((logs - logs.mean()) ** 2)
-    fit = 1 - np.sum(residual ** 2) / total if total > 0 else 0.0
+    fit = 1 - np.sum(residual**2) / total if total > 0 else 0.0
     half = blocks // 2
-    early = -np.polyfit(at[:half + 1], logs[:half + 1], 1)[0]
+    early = -np.polyfit(at[: half + 1], logs[: half + 1], 1)[0]
     late = -np.polyfit(at[half:], logs[half:], 1)[0]
-    return _Decay(float(-slope), float(fit), float(-slope * (at[-1] - at[0])),
-                  bool(late > TRANSIENT_SPEEDUP * max(early, 0.0)),
-                  intercept, slope)
+    return _Decay(
+        float(-slope),
+        float(fit),
+        float(-slope * (at[-1] - at[0])),
+        bool(late > TRANSIENT_SPEEDUP * max(early, 0.0)),
+        intercept,
+        slope,
+    )
 
 
-def _transient(raw: np.ndarray, size: np.ndarray, tol: float, max_period: int,
-               distinct: int) -> Motion | None:
+def _transient(
+    raw: np.ndarray, size: np.ndarray, tol: float, max_period: int, distinct: int
+) -> Motion | None:
     """The smallest n whose differences |x[k+n] - x[k]| are still converging, as a Motion, or None.
     n runs to a third of the sequence: a settled tail must show the orbit twice."""
     for n in range(1, min(max_period, len(raw) // 3) + 1):
@@ -264,25 +275,46 @@ def _transient(raw: np.ndarray, size: np.ndarray, tol: float, max_period: int,
         if not settled and 1.2 * np.max(d[-quarter:]) >= np.max(d[:quarter]):
             continue  # not falling by a factor 2 (a clean line would fall 1.7 by there): spare the fit
         decay = _geometric_decay(d[:settled_from] if settled else d)
-        clean = (decay is not None and decay.rate > 0 and decay.fit >= TRANSIENT_FIT
-                 and decay.drop >= TRANSIENT_DROP and not decay.accelerating)
+        clean = (
+            decay is not None
+            and decay.rate > 0
+            and decay.fit >= TRANSIENT_FIT
+            and decay.drop >= TRANSIENT_DROP
+            and not decay.accelerating
+        )
         if not (settled or clean):
             continue
         rate = decay.rate if clean else None
         where = f"|x[k+{n}] - x[k]|"
         if settled:
-            trend = f", falling at {decay.rate:.3g} per iteration before (R^2 {decay.fit:.2f})" \
-                if clean else ""
-            return Motion("transient", n, None, distinct,
-                          f"{where} <= {tol:g} only from iteration {settled_from} on (of {len(raw)}){trend}: "
-                          f"converging to period {n}, reached within the record", rate, None, settled_from)
+            trend = (
+                f", falling at {decay.rate:.3g} per iteration before (R^2 {decay.fit:.2f})" if clean else ""
+            )
+            return Motion(
+                "transient",
+                n,
+                None,
+                distinct,
+                f"{where} <= {tol:g} only from iteration {settled_from} on (of {len(raw)}){trend}: "
+                f"converging to period {n}, reached within the record",
+                rate,
+                None,
+                settled_from,
+            )
         settles_at = int(np.ceil((np.log(tol) - decay.intercept) / decay.slope))
-        return Motion("transient", n, None, distinct,
-                      f"no period up to {max_period} to {tol:g}; {where} falls from {decay.at(0):.2g} to "
-                      f"{decay.at(len(d) - 1):.2g}, geometrically at {decay.rate:.3g} per iteration "
-                      f"(R^2 {decay.fit:.2f}): converging to period {n}, within {tol:g} by iteration "
-                      f"{settles_at} if the trend holds ({settles_at - len(raw) + 1} after the record)",
-                      rate, None, settles_at)
+        return Motion(
+            "transient",
+            n,
+            None,
+            distinct,
+            f"no period up to {max_period} to {tol:g}; {where} falls from {decay.at(0):.2g} to "
+            f"{decay.at(len(d) - 1):.2g}, geometrically at {decay.rate:.3g} per iteration "
+            f"(R^2 {decay.fit:.2f}): converging to period {n}, within {tol:g} by iteration "
+            f"{settles_at} if the trend holds ({settles_at - len(raw) + 1} after the record)",
+            rate,
+            None,
+            settles_at,
+        )
     return None
 
 
@@ -293,32 +325,47 @@ def _regular_or_chaotic(raw: np.ndarray, max_period: int, chaos_rate: float, dis
     dimension, share = embedding_dimension(x)
     embedded = delay_embed(x, dimension)
     if len(embedded) - DIVERGENCE_HORIZON < 12:
-        return Motion("quasi-periodic", None, None, distinct,
-                      f"{head}; too few points ({len(raw)}) to measure divergence: not shown to be chaotic")
+        return Motion(
+            "quasi-periodic",
+            None,
+            None,
+            distinct,
+            f"{head}; too few points ({len(raw)}) to measure divergence: not shown to be chaotic",
+        )
     rate, error = divergence_rate(embedded, exclude=3 + dimension)
     diverging = rate > chaos_rate and rate > 2 * error
-    text = (f"{head}; in {dimension} delay(s) ({100 * share:.0f} % false neighbours) neighbours separate "
-            f"at {rate:.3f} +- {error:.3f} per iteration (chaos needs > {chaos_rate:g} and > twice the "
-            f"error: {'yes' if diverging else 'no'})")
+    text = (
+        f"{head}; in {dimension} delay(s) ({100 * share:.0f} % false neighbours) neighbours separate "
+        f"at {rate:.3f} +- {error:.3f} per iteration (chaos needs > {chaos_rate:g} and > twice the "
+        f"error: {'yes' if diverging else 'no'})"
+    )
     if len(raw) < ZERO_ONE_POINTS:
         kind = "chaotic" if diverging else "quasi-periodic"
         return Motion(kind, None, rate, distinct, f"{text}; too few points ({len(raw)}) for the 0-1 test")
     rest, q = skeleton_removed(x)
     k = zero_one_k(first_component(rest)[-ZERO_ONE_LONGEST:])
     chaos_k = k > ZERO_ONE_THRESHOLD
-    text += (f"; 0-1 test K = {k:.2f}{f' without the period-{q} skeleton' if q > 1 else ''} "
-             f"({'>' if chaos_k else '<='} {ZERO_ONE_THRESHOLD})")
+    text += (
+        f"; 0-1 test K = {k:.2f}{f' without the period-{q} skeleton' if q > 1 else ''} "
+        f"({'>' if chaos_k else '<='} {ZERO_ONE_THRESHOLD})"
+    )
     if diverging and chaos_k:
         return Motion("chaotic", None, rate, distinct, text + ": both say chaos", zero_one_k=k)
     if not diverging and not chaos_k:
         return Motion("quasi-periodic", None, rate, distinct, text + ": both say regular", zero_one_k=k)
-    return Motion("quasi-periodic", None, rate, distinct,
-                  text + ": the tests disagree, so not called chaotic (see modelgen.analysis.lyapunov)",
-                  zero_one_k=k)
+    return Motion(
+        "quasi-periodic",
+        None,
+        rate,
+        distinct,
+        text + ": the tests disagree, so not called chaotic (see modelgen.analysis.lyapunov)",
+        zero_one_k=k,
+    )
 
 
-def classify_motion(samples, *, tol: float = 1e-6, max_period: int | None = None,
-                    chaos_rate: float = 0.05) -> Motion:
+def classify_motion(
+    samples, *, tol: float = 1e-6, max_period: int | None = None, chaos_rate: float = 0.05
+) -> Motion:
     """Classify a Poincaré sequence: shape (points,) for one coordinate or (points, coordinates).
 
     Periods are sought up to `max_period` (default: half the sequence, so that each is seen at
@@ -329,14 +376,19 @@ def classify_motion(samples, *, tol: float = 1e-6, max_period: int | None = None
     bad = np.nonzero(~np.all(np.isfinite(raw), axis=1))[0]
     if len(bad):
         first = int(bad[0])
-        return Motion("diverged", None, None, _distinct(raw[:first], tol),
-                      f"values not finite from iteration {first} on ({len(bad)} of {len(raw)} points)",
-                      diverged_at=first)
+        return Motion(
+            "diverged",
+            None,
+            None,
+            _distinct(raw[:first], tol),
+            f"values not finite from iteration {first} on ({len(bad)} of {len(raw)} points)",
+            diverged_at=first,
+        )
     size = _size(raw)
     max_period = max(1, len(raw) // 2) if max_period is None else max_period
     for n in range(1, min(max_period, len(raw) - 1) + 1):
         head = min(8, len(raw) - n)
-        if np.max(np.abs(raw[n:n + head] - raw[:head]) / size) > tol:
+        if np.max(np.abs(raw[n : n + head] - raw[:head]) / size) > tol:
             continue  # the first pairs already differ: spare the rest
         if np.max(np.abs(raw[n:] - raw[:-n]) / size) <= tol:
             return Motion("period-n", n, None, n, f"x[k+{n}] = x[k] to {tol:g} for all {len(raw) - n} pairs")

@@ -59,7 +59,9 @@ def half_backlash(model: Model, p: np.ndarray) -> float:
     return float(np.ravel(model.backend("half_backlash", p))[0])
 
 
-def contact_system(model: Model, u: np.ndarray, p: np.ndarray, X: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def contact_system(
+    model: Model, u: np.ndarray, p: np.ndarray, X: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """(A, b) of X' = A X + b in mesh contact (delta > B) at inputs u: the rhs there is affine.
     X: a state to take them at (default: contact_state); used only if the mesh is in contact there."""
     B = half_backlash(model, p)
@@ -130,7 +132,9 @@ def parametric_inputs(model: Model) -> np.ndarray:
     return np.array(flags, dtype=bool)
 
 
-def campbell_crossings(model: Model, speed_range: tuple[float, float], *, found: tuple[Mode, ...] | None = None) -> tuple[Crossing, ...]:
+def campbell_crossings(
+    model: Model, speed_range: tuple[float, float], *, found: tuple[Mode, ...] | None = None
+) -> tuple[Crossing, ...]:
     """Every crossing of a mesh order n = 1 .. H (H the highest harmonic of any time-varying input)
     with a natural frequency (direct), twice one (principal parametric) or a sum of two
     (combination), at speeds in `speed_range`, sorted by speed. The weight of a direct crossing is
@@ -154,7 +158,9 @@ def campbell_crossings(model: Model, speed_range: tuple[float, float], *, found:
         if lo <= speed <= hi:
             out.append(Crossing(float(speed), order, kind, mode_numbers, float(freq), float(weight)))
 
-    share = {m.number: (0.0 if math.isnan(m.mesh_participation) else max(m.mesh_participation, 0.0)) for m in live}
+    share = {
+        m.number: (0.0 if math.isnan(m.mesh_participation) else max(m.mesh_participation, 0.0)) for m in live
+    }
     for n in range(1, H + 1):
         for m in live:
             add(n, "direct", (m.number,), m.frequency, share[m.number] * forcing[n - 1])
@@ -162,6 +168,11 @@ def campbell_crossings(model: Model, speed_range: tuple[float, float], *, found:
         for a in range(len(live)):
             for b in range(a + 1, len(live)):
                 i, j = live[a], live[b]
-                add(n, "combination", (i.number, j.number), i.frequency + j.frequency,
-                    math.sqrt(share[i.number] * share[j.number]) * parametric[n - 1])
+                add(
+                    n,
+                    "combination",
+                    (i.number, j.number),
+                    i.frequency + j.frequency,
+                    math.sqrt(share[i.number] * share[j.number]) * parametric[n - 1],
+                )
     return tuple(sorted(out, key=lambda c: (c.speed, c.order)))

@@ -47,8 +47,18 @@ def state_scale(X: np.ndarray, floor: float = 1e-9) -> np.ndarray:
 
 
 @drive_aliases
-def shoot(model: Model, speed: float, load: float, guess, *, period: int = 1, steps: int | None = None,
-          tol: float = 1e-10, max_iterations: int = 40, scale: np.ndarray | None = None) -> PeriodicOrbit:
+def shoot(
+    model: Model,
+    speed: float,
+    load: float,
+    guess,
+    *,
+    period: int = 1,
+    steps: int | None = None,
+    tol: float = 1e-10,
+    max_iterations: int = 40,
+    scale: np.ndarray | None = None,
+) -> PeriodicOrbit:
     """The period-`period` orbit near `guess`: damped Newton on G(X) = P^n(X) - X, with the
     Jacobian M - I from the variational equations.
 
@@ -81,13 +91,19 @@ def shoot(model: Model, speed: float, load: float, guess, *, period: int = 1, st
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     X = np.asarray(guess, dtype=float).reshape(-1).copy()
     F = flow(model, rpm, torque, X, periods=period, steps=steps)
-    s = state_scale(np.maximum(np.abs(X), np.abs(F.state))) if scale is None else np.asarray(scale, dtype=float)
+    s = (
+        state_scale(np.maximum(np.abs(X), np.abs(F.state)))
+        if scale is None
+        else np.asarray(scale, dtype=float)
+    )
     n = len(X)
     residual = np.max(np.abs(F.state - X) / s)
     for iteration in range(max_iterations + 1):
         if residual < tol:
             mu = multipliers(F.monodromy)
-            return PeriodicOrbit(float(rpm), float(torque), period, X, mu, F.monodromy, float(residual), iteration, F.steps)
+            return PeriodicOrbit(
+                float(rpm), float(torque), period, X, mu, F.monodromy, float(residual), iteration, F.steps
+            )
         G = F.state - X
         try:
             dX = np.linalg.solve(F.monodromy - np.eye(n), -G)
@@ -108,5 +124,7 @@ def shoot(model: Model, speed: float, load: float, guess, *, period: int = 1, st
             step *= 0.5
         else:
             break
-    raise ModelgenError(f"shooting found no period-{period} orbit at {rpm:g} from the guess "
-                        f"(residual {residual:.2e} after {max_iterations} Newton steps)")
+    raise ModelgenError(
+        f"shooting found no period-{period} orbit at {rpm:g} from the guess "
+        f"(residual {residual:.2e} after {max_iterations} Newton steps)"
+    )

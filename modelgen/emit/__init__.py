@@ -32,7 +32,9 @@ GENERATOR_SOURCES = ("spec.py", "parameter_sets.py", "modelfile/*.py", "derive.p
 def generator_sources() -> list[tuple[str, Path]]:
     """(name relative to the package, path) of every source the generated files depend on, sorted."""
     package = Path(__file__).resolve().parent.parent
-    found = {p.relative_to(package).as_posix(): p for pattern in GENERATOR_SOURCES for p in package.glob(pattern)}
+    found = {
+        p.relative_to(package).as_posix(): p for pattern in GENERATOR_SOURCES for p in package.glob(pattern)
+    }
     return sorted(found.items())
 
 
@@ -47,23 +49,47 @@ def model_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
     """The functions every generated model provides, as (name, arguments, matrix) data."""
     red, st = model.reduced, model.state
     return (
-        MatrixFunction("rhs", "dX/dt of the state equation (eqs 26-28), physical time", ("X", "u", "p"), "dX", st.rhs),
+        MatrixFunction(
+            "rhs", "dX/dt of the state equation (eqs 26-28), physical time", ("X", "u", "p"), "dX", st.rhs
+        ),
         MatrixFunction("jacobian", "d(dX/dt)/dX, row-major", ("X", "u", "p"), "J", st.jacobian),
         MatrixFunction("mass_matrix", "{M} of eq 20, row-major", ("u", "p"), "M", red.mass),
         MatrixFunction(
             "stiffness_matrix",
             "{K} of eq 21 plus the mesh stiffness linearised at f(delta) = delta, row-major",
-            ("u", "p"), "K", red.linear_stiffness,
+            ("u", "p"),
+            "K",
+            red.linear_stiffness,
         ),
-        MatrixFunction("damping_matrix", "C of eq 25 plus the mesh damping, row-major", ("u", "p"), "C", red.linear_damping),
-        MatrixFunction("mesh_deflection", "the mesh coordinate delta (eq 4)", ("X", "u", "p"), "out",
-                       sp.ImmutableMatrix([[red.mesh_coordinate]])),
-        MatrixFunction("mesh_force", "the dynamic mesh force k_m f(delta) + c_m delta_dot (eq 15)", ("X", "u", "p"), "out",
-                       sp.ImmutableMatrix([[st.mesh_force]])),
-        MatrixFunction("half_backlash", "B of eq 14 (0 without backlash)", ("p",), "out",
-                       sp.ImmutableMatrix([[model.spec.nonlinearity.half_backlash if model.spec.nonlinearity else 0]])),
+        MatrixFunction(
+            "damping_matrix",
+            "C of eq 25 plus the mesh damping, row-major",
+            ("u", "p"),
+            "C",
+            red.linear_damping,
+        ),
+        MatrixFunction(
+            "mesh_deflection",
+            "the mesh coordinate delta (eq 4)",
+            ("X", "u", "p"),
+            "out",
+            sp.ImmutableMatrix([[red.mesh_coordinate]]),
+        ),
+        MatrixFunction(
+            "mesh_force",
+            "the dynamic mesh force k_m f(delta) + c_m delta_dot (eq 15)",
+            ("X", "u", "p"),
+            "out",
+            sp.ImmutableMatrix([[st.mesh_force]]),
+        ),
+        MatrixFunction(
+            "half_backlash",
+            "B of eq 14 (0 without backlash)",
+            ("p",),
+            "out",
+            sp.ImmutableMatrix([[model.spec.nonlinearity.half_backlash if model.spec.nonlinearity else 0]]),
+        ),
     )
-
 
 
 def mode_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
@@ -73,10 +99,26 @@ def mode_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
         return ()
     out = []
     for mode, (rhs, jac) in zip(model.spec.nonlinearity.MODES, model.state.modes):
-        out.append(MatrixFunction(f"rhs_{mode}", f"dX/dt with f(delta) of the {mode} side", ("X", "u", "p"), "dX",
-                                  sp.ImmutableMatrix(rhs), internal=True))
-        out.append(MatrixFunction(f"jacobian_{mode}", f"d(dX/dt)/dX with f(delta) of the {mode} side", ("X", "u", "p"),
-                                  "J", sp.ImmutableMatrix(jac), internal=True))
+        out.append(
+            MatrixFunction(
+                f"rhs_{mode}",
+                f"dX/dt with f(delta) of the {mode} side",
+                ("X", "u", "p"),
+                "dX",
+                sp.ImmutableMatrix(rhs),
+                internal=True,
+            )
+        )
+        out.append(
+            MatrixFunction(
+                f"jacobian_{mode}",
+                f"d(dX/dt)/dX with f(delta) of the {mode} side",
+                ("X", "u", "p"),
+                "J",
+                sp.ImmutableMatrix(jac),
+                internal=True,
+            )
+        )
     return tuple(out)
 
 
@@ -106,8 +148,9 @@ def interfaces(model: DerivedModel, functions: tuple[MatrixFunction, ...]) -> tu
     return tuple(matrix_interface(name, f, sizes) for f in functions) + kernel_interfaces(name, sizes)
 
 
-def manifest(model: DerivedModel, digest: str, functions: tuple[MatrixFunction, ...],
-             exported: tuple[CFunction, ...]) -> dict:
+def manifest(
+    model: DerivedModel, digest: str, functions: tuple[MatrixFunction, ...], exported: tuple[CFunction, ...]
+) -> dict:
     """What the runtime needs to call the generated code without sympy: names, orders, shapes."""
     spec = model.spec
     return {
@@ -120,22 +163,45 @@ def manifest(model: DerivedModel, digest: str, functions: tuple[MatrixFunction, 
         "reduced": model.reduced.reduced,
         "reduction": model.reduced.reason,
         "states": [{"name": n, "description": d, "unit": u} for n, d, u in model.state_descriptions],
-        "inputs": [{"name": q.name, "description": q.description, "unit": q.unit, "sign": _sign(q.symbol),
-                    "series": None if q.series is None else dataclasses.asdict(q.series)} for q in model.inputs],
-        "parameters": [{"name": q.name, "description": q.description, "unit": q.unit, "sign": _sign(q.symbol),
-                        "default": q.default, "range": None if q.bounds is None else list(q.bounds)}
-                       for q in model.parameters],
+        "inputs": [
+            {
+                "name": q.name,
+                "description": q.description,
+                "unit": q.unit,
+                "sign": _sign(q.symbol),
+                "series": None if q.series is None else dataclasses.asdict(q.series),
+            }
+            for q in model.inputs
+        ],
+        "parameters": [
+            {
+                "name": q.name,
+                "description": q.description,
+                "unit": q.unit,
+                "sign": _sign(q.symbol),
+                "default": q.default,
+                "range": None if q.bounds is None else list(q.bounds),
+            }
+            for q in model.parameters
+        ],
         "mesh_coordinate": spec.mesh_coordinate_name,
         "drive": dataclasses.asdict(spec.drive),
         "c_source": f"{spec.name}.c",
         "c_header": f"{spec.name}.h",
         "functions": [
-            {"name": f.name, "c_symbol": c.c_symbol, "arguments": list(f.arguments), "output": f.output,
-             "shape": list(f.matrix.shape), "casadi": f"casadi/{f.name}.casadi", "interface": c.as_json()}
+            {
+                "name": f.name,
+                "c_symbol": c.c_symbol,
+                "arguments": list(f.arguments),
+                "output": f.output,
+                "shape": list(f.matrix.shape),
+                "casadi": f"casadi/{f.name}.casadi",
+                "interface": c.as_json(),
+            }
             for f, c in zip(functions, exported)
         ],
         # the other exported C functions (whole runs, the flow, the batch rhs, sizes), by their interface
-        "kernels": [c.as_json() for c in exported[len(functions):]],
+        "kernels": [c.as_json() for c in exported[len(functions) :]],
     }
 
 
@@ -148,8 +214,10 @@ def emit_model(model: DerivedModel, derivation_markdown: str) -> EmittedModel:
     try:
         c_source = emit_c(model, functions + mode_functions(model), digest, exported)
     except PrintMethodNotImplementedError as exc:  # a function the derivation made that C cannot print
-        raise DerivationError(f"model '{model.spec.name}': the derived equations cannot be printed as C: "
-                              f"{str(exc).splitlines()[0]}") from None
+        raise DerivationError(
+            f"model '{model.spec.name}': the derived equations cannot be printed as C: "
+            f"{str(exc).splitlines()[0]}"
+        ) from None
     files = [
         (f"{model.spec.name}.c", c_source.encode()),
         (f"{model.spec.name}.h", emit_header(model, digest, exported).encode()),

@@ -76,6 +76,14 @@ class ModelCPrinter(C99CodePrinter):
 
     math_macros: dict = {}  # sympy would print M_PI, M_SQRT2, M_PI_4, ...: not C99
 
+    def __init__(self, settings: dict | None = None, *, late: frozenset = frozenset()):
+        super().__init__(settings)
+        self.late = late  # the common subexpressions of the function being printed: ready last
+
+    def for_subexpressions(self, symbols) -> "ModelCPrinter":
+        """This printer, knowing which symbols are the function's common subexpressions."""
+        return type(self)(self._settings, late=frozenset(symbols))
+
     def _print_Integer(self, expr):
         if abs(int(expr)) >= 2**63:  # a C integer constant this large does not compile
             return repr(float(expr))
@@ -104,18 +112,18 @@ class ModelCPrinter(C99CodePrinter):
         if len(ordered) <= 4:
             return super()._print_Add(expr, order=order)
         # terms of common subexpressions come last, at the top of the tree: they are ready last
-        late = [t for t in ordered if any(s.name.startswith("cse") for s in t.free_symbols)]
+        late = [t for t in ordered if t.free_symbols & self.late]
         terms = [self._print(t) for t in ordered if t not in late] + [self._print(t) for t in late]
 
         def join(parts: list[str]) -> str:
             if len(parts) == 1:
                 return parts[0]
-            left, right = join(parts[: len(parts) // 2]), join(parts[len(parts) // 2:])
+            left, right = join(parts[: len(parts) // 2]), join(parts[len(parts) // 2 :])
             return f"({left} - {right[1:]})" if right.startswith("-") else f"({left} + {right})"
 
         if late and len(late) < len(terms):
             head = join(terms[: len(terms) - len(late)])
-            for tail in terms[len(terms) - len(late):]:
+            for tail in terms[len(terms) - len(late) :]:
                 head = f"({head} - {tail[1:]})" if tail.startswith("-") else f"({head} + {tail})"
             return head
         return join(terms)
@@ -129,21 +137,30 @@ class ModelCPrinter(C99CodePrinter):
         return text
 
 
-def _body(fn: MatrixFunction, names: dict[str, tuple[str, int, str]], printer: ModelCPrinter,
-          matrix: sp.ImmutableMatrix | None = None, arguments: tuple[str, ...] | None = None,
-          suffix: str = "") -> dict:
+def _body(
+    fn: MatrixFunction,
+    names: dict[str, tuple[str, int, str]],
+    printer: ModelCPrinter,
+    matrix: sp.ImmutableMatrix | None = None,
+    arguments: tuple[str, ...] | None = None,
+    suffix: str = "",
+) -> dict:
     """CSE and print one function: the locals it reads, its subexpressions, its nonzero entries."""
     matrix = fn.matrix if matrix is None else matrix
     arguments = fn.arguments if arguments is None else arguments
     rows, cols = matrix.shape
     entries = [(i, j, matrix[i, j]) for i in range(rows) for j in range(cols) if matrix[i, j] != 0]
-    replacements, reduced = sp.cse([e for _, _, e in entries], symbols=sp.numbered_symbols("cse"), order="canonical")
+    replacements, reduced = sp.cse(
+        [e for _, _, e in entries], symbols=sp.numbered_symbols("cse"), order="canonical"
+    )
+    printer = printer.for_subexpressions(s for s, _ in replacements)
     used: set[str] = set()
     for expr in [r for _, r in replacements] + list(reduced):
         used |= {s.name for s in expr.free_symbols}
     unpack = [
         {"name": n, "array": arr, "index": idx, "comment": comment}
-        for n, (arr, idx, comment) in names.items() if n in used and arr in arguments
+        for n, (arr, idx, comment) in names.items()
+        if n in used and arr in arguments
     ]
     read = {u["array"] for u in unpack} | {name.split("[")[0] for name in used if "[" in name}
     return {
@@ -194,10 +211,16 @@ def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest
         names[q.name] = ("p", i, f"{q.description} [{q.unit}]")
     printer = ModelCPrinter()
     hoisted = [fn for fn in functions if fn.hoisted]
-    constants, matrices = hoist_parameter_constants([fn.matrix for fn in hoisted], {q.symbol for q in model.parameters})
+    constants, matrices = hoist_parameter_constants(
+        [fn.matrix for fn in hoisted], {q.symbol for q in model.parameters}
+    )
     constants_fn = MatrixFunction(
-        "constants", "the parameter-only subexpressions of the state functions, computed once per parameter set",
-        ("p",), "c", sp.ImmutableMatrix(len(constants), 1, [e for _, e in constants]))
+        "constants",
+        "the parameter-only subexpressions of the state functions, computed once per parameter set",
+        ("p",),
+        "c",
+        sp.ImmutableMatrix(len(constants), 1, [e for _, e in constants]),
+    )
     fast = {
         fn.name: _body(fn, names, printer, matrix, tuple("c" if a == "p" else a for a in fn.arguments), "_c")
         for fn, matrix in zip(hoisted, matrices)
@@ -211,12 +234,25 @@ def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest
         sympy_version=sp.__version__,
         reduction=model.reduced.reason,
         states=[{"index": i, "name": n, "description": d, "unit": u} for i, (n, d, u) in enumerate(states)],
-        inputs=[{"index": i, "name": q.name, "description": q.description, "unit": q.unit} for i, q in enumerate(model.inputs)],
-        parameters=[{"index": i, "name": q.name, "description": q.description, "unit": q.unit} for i, q in enumerate(model.parameters)],
+        inputs=[
+            {"index": i, "name": q.name, "description": q.description, "unit": q.unit}
+            for i, q in enumerate(model.inputs)
+        ],
+        parameters=[
+            {"index": i, "name": q.name, "description": q.description, "unit": q.unit}
+            for i, q in enumerate(model.parameters)
+        ],
         constants=_body(constants_fn, names, printer),
         n_constants=len(constants),
-        functions=[dict(fast[fn.name] if fn.internal else _body(fn, names, printer), name=fn.name,
-                        fast=fast.get(fn.name), internal=fn.internal) for fn in functions],
+        functions=[
+            dict(
+                fast[fn.name] if fn.internal else _body(fn, names, printer),
+                name=fn.name,
+                fast=fast.get(fn.name),
+                internal=fn.internal,
+            )
+            for fn in functions
+        ],
         modes=[f.name.split("_", 1)[1] for f in functions if f.internal and f.name.startswith("rhs_")],
         n_states=len(states),
         n_inputs=len(model.inputs),

@@ -14,14 +14,25 @@ from modelgen.emit.c_code import MatrixFunction
 from modelgen.errors import DerivationError
 
 _FUNCTIONS = {
-    sp.sin: casadi.sin, sp.cos: casadi.cos, sp.tan: casadi.tan, sp.exp: casadi.exp,
-    sp.log: casadi.log, sp.Abs: casadi.fabs, sp.sign: casadi.sign, sp.tanh: casadi.tanh,
-    sp.atan: casadi.atan, sp.asin: casadi.asin, sp.acos: casadi.acos, sp.sinh: casadi.sinh,
+    sp.sin: casadi.sin,
+    sp.cos: casadi.cos,
+    sp.tan: casadi.tan,
+    sp.exp: casadi.exp,
+    sp.log: casadi.log,
+    sp.Abs: casadi.fabs,
+    sp.sign: casadi.sign,
+    sp.tanh: casadi.tanh,
+    sp.atan: casadi.atan,
+    sp.asin: casadi.asin,
+    sp.acos: casadi.acos,
+    sp.sinh: casadi.sinh,
     sp.cosh: casadi.cosh,
 }
 _RELATIONS = {
-    sp.StrictGreaterThan: lambda a, b: a > b, sp.StrictLessThan: lambda a, b: a < b,
-    sp.GreaterThan: lambda a, b: a >= b, sp.LessThan: lambda a, b: a <= b,
+    sp.StrictGreaterThan: lambda a, b: a > b,
+    sp.StrictLessThan: lambda a, b: a < b,
+    sp.GreaterThan: lambda a, b: a >= b,
+    sp.LessThan: lambda a, b: a <= b,
 }
 
 
@@ -44,7 +55,9 @@ def to_casadi(expr: sp.Basic, env: dict[sp.Symbol, casadi.SX], memo: dict | None
             raise ValueError("a Piecewise needs a final catch-all branch")
         result = to_casadi(pieces[-1].expr, env, memo)
         for branch in reversed(pieces[:-1]):
-            result = casadi.if_else(to_casadi(branch.cond, env, memo), to_casadi(branch.expr, env, memo), result)
+            result = casadi.if_else(
+                to_casadi(branch.cond, env, memo), to_casadi(branch.expr, env, memo), result
+            )
     else:
         args = [to_casadi(a, env, memo) for a in expr.args]
         if isinstance(expr, sp.Add):

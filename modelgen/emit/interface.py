@@ -51,9 +51,16 @@ class CArgument:
 
     def as_json(self) -> dict:
         ctype, dtype = C_TYPES[self.c_type]
-        return {"name": self.name, "c_type": self.c_type, "ctype": ctype, "dtype": dtype, "role": self.role,
-                "doc": self.doc, "length": None if self.length is None else list(self.length),
-                "optional": self.optional}
+        return {
+            "name": self.name,
+            "c_type": self.c_type,
+            "ctype": ctype,
+            "dtype": dtype,
+            "role": self.role,
+            "doc": self.doc,
+            "length": None if self.length is None else list(self.length),
+            "optional": self.optional,
+        }
 
 
 @dataclass(frozen=True)
@@ -81,9 +88,15 @@ class CFunction:
         return "\n".join(lines + [line])
 
     def as_json(self) -> dict:
-        return {"name": self.name, "c_symbol": self.c_symbol, "doc": self.doc, "returns": self.returns,
-                "restype": C_TYPES[self.returns][0], "arguments": [a.as_json() for a in self.arguments],
-                "return_codes": [{"code": c, "meaning": m} for c, m in self.return_codes]}
+        return {
+            "name": self.name,
+            "c_symbol": self.c_symbol,
+            "doc": self.doc,
+            "returns": self.returns,
+            "restype": C_TYPES[self.returns][0],
+            "arguments": [a.as_json() for a in self.arguments],
+            "return_codes": [{"code": c, "meaning": m} for c, m in self.return_codes],
+        }
 
 
 @dataclass(frozen=True)
@@ -101,8 +114,11 @@ def _scalar(name: str, c_type: str, doc: str) -> CArgument:
     return CArgument(name, c_type, "in", doc, ())
 
 
-_ROLES = {"X": "the state, in the order of `states`", "u": "the inputs at the same time, in the order of `inputs`",
-          "p": "the parameters, in the order of `parameters`"}
+_ROLES = {
+    "X": "the state, in the order of `states`",
+    "u": "the inputs at the same time, in the order of `inputs`",
+    "p": "the parameters, in the order of `parameters`",
+}
 
 
 def matrix_interface(model: str, fn: MatrixFunction, sizes: Sizes) -> CFunction:
@@ -115,16 +131,24 @@ def matrix_interface(model: str, fn: MatrixFunction, sizes: Sizes) -> CFunction:
 
 
 # the return codes of the whole-run kernels, for the caller's messages
-RUN_CODES = ((0, "finished"), (1, "the state became non-finite (counts[2] the period)"),
-             (2, "some |X_i| exceeded bound (counts[2] the period; X_final the last finite state)"))
+RUN_CODES = (
+    (0, "finished"),
+    (1, "the state became non-finite (counts[2] the period)"),
+    (2, "some |X_i| exceeded bound (counts[2] the period; X_final the last finite state)"),
+)
 FLOW_CODES = ((0, "finished"), (1, "the state or Phi became non-finite"))
 
 
 def kernel_interfaces(model: str, sizes: Sizes) -> tuple[CFunction, ...]:
     """The exported functions other than the matrix functions: sizes, the batch rhs, whole runs, the flow."""
     n, ni, np_ = sizes.n_states, sizes.n_inputs, sizes.n_parameters
-    coef = CArgument("coef", "const double *", "in",
-                     "per input [mean, cos_1 .. cos_H, sin_1 .. sin_H]: N_INPUTS rows of 1 + 2 H", None)
+    coef = CArgument(
+        "coef",
+        "const double *",
+        "in",
+        "per input [mean, cos_1 .. cos_H, sin_1 .. sin_H]: N_INPUTS rows of 1 + 2 H",
+        None,
+    )
     H = _scalar("H", "long", "harmonics per row of coef")
     run_head = (
         _in("X0", "the initial state", n),
@@ -138,47 +162,90 @@ def kernel_interfaces(model: str, sizes: Sizes) -> tuple[CFunction, ...]:
         _scalar("n_record", "long", "mesh periods recorded"),
         _scalar("bound", "double", "|X_i| beyond this is a blow-up"),
         CArgument("X_final", "double *", "out", "the state at the end (the last finite one)", (n,)),
-        CArgument("poincare", "double *", "out", "the state at the end of each recorded period", ("n_record", n)),
-        CArgument("stats", "double *", "out",
-                  "sum, sum of squares, max, min of the mesh deflection, then of the mesh force", (8,)),
+        CArgument(
+            "poincare", "double *", "out", "the state at the end of each recorded period", ("n_record", n)
+        ),
+        CArgument(
+            "stats",
+            "double *",
+            "out",
+            "sum, sum of squares, max, min of the mesh deflection, then of the mesh force",
+            (8,),
+        ),
         CArgument("counts", "long *", "out", "", (3,)),  # filled per kernel below
-        CArgument("series", "double *", "out",
-                  f"every stride-th sample [X, delta, mesh force] ({n + 2} values), or NULL", None, optional=True),
+        CArgument(
+            "series",
+            "double *",
+            "out",
+            f"every stride-th sample [X, delta, mesh force] ({n + 2} values), or NULL",
+            None,
+            optional=True,
+        ),
         _scalar("stride", "long", "samples between two rows of series (>= 1)"),
     )
     plain_counts = "periods with tooth separation, with back-side contact, periods completed"
 
     def with_counts(tail, length, doc):
-        return tuple(CArgument(a.name, a.c_type, a.role, doc, (length,)) if a.name == "counts" else a for a in tail)
+        return tuple(
+            CArgument(a.name, a.c_type, a.role, doc, (length,)) if a.name == "counts" else a for a in tail
+        )
 
     return (
-        CFunction("input_hash", f"{model}_input_hash", "the input hash the source was generated from", (),
-                  "const char *"),
+        CFunction(
+            "input_hash",
+            f"{model}_input_hash",
+            "the input hash the source was generated from",
+            (),
+            "const char *",
+        ),
         CFunction("n_states", f"{model}_n_states", "N_STATES", (), "int"),
         CFunction("n_inputs", f"{model}_n_inputs", "N_INPUTS", (), "int"),
         CFunction("n_parameters", f"{model}_n_parameters", "N_PARAMETERS", (), "int"),
-        CFunction("rhs_batch", f"{model}_rhs_batch", "rhs over n states at once (X, u: n rows each; p shared)", (
-            _scalar("n", "long", "the number of states"),
-            _in("X", "n states, row-major", "n", n), _in("u", "n input vectors, row-major", "n", ni),
-            _in("p", _ROLES["p"], np_),
-            CArgument("dX", "double *", "out", "n right-hand sides, row-major", ("n", n)),
-        )),
-        CFunction("run_rk4", f"{model}_run_rk4",
-                  "n_transient + n_record mesh periods of `steps` fixed RK4 steps, recording the last n_record",
-                  run_head + with_counts(run_tail, 3, plain_counts), "int", RUN_CODES),
-        CFunction("run_rk4_located", f"{model}_run_rk4_located",
-                  "run_rk4 with every step split where delta crosses +-B",
-                  run_head + (coef, H) + with_counts(run_tail, 4, plain_counts + ", crossings located"),
-                  "int", RUN_CODES),
-        CFunction("flow", f"{model}_flow",
-                  "n_periods mesh periods of the state and of Phi' = J Phi, Phi(0) = I, steps split at +-B", (
-                      _in("X0", "the initial state", n), coef, H,
-                      _scalar("omega", "double", "the mesh angular frequency 2 pi f_m"),
-                      _in("p", _ROLES["p"], np_),
-                      _scalar("steps", "long", "RK4 steps per mesh period"),
-                      _scalar("n_periods", "long", "mesh periods"),
-                      CArgument("X_final", "double *", "out", "the state at the end", (n,)),
-                      CArgument("Phi", "double *", "out", "d X_final / d X0, row-major", (n * n,)),
-                      CArgument("counts", "long *", "out", "the number of split steps", (1,)),
-                  ), "int", FLOW_CODES),
+        CFunction(
+            "rhs_batch",
+            f"{model}_rhs_batch",
+            "rhs over n states at once (X, u: n rows each; p shared)",
+            (
+                _scalar("n", "long", "the number of states"),
+                _in("X", "n states, row-major", "n", n),
+                _in("u", "n input vectors, row-major", "n", ni),
+                _in("p", _ROLES["p"], np_),
+                CArgument("dX", "double *", "out", "n right-hand sides, row-major", ("n", n)),
+            ),
+        ),
+        CFunction(
+            "run_rk4",
+            f"{model}_run_rk4",
+            "n_transient + n_record mesh periods of `steps` fixed RK4 steps, recording the last n_record",
+            run_head + with_counts(run_tail, 3, plain_counts),
+            "int",
+            RUN_CODES,
+        ),
+        CFunction(
+            "run_rk4_located",
+            f"{model}_run_rk4_located",
+            "run_rk4 with every step split where delta crosses +-B",
+            run_head + (coef, H) + with_counts(run_tail, 4, plain_counts + ", crossings located"),
+            "int",
+            RUN_CODES,
+        ),
+        CFunction(
+            "flow",
+            f"{model}_flow",
+            "n_periods mesh periods of the state and of Phi' = J Phi, Phi(0) = I, steps split at +-B",
+            (
+                _in("X0", "the initial state", n),
+                coef,
+                H,
+                _scalar("omega", "double", "the mesh angular frequency 2 pi f_m"),
+                _in("p", _ROLES["p"], np_),
+                _scalar("steps", "long", "RK4 steps per mesh period"),
+                _scalar("n_periods", "long", "mesh periods"),
+                CArgument("X_final", "double *", "out", "the state at the end", (n,)),
+                CArgument("Phi", "double *", "out", "d X_final / d X0, row-major", (n * n,)),
+                CArgument("counts", "long *", "out", "the number of split steps", (1,)),
+            ),
+            "int",
+            FLOW_CODES,
+        ),
     )

@@ -46,5 +46,10 @@ def fit_arm(result: TCAResult, contact_ratio: float, harmonics: int, samples: in
     coefficients, *_ = np.linalg.lstsq(np.stack(columns, axis=1), arm, rcond=None)
     series = FourierSeries(float(coefficients[0]), tuple(coefficients[1::2]), tuple(coefficients[2::2]))
     error = series(theta) - arm
-    return ArmFit(theta, arm, series, float(np.max(np.abs(error)) / series.mean),
-                  float(np.sqrt(np.mean(error**2)) / series.mean))
+    return ArmFit(
+        theta,
+        arm,
+        series,
+        float(np.max(np.abs(error)) / series.mean),
+        float(np.sqrt(np.mean(error**2)) / series.mean),
+    )

@@ -31,8 +31,11 @@ def arm_range(values: Mapping[str, Any], modification: float, samples: int = 61)
     return float(active.min()), float(active.max())
 
 
-def calibrate_modification(values: Mapping[str, Any], target: tuple[float, float] = PAPER_ARM_RANGE_MM) -> Calibration:
+def calibrate_modification(
+    values: Mapping[str, Any], target: tuple[float, float] = PAPER_ARM_RANGE_MM
+) -> Calibration:
     """Least squares on the arm's two ends over log10(a) in [-4, -0.5]."""
+
     def misfit(log_a: float) -> float:
         lo, hi = arm_range(values, 10.0**log_a)
         return (lo - target[0]) ** 2 + (hi - target[1]) ** 2

@@ -42,8 +42,12 @@ class FaceGearDesign:
     def pinion(self) -> Flank:
         r_p = self.pitch_radius(self.teeth_pinion)
         r_b = r_p * math.cos(self.pressure_angle)
-        return Flank(r_b, math.pi / (2 * self.teeth_pinion) - involute(self.pressure_angle),  # eq 32
-                     self.modification, r_b * math.tan(self.pressure_angle))
+        return Flank(
+            r_b,
+            math.pi / (2 * self.teeth_pinion) - involute(self.pressure_angle),  # eq 32
+            self.modification,
+            r_b * math.tan(self.pressure_angle),
+        )
 
     @property
     def shaper(self) -> Flank:
@@ -82,9 +86,18 @@ class FaceGearDesign:
 
     def standard(self) -> "FaceGearDesign":
         """The standard drive: a shaper identical to the pinion, no modification."""
-        return FaceGearDesign(self.teeth_pinion, self.teeth_face_gear, self.teeth_pinion, self.module,
-                              self.pressure_angle, self.addendum, self.dedendum, self.inner_radius,
-                              self.outer_radius, 0.0)
+        return FaceGearDesign(
+            self.teeth_pinion,
+            self.teeth_face_gear,
+            self.teeth_pinion,
+            self.module,
+            self.pressure_angle,
+            self.addendum,
+            self.dedendum,
+            self.inner_radius,
+            self.outer_radius,
+            0.0,
+        )
 
 
 def design_from_parameters(values: Mapping[str, Any], *, modified: bool) -> FaceGearDesign:
@@ -92,12 +105,16 @@ def design_from_parameters(values: Mapping[str, Any], *, modified: bool) -> Face
     if abs(values.get("shaft_angle_deg", 90.0) - 90.0) > 1e-12:
         raise ParameterError(
             f"parameter 'shaft_angle_deg' = {values['shaft_angle_deg']} is refused for the TCA: "
-            "the generation of eq 34 is written for a 90 deg face-gear drive")
+            "the generation of eq 34 is written for a 90 deg face-gear drive"
+        )
     design = FaceGearDesign(
-        teeth_pinion=int(values["teeth_pinion"]), teeth_face_gear=int(values["teeth_face_gear"]),
-        teeth_shaper=int(values["teeth_shaper"]), module=float(values["module_mm"]),
+        teeth_pinion=int(values["teeth_pinion"]),
+        teeth_face_gear=int(values["teeth_face_gear"]),
+        teeth_shaper=int(values["teeth_shaper"]),
+        module=float(values["module_mm"]),
         pressure_angle=math.radians(values["pressure_angle_deg"]),
-        addendum=float(values["addendum_coefficient"]), dedendum=float(values["dedendum_coefficient"]),
+        addendum=float(values["addendum_coefficient"]),
+        dedendum=float(values["dedendum_coefficient"]),
         inner_radius=float(values["face_gear_inner_radius_mm"]),
         outer_radius=float(values["face_gear_outer_radius_mm"]),
         modification=float(values.get("profile_modification_per_mm", 0.0)),
@@ -105,5 +122,6 @@ def design_from_parameters(values: Mapping[str, Any], *, modified: bool) -> Face
     if design.teeth_shaper < design.teeth_pinion:
         raise ParameterError(
             f"parameter 'teeth_shaper' = {design.teeth_shaper} is refused: the shaper needs at least "
-            f"as many teeth as the pinion (teeth_pinion = {design.teeth_pinion})")
+            f"as many teeth as the pinion (teeth_pinion = {design.teeth_pinion})"
+        )
     return design if modified else design.standard()

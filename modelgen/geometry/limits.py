@@ -39,6 +39,7 @@ def radial_limits(design: FaceGearDesign) -> RadialLimits:
     r2 = _face_point()
     s = design.shaper
     consts = (s.r_b, s.theta_o, design.ratio)
+
     # only the branch phi_s + theta_s + theta_os > 0 of u_s = m_2s r_bs / cos(...) is generated (at
     # the pitch point phi_s = 0); the other is a sheet of the envelope that no shaper cuts
     def height(phi: float) -> float:
@@ -71,11 +72,13 @@ def check_radial_limits(design: FaceGearDesign) -> RadialLimits:
     if design.inner_radius < limits.undercut_radius:
         raise ParameterError(
             f"parameter 'face_gear_inner_radius_mm' = {design.inner_radius:g} is refused: below "
-            f"{limits.undercut_radius:.3f} mm the shaper ({design.teeth_shaper} teeth) undercuts the face gear")
+            f"{limits.undercut_radius:.3f} mm the shaper ({design.teeth_shaper} teeth) undercuts the face gear"
+        )
     if design.outer_radius > limits.pointed_radius:
         raise ParameterError(
             f"parameter 'face_gear_outer_radius_mm' = {design.outer_radius:g} is refused: beyond "
-            f"{limits.pointed_radius:.3f} mm the face-gear tooth is pointed (its top land vanishes)")
+            f"{limits.pointed_radius:.3f} mm the face-gear tooth is pointed (its top land vanishes)"
+        )
     return limits
 
 

@@ -64,10 +64,14 @@ def derivation() -> Derivation:
     r, n = flank()
     shaper = {a_mod: 0, r_b: r_bs, theta_o: theta_os}
     r_shaper = r.subs(shaper)
-    n_shaper = sp.Matrix([-sp.cos(theta_os + theta), -sp.sin(theta_os + theta), 0])  # eq 31 (the flank normal at a = 0)
+    n_shaper = sp.Matrix(
+        [-sp.cos(theta_os + theta), -sp.sin(theta_os + theta), 0]
+    )  # eq 31 (the flank normal at a = 0)
     M2s = face_gear_frame(phi_s / m_2s) * rotation_z(phi_s)
     relative_velocity = (M2s * r_shaper).diff(phi_s)  # of the shaper over the gear, per unit phi_s
-    meshing = sp.fu(((M2s * n_shaper).T * relative_velocity)[0])  # -> u cos(phi_s + theta + theta_os)/m_2s - r_bs
+    meshing = sp.fu(
+        ((M2s * n_shaper).T * relative_velocity)[0]
+    )  # -> u cos(phi_s + theta + theta_os)/m_2s - r_bs
     (u_s,) = sp.solve(meshing, u)
     face_r = (M2s * r_shaper).subs(u, u_s)
     face_n = M2s * n_shaper

@@ -66,8 +66,13 @@ def _arguments(design: FaceGearDesign, phi_1: float) -> tuple:
     return (phi_1, p.r_b, p.theta_o, p.a, p.rho_0, s.r_b, s.theta_o, design.ratio, design.offset)
 
 
-def solve(design: FaceGearDesign, phi_1: float, guess: np.ndarray, fixed: int | None = None,
-          max_iterations: int = 60) -> tuple[np.ndarray, float, np.ndarray]:
+def solve(
+    design: FaceGearDesign,
+    phi_1: float,
+    guess: np.ndarray,
+    fixed: int | None = None,
+    max_iterations: int = 60,
+) -> tuple[np.ndarray, float, np.ndarray]:
     """Gauss-Newton on the TCA residual; `fixed` keeps one unknown at its guess (line contact)."""
     f = numeric()
     x = np.array(guess, dtype=float)
@@ -122,8 +127,9 @@ def initial_guess(design: FaceGearDesign) -> np.ndarray:
     return np.array([t, 0.5 * (design.inner_radius + design.outer_radius), t, 0.0, 0.0])
 
 
-def tooth_contact_analysis(design: FaceGearDesign, *, samples: int = 121, span: float = 1.6,
-                           line_points: int = 21) -> TCAResult:
+def tooth_contact_analysis(
+    design: FaceGearDesign, *, samples: int = 121, span: float = 1.6, line_points: int = 21
+) -> TCAResult:
     """TCA over `span` angular pitches of pinion rotation centred on phi_1 = 0."""
     pitch = design.pitch
     x0, r0, jac = solve(design, 0.0, initial_guess(design))
@@ -143,7 +149,9 @@ def tooth_contact_analysis(design: FaceGearDesign, *, samples: int = 121, span: 
             guess = x_prev if x_prev2 is None else 2 * x_prev - x_prev2
             x, r, _ = solve(design, float(angles[k]), guess)
             if r > TOLERANCE:
-                raise ModelgenError(f"TCA lost the contact at phi_1 = {angles[k]:.5f} rad (residual {r:.2e} mm)")
+                raise ModelgenError(
+                    f"TCA lost the contact at phi_1 = {angles[k]:.5f} rad (residual {r:.2e} mm)"
+                )
             solutions[k] = _point(design, float(angles[k]), x, r)
             x_prev2, x_prev = x_prev, x
             k += direction
@@ -186,13 +194,24 @@ def _line_contact(design: FaceGearDesign, samples: int, span: float, line_points
             start[1] = w
             x, r, _ = solve(design, float(phi), start, fixed=1)
             if r > TOLERANCE:
-                raise ModelgenError(f"TCA lost the contact line at phi_1 = {phi:.5f} rad (residual {r:.2e} mm)")
+                raise ModelgenError(
+                    f"TCA lost the contact line at phi_1 = {phi:.5f} rad (residual {r:.2e} mm)"
+                )
             row.append(_point(design, float(phi), x, r))
         guess = row[len(row) // 2].unknowns
         lines.append(np.array([p.face_point for p in row]))
         arm = float(np.mean([p.arm for p in row]))
         mid = row[len(row) // 2]
         edges = tuple(sorted({e for p in row for e in p.edges if "radius" not in e}))
-        centroids.append(ContactPoint(float(phi), mid.unknowns, np.mean(lines[-1], axis=0), arm,
-                                      mid.transmission_error, max(p.residual for p in row), edges))
+        centroids.append(
+            ContactPoint(
+                float(phi),
+                mid.unknowns,
+                np.mean(lines[-1], axis=0),
+                arm,
+                mid.transmission_error,
+                max(p.residual for p in row),
+                edges,
+            )
+        )
     return TCAResult(design, "line", tuple(centroids), (-pitch / 2, pitch / 2), tuple(lines))

@@ -35,15 +35,33 @@ MAX_TERMS = 200  # terms the expression can expand into (an upper bound, counted
 DOUBLE_MAX, DOUBLE_MIN = sys.float_info.max, sys.float_info.min  # the magnitudes a constant may have (0 too)
 
 FUNCTIONS: dict[str, Callable] = {
-    "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "exp": sp.exp, "log": sp.log, "sqrt": sp.sqrt,
-    "sinh": sp.sinh, "cosh": sp.cosh, "tanh": sp.tanh, "atan": sp.atan, "Abs": sp.Abs,
+    "sin": sp.sin,
+    "cos": sp.cos,
+    "tan": sp.tan,
+    "exp": sp.exp,
+    "log": sp.log,
+    "sqrt": sp.sqrt,
+    "sinh": sp.sinh,
+    "cosh": sp.cosh,
+    "tanh": sp.tanh,
+    "atan": sp.atan,
+    "Abs": sp.Abs,
 }
 
 
 # the functions' values at constant arguments, in floating point (see _constant)
 _FLOAT_FUNCTIONS: dict[str, Callable[[float], float]] = {
-    "sin": math.sin, "cos": math.cos, "tan": math.tan, "exp": math.exp, "log": math.log, "sqrt": math.sqrt,
-    "sinh": math.sinh, "cosh": math.cosh, "tanh": math.tanh, "atan": math.atan, "Abs": abs,
+    "sin": math.sin,
+    "cos": math.cos,
+    "tan": math.tan,
+    "exp": math.exp,
+    "log": math.log,
+    "sqrt": math.sqrt,
+    "sinh": math.sinh,
+    "cosh": math.cosh,
+    "tanh": math.tanh,
+    "atan": math.atan,
+    "Abs": abs,
 }
 _NOT_REAL = (sp.I, sp.zoo, sp.oo, -sp.oo, sp.nan)
 
@@ -52,8 +70,9 @@ class ExpressionError(ModelFileError):
     """A model-file expression is refused; the message names where and why."""
 
 
-def parse_expression(text: str, names: Mapping[str, sp.Basic], *, where: str,
-                     calls: Mapping[str, Callable] | None = None) -> sp.Expr:
+def parse_expression(
+    text: str, names: Mapping[str, sp.Basic], *, where: str, calls: Mapping[str, Callable] | None = None
+) -> sp.Expr:
     """The sympy expression of `text`, whose free names must be keys of `names`.
 
     `calls` adds functions of the model's own (like dot(q) for a velocity) to FUNCTIONS."""
@@ -90,17 +109,26 @@ def parse_expression(text: str, names: Mapping[str, sp.Basic], *, where: str,
         if isinstance(v, complex) or not math.isfinite(v) or abs(v) > DOUBLE_MAX:
             refuse(node, f"a constant is beyond the range of a double (magnitude up to {DOUBLE_MAX:.3g})")
         if abs(v) < DOUBLE_MIN and (v != 0 or (exact is not None and exact != 0)):
-            refuse(node, f"a constant is nonzero but below the range of a double (magnitude down to {DOUBLE_MIN:.3g})")
+            refuse(
+                node,
+                f"a constant is nonzero but below the range of a double (magnitude down to {DOUBLE_MIN:.3g})",
+            )
         return v
 
     def magnitude(node: ast.AST, log10: float) -> None:
         """Refuse a product, quotient or power of constants by its size, before computing it."""
         if log10 > math.log10(DOUBLE_MAX):
-            refuse(node, f"a constant would be about 1e{log10:.0f}, beyond the range of a double (magnitude "
-                         f"up to {DOUBLE_MAX:.3g})")
+            refuse(
+                node,
+                f"a constant would be about 1e{log10:.0f}, beyond the range of a double (magnitude "
+                f"up to {DOUBLE_MAX:.3g})",
+            )
         if log10 < math.log10(DOUBLE_MIN):
-            refuse(node, f"a constant would be about 1e{log10:.0f}, below the range of a double (nonzero "
-                         f"magnitude down to {DOUBLE_MIN:.3g})")
+            refuse(
+                node,
+                f"a constant would be about 1e{log10:.0f}, below the range of a double (nonzero "
+                f"magnitude down to {DOUBLE_MIN:.3g})",
+            )
 
     def power(node: ast.AST, base: float, exponent: float) -> float:
         if base != 0:
@@ -143,10 +171,13 @@ def parse_expression(text: str, names: Mapping[str, sp.Basic], *, where: str,
             both = a is not None and b is not None
             if isinstance(node.op, ast.Pow) and b is not None and abs(b) > MAX_EXPONENT:
                 refuse(node, f"the exponent {right} is larger than {MAX_EXPONENT}")
-            operations = {ast.Add: (lambda: a + b, lambda: left + right), ast.Sub: (lambda: a - b, lambda: left - right),
-                          ast.Mult: (lambda: product(node, a, b, False), lambda: left * right),
-                          ast.Div: (lambda: product(node, a, b, True), lambda: left / right),
-                          ast.Pow: (lambda: power(node, a, b), lambda: left**right)}
+            operations = {
+                ast.Add: (lambda: a + b, lambda: left + right),
+                ast.Sub: (lambda: a - b, lambda: left - right),
+                ast.Mult: (lambda: product(node, a, b, False), lambda: left * right),
+                ast.Div: (lambda: product(node, a, b, True), lambda: left / right),
+                ast.Pow: (lambda: power(node, a, b), lambda: left**right),
+            }
             if type(node.op) not in operations:
                 refuse(node, f"the operator {type(node.op).__name__} is not allowed (only + - * / **)")
             floating, exact = operations[type(node.op)]
@@ -157,7 +188,10 @@ def parse_expression(text: str, names: Mapping[str, sp.Basic], *, where: str,
             if not isinstance(node.func, ast.Name):
                 refuse(node, "only plain function names may be called")
             if node.func.id not in functions:
-                refuse(node, f"the function '{node.func.id}' is unknown (allowed: {', '.join(sorted(functions))})")
+                refuse(
+                    node,
+                    f"the function '{node.func.id}' is unknown (allowed: {', '.join(sorted(functions))})",
+                )
             if node.keywords:
                 refuse(node, "keyword arguments are not allowed")
             built = [build(a, depth + 1) for a in node.args]
@@ -170,8 +204,14 @@ def parse_expression(text: str, names: Mapping[str, sp.Basic], *, where: str,
             if node.func.id in _FLOAT_FUNCTIONS and len(built) == 1 and built[0][1] is not None:
                 v = constant(node, lambda: _FLOAT_FUNCTIONS[node.func.id](built[0][1]), result)
             return result, v
-        what = {ast.Attribute: "attribute access", ast.Subscript: "subscripts", ast.Lambda: "lambdas",
-                ast.Compare: "comparisons", ast.BoolOp: "boolean operators", ast.IfExp: "conditional expressions"}
+        what = {
+            ast.Attribute: "attribute access",
+            ast.Subscript: "subscripts",
+            ast.Lambda: "lambdas",
+            ast.Compare: "comparisons",
+            ast.BoolOp: "boolean operators",
+            ast.IfExp: "conditional expressions",
+        }
         refuse(node, f"{what.get(type(node), type(node).__name__)} is not allowed in an expression")
 
     expression, _ = build(tree, 0)
@@ -186,11 +226,15 @@ def _check_result(expression: sp.Expr, where: str) -> None:
     for pw in expression.atoms(sp.Pow):
         exponent = pw.exp
         if exponent.is_Number and abs(exponent) > MAX_EXPONENT:
-            raise ExpressionError(f"{where}: nested powers make the exponent {exponent} of {pw.base}, larger than "
-                                  f"{MAX_EXPONENT}")
+            raise ExpressionError(
+                f"{where}: nested powers make the exponent {exponent} of {pw.base}, larger than "
+                f"{MAX_EXPONENT}"
+            )
     terms = expanded_terms(expression)
     if terms > MAX_TERMS:
-        raise ExpressionError(f"{where}: the expression expands into up to {terms} terms, more than {MAX_TERMS}")
+        raise ExpressionError(
+            f"{where}: the expression expands into up to {terms} terms, more than {MAX_TERMS}"
+        )
 
 
 def expanded_terms(expression: sp.Basic, cap: int = 10**9) -> int:

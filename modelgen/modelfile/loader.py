@@ -33,21 +33,44 @@ from modelgen.spec import Backlash, Coordinate, Drive, InputSeries, ModelSpec, Q
 
 SECTIONS = {
     "model": {"name", "title", "source"},
-    "coordinates": None, "parameters": None, "inputs": None,
+    "coordinates": None,
+    "parameters": None,
+    "inputs": None,
     "energy": {"kinetic", "potential"},
-    "mesh": {"coordinate", "coordinate_name", "coordinate_description", "coordinate_unit", "stiffness", "damping",
-             "nonlinearity", "half_backlash"},
+    "mesh": {
+        "coordinate",
+        "coordinate_name",
+        "coordinate_description",
+        "coordinate_unit",
+        "stiffness",
+        "damping",
+        "nonlinearity",
+        "half_backlash",
+    },
     "forces": {"virtual_work"},
     "damping": {"rayleigh"},
     "time": {"nondimensional_frequency"},
-    "drive": {"speed", "speed_unit", "speed_description", "frequency_per_speed", "load", "load_unit", "parameter_set",
-              "cases"},
+    "drive": {
+        "speed",
+        "speed_unit",
+        "speed_description",
+        "frequency_per_speed",
+        "load",
+        "load_unit",
+        "parameter_set",
+        "cases",
+    },
 }
-SIGNS = {"positive": {"real": True, "positive": True}, "nonnegative": {"real": True, "nonnegative": True},
-         "real": {"real": True}}
-ENTRY_KEYS = {"coordinates": {"description", "unit", "sign"},
-              "parameters": {"description", "unit", "sign", "default", "range"},
-              "inputs": {"description", "unit", "sign", "mean", "cos", "sin"}}
+SIGNS = {
+    "positive": {"real": True, "positive": True},
+    "nonnegative": {"real": True, "nonnegative": True},
+    "real": {"real": True},
+}
+ENTRY_KEYS = {
+    "coordinates": {"description", "unit", "sign"},
+    "parameters": {"description", "unit", "sign", "default", "range"},
+    "inputs": {"description", "unit", "sign", "mean", "cos", "sin"},
+}
 
 
 def _table(data: dict, section: str, path: Path) -> dict:
@@ -64,12 +87,21 @@ def _entries(data: dict, section: str, path: Path, *, sign_default: str | None) 
         if why is not None:
             raise ModelFileError(f"model file {path}: [{section}] name '{name}' is refused: {why}")
         allowed = ENTRY_KEYS[section]
-        if not isinstance(entry, dict) or not set(entry) <= allowed or "description" not in entry or "unit" not in entry:
+        if (
+            not isinstance(entry, dict)
+            or not set(entry) <= allowed
+            or "description" not in entry
+            or "unit" not in entry
+        ):
             optional = ", ".join(sorted(allowed - {"description", "unit"}))
-            raise ModelFileError(f"model file {path}: [{section}.{name}] needs description and unit (and may have {optional})")
+            raise ModelFileError(
+                f"model file {path}: [{section}.{name}] needs description and unit (and may have {optional})"
+            )
         sign = entry.get("sign", sign_default)
         if sign not in SIGNS:
-            raise ModelFileError(f"model file {path}: [{section}.{name}] sign {sign!r} is unknown: choose {', '.join(SIGNS)}")
+            raise ModelFileError(
+                f"model file {path}: [{section}.{name}] sign {sign!r} is unknown: choose {', '.join(SIGNS)}"
+            )
         out.append((name, dict(entry, sign=sign)))
     return out
 
@@ -85,15 +117,21 @@ def load_model_file(path: str | Path) -> ModelSpec:
         raise ModelFileError(f"model file {path} is not valid TOML: {exc}") from None
     for section, content in data.items():
         if section not in SECTIONS:
-            raise ModelFileError(f"model file {path}: section [{section}] is unknown; known: {', '.join(SECTIONS)}")
+            raise ModelFileError(
+                f"model file {path}: section [{section}] is unknown; known: {', '.join(SECTIONS)}"
+            )
         allowed = SECTIONS[section]
         if allowed is not None and isinstance(content, dict) and not set(content) <= allowed:
             extra = sorted(set(content) - allowed)[0]
-            raise ModelFileError(f"model file {path}: key '{extra}' in [{section}] is unknown; known: {', '.join(sorted(allowed))}")
+            raise ModelFileError(
+                f"model file {path}: key '{extra}' in [{section}] is unknown; known: {', '.join(sorted(allowed))}"
+            )
     model = _table(data, "model", path)
     if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", str(model.get("name", ""))):
-        raise ModelFileError(f"model file {path}: [model] name must be an identifier (it prefixes the C functions: "
-                             "ASCII letters, digits and _, starting with a letter)")
+        raise ModelFileError(
+            f"model file {path}: [model] name must be an identifier (it prefixes the C functions: "
+            "ASCII letters, digits and _, starting with a letter)"
+        )
     t = sp.Symbol("t", real=True)
     names: dict[str, Any] = {}
     coordinates = []
@@ -113,11 +151,25 @@ def load_model_file(path: str | Path) -> ModelSpec:
     for name, entry in _entries(data, "inputs", path, sign_default="real"):
         function = sp.Function(name, **SIGNS[entry["sign"]])(t)
         series = _series(entry, f"model file {path}: [inputs.{name}]", {q.name for q in parameters}, drive)
-        inputs.append((function, Quantity(sp.Symbol(name, **SIGNS[entry["sign"]]), entry["description"],
-                                          entry["unit"], series=series)))
+        inputs.append(
+            (
+                function,
+                Quantity(
+                    sp.Symbol(name, **SIGNS[entry["sign"]]),
+                    entry["description"],
+                    entry["unit"],
+                    series=series,
+                ),
+            )
+        )
         names[name] = function
-    _check_names(path, coordinates, parameters, [q for _, q in inputs],
-                 data.get("time", {}).get("nondimensional_frequency", "varpi"))
+    _check_names(
+        path,
+        coordinates,
+        parameters,
+        [q for _, q in inputs],
+        data.get("time", {}).get("nondimensional_frequency", "varpi"),
+    )
     coordinate_functions = {c.function for c in coordinates}
 
     def dot(q):
@@ -129,7 +181,9 @@ def load_model_file(path: str | Path) -> ModelSpec:
         text = _table(data, section, path).get(key)
         if text is None:
             raise ModelFileError(f"model file {path}: [{section}] needs '{key}'")
-        return parse_expression(text, names, where=f"model file {path}, [{section}] {key}", calls={"dot": dot})
+        return parse_expression(
+            text, names, where=f"model file {path}, [{section}] {key}", calls={"dot": dot}
+        )
 
     def symbol(section: str, key: str) -> sp.Symbol:
         value = expr(section, key)
@@ -143,12 +197,15 @@ def load_model_file(path: str | Path) -> ModelSpec:
         raise ModelFileError(f"model file {path}, [mesh] stiffness: must name one of the [inputs]")
     nonlinearity = mesh.get("nonlinearity", "none")
     if nonlinearity not in ("backlash", "none"):
-        raise ModelFileError(f"model file {path}, [mesh] nonlinearity {nonlinearity!r} is unknown: choose backlash or none")
+        raise ModelFileError(
+            f"model file {path}, [mesh] nonlinearity {nonlinearity!r} is unknown: choose backlash or none"
+        )
     rayleigh = data.get("damping", {}).get("rayleigh", ["0", "0"])
     if not (isinstance(rayleigh, list) and len(rayleigh) == 2 and all(isinstance(r, str) for r in rayleigh)):
         raise ModelFileError(f"model file {path}, [damping] rayleigh: give two parameter names [alpha, beta]")
     rayleigh_symbols = tuple(
-        parse_expression(r, names, where=f"model file {path}, [damping] rayleigh") for r in rayleigh)
+        parse_expression(r, names, where=f"model file {path}, [damping] rayleigh") for r in rayleigh
+    )
     for value in rayleigh_symbols:
         if not (isinstance(value, sp.Symbol) or value == 0):
             raise ExpressionError(f"model file {path}, [damping] rayleigh: must name two parameters")
@@ -156,51 +213,80 @@ def load_model_file(path: str | Path) -> ModelSpec:
     if not isinstance(varpi_name, str) or not varpi_name.isidentifier():
         raise ModelFileError(f"model file {path}, [time] nondimensional_frequency: must be a name")
     coordinate_name = mesh.get("coordinate_name", MESH_COORDINATE)
-    why = "it must be a name" if not isinstance(coordinate_name, str) else (
-        None if coordinate_name == MESH_COORDINATE else refusal(coordinate_name))
+    why = (
+        "it must be a name"
+        if not isinstance(coordinate_name, str)
+        else (None if coordinate_name == MESH_COORDINATE else refusal(coordinate_name))
+    )
     if why is None:
         declared = {c.name for c in coordinates} | {q.name for q in parameters} | {q.name for _, q in inputs}
         taken = declared | set(derived_names([c.name for c in coordinates])) | {varpi_name}
         clash = next((n for n in (coordinate_name, coordinate_name + "_dot") if n in taken), None)
         if clash is not None:
-            why = f"'{clash}' is declared or derived already (the reduced state is named {coordinate_name}, {coordinate_name}_dot)"
+            why = (
+                f"'{clash}' is declared or derived already (the reduced state is named {coordinate_name}, "
+                f"{coordinate_name}_dot)"
+            )
     if why is not None:
-        raise ModelFileError(f"model file {path}, [mesh] coordinate_name {coordinate_name!r} is refused: {why}")
+        raise ModelFileError(
+            f"model file {path}, [mesh] coordinate_name {coordinate_name!r} is refused: {why}"
+        )
     spec = ModelSpec(
-        name=str(model.get("name", "")), title=str(model.get("title", "")), source=str(model.get("source", "")),
-        time=t, coordinates=tuple(coordinates),
-        kinetic_energy=expr("energy", "kinetic"), support_potential=expr("energy", "potential"),
-        mesh_coordinate=expr("mesh", "coordinate"), mesh_stiffness=stiffness, mesh_damping=expr("mesh", "damping"),
+        name=str(model.get("name", "")),
+        title=str(model.get("title", "")),
+        source=str(model.get("source", "")),
+        time=t,
+        coordinates=tuple(coordinates),
+        kinetic_energy=expr("energy", "kinetic"),
+        support_potential=expr("energy", "potential"),
+        mesh_coordinate=expr("mesh", "coordinate"),
+        mesh_stiffness=stiffness,
+        mesh_damping=expr("mesh", "damping"),
         nonlinearity=Backlash(symbol("mesh", "half_backlash")) if nonlinearity == "backlash" else None,
-        virtual_work=expr("forces", "virtual_work"), rayleigh=rayleigh_symbols,
+        virtual_work=expr("forces", "virtual_work"),
+        rayleigh=rayleigh_symbols,
         nondimensional_frequency=sp.Symbol(varpi_name, real=True, positive=True),
-        parameters=tuple(parameters), inputs=tuple(inputs),
+        parameters=tuple(parameters),
+        inputs=tuple(inputs),
         mesh_coordinate_name=coordinate_name,
-        mesh_coordinate_description=str(mesh.get("coordinate_description", "displacement along the line of action (eq 4)")),
-        mesh_coordinate_unit=str(mesh.get("coordinate_unit", "m")), drive=drive,
+        mesh_coordinate_description=str(
+            mesh.get("coordinate_description", "displacement along the line of action (eq 4)")
+        ),
+        mesh_coordinate_unit=str(mesh.get("coordinate_unit", "m")),
+        drive=drive,
     )
     check_well_posed(spec, f"model file {path}")
     return spec
 
 
-def _check_names(path: Path, coordinates: list[Coordinate], parameters: list[Quantity], inputs: list[Quantity],
-                 varpi: Any) -> None:
+def _check_names(
+    path: Path, coordinates: list[Coordinate], parameters: list[Quantity], inputs: list[Quantity], varpi: Any
+) -> None:
     """Every declared name means one thing: declared once, and none the derivation makes itself."""
     declared: dict[str, str] = {}
     derived = derived_names([c.name for c in coordinates])
-    sections = [("coordinates", [c.name for c in coordinates]), ("parameters", [q.name for q in parameters]),
-                ("inputs", [q.name for q in inputs])]
+    sections = [
+        ("coordinates", [c.name for c in coordinates]),
+        ("parameters", [q.name for q in parameters]),
+        ("inputs", [q.name for q in inputs]),
+    ]
     for section, names in sections:
         for name in names:
             if name in declared:
-                raise ModelFileError(f"model file {path}: [{section}] name '{name}' is refused: [{declared[name]}] "
-                                     "declares it too")
+                raise ModelFileError(
+                    f"model file {path}: [{section}] name '{name}' is refused: [{declared[name]}] "
+                    "declares it too"
+                )
             if name in derived:
-                raise ModelFileError(f"model file {path}: [{section}] name '{name}' is refused: it is {derived[name]} "
-                                     "in the derivation")
+                raise ModelFileError(
+                    f"model file {path}: [{section}] name '{name}' is refused: it is {derived[name]} "
+                    "in the derivation"
+                )
             if name == varpi:
-                raise ModelFileError(f"model file {path}: [{section}] name '{name}' is refused: it is the [time] "
-                                     "nondimensional_frequency")
+                raise ModelFileError(
+                    f"model file {path}: [{section}] name '{name}' is refused: it is the [time] "
+                    "nondimensional_frequency"
+                )
             declared[name] = section
 
 
@@ -212,10 +298,15 @@ def _bounds(entry: dict, where: str) -> tuple[float, float] | None:
     bounds = entry.get("range")
     if bounds is None:
         return None
-    if not (isinstance(bounds, list) and len(bounds) == 2
-            and all(isinstance(b, (int, float)) and not isinstance(b, bool) and not math.isnan(b) for b in bounds)
-            and bounds[0] <= bounds[1]):
-        raise ModelFileError(f"{where}: range must be [low, high], two numbers with low <= high (inf allowed)")
+    if not (
+        isinstance(bounds, list)
+        and len(bounds) == 2
+        and all(isinstance(b, (int, float)) and not isinstance(b, bool) and not math.isnan(b) for b in bounds)
+        and bounds[0] <= bounds[1]
+    ):
+        raise ModelFileError(
+            f"{where}: range must be [low, high], two numbers with low <= high (inf allowed)"
+        )
     return float(bounds[0]), float(bounds[1])
 
 
@@ -237,12 +328,16 @@ def _series(entry: dict, where: str, parameters: set[str], drive: Drive) -> Inpu
     given = {"mean", "cos", "sin"} & set(entry)
     if not given:
         if drive.parameter_set is None:
-            raise ModelFileError(f"{where}: needs its series (mean, and cos = [...], sin = [...]) since no "
-                                 "[drive] parameter_set supplies the inputs")
+            raise ModelFileError(
+                f"{where}: needs its series (mean, and cos = [...], sin = [...]) since no "
+                "[drive] parameter_set supplies the inputs"
+            )
         return None
     if drive.parameter_set is not None:
-        raise ModelFileError(f"{where}: the inputs come from [drive] parameter_set = '{drive.parameter_set}', "
-                             "so a series here would be ignored: remove mean/cos/sin")
+        raise ModelFileError(
+            f"{where}: the inputs come from [drive] parameter_set = '{drive.parameter_set}', "
+            "so a series here would be ignored: remove mean/cos/sin"
+        )
 
     def term(value: Any, key: str) -> float | str:
         if _number(value):
@@ -250,17 +345,24 @@ def _series(entry: dict, where: str, parameters: set[str], drive: Drive) -> Inpu
         if isinstance(value, str) and value in parameters and value != drive.load:
             return value
         if isinstance(value, str) and value == drive.load:
-            raise ModelFileError(f"{where}: {key} names the load '{value}', which a run sets: the inputs "
-                                 "are tabulated once, so they may not depend on it (put it in the energies)")
-        raise ModelFileError(f"{where}: {key} {value!r} must be a finite number or the name of a [parameters] entry")
+            raise ModelFileError(
+                f"{where}: {key} names the load '{value}', which a run sets: the inputs "
+                "are tabulated once, so they may not depend on it (put it in the energies)"
+            )
+        raise ModelFileError(
+            f"{where}: {key} {value!r} must be a finite number or the name of a [parameters] entry"
+        )
 
     for key in ("cos", "sin"):
         if not isinstance(entry.get(key, []), list):
             raise ModelFileError(f"{where}: {key} must be a list of coefficients")
     if "mean" not in entry:
         raise ModelFileError(f"{where}: a series needs its mean")
-    return InputSeries(term(entry["mean"], "mean"), tuple(term(v, f"cos[{i}]") for i, v in enumerate(entry.get("cos", []))),
-                       tuple(term(v, f"sin[{i}]") for i, v in enumerate(entry.get("sin", []))))
+    return InputSeries(
+        term(entry["mean"], "mean"),
+        tuple(term(v, f"cos[{i}]") for i, v in enumerate(entry.get("cos", []))),
+        tuple(term(v, f"sin[{i}]") for i, v in enumerate(entry.get("sin", []))),
+    )
 
 
 def _drive(data: dict, path: Path, parameters: set[str]) -> Drive:
@@ -268,7 +370,11 @@ def _drive(data: dict, path: Path, parameters: set[str]) -> Drive:
     where = f"model file {path}, [drive]"
     if not isinstance(table, dict):
         raise ModelFileError(f"{where} must be a table")
-    strings = {k: table[k] for k in ("speed", "speed_unit", "speed_description", "load", "load_unit", "parameter_set") if k in table}
+    strings = {
+        k: table[k]
+        for k in ("speed", "speed_unit", "speed_description", "load", "load_unit", "parameter_set")
+        if k in table
+    }
     for key, value in strings.items():
         if not isinstance(value, str):
             raise ModelFileError(f"{where} {key} must be a string")
@@ -283,11 +389,15 @@ def _drive(data: dict, path: Path, parameters: set[str]) -> Drive:
     if load is None:
         raise ModelFileError(f"{where} needs load: the parameter a run's load sets (a torque, a force)")
     if load not in parameters:
-        raise ModelFileError(f"{where} load '{load}' must name one of the [parameters] (a run's load sets it)")
+        raise ModelFileError(
+            f"{where} load '{load}' must name one of the [parameters] (a run's load sets it)"
+        )
     frequency = table.get("frequency_per_speed")
     if frequency is None:
         if parameter_set is None:
-            raise ModelFileError(f"{where} needs frequency_per_speed (Hz of mesh frequency per unit of speed)")
+            raise ModelFileError(
+                f"{where} needs frequency_per_speed (Hz of mesh frequency per unit of speed)"
+            )
         value = None
     else:
         text = str(frequency) if _number(frequency) else frequency
@@ -299,12 +409,22 @@ def _drive(data: dict, path: Path, parameters: set[str]) -> Drive:
             raise ModelFileError(f"{where} frequency_per_speed = {frequency!r} must be a finite number > 0")
     cases = table.get("cases")
     if cases is not None:
-        if not (isinstance(cases, list) and cases and all(c in known and not isinstance(c, bool) for c in cases)):
-            raise ModelFileError(f"{where} cases {cases!r}: a non-empty list of the parameter set's cases "
-                                 f"({', '.join(map(repr, known)) or 'none without a parameter_set'})")
+        if not (
+            isinstance(cases, list) and cases and all(c in known and not isinstance(c, bool) for c in cases)
+        ):
+            raise ModelFileError(
+                f"{where} cases {cases!r}: a non-empty list of the parameter set's cases "
+                f"({', '.join(map(repr, known)) or 'none without a parameter_set'})"
+            )
         cases = tuple(cases)
     defaults = Drive()
-    return Drive(cases=cases, speed=strings.get("speed", defaults.speed), speed_unit=strings.get("speed_unit", defaults.speed_unit),
-                 speed_description=strings.get("speed_description", defaults.speed_description),
-                 frequency_per_speed=value, load=load, load_unit=strings.get("load_unit", defaults.load_unit),
-                 parameter_set=parameter_set)
+    return Drive(
+        cases=cases,
+        speed=strings.get("speed", defaults.speed),
+        speed_unit=strings.get("speed_unit", defaults.speed_unit),
+        speed_description=strings.get("speed_description", defaults.speed_description),
+        frequency_per_speed=value,
+        load=load,
+        load_unit=strings.get("load_unit", defaults.load_unit),
+        parameter_set=parameter_set,
+    )

@@ -12,14 +12,17 @@ from __future__ import annotations
 
 import re
 
-C_KEYWORDS = frozenset("""
+C_KEYWORDS = frozenset(
+    """
     auto break case char const continue default do double else entry enum extern float for goto if inline
     int long register restrict return short signed sizeof static struct switch typedef union unsigned void
     volatile while alignas alignof bool constexpr false nullptr static_assert thread_local true typeof
     typeof_unqual asm fortran
-""".split())  # C89-C23 (and `entry`, which sympy's C printer renames), plus common extensions
+""".split()
+)  # C89-C23 (and `entry`, which sympy's C printer renames), plus common extensions
 
-C_STANDARD = frozenset("""
+C_STANDARD = frozenset(
+    """
     acos asin atan atan2 cos sin tan acosh asinh atanh cosh sinh tanh exp exp2 expm1 frexp ilogb ldexp log
     log10 log1p log2 logb modf scalbn scalbln cbrt fabs hypot pow sqrt erf erfc lgamma tgamma ceil floor
     nearbyint rint lrint llrint round lround llround trunc fmod remainder remquo copysign nan nextafter
@@ -29,7 +32,8 @@ C_STANDARD = frozenset("""
     signbit isgreater isgreaterequal isless islessequal islessgreater isunordered float_t double_t
     M_E M_LOG2E M_LOG10E M_LN2 M_LN10 M_PI M_PI_2 M_PI_4 M_1_PI M_2_PI M_2_SQRTPI M_SQRT2 M_SQRT1_2
     NULL offsetof ptrdiff_t size_t wchar_t max_align_t
-""".split())  # <math.h> and <stddef.h>, which the generated C includes
+""".split()
+)  # <math.h> and <stddef.h>, which the generated C includes
 
 # The generated C's own identifiers inside the functions that unpack the names: the arguments
 # (states X, inputs u, parameters p, parameter constants c), the outputs, the zeroing loop's i.
@@ -48,14 +52,18 @@ def refusal(name: str) -> str | None:
     if name in C_KEYWORDS:
         return f"'{name}' is a C keyword"
     if name in C_STANDARD:
-        return f"'{name}' is a C standard identifier of <math.h> or <stddef.h>, which the generated C includes"
+        return (
+            f"'{name}' is a C standard identifier of <math.h> or <stddef.h>, which the generated C includes"
+        )
     if name in GENERATOR_NAMES or _CSE.fullmatch(name):
         return f"the generated C uses '{name}' for its own variables ({', '.join(sorted(GENERATOR_NAMES))}, cse0, cse1, ...)"
     if name == TIME:
         return "'t' is the time of the derivation"
     if name in (MESH_COORDINATE, MESH_COORDINATE + "_dot"):
-        return (f"'{name}' is the derivation's mesh coordinate ({MESH_COORDINATE}, {MESH_COORDINATE}_dot; "
-                "the reduced state's name by default)")
+        return (
+            f"'{name}' is the derivation's mesh coordinate ({MESH_COORDINATE}, {MESH_COORDINATE}_dot; "
+            "the reduced state's name by default)"
+        )
     return None
 
 

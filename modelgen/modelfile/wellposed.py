@@ -40,27 +40,37 @@ def check_well_posed(spec: ModelSpec, where: str) -> None:
 
     for name, f in zip(names, q):
         if not any(e.has(f) for e in (T, V, delta, W)):
-            raise ModelFileError(f"{where}: the coordinate '{name}' appears in no energy ([energy] kinetic, "
-                                 "potential, [mesh] coordinate, [forces] virtual_work)")
+            raise ModelFileError(
+                f"{where}: the coordinate '{name}' appears in no energy ([energy] kinetic, "
+                "potential, [mesh] coordinate, [forces] virtual_work)"
+            )
         if not T.has(sp.Derivative(f, t)):
-            raise ModelFileError(f"{where}, [energy] kinetic: the coordinate '{name}' has no kinetic energy "
-                                 f"(dot({name}) appears in no term), so the mass matrix (eq 9) is singular")
+            raise ModelFileError(
+                f"{where}, [energy] kinetic: the coordinate '{name}' has no kinetic energy "
+                f"(dot({name}) appears in no term), so the mass matrix (eq 9) is singular"
+            )
 
     # kinetic energy: 1/2 v^T M v with M constant (eq 2)
     Tv = T.xreplace(to_v)
     M = sp.Matrix(len(v), len(v), lambda i, j: sp.diff(Tv, v[i], v[j]))
     for i, name in enumerate(names):
         for j in range(len(v)):
-            moving = [n for n, f in zip(names, q) if M[i, j].has(f)] + [f"dot({n})" for n, s in zip(names, v) if M[i, j].has(s)]
+            moving = [n for n, f in zip(names, q) if M[i, j].has(f)] + [
+                f"dot({n})" for n, s in zip(names, v) if M[i, j].has(s)
+            ]
             varying = [qty.name for f, qty in spec.inputs if M[i, j].has(f)]
             if moving or varying or M[i, j].has(t):
                 culprit = ", ".join(moving + [f"the input {n}" for n in varying]) or "t"
-                raise ModelFileError(f"{where}, [energy] kinetic: the mass matrix (eq 9) must be constant, but its "
-                                     f"entry ({name}, {names[j]}) depends on {culprit}")
+                raise ModelFileError(
+                    f"{where}, [energy] kinetic: the mass matrix (eq 9) must be constant, but its "
+                    f"entry ({name}, {names[j]}) depends on {culprit}"
+                )
     rest = sp.expand(Tv - (sp.Matrix([v]) * M * sp.Matrix(v))[0] / 2)
     if rest != 0:
-        raise ModelFileError(f"{where}, [energy] kinetic: must be 1/2 dot(q)^T M dot(q) (eq 2); the terms "
-                             f"{_short(rest.xreplace({s: sp.Symbol(f'dot({n})') for s, n in zip(v, names)}))} are not")
+        raise ModelFileError(
+            f"{where}, [energy] kinetic: must be 1/2 dot(q)^T M dot(q) (eq 2); the terms "
+            f"{_short(rest.xreplace({s: sp.Symbol(f'dot({n})') for s, n in zip(v, names)}))} are not"
+        )
     _check_positive_definite(spec, M, names, where)
 
     # support potential: 1/2 q^T K q, K constant (eq 3)
@@ -71,13 +81,17 @@ def check_well_posed(spec: ModelSpec, where: str) -> None:
     for i, name in enumerate(names):
         moving = [n for n, f in zip(names, q) if any(K[i, j].has(f) for j in range(len(q)))]
         if moving:
-            raise ModelFileError(f"{where}, [energy] potential: must be quadratic in the coordinates (eq 3), but "
-                                 f"its stiffness of '{name}' depends on {', '.join(moving)}")
+            raise ModelFileError(
+                f"{where}, [energy] potential: must be quadratic in the coordinates (eq 3), but "
+                f"its stiffness of '{name}' depends on {', '.join(moving)}"
+            )
     linear = [sp.expand(g - sum(K[i, j] * q[j] for j in range(len(q)))) for i, g in enumerate(grad)]
     for name, term in zip(names, linear):
         if term != 0:
-            raise ModelFileError(f"{where}, [energy] potential: has a term linear in '{name}' (force {_short(term)}); "
-                                 "constant forces belong in [forces] virtual_work")
+            raise ModelFileError(
+                f"{where}, [energy] potential: has a term linear in '{name}' (force {_short(term)}); "
+                "constant forces belong in [forces] virtual_work"
+            )
 
     # mesh coordinate: delta = Gamma q (eqs 4-6)
     if delta.has(*to_v):
@@ -85,14 +99,20 @@ def check_well_posed(spec: ModelSpec, where: str) -> None:
     gamma = [sp.diff(delta, f) for f in q]
     for name, g in zip(names, gamma):
         if g.has(*q):
-            raise ModelFileError(f"{where}, [mesh] coordinate: must be linear in the coordinates (eq 5), but its "
-                                 f"coefficient of '{name}' is {_short(g)}")
+            raise ModelFileError(
+                f"{where}, [mesh] coordinate: must be linear in the coordinates (eq 5), but its "
+                f"coefficient of '{name}' is {_short(g)}"
+            )
     if all(g == 0 for g in gamma):
-        raise ModelFileError(f"{where}, [mesh] coordinate: depends on no coordinate, so the mesh acts on nothing")
+        raise ModelFileError(
+            f"{where}, [mesh] coordinate: depends on no coordinate, so the mesh acts on nothing"
+        )
     offset = sp.expand(delta - sum(g * f for g, f in zip(gamma, q)))
     if offset != 0:
-        raise ModelFileError(f"{where}, [mesh] coordinate: has the term {_short(offset)} without a coordinate; "
-                             "delta is Gamma q (eq 5), so an offset would be lost: put a preload in [forces]")
+        raise ModelFileError(
+            f"{where}, [mesh] coordinate: has the term {_short(offset)} without a coordinate; "
+            "delta is Gamma q (eq 5), so an offset would be lost: put a preload in [forces]"
+        )
 
     for key, expr in (("[mesh] damping", spec.mesh_damping), ("[forces] virtual_work", W)):
         if expr.has(*to_v):
@@ -100,14 +120,18 @@ def check_well_posed(spec: ModelSpec, where: str) -> None:
     moving = [n for n, f in zip(names, q) if spec.mesh_damping.has(f)]
     varying = [qty.name for f, qty in spec.inputs if spec.mesh_damping.has(f)]
     if moving or varying:
-        raise ModelFileError(f"{where}, [mesh] damping: must be an expression of parameters, but depends on "
-                             f"{', '.join(moving + [f'the input {n}' for n in varying])}")
+        raise ModelFileError(
+            f"{where}, [mesh] damping: must be an expression of parameters, but depends on "
+            f"{', '.join(moving + [f'the input {n}' for n in varying])}"
+        )
     forces = [sp.diff(W, f) for f in q]
     for name, force in zip(names, forces):
         moving = [n for n, f in zip(names, q) if force.has(f)]
         if moving:
-            raise ModelFileError(f"{where}, [forces] virtual_work: must be linear in the coordinates (eq 12), but "
-                                 f"the force on '{name}' depends on {', '.join(moving)}")
+            raise ModelFileError(
+                f"{where}, [forces] virtual_work: must be linear in the coordinates (eq 12), but "
+                f"the force on '{name}' depends on {', '.join(moving)}"
+            )
 
 
 def _check_positive_definite(spec: ModelSpec, M: sp.Matrix, names: list[str], where: str) -> None:
@@ -115,23 +139,33 @@ def _check_positive_definite(spec: ModelSpec, M: sp.Matrix, names: list[str], wh
     defaults = {q.symbol: q.default for q in spec.parameters if q.default is not None}
     for i, name in enumerate(names):
         if M[i, i] == 0:  # (cannot happen after the dot() check unless terms cancel)
-            raise ModelFileError(f"{where}, [energy] kinetic: the coordinate '{name}' has no kinetic energy "
-                                 "(its terms cancel), so the mass matrix (eq 9) is singular")
+            raise ModelFileError(
+                f"{where}, [energy] kinetic: the coordinate '{name}' has no kinetic energy "
+                "(its terms cancel), so the mass matrix (eq 9) is singular"
+            )
         if M[i, i].is_nonpositive:
-            raise ModelFileError(f"{where}, [energy] kinetic: the mass of '{name}' (the coefficient of "
-                                 f"dot({name})**2/2) is {_short(M[i, i])}, which is never positive: the kinetic "
-                                 "energy must be positive for every motion")
+            raise ModelFileError(
+                f"{where}, [energy] kinetic: the mass of '{name}' (the coefficient of "
+                f"dot({name})**2/2) is {_short(M[i, i])}, which is never positive: the kinetic "
+                "energy must be positive for every motion"
+            )
     for k in range(1, len(names) + 1):
         minor = sp.factor(M[:k, :k].det(method="berkowitz")) if k > 1 else M[0, 0]
-        which = f"the leading {k}x{k} minor ({', '.join(names[:k])})" if k > 1 else f"the mass of '{names[0]}'"
+        which = (
+            f"the leading {k}x{k} minor ({', '.join(names[:k])})" if k > 1 else f"the mass of '{names[0]}'"
+        )
         if minor.is_positive:
             continue
         if minor.is_nonpositive:
-            raise ModelFileError(f"{where}, [energy] kinetic: the mass matrix (eq 9) is not positive definite: "
-                                 f"{which} is {_short(minor)}, never positive")
+            raise ModelFileError(
+                f"{where}, [energy] kinetic: the mass matrix (eq 9) is not positive definite: "
+                f"{which} is {_short(minor)}, never positive"
+            )
         if minor.free_symbols <= set(defaults):
             value = minor.xreplace({s: sp.Float(defaults[s]) for s in minor.free_symbols})
             if not (value.is_real and value > 0):
                 shown = ", ".join(f"{s} = {defaults[s]:g}" for s in sorted(minor.free_symbols, key=str))
-                raise ModelFileError(f"{where}, [energy] kinetic: the mass matrix (eq 9) is not positive definite at "
-                                     f"the declared defaults ({shown}): {which} is {float(value):.6g}")
+                raise ModelFileError(
+                    f"{where}, [energy] kinetic: the mass matrix (eq 9) is not positive definite at "
+                    f"the declared defaults ({shown}): {which} is {float(value):.6g}"
+                )

@@ -38,7 +38,13 @@ from modelgen.fileio import check_output_file
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
 from modelgen.runtime import Model
 from modelgen.simulate import (
-    DIVERGENCE_BOUND, METHODS, RunResult, check_run, check_size, resolve_method, steps_per_period,
+    DIVERGENCE_BOUND,
+    METHODS,
+    RunResult,
+    check_run,
+    check_size,
+    resolve_method,
+    steps_per_period,
 )
 from modelgen.sweeps.dataset import FIGURES, build_dataset, write_netcdf
 from modelgen.sweeps.execute import Executor, Task, chain_orders, run_chains, scheduler_address
@@ -52,20 +58,41 @@ __all__ = ["DIRECTIONS", "FIGURES", "scheduler_address", "sweep", "sweep_fingerp
 
 # ---- checking the arguments -------------------------------------------------------------------
 
-def _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method, bound,
-           locate_impacts=False, scheduler=None, store=None, limits: Limits = DEFAULT_LIMITS):
+
+def _check(
+    model,
+    rpm,
+    torque,
+    transient_periods,
+    record_periods,
+    direction,
+    initial_state,
+    workers,
+    method,
+    bound,
+    locate_impacts=False,
+    scheduler=None,
+    store=None,
+    limits: Limits = DEFAULT_LIMITS,
+):
     speeds = np.asarray(rpm, dtype=float).reshape(-1) if not isinstance(rpm, str) else None
     if speeds is None or speeds.size == 0:
-        raise ParameterError(f"speed must be a non-empty sequence of speeds ({model.drive['speed_description']}, "
-                             f"{model.drive['speed_unit']})")
+        raise ParameterError(
+            f"speed must be a non-empty sequence of speeds ({model.drive['speed_description']}, "
+            f"{model.drive['speed_unit']})"
+        )
     if not np.all(np.isfinite(speeds)) or np.any(speeds <= 0):
-        raise ParameterError(f"speed {model.drive['speed']} = {float(speeds[~(np.isfinite(speeds) & (speeds > 0))][0])!r} "
-                             "is refused: every speed must be a finite number > 0")
+        raise ParameterError(
+            f"speed {model.drive['speed']} = {float(speeds[~(np.isfinite(speeds) & (speeds > 0))][0])!r} "
+            "is refused: every speed must be a finite number > 0"
+        )
     if len(np.unique(speeds)) != len(speeds):
         raise ParameterError(f"speed {model.drive['speed']} is refused: the speeds must be distinct")
     if direction not in DIRECTIONS:
         raise ParameterError(f"direction {direction!r} is unknown: choose one of {', '.join(DIRECTIONS)}")
-    if not (isinstance(bound, (int, float)) and not isinstance(bound, bool) and bound > 0 and math.isfinite(bound)):
+    if not (
+        isinstance(bound, (int, float)) and not isinstance(bound, bool) and bound > 0 and math.isfinite(bound)
+    ):
         raise ParameterError(f"bound = {bound!r} is refused: it must be a finite number > 0 (m, m/s)")
     if workers is not None:
         check_integer("workers", workers, 1, "(or None for all cores)")
@@ -74,17 +101,32 @@ def _check(model, rpm, torque, transient_periods, record_periods, direction, ini
     if store is not None:
         check_output_file(store, "store")
     # the checks of one run refuse a bad torque, period count, method or initial state before any work
-    X0 = check_run(model, float(speeds[0]), torque, transient_periods, record_periods, initial_state, method,
-                   locate_impacts=locate_impacts)
+    X0 = check_run(
+        model,
+        float(speeds[0]),
+        torque,
+        transient_periods,
+        record_periods,
+        initial_state,
+        method,
+        locate_impacts=locate_impacts,
+    )
     # what the Dataset will hold, and the longest run (the lowest speed takes the most steps)
     chains = 2 if direction == "both" else 1
-    check_array(chains * speeds.size * int(record_periods) * (len(model.state_names) + 1), 8,
-                f"a sweep of {chains} x {speeds.size} speeds x {record_periods} recorded periods (its Poincaré points)", limits)
-    check_size(model, steps_per_period(model, float(np.min(speeds))), transient_periods, record_periods, 0, limits)
+    check_array(
+        chains * speeds.size * int(record_periods) * (len(model.state_names) + 1),
+        8,
+        f"a sweep of {chains} x {speeds.size} speeds x {record_periods} recorded periods (its Poincaré points)",
+        limits,
+    )
+    check_size(
+        model, steps_per_period(model, float(np.min(speeds))), transient_periods, record_periods, 0, limits
+    )
     return np.sort(speeds), X0
 
 
 # ---- the sweep --------------------------------------------------------------------------------
+
 
 @drive_aliases
 def sweep(
@@ -156,14 +198,35 @@ def sweep(
     if method is not None and method not in METHODS:
         raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
     method, locate_impacts = resolve_method(model, method, locate_impacts)
-    speeds, X0 = _check(model, rpm, torque, transient_periods, record_periods, direction, initial_state, workers, method,
-                        bound, locate_impacts, scheduler, store, limits)
+    speeds, X0 = _check(
+        model,
+        rpm,
+        torque,
+        transient_periods,
+        record_periods,
+        direction,
+        initial_state,
+        workers,
+        method,
+        bound,
+        locate_impacts,
+        scheduler,
+        store,
+        limits,
+    )
     outputs = _series_outputs(model, series, samples_per_period)
     torque = float(torque)
-    settings = dict(torque=torque, transient_periods=int(transient_periods), record_periods=int(record_periods),
-                    direction=direction, method=method, locate_impacts=bool(locate_impacts), bound=float(bound),
-                    series=list(outputs),
-                    samples_per_period=int(samples_per_period) if outputs else 0)
+    settings = dict(
+        torque=torque,
+        transient_periods=int(transient_periods),
+        record_periods=int(record_periods),
+        direction=direction,
+        method=method,
+        locate_impacts=bool(locate_impacts),
+        bound=float(bound),
+        series=list(outputs),
+        samples_per_period=int(samples_per_period) if outputs else 0,
+    )
     fingerprint = sweep_fingerprint(model, speeds, X0, settings)
     store_path = Path(store) if store is not None else None
     if store_path is not None and store_path.exists():
@@ -172,7 +235,9 @@ def sweep(
     done: dict[tuple[str, int], RunResult] = {}
     partial = PartialStore(store_path, fingerprint) if store_path is not None else None
     try:
-        with Executor(model, workers, scheduler) as executor:  # first: a scheduler that does not answer leaves no store
+        with Executor(
+            model, workers, scheduler
+        ) as executor:  # first: a scheduler that does not answer leaves no store
             if partial is not None:
                 done = partial.load(chains, speeds)
                 if progress and done:
@@ -181,9 +246,13 @@ def sweep(
     except KeyboardInterrupt:
         total = len(speeds) * len(chains)
         if partial is None:
-            raise Interrupted("sweep interrupted: nothing is saved (give a store to keep the finished speeds)") from None
-        raise Interrupted(f"sweep interrupted: {partial.saved} of {total} speeds are saved in {partial.root}; "
-                          f"run the same sweep again with the same store {store_path} to resume from them") from None
+            raise Interrupted(
+                "sweep interrupted: nothing is saved (give a store to keep the finished speeds)"
+            ) from None
+        raise Interrupted(
+            f"sweep interrupted: {partial.saved} of {total} speeds are saved in {partial.root}; "
+            f"run the same sweep again with the same store {store_path} to resume from them"
+        ) from None
     dataset = build_dataset(model, speeds, X0, chains, results, settings, fingerprint)
     if store_path is not None:
         write_netcdf(dataset, store_path)
@@ -202,25 +271,49 @@ def _series_outputs(model: Model, series: Sequence[str], samples_per_period: int
     return outputs
 
 
-
 @drive_aliases
-def sweep_states(model: Model, speed: float, load: float, initial_states: Sequence, *,
-                 transient_periods: int = 300, record_periods: int = 100, workers: int | None = None,
-                 scheduler: str | None = None, method: str | None = None, bound: float = DIVERGENCE_BOUND,
-                 locate_impacts: bool = False) -> list[RunResult]:
+def sweep_states(
+    model: Model,
+    speed: float,
+    load: float,
+    initial_states: Sequence,
+    *,
+    transient_periods: int = 300,
+    record_periods: int = 100,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    method: str | None = None,
+    bound: float = DIVERGENCE_BOUND,
+    locate_impacts: bool = False,
+) -> list[RunResult]:
     """One speed from many initial states, run like the speeds of an independent sweep."""
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     if method is not None and method not in METHODS:
         raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
     method, locate_impacts = resolve_method(model, method, locate_impacts)
-    states = [check_run(model, rpm, torque, transient_periods, record_periods, x, method, locate_impacts=locate_impacts)
-              for x in initial_states]
+    states = [
+        check_run(
+            model, rpm, torque, transient_periods, record_periods, x, method, locate_impacts=locate_impacts
+        )
+        for x in initial_states
+    ]
     if not states:
         raise ParameterError("initial_states must hold at least one state")
-    args = (float(torque), int(transient_periods), int(record_periods), method, float(bound), 0, bool(locate_impacts))
+    args = (
+        float(torque),
+        int(transient_periods),
+        int(record_periods),
+        method,
+        float(bound),
+        0,
+        bool(locate_impacts),
+    )
     results: dict[int, RunResult] = {}
     with Executor(model, workers, scheduler) as executor:
-        in_flight = {executor.submit(Task("independent", i, float(rpm), tuple(x)), args): i for i, x in enumerate(states)}
+        in_flight = {
+            executor.submit(Task("independent", i, float(rpm), tuple(x)), args): i
+            for i, x in enumerate(states)
+        }
         while in_flight:
             for future in executor.wait(list(in_flight)):
                 results[in_flight.pop(future)] = future.result()

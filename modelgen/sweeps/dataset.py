@@ -33,7 +33,10 @@ def build_dataset(model, speeds, X0, chains, results, settings, fingerprint) -> 
         block = xr.Dataset(
             {
                 "poincare": (("rpm", "period", "state"), poincare),
-                "poincare_deflection": (("rpm", "period"), _section_deflection(model, poincare, settings["torque"])),
+                "poincare_deflection": (
+                    ("rpm", "period"),
+                    _section_deflection(model, poincare, settings["torque"]),
+                ),
                 "final_state": (("rpm", "state"), np.array([r.final_state for r in rows])),
                 **figures,
                 "separation_periods": ("rpm", np.array([r.separation_periods for r in rows], dtype=np.int32)),
@@ -43,9 +46,13 @@ def build_dataset(model, speeds, X0, chains, results, settings, fingerprint) -> 
                 "steps_per_period": ("rpm", np.array([r.steps_per_period for r in rows], dtype=np.int32)),
                 **extra,
             },
-            coords={"rpm": speeds, "period": np.arange(record), "state": names,
-                    "state_unit": ("state", list(model.generated.state_units)),
-                    **({"output": list(settings["series"])} if settings["series"] else {})},
+            coords={
+                "rpm": speeds,
+                "period": np.arange(record),
+                "state": names,
+                "state_unit": ("state", list(model.generated.state_units)),
+                **({"output": list(settings["series"])} if settings["series"] else {}),
+            },
         )
         blocks.append(block)
     if settings["direction"] == "both":
@@ -61,7 +68,9 @@ def _section_deflection(model: Model, poincare: np.ndarray, torque: float) -> np
     """The mesh deflection at each Poincaré point (rpm, period): a state of a reduced model, an
     output (affine in the state, delta = Gamma q) of one in full coordinates; the points lie at the
     mesh phase 0, where the inputs are the same for all."""
-    c, at_rest = model.mesh_deflection_coefficients(model.inputs_at_phase([0.0])[0], model.parameter_vector(torque))
+    c, at_rest = model.mesh_deflection_coefficients(
+        model.inputs_at_phase([0.0])[0], model.parameter_vector(torque)
+    )
     return poincare @ c + at_rest
 
 
@@ -88,43 +97,75 @@ def _describe(ds: xr.Dataset, model: Model) -> None:
     mesh = model.generated.mesh_unit
     units = {"delta": mesh, "force": mesh_force_unit(mesh)}
     by_state = "per state: the state_unit coordinate"  # states differ in unit (m, rad, m/s, ...)
-    ds["poincare"].attrs.update(long_name="state at the end of each recorded mesh period (Poincare section)",
-                                units_by_state=by_state)
+    ds["poincare"].attrs.update(
+        long_name="state at the end of each recorded mesh period (Poincare section)", units_by_state=by_state
+    )
     ds["final_state"].attrs.update(long_name="state at the end of the run", units_by_state=by_state)
     ds["state_unit"].attrs["long_name"] = "unit of each state"
-    ds["poincare_deflection"].attrs.update(long_name=f"mesh deflection {model.generated.mesh_coordinate} at each Poincare point",
-                                           units=model.generated.mesh_unit)
+    ds["poincare_deflection"].attrs.update(
+        long_name=f"mesh deflection {model.generated.mesh_coordinate} at each Poincare point",
+        units=model.generated.mesh_unit,
+    )
     coordinate = model.generated.mesh_coordinate
-    for q, what in (("delta", f"mesh deflection {coordinate}"), ("force", f"dynamic mesh force k f({coordinate}) + c {coordinate}_dot")):
+    for q, what in (
+        ("delta", f"mesh deflection {coordinate}"),
+        ("force", f"dynamic mesh force k f({coordinate}) + c {coordinate}_dot"),
+    ):
         for figure in FIGURES:
-            ds[f"{q}_{figure}"].attrs.update(long_name=f"{figure} of the {what} over the recorded periods", units=units[q])
-    ds["separation_periods"].attrs["long_name"] = f"recorded periods with tooth separation (|{coordinate}| <= B)"
+            ds[f"{q}_{figure}"].attrs.update(
+                long_name=f"{figure} of the {what} over the recorded periods", units=units[q]
+            )
+    ds["separation_periods"].attrs["long_name"] = (
+        f"recorded periods with tooth separation (|{coordinate}| <= B)"
+    )
     ds["backside_periods"].attrs["long_name"] = f"recorded periods with back-side contact ({coordinate} < -B)"
     ds["diverged"].attrs["long_name"] = "the run became non-finite or left the bound"
     drive = model.drive  # the speed coordinate keeps the name rpm; its meaning is the model's
-    name = drive["speed_description"] + ("" if drive["speed"] == drive["speed_unit"] else f" ({drive['speed']})")
+    name = drive["speed_description"] + (
+        "" if drive["speed"] == drive["speed_unit"] else f" ({drive['speed']})"
+    )
     ds["rpm"].attrs.update(long_name=name, units=drive["speed_unit"])
     if "series" in ds:
-        ds["series"].attrs["long_name"] = "sampled outputs over the recorded periods (sample k at k * series_dt)"
-        ds["series_dt"].attrs.update(long_name="time between series samples", units="s" if mesh == "m" else "1")
+        ds["series"].attrs["long_name"] = (
+            "sampled outputs over the recorded periods (sample k at k * series_dt)"
+        )
+        ds["series_dt"].attrs.update(
+            long_name="time between series samples", units="s" if mesh == "m" else "1"
+        )
 
 
 def _attributes(model: Model, X0, settings, fingerprint) -> dict:
     attrs = {
         "title": f"modelgen speed sweep of {model.generated.title}",
-        "model": model.name, "model_input_hash": model.generated.input_hash, "case": str(model.case),
-        "load": settings["torque"], "load_parameter": model.drive["load"], "load_unit": model.drive["load_unit"],
-        "speed_parameter": model.drive["speed"], "speed_unit": model.drive["speed_unit"],
+        "model": model.name,
+        "model_input_hash": model.generated.input_hash,
+        "case": str(model.case),
+        "load": settings["torque"],
+        "load_parameter": model.drive["load"],
+        "load_unit": model.drive["load_unit"],
+        "speed_parameter": model.drive["speed"],
+        "speed_unit": model.drive["speed_unit"],
         "parameter_set": model.parameter_set.name,
-        "direction": settings["direction"], "method": settings["method"],
-        "locate_impacts": int(settings["locate_impacts"]),  # 1: steps split at the crossings of +-B (NetCDF has no bool)
-        "transient_periods": settings["transient_periods"], "record_periods": settings["record_periods"],
-        "divergence_bound": settings["bound"], "samples_per_period": settings["samples_per_period"],
-        "initial_state": X0, "step_rule": json.dumps(step_rule()), "modelgen_version": __version__,
-        "parameter_file": model.params.path, "fingerprint": fingerprint, "mesh_unit": model.generated.mesh_unit,
+        "direction": settings["direction"],
+        "method": settings["method"],
+        "locate_impacts": int(
+            settings["locate_impacts"]
+        ),  # 1: steps split at the crossings of +-B (NetCDF has no bool)
+        "transient_periods": settings["transient_periods"],
+        "record_periods": settings["record_periods"],
+        "divergence_bound": settings["bound"],
+        "samples_per_period": settings["samples_per_period"],
+        "initial_state": X0,
+        "step_rule": json.dumps(step_rule()),
+        "modelgen_version": __version__,
+        "parameter_file": model.params.path,
+        "fingerprint": fingerprint,
+        "mesh_unit": model.generated.mesh_unit,
     }
     for key, value in model.params.values.items():
-        attrs[f"param_{key}"] = value if isinstance(value, (int, float)) and not isinstance(value, bool) else json.dumps(value)
+        attrs[f"param_{key}"] = (
+            value if isinstance(value, (int, float)) and not isinstance(value, bool) else json.dumps(value)
+        )
         attrs[f"source_{key}"] = model.params.sources.get(key, "")
     return attrs
 

@@ -63,21 +63,42 @@ def _watch_parent(parent: int) -> None:
     os._exit(1)
 
 
-def _run_task(task: Task, torque: float, transient: int, record: int, method: str, bound: float,
-              samples_per_period: int, locate_impacts: bool = False, model: Model | None = None) -> RunResult:
+def _run_task(
+    task: Task,
+    torque: float,
+    transient: int,
+    record: int,
+    method: str,
+    bound: float,
+    samples_per_period: int,
+    locate_impacts: bool = False,
+    model: Model | None = None,
+) -> RunResult:
     model = model if model is not None else _worker_model
     stride = max(1, steps_per_period(model, task.rpm) // samples_per_period) if samples_per_period else None
-    return run(model, task.rpm, torque, transient_periods=transient, record_periods=record,
-               initial_state=np.array(task.initial_state), method=method, bound=bound, series_stride=stride,
-               locate_impacts=locate_impacts)
-
+    return run(
+        model,
+        task.rpm,
+        torque,
+        transient_periods=transient,
+        record_periods=record,
+        initial_state=np.array(task.initial_state),
+        method=method,
+        bound=bound,
+        series_stride=stride,
+        locate_impacts=locate_impacts,
+    )
 
 
 def chain_orders(direction: str, n: int) -> dict[str, list[int]]:
     """The order speeds run in, per chain (indices into the ascending speeds)."""
     up, down = list(range(n)), list(range(n - 1, -1, -1))
-    return {"independent": {"independent": up}, "up": {"up": up}, "down": {"down": down},
-            "both": {"up": up, "down": down}}[direction]
+    return {
+        "independent": {"independent": up},
+        "up": {"up": up},
+        "down": {"down": down},
+        "both": {"up": up, "down": down},
+    }[direction]
 
 
 def run_chains(speeds, X0, chains, done, settings, executor, partial, progress):
@@ -106,8 +127,15 @@ def run_chains(speeds, X0, chains, done, settings, executor, partial, progress):
         i = order[cursor[name]]
         return [Task(name, i, float(speeds[i]), tuple(carried[name]))]
 
-    args = (settings["torque"], settings["transient_periods"], settings["record_periods"], settings["method"],
-            settings["bound"], settings["samples_per_period"], settings["locate_impacts"])
+    args = (
+        settings["torque"],
+        settings["transient_periods"],
+        settings["record_periods"],
+        settings["method"],
+        settings["bound"],
+        settings["samples_per_period"],
+        settings["locate_impacts"],
+    )
     in_flight = {}
     # independent speeds: slowest (lowest rpm, most steps per period) first, for balance
     for name in chains:
@@ -144,15 +172,20 @@ class Executor:
             try:
                 from distributed import Client  # noqa: PLC0415 (optional: the "cluster" extra)
             except ImportError:
-                raise ModelgenError("scheduler= needs dask.distributed: pip install 'modelgen[cluster]'") from None
+                raise ModelgenError(
+                    "scheduler= needs dask.distributed: pip install 'modelgen[cluster]'"
+                ) from None
             self._client = _connect(Client, self.scheduler)
             self._model_future = self._client.scatter(self.model, broadcast=True)
         else:
             n = self.workers or os.cpu_count() or 1
             if n > 1:
-                context = multiprocessing.get_context("fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn")
-                self._pool = ProcessPoolExecutor(n, mp_context=context, initializer=_init_worker,
-                                                 initargs=(self.model, os.getpid()))
+                context = multiprocessing.get_context(
+                    "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+                )
+                self._pool = ProcessPoolExecutor(
+                    n, mp_context=context, initializer=_init_worker, initargs=(self.model, os.getpid())
+                )
         return self
 
     def submit(self, task: Task, args):
@@ -204,13 +237,16 @@ def _connect(client_type, address: str):
         try:
             socket.create_connection((host, port), timeout=CONNECT_TIMEOUT).close()
         except OSError as exc:
-            raise ClusterError(f"scheduler {address} does not answer ({exc.strerror or exc}): start it, "
-                               "or check the address") from None
+            raise ClusterError(
+                f"scheduler {address} does not answer ({exc.strerror or exc}): start it, or check the address"
+            ) from None
     try:
         return client_type(address, timeout=CONNECT_TIMEOUT)
     except (OSError, TimeoutError, ValueError) as exc:
-        raise ClusterError(f"scheduler {address} does not answer as a Dask scheduler within {CONNECT_TIMEOUT:g} s "
-                           f"({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})") from None
+        raise ClusterError(
+            f"scheduler {address} does not answer as a Dask scheduler within {CONNECT_TIMEOUT:g} s "
+            f"({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})"
+        ) from None
 
 
 class _Done:

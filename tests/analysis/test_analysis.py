@@ -7,8 +7,13 @@ import xarray as xr
 
 import modelgen
 from modelgen.analysis import (
-    coexisting_attractors, impact_class, jump_windows, lyapunov, lyapunov_exponent,
-    mesh_harmonics, spectrum,
+    coexisting_attractors,
+    impact_class,
+    jump_windows,
+    lyapunov,
+    lyapunov_exponent,
+    mesh_harmonics,
+    spectrum,
 )
 from tests.conftest import long_checks
 
@@ -31,7 +36,9 @@ def test_gear_exponent_negative_on_a_period_1_response_and_positive_on_chaos():
     model = modelgen.load_model(case="unmodified", backend="c")
     steady = lyapunov(model, 6000.0, 600.0, periods=100)
     assert steady.per_mesh_period < -0.01
-    chaos = lyapunov(model, 2900.0, 10.0, transient_periods=600, periods=200)  # from rest: the chaotic attractor
+    chaos = lyapunov(
+        model, 2900.0, 10.0, transient_periods=600, periods=200
+    )  # from rest: the chaotic attractor
     assert chaos.per_mesh_period > 0.02
 
 
@@ -54,8 +61,10 @@ def test_jump_windows_of_a_constructed_hysteresis():
 
 
 def test_impact_classes():
-    ds = xr.Dataset({"separation_periods": ("rpm", [0, 5, 5]), "backside_periods": ("rpm", [0, 0, 2])},
-                    coords={"rpm": [1.0, 2.0, 3.0]})
+    ds = xr.Dataset(
+        {"separation_periods": ("rpm", [0, 5, 5]), "backside_periods": ("rpm", [0, 0, 2])},
+        coords={"rpm": [1.0, 2.0, 3.0]},
+    )
     assert list(impact_class(ds).values) == ["no impact", "single-sided impact", "double-sided impact"]
 
 
@@ -72,12 +81,21 @@ def test_mesh_harmonics_of_a_known_signal():
 
 def test_coexisting_attractors_where_up_and_down_disagree():
     model = modelgen.load_model(case="unmodified", backend="c")
-    ds = modelgen.sweep(model, [2880.0, 2900.0, 2920.0], 10.0, direction="both", transient_periods=300,
-                        record_periods=32, workers=2)
+    ds = modelgen.sweep(
+        model,
+        [2880.0, 2900.0, 2920.0],
+        10.0,
+        direction="both",
+        transient_periods=300,
+        record_periods=32,
+        workers=2,
+    )
     assert jump_windows(ds)  # the two branches differ here
     rng = np.random.default_rng(0)
     B = model.params["half_backlash"]
-    states = [np.r_[np.zeros(4), rng.uniform(-2 * B, 3 * B), np.zeros(4), rng.uniform(-2, 2)] for _ in range(16)]
+    states = [
+        np.r_[np.zeros(4), rng.uniform(-2 * B, 3 * B), np.zeros(4), rng.uniform(-2, 2)] for _ in range(16)
+    ]
     found = coexisting_attractors(model, 2900.0, 10.0, states, workers=2)
     assert len(found) >= 2
     assert sum(a.share for a in found) == pytest.approx(1.0)

@@ -5,8 +5,16 @@ import pytest
 import xarray as xr
 
 from modelgen.analysis.bifurcations import (
-    PeriodDoubling, chaos_onsets, chaotic_speeds, first_impact, matched, motion_classes, near, period_doublings,
-    up_down_classes, windows_at,
+    PeriodDoubling,
+    chaos_onsets,
+    chaotic_speeds,
+    first_impact,
+    matched,
+    motion_classes,
+    near,
+    period_doublings,
+    up_down_classes,
+    windows_at,
 )
 from modelgen.analysis.jumps import JumpWindow
 from modelgen.analysis.motion import Motion
@@ -24,8 +32,12 @@ def test_period_doublings_are_p_n_to_p_2n_between_neighbours_only():
     rpm = np.arange(10.0)
     motions = [P[1], P[2], P[4], CHAOS, P[2], P[3], P[6], QUASI, P[1], P[2]]
     found = period_doublings(rpm, motions)
-    assert found == [PeriodDoubling(1.0, 1, 2), PeriodDoubling(2.0, 2, 4), PeriodDoubling(6.0, 3, 6),
-                     PeriodDoubling(9.0, 1, 2)]
+    assert found == [
+        PeriodDoubling(1.0, 1, 2),
+        PeriodDoubling(2.0, 2, 4),
+        PeriodDoubling(6.0, 3, 6),
+        PeriodDoubling(9.0, 1, 2),
+    ]
     assert [d.text for d in found[:2]] == ["P1 -> P2", "P2 -> P4"]
     # a halving, a tripling, a doubling across a non-periodic speed are none
     assert period_doublings(rpm[:4], [P[2], P[1], P[3], P[6]]) == [PeriodDoubling(3.0, 3, 6)]
@@ -48,7 +60,10 @@ def test_chaotic_speeds_and_the_onsets_of_their_runs():
 def test_near_matched_and_windows_at_use_the_relative_tolerance():
     assert near(101.9, 100.0, 0.02) and not near(102.1, 100.0, 0.02) and near(98.1, 100.0, 0.02)
     assert matched([5770.0, 6000.0], (5762.0, 6545.0), 0.02) == [5762.0]
-    windows = [JumpWindow(5600.0, 5700.0, 5650.0, 5610.0, 0.1), JumpWindow(6000.0, 6100.0, 6050.0, 6010.0, 0.1)]
+    windows = [
+        JumpWindow(5600.0, 5700.0, 5650.0, 5610.0, 0.1),
+        JumpWindow(6000.0, 6100.0, 6050.0, 6010.0, 0.1),
+    ]
     assert windows_at(windows, 5631.0, 5701.0, 0.02) == windows[:1]
     assert windows_at(windows, 5631.0, 6100.0, 0.02) == []
 
@@ -56,9 +71,11 @@ def test_near_matched_and_windows_at_use_the_relative_tolerance():
 def _sweep(poincare_up, poincare_down, separation, backside) -> xr.Dataset:
     rpm = np.array([100.0, 200.0, 300.0])
     return xr.Dataset(
-        {"poincare": (("direction", "rpm", "period", "state"), np.stack([poincare_up, poincare_down])),
-         "separation_periods": (("direction", "rpm"), np.array(separation)),
-         "backside_periods": (("direction", "rpm"), np.array(backside))},
+        {
+            "poincare": (("direction", "rpm", "period", "state"), np.stack([poincare_up, poincare_down])),
+            "separation_periods": (("direction", "rpm"), np.array(separation)),
+            "backside_periods": (("direction", "rpm"), np.array(backside)),
+        },
         coords={"direction": ["up", "down"], "rpm": rpm},
     )
 

@@ -14,12 +14,15 @@ def _first_separation(ds) -> float:
     return float(ds["rpm"].values[np.argmax(separated)]) if separated.any() else np.nan
 
 
-@pytest.mark.parametrize("model_args, speeds, load", [
-    # the spur pair below its resonance: F_a / F_m = 0.2, zeta 0.05
-    (dict(model="spur"), np.linspace(0.80, 0.95, 31), 0.1),
-    # the unmodified face gear at 600 N m, where its stiffness harmonics first unload the mesh
-    (dict(case="unmodified"), np.arange(5200.0, 5351.0, 10.0), 600.0),
-])
+@pytest.mark.parametrize(
+    "model_args, speeds, load",
+    [
+        # the spur pair below its resonance: F_a / F_m = 0.2, zeta 0.05
+        (dict(model="spur"), np.linspace(0.80, 0.95, 31), 0.1),
+        # the unmodified face gear at 600 N m, where its stiffness harmonics first unload the mesh
+        (dict(case="unmodified"), np.arange(5200.0, 5351.0, 10.0), 600.0),
+    ],
+)
 def test_separation_starts_where_the_dynamic_factor_reaches_one(model_args, speeds, load):
     model = modelgen.load_model(backend="c", **model_args)
     df = dynamic_factor_map(model, speeds, load)
@@ -52,7 +55,8 @@ def test_under_eq_47_the_dynamic_factor_does_not_depend_on_the_load():
     light, heavy = (dynamic_factor_map(model, speeds, t) for t in (10.0, 600.0))
     assert np.allclose(light.factor, heavy.factor, rtol=1e-9)
     assert heavy.static_deflection - heavy.half_backlash == pytest.approx(
-        60 * (light.static_deflection - light.half_backlash), rel=1e-9)
+        60 * (light.static_deflection - light.half_backlash), rel=1e-9
+    )
 
 
 def test_sources_are_each_input_alone_and_all_together():
@@ -62,7 +66,9 @@ def test_sources_are_each_input_alone_and_all_together():
     assert np.allclose(df.factor[0], df.factor[1], rtol=1e-12)
     # load ratio 0.2 near the first mode's resonance: the fluctuation alone separates the teeth
     assert df.factor[0][1] > 1 > df.factor[0][0]
-    assert df.backside_level == pytest.approx(1 + 2 * df.half_backlash / (df.static_deflection - df.half_backlash))
+    assert df.backside_level == pytest.approx(
+        1 + 2 * df.half_backlash / (df.static_deflection - df.half_backlash)
+    )
 
 
 def test_bad_requests_are_refused():

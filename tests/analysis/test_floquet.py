@@ -12,7 +12,9 @@ def test_crossings_are_named_by_where_the_multiplier_leaves():
     inside = np.array([0.5, 0.2])
     assert crossing(inside, np.array([1.2, 0.2])) == "fold"
     assert crossing(inside, np.array([-1.3, 0.2])) == "period-doubling"
-    assert crossing(np.array([0.9 + 0.1j, 0.9 - 0.1j]), np.array([1.0 + 0.2j, 1.0 - 0.2j])) == "neimark-sacker"
+    assert (
+        crossing(np.array([0.9 + 0.1j, 0.9 - 0.1j]), np.array([1.0 + 0.2j, 1.0 - 0.2j])) == "neimark-sacker"
+    )
     assert crossing(inside, np.array([0.9, 0.1])) is None
     assert is_stable(inside) and not is_stable(np.array([1.01, 0.1]))
 

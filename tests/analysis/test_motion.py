@@ -10,7 +10,12 @@ from hypothesis import strategies as st
 import modelgen
 from modelgen.analysis import classify_motion
 from modelgen.analysis.motion import (
-    _normalise, delay_embed, divergence_rate, embedding_dimension, skeleton_removed, zero_one_k,
+    _normalise,
+    delay_embed,
+    divergence_rate,
+    embedding_dimension,
+    skeleton_removed,
+    zero_one_k,
 )
 from modelgen.errors import ModelgenError
 
@@ -28,7 +33,7 @@ def rotation(w: float, points: int, phase: float = 0.3) -> np.ndarray:
 def bent(xy: np.ndarray) -> np.ndarray:
     """A smooth nonlinear image of the circle (still an invariant curve, no longer round)."""
     c, s = xy.T
-    return np.c_[c + 0.4 * c * s + 0.2 * s ** 3, np.exp(0.5 * s) * (1 + 0.3 * c)]
+    return np.c_[c + 0.4 * c * s + 0.2 * s**3, np.exp(0.5 * s) * (1 + 0.3 * c)]
 
 
 def observed(xy: np.ndarray, view: str) -> np.ndarray:
@@ -63,10 +68,11 @@ def converging(r: float, points: int, target: int, spiral: bool) -> np.ndarray:
     orbit = np.array([[0.5, -0.2], [-0.7, 0.4]])[:target][k % target]
     if spiral:
         return orbit + r ** k[:, None] * np.c_[np.cos(2 * np.pi * 0.13 * k), np.sin(2 * np.pi * 0.13 * k)]
-    return orbit + np.outer(r ** k, [1.0, 0.6])
+    return orbit + np.outer(r**k, [1.0, 0.6])
 
 
 # -- quasi-periodic ------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("view", ["one coordinate", "both", "bent, one", "bent, both"])
 @pytest.mark.parametrize("name", ROTATIONS)
@@ -116,13 +122,18 @@ def near_low_order_rational(w: float, points: int) -> bool:
     """Within 0.005 of p/q for q <= 6, or periodic within the record (q w within 1e-4 of an integer,
     q up to half the points: the floats hypothesis likes, 1/8 say, are such rationals)."""
     q = np.arange(1, points // 2 + 1)
-    return (min(abs(w - p / q) for q in range(1, 7) for p in range(q + 1)) < 0.005
-            or bool(np.any(np.abs(q * w - np.round(q * w)) < 1e-4)))
+    return min(abs(w - p / q) for q in range(1, 7) for p in range(q + 1)) < 0.005 or bool(
+        np.any(np.abs(q * w - np.round(q * w)) < 1e-4)
+    )
 
 
 @settings(max_examples=25, deadline=None)
-@given(w=st.floats(0.0, 0.5), points=st.integers(200, 600), phase=st.floats(0, 2 * np.pi),
-       view=st.sampled_from(["one coordinate", "both", "bent, one", "bent, both"]))
+@given(
+    w=st.floats(0.0, 0.5),
+    points=st.integers(200, 600),
+    phase=st.floats(0, 2 * np.pi),
+    view=st.sampled_from(["one coordinate", "both", "bent, one", "bent, both"]),
+)
 def test_rotations_away_from_low_order_rationals_are_quasi_periodic(w, points, phase, view):
     assume(not near_low_order_rational(w, points))
     m = classify_motion(observed(rotation(w, points, phase), view))
@@ -131,14 +142,18 @@ def test_rotations_away_from_low_order_rationals_are_quasi_periodic(w, points, p
 
 # -- chaotic -------------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("name, samples, exponent", [
-    ("logistic r=4, x", logistic(4.0, 500), np.log(2.0)),
-    ("logistic r=4, (x_k, x_k+1)", np.c_[logistic(4.0, 501)[:-1], logistic(4.0, 501)[1:]], np.log(2.0)),
-    ("logistic r=3.9, x", logistic(3.9, 500), logistic_exponent(3.9)),
-    ("Henon, x", henon(500)[:, 0], 0.419),  # the Henon map's largest exponent (a=1.4, b=0.3)
-    ("Henon, y", henon(500)[:, 1], 0.419),
-    ("Henon, (x, y)", henon(500), 0.419),
-])
+
+@pytest.mark.parametrize(
+    "name, samples, exponent",
+    [
+        ("logistic r=4, x", logistic(4.0, 500), np.log(2.0)),
+        ("logistic r=4, (x_k, x_k+1)", np.c_[logistic(4.0, 501)[:-1], logistic(4.0, 501)[1:]], np.log(2.0)),
+        ("logistic r=3.9, x", logistic(3.9, 500), logistic_exponent(3.9)),
+        ("Henon, x", henon(500)[:, 0], 0.419),  # the Henon map's largest exponent (a=1.4, b=0.3)
+        ("Henon, y", henon(500)[:, 1], 0.419),
+        ("Henon, (x, y)", henon(500), 0.419),
+    ],
+)
 def test_chaotic_maps_in_one_and_two_coordinates(name, samples, exponent):
     m = classify_motion(samples)
     assert m.kind == "chaotic", m.evidence
@@ -180,6 +195,7 @@ def test_zero_one_k_of_regular_and_random_series():
 
 # -- periodic ------------------------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("period", [1, 2, 3, 5, 7])
 @pytest.mark.parametrize("coordinates", [1, 4])
 def test_period_n_with_noise_at_1e_9(period, coordinates):
@@ -200,8 +216,12 @@ def test_longer_periods_with_roundoff(period):
 
 
 @settings(max_examples=25, deadline=None)
-@given(period=st.integers(1, 12), coordinates=st.integers(1, 5), repeats=st.integers(3, 20),
-       seed=st.integers(0, 2 ** 31))
+@given(
+    period=st.integers(1, 12),
+    coordinates=st.integers(1, 5),
+    repeats=st.integers(3, 20),
+    seed=st.integers(0, 2**31),
+)
 def test_random_periodic_sequences_are_period_n(period, coordinates, repeats, seed):
     rng = np.random.default_rng(seed)
     orbit = rng.uniform(-1, 1, size=(period, coordinates)) * 10.0 ** rng.uniform(-6, 6, size=coordinates)
@@ -212,6 +232,7 @@ def test_random_periodic_sequences_are_period_n(period, coordinates, repeats, se
 
 
 # -- transient -----------------------------------------------------------------------------------
+
 
 def settling_iteration(samples_far: np.ndarray, size: np.ndarray, n: int) -> int:
     """Where |x[k+n] - x[k]| (relative to the record's largest magnitudes) is within TOL for good."""
@@ -264,6 +285,7 @@ def test_geometric_convergence_at_any_rate_is_transient(r, target, spiral, longe
 
 def test_the_gear_settles_to_period_1_and_before_that_is_transient():
     model = modelgen.load_model(case=1)
+
     def motion(transient_periods: int):
         run = modelgen.run(model, 6000, 600, transient_periods=transient_periods, record_periods=100)
         return classify_motion(run.poincare)
@@ -278,6 +300,7 @@ def test_the_gear_settles_to_period_1_and_before_that_is_transient():
 
 # -- diverged and malformed ----------------------------------------------------------------------
 
+
 @pytest.mark.parametrize("where", [0, 37, 99])
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
 def test_non_finite_values_are_diverged_with_the_iteration(where, bad):
@@ -288,8 +311,11 @@ def test_non_finite_values_are_diverged_with_the_iteration(where, bad):
     assert str(where) in m.evidence
 
 
-@pytest.mark.parametrize("samples", [[], [1.0], 3.0, np.zeros((5, 2, 2)), np.zeros((5, 0)), ["a", "b"]],
-                         ids=["empty", "one point", "a scalar", "3-d", "no coordinates", "not numbers"])
+@pytest.mark.parametrize(
+    "samples",
+    [[], [1.0], 3.0, np.zeros((5, 2, 2)), np.zeros((5, 0)), ["a", "b"]],
+    ids=["empty", "one point", "a scalar", "3-d", "no coordinates", "not numbers"],
+)
 def test_input_that_is_no_sequence_is_refused(samples):
     with pytest.raises(ModelgenError, match="classify_motion needs"):
         classify_motion(samples)

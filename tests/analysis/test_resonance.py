@@ -33,7 +33,10 @@ def test_mesh_participation_is_the_frequency_sensitivity_to_the_mesh_stiffness()
     k0 = modelgen.load_model(backend="c").params["k_0"]
     share = np.array([m.mesh_participation for m in modes(modelgen.load_model(backend="c"))])
     eps = 1e-4
-    lam = [modelgen.load_model(overrides={"k_0": k0 * (1 + s)}, backend="c").natural_frequencies() ** 2 for s in (-eps, eps)]
+    lam = [
+        modelgen.load_model(overrides={"k_0": k0 * (1 + s)}, backend="c").natural_frequencies() ** 2
+        for s in (-eps, eps)
+    ]
     fd = (lam[1] - lam[0]) / (2 * eps) / modelgen.load_model(backend="c").natural_frequencies() ** 2
     assert np.allclose(share, fd, atol=1e-6)
 
@@ -57,7 +60,11 @@ def test_spur_pair_is_all_mesh_with_its_damping_ratio():
 
 
 def test_only_stiffness_and_arm_are_parametric_inputs(unmodified):
-    assert dict(zip(unmodified.generated.inputs, parametric_inputs(unmodified))) == {"k_m": True, "r_m": True, "eta": False}
+    assert dict(zip(unmodified.generated.inputs, parametric_inputs(unmodified))) == {
+        "k_m": True,
+        "r_m": True,
+        "eta": False,
+    }
 
 
 def test_campbell_crossings_are_where_the_mesh_order_meets_the_resonance(unmodified):
@@ -66,8 +73,11 @@ def test_campbell_crossings_are_where_the_mesh_order_meets_the_resonance(unmodif
     f = {m.number: m.frequency for m in found}
     for c in crossings:
         assert c.order * unmodified.mesh_frequency(c.speed) == pytest.approx(c.frequency, rel=1e-12)
-        expected = {"direct": f[c.modes[0]], "parametric": 2 * f[c.modes[0]],
-                    "combination": sum(f[i] for i in c.modes)}[c.kind]
+        expected = {
+            "direct": f[c.modes[0]],
+            "parametric": 2 * f[c.modes[0]],
+            "combination": sum(f[i] for i in c.modes),
+        }[c.kind]
         assert c.frequency == pytest.approx(expected, rel=1e-12)
     # the primary resonance of mode 1 (967 Hz) at 60 f_1 / N_p rpm, and all five stiffness orders
     direct_1 = [c for c in crossings if c.kind == "direct" and c.modes == (1,)]
@@ -80,7 +90,9 @@ def test_campbell_crossings_are_where_the_mesh_order_meets_the_resonance(unmodif
 
 
 def test_a_constant_stiffness_drive_has_no_parametric_weight_beyond_its_inputs():
-    case1 = modelgen.load_model(case=1, backend="c")  # only eta varies: one harmonic, no parametric input varies
+    case1 = modelgen.load_model(
+        case=1, backend="c"
+    )  # only eta varies: one harmonic, no parametric input varies
     crossings = campbell_crossings(case1, (100, 10000))
     assert {c.order for c in crossings} == {1}
     assert all(c.weight == 0 for c in crossings if c.kind != "direct")

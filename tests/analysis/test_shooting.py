@@ -22,7 +22,10 @@ def test_stable_orbit_is_the_sweeps_attractor_with_fd_multipliers():
     for i in range(len(orbit.state)):
         e = np.zeros(len(orbit.state))
         e[i] = 1e-6 * scale[i]
-        columns.append((flow(m, 6000.0, 600.0, orbit.state + e).state - flow(m, 6000.0, 600.0, orbit.state - e).state) / (2 * e[i]))
+        columns.append(
+            (flow(m, 6000.0, 600.0, orbit.state + e).state - flow(m, 6000.0, 600.0, orbit.state - e).state)
+            / (2 * e[i])
+        )
     fd = np.sort_complex(np.linalg.eigvals(np.stack(columns, axis=1)))
     np.testing.assert_allclose(np.sort_complex(orbit.multipliers), fd, atol=1e-6)
 
@@ -37,7 +40,9 @@ def test_shooting_finds_the_unstable_orbit_a_sweep_cannot():
     assert not orbit.stable and abs(orbit.multipliers[0]) > 1
     assert np.allclose(orbit.state, branch.states[k], rtol=1e-6)
     # a simulation started on it leaves it for one of the two attractors
-    r = modelgen.run(m, orbit.rpm, 0.1, transient_periods=400, record_periods=2, initial_state=orbit.state * (1 + 1e-6))
+    r = modelgen.run(
+        m, orbit.rpm, 0.1, transient_periods=400, record_periods=2, initial_state=orbit.state * (1 + 1e-6)
+    )
     assert np.max(np.abs(r.final_state - orbit.state)) > 1e-2
 
 

@@ -26,11 +26,15 @@ def test_every_template_is_one_of_the_rendered_ones():
 
 def test_c_templates_use_exactly_the_context_they_are_given(derived):
     functions = model_functions(derived)
-    context = c_context(derived, functions + mode_functions(derived), "0" * 64, interfaces(derived, functions))
+    context = c_context(
+        derived, functions + mode_functions(derived), "0" * 64, interfaces(derived, functions)
+    )
     used = {name: _undeclared(name) for name in C_TEMPLATES}
     for name, variables in used.items():  # model.c.j2 includes the others: they share its context
         assert variables <= set(context), f"{name} uses variables no one passes: {variables - set(context)}"
-    assert set().union(*used.values()) == set(context), f"unused context keys: {set(context) - set().union(*used.values())}"
+    assert set().union(*used.values()) == set(context), (
+        f"unused context keys: {set(context) - set().union(*used.values())}"
+    )
 
 
 def test_header_template_uses_exactly_its_context(derived):
@@ -46,13 +50,21 @@ def test_header_and_manifest_come_from_the_same_interfaces(name):
     info = json.loads((root / "model.json").read_text())
     assert f'#include "{name}.h"' in source and info["c_header"] == f"{name}.h"
     recorded = [f["interface"] for f in info["functions"]] + info["kernels"]
-    assert {k["name"] for k in info["kernels"]} >= {"run_rk4", "run_rk4_located", "flow", "rhs_batch", "input_hash"}
+    assert {k["name"] for k in info["kernels"]} >= {
+        "run_rk4",
+        "run_rk4_located",
+        "flow",
+        "rhs_batch",
+        "input_hash",
+    }
     for fn in recorded:  # every prototype in the header, each argument with its recorded type
         assert f"{fn['c_symbol']}(" in header
         start = header.index(f"{fn['c_symbol']}(")
-        declaration = " ".join(header[start:header.index(";", start)].split())
+        declaration = " ".join(header[start : header.index(";", start)].split())
         for a in fn["arguments"]:
-            assert f"{a['c_type']}{'restrict ' if a['c_type'].endswith('*') else ' '}{a['name']}" in declaration
+            assert (
+                f"{a['c_type']}{'restrict ' if a['c_type'].endswith('*') else ' '}{a['name']}" in declaration
+            )
     run = next(k for k in info["kernels"] if k["name"] == "run_rk4")
     assert run["returns"] == "int" and [c["code"] for c in run["return_codes"]] == [0, 1, 2]
 
@@ -112,7 +124,9 @@ def test_generated_files_include_the_header():
 def test_one_rk4_step_serves_the_sweep_kernels_and_the_flow(name):
     source = (generated_dir() / name / f"{name}.c").read_text()
     step = source.index(f"static inline void {name}_step(")
-    body = source[step:source.index("\n}\n", step)]
-    assert source.count("(h / 6.0)") == body.count("(h / 6.0)") == 2  # the state's and Phi's combination, once
-    plain = source[source.index(f"int {name}_run_rk4("):source.index(f"int {name}_run_rk4_located(")]
+    body = source[step : source.index("\n}\n", step)]
+    assert (
+        source.count("(h / 6.0)") == body.count("(h / 6.0)") == 2
+    )  # the state's and Phi's combination, once
+    plain = source[source.index(f"int {name}_run_rk4(") : source.index(f"int {name}_run_rk4_located(")]
     assert f"{name}_step(-1, " in plain and f"{name}_rhs_c(" not in plain

@@ -34,13 +34,18 @@ def test_generated_face_gear_points_satisfy_the_equation_of_meshing(values):
     phi = rng.uniform(-0.3, 0.3, 500)
     u = f["meshing_u"](theta, phi, s.r_b, s.theta_o, design.ratio)
     assert np.max(np.abs(f["meshing"](u, theta, phi, s.r_b, s.theta_o, design.ratio))) < 1e-12
+
     # independently: the shaper point (theta, u) carried by the generating motion (eq 34, finite
     # differences in phi_s) moves tangentially to the face gear, so the envelope condition holds
     def M2s(ph):
         p2 = ph / design.ratio
-        return np.array([[np.cos(ph) * np.cos(p2), -np.sin(ph) * np.cos(p2), -np.sin(p2)],
-                         [-np.cos(ph) * np.sin(p2), np.sin(ph) * np.sin(p2), -np.cos(p2)],
-                         [np.sin(ph), np.cos(ph), 0.0]])
+        return np.array(
+            [
+                [np.cos(ph) * np.cos(p2), -np.sin(ph) * np.cos(p2), -np.sin(p2)],
+                [-np.cos(ph) * np.sin(p2), np.sin(ph) * np.sin(p2), -np.cos(p2)],
+                [np.sin(ph), np.cos(ph), 0.0],
+            ]
+        )
 
     h = 1e-6
     for k in range(0, 500, 25):
@@ -98,8 +103,12 @@ def test_modified_drive_has_no_edge_contact_and_the_calibrated_arm_range(modifie
 
 def test_reference_arm_series_is_the_tca_fit(values, modified):
     fit = fit_arm(modified, values["contact_ratio"], values["arm_harmonics"])
-    assert np.allclose(np.array(values["arm_harmonic_amplitudes"]) * 1e3, fit.series.sin, rtol=1e-5, atol=1e-6)
-    assert np.allclose(np.array(values["arm_harmonic_cos_amplitudes"]) * 1e3, fit.series.cos, rtol=1e-5, atol=1e-6)
+    assert np.allclose(
+        np.array(values["arm_harmonic_amplitudes"]) * 1e3, fit.series.sin, rtol=1e-5, atol=1e-6
+    )
+    assert np.allclose(
+        np.array(values["arm_harmonic_cos_amplitudes"]) * 1e3, fit.series.cos, rtol=1e-5, atol=1e-6
+    )
     # the arm jumps at the transfer to the next pair, so a 5-term series is off there (Gibbs)
     assert fit.rms_error < 0.015 and fit.max_error < 0.07
 
@@ -107,8 +116,16 @@ def test_reference_arm_series_is_the_tca_fit(values, modified):
 @pytest.mark.parametrize(
     ("key", "value", "message"),
     [
-        ("face_gear_inner_radius_mm", 47.0, r"'face_gear_inner_radius_mm' = 47 is refused: below 47\.683 mm the shaper"),
-        ("face_gear_outer_radius_mm", 61.0, r"'face_gear_outer_radius_mm' = 61 is refused: beyond 59\.720 mm the face-gear tooth is pointed"),
+        (
+            "face_gear_inner_radius_mm",
+            47.0,
+            r"'face_gear_inner_radius_mm' = 47 is refused: below 47\.683 mm the shaper",
+        ),
+        (
+            "face_gear_outer_radius_mm",
+            61.0,
+            r"'face_gear_outer_radius_mm' = 61 is refused: beyond 59\.720 mm the face-gear tooth is pointed",
+        ),
         ("shaft_angle_deg", 80.0, r"'shaft_angle_deg' = 80.0 is refused for the TCA"),
         ("teeth_shaper", 17, r"'teeth_shaper' = 17 is refused: the shaper needs at least as many teeth"),
     ],
@@ -120,6 +137,14 @@ def test_design_outside_the_limits_is_refused(values, key, value, message):
 
 def test_limits_move_the_right_way(values):
     base = radial_limits(checked_design(values, modified=True))
-    assert 47.5 < base.undercut_radius < values["face_gear_inner_radius_mm"] < values["face_gear_outer_radius_mm"] < base.pointed_radius
-    bigger = radial_limits(checked_design(dict(values, pressure_angle_deg=20.0, face_gear_inner_radius_mm=52.0), modified=True))
+    assert (
+        47.5
+        < base.undercut_radius
+        < values["face_gear_inner_radius_mm"]
+        < values["face_gear_outer_radius_mm"]
+        < base.pointed_radius
+    )
+    bigger = radial_limits(
+        checked_design(dict(values, pressure_angle_deg=20.0, face_gear_inner_radius_mm=52.0), modified=True)
+    )
     assert bigger.undercut_radius > base.undercut_radius  # a smaller pressure angle undercuts sooner

@@ -35,12 +35,18 @@ SENTINEL = "modelgen-sentinel-should-not-exist"
     ("text", "reason"),
     [
         ("x.__class__", "attribute access is not allowed"),
-        ("__import__('os').system('touch SENTINEL')", "only plain function names may be called|the function '__import__' is unknown|the name '__import__'"),
+        (
+            "__import__('os').system('touch SENTINEL')",
+            "only plain function names may be called|the function '__import__' is unknown|the name '__import__'",
+        ),
         ("open('SENTINEL', 'w')", "the function 'open' is unknown"),
         ("eval('1+1')", "the function 'eval' is unknown"),
         ("import os", "not an expression"),
         ("x ** 100000", "the exponent 100000 is larger than 16"),
-        ("(" * (MAX_DEPTH + 5) + "x" + ")" * (MAX_DEPTH + 5) + " + " + " + ".join(["x"] * 30) + "*" * 0, None),
+        (
+            "(" * (MAX_DEPTH + 5) + "x" + ")" * (MAX_DEPTH + 5) + " + " + " + ".join(["x"] * 30) + "*" * 0,
+            None,
+        ),
         ("-" * 200 + "x", "nested deeper"),
         ("x[0]", "subscripts is not allowed"),
         ("lambda: 1", "lambdas is not allowed"),
@@ -75,7 +81,9 @@ def _edited(tmp_path, old, new):
 
 def test_hostile_model_file_names_the_section_and_the_reason(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    path = _edited(tmp_path, 'potential = "1/2*(', f'potential = "__import__(\'os\').system(\'touch {SENTINEL}\') + 1/2*(')
+    path = _edited(
+        tmp_path, 'potential = "1/2*(', f"potential = \"__import__('os').system('touch {SENTINEL}') + 1/2*("
+    )
     with pytest.raises(ParameterError, match=r"\[energy\] potential"):
         load_model_file(path)
     assert not (tmp_path / SENTINEL).exists()
@@ -92,15 +100,27 @@ def test_hostile_model_file_names_the_section_and_the_reason(tmp_path, monkeypat
         ('half_backlash = "B"', 'half_backlash = "B + 1"', "must name one parameter"),
         ('parameter_set = "facegear"', 'parameter_set = "bevel"', "parameter set 'bevel' is not installed"),
         ('load = "T_1"', 'load = "torque"', "load 'torque' must name one of the"),
-        ('m_p = { description = "pinion mass", unit = "kg", sign = "positive" }',
-         'm_p = { description = "pinion mass", unit = "kg", sign = "positive", default = -1.0 }', "contradicts its sign"),
-        ('m_p = { description = "pinion mass", unit = "kg", sign = "positive" }',
-         'm_p = { description = "pinion mass", unit = "kg", sign = "positive", default = 5.0, range = [0.1, 2.0] }',
-         r"outside its range \[0.1, 2.0\]"),
-        ('m_p = { description = "pinion mass", unit = "kg", sign = "positive" }',
-         'm_p = { description = "pinion mass", unit = "kg", sign = "positive", range = [2.0, 1.0] }', "low <= high"),
-        ('k_m = { description', 'k_m = { mean = 1.0, description', "the inputs come from"),
-        ('x_p = { description = "pinion translation x", unit = "m" }', 'x_p = { description = "pinion translation x" }', r"\[coordinates.x_p\] needs description and unit"),
+        (
+            'm_p = { description = "pinion mass", unit = "kg", sign = "positive" }',
+            'm_p = { description = "pinion mass", unit = "kg", sign = "positive", default = -1.0 }',
+            "contradicts its sign",
+        ),
+        (
+            'm_p = { description = "pinion mass", unit = "kg", sign = "positive" }',
+            'm_p = { description = "pinion mass", unit = "kg", sign = "positive", default = 5.0, range = [0.1, 2.0] }',
+            r"outside its range \[0.1, 2.0\]",
+        ),
+        (
+            'm_p = { description = "pinion mass", unit = "kg", sign = "positive" }',
+            'm_p = { description = "pinion mass", unit = "kg", sign = "positive", range = [2.0, 1.0] }',
+            "low <= high",
+        ),
+        ("k_m = { description", "k_m = { mean = 1.0, description", "the inputs come from"),
+        (
+            'x_p = { description = "pinion translation x", unit = "m" }',
+            'x_p = { description = "pinion translation x" }',
+            r"\[coordinates.x_p\] needs description and unit",
+        ),
     ],
 )
 def test_malformed_model_files_are_refused(tmp_path, old, new, message):
@@ -114,13 +134,17 @@ SPUR = FACEGEAR.parent.parent / "spur" / "model.toml"
 @pytest.mark.parametrize(
     ("old", "new", "message"),
     [
-        ('mean = 0.0, cos = [1.0] }', 'mean = "F_m", cos = [1.0] }', "names the load 'F_m'"),
-        ('mean = 0.0, cos = [1.0] }', 'mean = 0.0, cos = ["F_x"] }', r"cos\[0\] 'F_x' must be a finite number or the name"),
-        ('mean = 0.0, cos = [1.0] }', 'cos = [1.0] }', "a series needs its mean"),
-        (', mean = 1.0 }', ' }', "needs its series"),
+        ("mean = 0.0, cos = [1.0] }", 'mean = "F_m", cos = [1.0] }', "names the load 'F_m'"),
+        (
+            "mean = 0.0, cos = [1.0] }",
+            'mean = 0.0, cos = ["F_x"] }',
+            r"cos\[0\] 'F_x' must be a finite number or the name",
+        ),
+        ("mean = 0.0, cos = [1.0] }", "cos = [1.0] }", "a series needs its mean"),
+        (", mean = 1.0 }", " }", "needs its series"),
         ('frequency_per_speed = "1/(2*pi)"', 'frequency_per_speed = "-1"', "must be a finite number > 0"),
         ('frequency_per_speed = "1/(2*pi)"', 'frequency_per_speed = "zeta"', "is not declared"),
-        ('frequency_per_speed = "1/(2*pi)"', '', "needs frequency_per_speed"),
+        ('frequency_per_speed = "1/(2*pi)"', "", "needs frequency_per_speed"),
     ],
 )
 def test_malformed_declared_models_are_refused(tmp_path, old, new, message):
@@ -136,14 +160,18 @@ def test_regenerate_a_model_file_into_its_folder(tmp_path):
     from modelgen.cli import main
 
     assert main(["regenerate", "--model", str(FACEGEAR), "--out", str(tmp_path)]) == 0
-    assert (tmp_path / "facegear" / "facegear.c").read_bytes() == (generated_dir() / "facegear" / "facegear.c").read_bytes()
+    assert (tmp_path / "facegear" / "facegear.c").read_bytes() == (
+        generated_dir() / "facegear" / "facegear.c"
+    ).read_bytes()
 
 
 def test_drive_cases_must_be_the_parameter_sets(tmp_path):
     text = (FACEGEAR.parent.parent / "facegear8" / "model.toml").read_text()
     path = tmp_path / "model.toml"
-    path.write_text(text.replace('cases = [1, "unmodified"]', 'cases = [1, 4]'))
-    with pytest.raises(ParameterError, match=r"cases \[1, 4\]: a non-empty list of the parameter set's cases"):
+    path.write_text(text.replace('cases = [1, "unmodified"]', "cases = [1, 4]"))
+    with pytest.raises(
+        ParameterError, match=r"cases \[1, 4\]: a non-empty list of the parameter set's cases"
+    ):
         load_model_file(path)
 
 
@@ -157,7 +185,8 @@ def test_the_mesh_coordinate_takes_the_name_the_file_gives_it(tmp_path):
 
     source = (Path(__file__).resolve().parents[2] / "modelgen" / "models" / "spur" / "model.toml").read_text()
     renamed = source.replace('name = "spur"', 'name = "spur_rel"').replace(
-        'coordinate = "x"\n', 'coordinate = "x"\ncoordinate_name = "x_rel"\n')
+        'coordinate = "x"\n', 'coordinate = "x"\ncoordinate_name = "x_rel"\n'
+    )
     assert renamed != source and 'coordinate_name = "x_rel"' in renamed
     path = tmp_path / "spur_rel.toml"
     path.write_text(renamed)
@@ -171,7 +200,12 @@ def test_the_mesh_coordinate_takes_the_name_the_file_gives_it(tmp_path):
     for _ in range(5):
         X, u, p = rng.normal(size=2), np.array([1.0, rng.normal()]), np.array([0.05, 1.0, 0.1, 0.02])
         assert np.array_equal(c_new("rhs", X, u, p), c_old("rhs", X, u, p))
-    for bad, word in (("delta_dot", "derivation"), ("zeta", "declared"), ("int", "C keyword"), ("x_dot", "declared")):
+    for bad, word in (
+        ("delta_dot", "derivation"),
+        ("zeta", "declared"),
+        ("int", "C keyword"),
+        ("x_dot", "declared"),
+    ):
         path.write_text(renamed.replace('coordinate_name = "x_rel"', f'coordinate_name = "{bad}"'))
         with pytest.raises(ModelFileError, match=word):
             load_model_file(path)

@@ -51,7 +51,9 @@ def mesh_inputs(params: FaceGearParameters, case: object) -> MeshInputs:
     else:
         k_m = FourierSeries.constant(v["k_0"])
     if arm_varies:
-        r_m = FourierSeries(v["r_m"], tuple(v["arm_harmonic_cos_amplitudes"]), tuple(v["arm_harmonic_amplitudes"]))  # eq 36
+        r_m = FourierSeries(
+            v["r_m"], tuple(v["arm_harmonic_cos_amplitudes"]), tuple(v["arm_harmonic_amplitudes"])
+        )  # eq 36
     else:
         r_m = FourierSeries.constant(v["r_m"])
     eta = FourierSeries(1.0, (), (v["load_ratio"],))  # eq 47: 1 + rho sin(2 pi f_m t)

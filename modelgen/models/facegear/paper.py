@@ -18,7 +18,9 @@ class ClaimedSpeed:
 
 CLAIMED_SPEEDS = (
     ClaimedSpeed(2500.0, "light load periodic below", "Fig 6", ("unmodified",), 10.0),
-    ClaimedSpeed(3000.0, "resonance with the first mode, periodic and chaotic", "Figs 6, 8", ("unmodified",), 10.0),
+    ClaimedSpeed(
+        3000.0, "resonance with the first mode, periodic and chaotic", "Figs 6, 8", ("unmodified",), 10.0
+    ),
     ClaimedSpeed(6000.0, "light load chaotic above, heavy load periodic above", "Figs 6, 7", ("unmodified",)),
     ClaimedSpeed(5631.0, "jump window opens (single-sided impact)", "Fig 13", (2,)),
     ClaimedSpeed(5701.0, "jump window closes", "Fig 13", (2,)),

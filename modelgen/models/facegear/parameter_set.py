@@ -16,32 +16,64 @@ from modelgen.models.facegear import inputs as case_inputs
 from modelgen.models.facegear.paper import CLAIMED_SPEEDS
 from modelgen.models.facegear.parameters import load_parameters, symbol_values
 from modelgen.parameter_sets import (
-    DerivationNotes, Inputs, MarkedSpeed, ModelParameters, OperatingRange, ParameterSet, Reference,
+    DerivationNotes,
+    Inputs,
+    MarkedSpeed,
+    ModelParameters,
+    OperatingRange,
+    ParameterSet,
+    Reference,
 )
 
 NOTES = DerivationNotes(
     equation_numbers={
-        "energies": "eqs 1-4", "coordinates": "1", "kinetic": "2", "potential": "3", "mesh_coordinate": "4",
-        "lagrange": "eqs 5-16", "gamma": "6", "lagrange_equations": "eq 7", "split": "eq 8", "mass": "9",
-        "stiffness": "10", "external_force": "12, 47", "mesh_force": "14, 15", "reduction": "eqs 17-24",
-        "reduced_coordinates": "18", "reduced_mass": "20", "psi": "24", "reduced_stiffness": "21",
-        "reduced_mesh_force": "22", "reduced_force": "23, 47", "damping_section": "eq 25", "damping": "25",
-        "state_section": "eqs 26-28", "state_equation": "eq 26", "state": "27", "A": "28", "B": "28",
+        "energies": "eqs 1-4",
+        "coordinates": "1",
+        "kinetic": "2",
+        "potential": "3",
+        "mesh_coordinate": "4",
+        "lagrange": "eqs 5-16",
+        "gamma": "6",
+        "lagrange_equations": "eq 7",
+        "split": "eq 8",
+        "mass": "9",
+        "stiffness": "10",
+        "external_force": "12, 47",
+        "mesh_force": "14, 15",
+        "reduction": "eqs 17-24",
+        "reduced_coordinates": "18",
+        "reduced_mass": "20",
+        "psi": "24",
+        "reduced_stiffness": "21",
+        "reduced_mesh_force": "22",
+        "reduced_force": "23, 47",
+        "damping_section": "eq 25",
+        "damping": "25",
+        "state_section": "eqs 26-28",
+        "state_equation": "eq 26",
+        "state": "27",
+        "A": "28",
+        "B": "28",
     },
     paragraphs={
         "external_force": (
             "The torques carry the excitation factor $\\eta(t) = 1 + \\rho \\sin(2\\pi f_m t)$ of eq 47; "
             "the unloaded transmission error of eq 46 is $\\rho\\,\\Gamma\\mathbf M^{-1}\\mathbf F_{ex}\\sin(2\\pi f_m t)$, "
-            "which is the same term. The load torque is $T_2 = T_1 \\bar r_m / R_p$, so that it balances $T_1$ at the mean arm."),
+            "which is the same term. The load torque is $T_2 = T_1 \\bar r_m / R_p$, so that it balances $T_1$ at the mean arm."
+        ),
         "mesh_force": (
             "With a time-varying arm $r_m(t)$, $\\frac{d}{dt}(\\Gamma\\mathbf q)$ would add "
             "$\\dot\\Gamma\\mathbf q$; like the paper (eq 17, $\\ddot\\delta = \\Gamma\\ddot{\\mathbf q}$), the model neglects "
-            "the $\\dot r_m$ terms. They vanish for a constant arm, where the reduction below is exact."),
+            "the $\\dot r_m$ terms. They vanish for a constant arm, where the reduction below is exact."
+        ),
         "state": (
             "The printed eq 28 puts a minus sign on $\\{\\mathbf B\\}$; with $+(\\mathbf F - \\mathbf{NF})$ in eq 26 the "
-            "sign must be plus, as here."),
-        "linearisation": ("The paper's Table 3 lists those of its 6DOF drive (model `facegear`; `modelgen modes` "
-                          "compares them)."),
+            "sign must be plus, as here."
+        ),
+        "linearisation": (
+            "The paper's Table 3 lists those of its 6DOF drive (model `facegear`; `modelgen modes` "
+            "compares them)."
+        ),
     },
 )
 
@@ -53,7 +85,22 @@ class FaceGearParameterSet(ParameterSet):
     cases = tuple(case_inputs.CASES)
     default_case = 1
     supplies = (
-        "m_p", "m_g", "J_p", "J_g", "R_p", "rbar_m", "a", "k_px", "k_py", "k_gz", "k_gy", "c_m", "B", "alpha", "beta")
+        "m_p",
+        "m_g",
+        "J_p",
+        "J_g",
+        "R_p",
+        "rbar_m",
+        "a",
+        "k_px",
+        "k_py",
+        "k_gz",
+        "k_gy",
+        "c_m",
+        "B",
+        "alpha",
+        "beta",
+    )
     notes = NOTES
 
     def resolve(self, path: str | Path | None, overrides: Mapping[str, Any] | None) -> ModelParameters:
@@ -71,15 +118,21 @@ class FaceGearParameterSet(ParameterSet):
         table = params.tables.get("expected", {}).get("natural_frequencies_hz")
         if not table:
             return None
-        return Reference("Table 3", tuple(float(f) for f in table),
-                         "the 6DOF face gear's natural frequencies (its reduced 5DOF model's are the same; the 8DOF "
-                         "drive's motor and load add modes)", ("facegear",))
+        return Reference(
+            "Table 3",
+            tuple(float(f) for f in table),
+            "the 6DOF face gear's natural frequencies (its reduced 5DOF model's are the same; the 8DOF "
+            "drive's motor and load add modes)",
+            ("facegear",),
+        )
 
     def operating_range(self, params: ModelParameters) -> OperatingRange:
         operation = params.tables.get("operation", {})
         speeds = operation.get("speed_range_rpm")
-        return OperatingRange(None if speeds is None else (float(speeds[0]), float(speeds[1])),
-                              tuple(float(t) for t in operation.get("pinion_torques", ())))
+        return OperatingRange(
+            None if speeds is None else (float(speeds[0]), float(speeds[1])),
+            tuple(float(t) for t in operation.get("pinion_torques", ())),
+        )
 
     def marked_speeds(self) -> tuple[MarkedSpeed, ...]:
         return tuple(MarkedSpeed(c.rpm, c.figure, c.what) for c in CLAIMED_SPEEDS)

@@ -20,32 +20,53 @@ from modelgen.errors import ParameterError
 from modelgen.fileio import read_toml
 from modelgen.parameter_sets import ModelParameters
 from modelgen.parameters import (
-    NONNEGATIVE, NONNEGATIVE_INTEGER, POSITIVE, POSITIVE_INTEGER, Rule, between, check,
+    NONNEGATIVE,
+    NONNEGATIVE_INTEGER,
+    POSITIVE,
+    POSITIVE_INTEGER,
+    Rule,
+    between,
+    check,
 )
 
 REFERENCE_FILE = Path(__file__).with_name("reference.toml")
 
 SHAFT = Rule(
     "must be a table with steps = [{length, diameter}, ...] (each > 0) and L_l, L_r > 0",
-    lambda v: isinstance(v, Mapping)
-    and set(v) == {"steps", "L_l", "L_r"}
-    and isinstance(v["steps"], list) and len(v["steps"]) > 0
-    and all(isinstance(s, Mapping) and set(s) == {"length", "diameter"}
-            and POSITIVE.test(s["length"]) and POSITIVE.test(s["diameter"]) for s in v["steps"])
-    and POSITIVE.test(v["L_l"]) and POSITIVE.test(v["L_r"]),
+    lambda v: (
+        isinstance(v, Mapping)
+        and set(v) == {"steps", "L_l", "L_r"}
+        and isinstance(v["steps"], list)
+        and len(v["steps"]) > 0
+        and all(
+            isinstance(s, Mapping)
+            and set(s) == {"length", "diameter"}
+            and POSITIVE.test(s["length"])
+            and POSITIVE.test(s["diameter"])
+            for s in v["steps"]
+        )
+        and POSITIVE.test(v["L_l"])
+        and POSITIVE.test(v["L_r"])
+    ),
 )
 AMPLITUDES = Rule(
     "must be a list of finite numbers",
-    lambda v: isinstance(v, (list, tuple)) and all(
-        isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v),
+    lambda v: (
+        isinstance(v, (list, tuple))
+        and all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v)
+    ),
 )
+
 
 # Plausible physical ranges: far outside them the model's numbers lose meaning in double precision
 # (a mass of 1e-300 kg makes the mass matrix singular, one of 1e300 kg turns modes into 0 Hz)
 def _plausible(low: float, high: float, *, zero: bool = False) -> Rule:
     inside = between(low, high, closed_low=zero)
-    return Rule(f"must be a finite number {'>=' if zero else '>'} {low if zero else 0:g} within the plausible range "
-                f"{'[' if zero else '('}{low:g}, {high:g})", inside.test)
+    return Rule(
+        f"must be a finite number {'>=' if zero else '>'} {low if zero else 0:g} within the plausible range "
+        f"{'[' if zero else '('}{low:g}, {high:g})",
+        inside.test,
+    )
 
 
 MASS = _plausible(1e-6, 1e6)  # kg
@@ -121,7 +142,9 @@ class FaceGearParameters(ModelParameters):
 def effective_mass(v: Mapping[str, Any]) -> float:
     a = math.radians(v["pressure_angle_deg"])
     c2 = math.cos(a) ** 2
-    return 1.0 / (v["R_p"] ** 2 * c2 / v["J_p"] + v["r_m"] ** 2 * c2 / v["J_g"] + 1.0 / v["m_p"] + 1.0 / v["m_g"])
+    return 1.0 / (
+        v["R_p"] ** 2 * c2 / v["J_p"] + v["r_m"] ** 2 * c2 / v["J_g"] + 1.0 / v["m_p"] + 1.0 / v["m_g"]
+    )
 
 
 def _read_file(path: Path) -> tuple[dict, dict, dict]:
@@ -135,7 +158,8 @@ def _read_file(path: Path) -> tuple[dict, dict, dict]:
             for key, value in content.items():
                 if key not in KEYS:
                     raise ParameterError(
-                        f"parameter '{key}' in [{section}] of {path} is unknown; known keys: {', '.join(KEYS)}")
+                        f"parameter '{key}' in [{section}] of {path} is unknown; known keys: {', '.join(KEYS)}"
+                    )
                 if key in flat:
                     raise ParameterError(f"parameter '{key}' is given twice in {path}")
                 flat[key] = value
@@ -143,15 +167,20 @@ def _read_file(path: Path) -> tuple[dict, dict, dict]:
             unknown = set(content) - INFO_SECTIONS[section]
             if unknown:
                 raise ParameterError(
-                    f"key '{sorted(unknown)[0]}' in [{section}] of {path} is unknown; known: {', '.join(sorted(INFO_SECTIONS[section]))}")
+                    f"key '{sorted(unknown)[0]}' in [{section}] of {path} is unknown; known: "
+                    f"{', '.join(sorted(INFO_SECTIONS[section]))}"
+                )
             info[section] = dict(content)
         else:
             raise ParameterError(
-                f"section [{section}] of {path} is unknown; known: {', '.join([*PARAMETER_SECTIONS, *INFO_SECTIONS])}")
+                f"section [{section}] of {path} is unknown; known: {', '.join([*PARAMETER_SECTIONS, *INFO_SECTIONS])}"
+            )
     return flat, info.get("expected", {}), info.get("operation", {})
 
 
-def load_parameters(path: str | Path | None = None, overrides: Mapping[str, Any] | None = None) -> FaceGearParameters:
+def load_parameters(
+    path: str | Path | None = None, overrides: Mapping[str, Any] | None = None
+) -> FaceGearParameters:
     """Read, merge, check and complete a face-gear parameter set (None: the reference set)."""
     path = Path(path) if path is not None else REFERENCE_FILE
     given, expected, operation = _read_file(path)
@@ -166,8 +195,9 @@ def load_parameters(path: str | Path | None = None, overrides: Mapping[str, Any]
         check(key, value, rule, meaning)
     values = _complete(given, sources)
     tables = {"expected": MappingProxyType(expected), "operation": MappingProxyType(operation)}
-    return FaceGearParameters(MappingProxyType(values), MappingProxyType(sources), str(path), MappingProxyType(tables),
-                              "facegear")
+    return FaceGearParameters(
+        MappingProxyType(values), MappingProxyType(sources), str(path), MappingProxyType(tables), "facegear"
+    )
 
 
 def _require(values: Mapping[str, Any], key: str, needed_for: str) -> Any:
@@ -187,17 +217,29 @@ def _complete(given: dict[str, Any], sources: dict[str, str]) -> dict[str, Any]:
             v[key] = compute()
             sources[key] = f"derived ({eq})"
 
-    derive("R_p", "module * N_p / 2", lambda: gearing.pitch_radius(
-        _require(v, "module_mm", "R_p"), _require(v, "teeth_pinion", "R_p")))
-    derive("contact_ratio", "eqs 37-39", lambda: gearing.tregold_contact_ratio(
-        _require(v, "teeth_pinion", "the contact ratio"), _require(v, "teeth_face_gear", "the contact ratio"),
-        _require(v, "module_mm", "the contact ratio"), v["pressure_angle_deg"],
-        _require(v, "shaft_angle_deg", "the contact ratio"), _require(v, "addendum_coefficient", "the contact ratio")))
+    derive(
+        "R_p",
+        "module * N_p / 2",
+        lambda: gearing.pitch_radius(_require(v, "module_mm", "R_p"), _require(v, "teeth_pinion", "R_p")),
+    )
+    derive(
+        "contact_ratio",
+        "eqs 37-39",
+        lambda: gearing.tregold_contact_ratio(
+            _require(v, "teeth_pinion", "the contact ratio"),
+            _require(v, "teeth_face_gear", "the contact ratio"),
+            _require(v, "module_mm", "the contact ratio"),
+            v["pressure_angle_deg"],
+            _require(v, "shaft_angle_deg", "the contact ratio"),
+            _require(v, "addendum_coefficient", "the contact ratio"),
+        ),
+    )
     icr = v["contact_ratio"]
     if not 1.0 <= icr < 2.0:
         raise ParameterError(
             f"parameter 'contact_ratio' = {icr:.4g} is refused: eq 40's rectangular mesh stiffness "
-            "holds only for 1 <= contact ratio < 2")
+            "holds only for 1 <= contact ratio < 2"
+        )
     if "k_0" not in v and "k_tp" in v:
         v["k_0"] = v["k_tp"] * icr
         sources["k_0"] = "derived (k_tp * ICR, eq 40)"
@@ -205,31 +247,52 @@ def _complete(given: dict[str, Any], sources: dict[str, str]) -> dict[str, Any]:
     if not math.isclose(v["k_tp"] * icr, v["k_0"], rel_tol=1e-9):
         raise ParameterError(
             f"parameters 'k_0' = {v['k_0']!r} and 'k_tp' = {v['k_tp']!r} are refused together: "
-            f"eq 40 needs k_0 = ICR * k_tp with ICR = {icr:.6g}")
-    for key, shaft in (("k_px", "pinion_shaft"), ("k_py", "pinion_shaft"), ("k_gz", "face_gear_shaft"), ("k_gy", "face_gear_shaft")):
+            f"eq 40 needs k_0 = ICR * k_tp with ICR = {icr:.6g}"
+        )
+    for key, shaft in (
+        ("k_px", "pinion_shaft"),
+        ("k_py", "pinion_shaft"),
+        ("k_gz", "face_gear_shaft"),
+        ("k_gy", "face_gear_shaft"),
+    ):
         derive(key, "eqs 41-44", lambda shaft=shaft, key=key: _support(v, shaft, key))
     derive("mesh_stiffness_harmonics", "default", lambda: 5)
     derive("arm_harmonics", "default", lambda: len(v.get("arm_harmonic_amplitudes", ())) or 5)
     derive("arm_harmonic_amplitudes", "default: constant arm", lambda: [0.0] * v["arm_harmonics"])
-    derive("arm_harmonic_cos_amplitudes", "default: sine terms only, as eq 36", lambda: [0.0] * v["arm_harmonics"])
+    derive(
+        "arm_harmonic_cos_amplitudes",
+        "default: sine terms only, as eq 36",
+        lambda: [0.0] * v["arm_harmonics"],
+    )
     for key in ("arm_harmonic_amplitudes", "arm_harmonic_cos_amplitudes"):
         v[key] = tuple(float(x) for x in v[key])
         if len(v[key]) != v["arm_harmonics"]:
             raise ParameterError(
-                f"parameter '{key}' has {len(v[key])} entries: it must have arm_harmonics = {v['arm_harmonics']} (N of eq 36)")
+                f"parameter '{key}' has {len(v[key])} entries: it must have arm_harmonics = {v['arm_harmonics']} (N of eq 36)"
+            )
     if sum(abs(x) for x in v["arm_harmonic_amplitudes"] + v["arm_harmonic_cos_amplitudes"]) >= v["r_m"]:
         raise ParameterError(
             "parameter 'arm_harmonic_amplitudes' is refused: the sum of the arm harmonics' magnitudes must be "
-            f"below the mean arm r_m = {v['r_m']} so that r_m(t) stays positive")
-    for key, default in (("rayleigh_alpha", 0.0), ("rayleigh_beta", 0.0), ("half_backlash", 0.0), ("load_ratio", 0.0)):
+            f"below the mean arm r_m = {v['r_m']} so that r_m(t) stays positive"
+        )
+    for key, default in (
+        ("rayleigh_alpha", 0.0),
+        ("rayleigh_beta", 0.0),
+        ("half_backlash", 0.0),
+        ("load_ratio", 0.0),
+    ):
         derive(key, "default", lambda default=default: default)
-    derive("c_m", "2 zeta sqrt(k_0 m_e)", lambda: gearing.mesh_damping(
-        _require(v, "mesh_damping_ratio", "c_m"), v["k_0"], effective_mass(v)))
+    derive(
+        "c_m",
+        "2 zeta sqrt(k_0 m_e)",
+        lambda: gearing.mesh_damping(_require(v, "mesh_damping_ratio", "c_m"), v["k_0"], effective_mass(v)),
+    )
     inner, outer = v.get("face_gear_inner_radius_mm"), v.get("face_gear_outer_radius_mm")
     if inner is not None and outer is not None and not inner < outer:
         raise ParameterError(
             f"parameters 'face_gear_inner_radius_mm' = {inner} and 'face_gear_outer_radius_mm' = {outer} "
-            "are refused: the inner radius must be below the outer radius")
+            "are refused: the inner radius must be below the outer radius"
+        )
     return v
 
 
@@ -237,7 +300,12 @@ def _support(v: Mapping[str, Any], shaft_key: str, key: str) -> float:
     shaft = _require(v, shaft_key, key)
     steps = [(s["length"], s["diameter"]) for s in shaft["steps"]]
     return gearing.support_stiffness(
-        _require(v, "youngs_modulus", key), steps, shaft["L_l"], shaft["L_r"], _require(v, "bearing_stiffness", key))
+        _require(v, "youngs_modulus", key),
+        steps,
+        shaft["L_l"],
+        shaft["L_r"],
+        _require(v, "bearing_stiffness", key),
+    )
 
 
 def symbol_values(params: ModelParameters, torque: float) -> dict[str, float]:
@@ -245,9 +313,20 @@ def symbol_values(params: ModelParameters, torque: float) -> dict[str, float]:
     parameter file's keys are the paper's quantities in its units, the model files' names the symbols."""
     v = params.values
     return {
-        "m_p": v["m_p"], "m_g": v["m_g"], "J_p": v["J_p"], "J_g": v["J_g"], "R_p": v["R_p"],
-        "rbar_m": v["r_m"], "a": math.radians(v["pressure_angle_deg"]),
-        "k_px": v["k_px"], "k_py": v["k_py"], "k_gz": v["k_gz"], "k_gy": v["k_gy"],
-        "c_m": v["c_m"], "B": v["half_backlash"], "alpha": v["rayleigh_alpha"],
-        "beta": v["rayleigh_beta"], "T_1": float(torque),
+        "m_p": v["m_p"],
+        "m_g": v["m_g"],
+        "J_p": v["J_p"],
+        "J_g": v["J_g"],
+        "R_p": v["R_p"],
+        "rbar_m": v["r_m"],
+        "a": math.radians(v["pressure_angle_deg"]),
+        "k_px": v["k_px"],
+        "k_py": v["k_py"],
+        "k_gz": v["k_gz"],
+        "k_gy": v["k_gy"],
+        "c_m": v["c_m"],
+        "B": v["half_backlash"],
+        "alpha": v["rayleigh_alpha"],
+        "beta": v["rayleigh_beta"],
+        "T_1": float(torque),
     }

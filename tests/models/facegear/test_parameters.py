@@ -16,7 +16,9 @@ def reference():
 
 
 def test_reference_derives_what_the_reconstruction_notes_say(reference):
-    assert reference["k_px"] == pytest.approx(1.257e7, rel=1e-3) and reference.sources["k_px"].startswith("derived")
+    assert reference["k_px"] == pytest.approx(1.257e7, rel=1e-3) and reference.sources["k_px"].startswith(
+        "derived"
+    )
     assert reference["k_gz"] == pytest.approx(1.668e9, rel=1e-3)
     assert reference["contact_ratio"] == pytest.approx(reference.expected["tregold_contact_ratio"], abs=0.01)
     assert reference["k_tp"] * reference["contact_ratio"] == pytest.approx(reference["k_0"])
@@ -54,20 +56,41 @@ def test_mesh_damping_follows_changed_masses():
         ({"J_p": float("nan")}, r"'J_p' = nan is refused: it must be a finite number > 0"),
         ({"k_0": float("inf")}, r"'k_0' = inf is refused"),
         ({"half_backlash": -1e-6}, r"'half_backlash' = -1e-06 is refused: it must be a finite number >= 0"),
-        ({"load_ratio": 1.5}, r"'load_ratio' = 1\.5 is refused: it must be a finite number in \[0\.0, 1\.0\)"),
+        (
+            {"load_ratio": 1.5},
+            r"'load_ratio' = 1\.5 is refused: it must be a finite number in \[0\.0, 1\.0\)",
+        ),
         ({"teeth_pinion": 19.5}, r"'teeth_pinion' = 19\.5 is refused: it must be an integer >= 1"),
         ({"m_p": True}, r"'m_p' = True is refused"),
         ({"m_p": "0.19"}, r"'m_p' = '0\.19' is refused"),
-        ({"pressure_angle_deg": 60.0}, r"'pressure_angle_deg' = 60\.0 is refused: it must be a finite number in \(0\.0, 45\.0\)"),
-        ({"contact_ratio": 2.0}, r"'contact_ratio' = 2 is refused: eq 40's rectangular mesh stiffness holds only for 1 <= contact ratio < 2"),
+        (
+            {"pressure_angle_deg": 60.0},
+            r"'pressure_angle_deg' = 60\.0 is refused: it must be a finite number in \(0\.0, 45\.0\)",
+        ),
+        (
+            {"contact_ratio": 2.0},
+            r"'contact_ratio' = 2 is refused: eq 40's rectangular mesh stiffness holds only for 1 <= contact ratio < 2",
+        ),
         ({"contact_ratio": 0.9}, r"'contact_ratio' = 0\.9 is refused"),
         ({"addendum_coefficient": 2.5}, r"'contact_ratio' = .* is refused: eq 40"),
         ({"mass_pinion": 0.2}, r"override 'mass_pinion' is not a parameter; known keys: teeth_pinion"),
-        ({"arm_harmonic_amplitudes": [0.001]}, r"'arm_harmonic_amplitudes' has 1 entries: it must have arm_harmonics = 5"),
-        ({"arm_harmonic_amplitudes": [0.03, 0.03, 0, 0, 0]}, r"'arm_harmonic_amplitudes' is refused: the sum of the arm harmonics' magnitudes"),
-        ({"k_0": 3e8, "k_tp": 1e8}, r"'k_0' = .* and 'k_tp' = .* are refused together: eq 40 needs k_0 = ICR \* k_tp"),
+        (
+            {"arm_harmonic_amplitudes": [0.001]},
+            r"'arm_harmonic_amplitudes' has 1 entries: it must have arm_harmonics = 5",
+        ),
+        (
+            {"arm_harmonic_amplitudes": [0.03, 0.03, 0, 0, 0]},
+            r"'arm_harmonic_amplitudes' is refused: the sum of the arm harmonics' magnitudes",
+        ),
+        (
+            {"k_0": 3e8, "k_tp": 1e8},
+            r"'k_0' = .* and 'k_tp' = .* are refused together: eq 40 needs k_0 = ICR \* k_tp",
+        ),
         ({"face_gear_inner_radius_mm": 60.0}, r"the inner radius must be below the outer radius"),
-        ({"pinion_shaft": {"steps": [{"length": 0.1, "diameter": -1}], "L_l": 0.05, "L_r": 0.05}}, r"'pinion_shaft' = .* is refused: it must be a table with steps"),
+        (
+            {"pinion_shaft": {"steps": [{"length": 0.1, "diameter": -1}], "L_l": 0.05, "L_r": 0.05}},
+            r"'pinion_shaft' = .* is refused: it must be a table with steps",
+        ),
     ],
 )
 def test_bad_parameters_are_refused_with_the_key_and_the_rule(overrides, message):
@@ -130,7 +153,9 @@ def test_any_nonpositive_or_nonfinite_physical_quantity_is_refused(name, value):
 
 @settings(max_examples=30, deadline=None)
 @given(
-    m_p=st.floats(0.01, 10.0), J_g=st.floats(1e-5, 1e-1), zeta=st.floats(0.0, 0.2),
+    m_p=st.floats(0.01, 10.0),
+    J_g=st.floats(1e-5, 1e-1),
+    zeta=st.floats(0.0, 0.2),
 )
 def test_any_positive_set_resolves_to_finite_values(m_p, J_g, zeta):
     p = load_parameters(overrides={"m_p": m_p, "J_g": J_g, "mesh_damping_ratio": zeta})

@@ -18,8 +18,9 @@ def spur():
 @pytest.fixture(scope="module")
 def both(spur):
     omega = np.round(np.arange(0.60, 1.2001, 0.02), 4)
-    return modelgen.sweep(spur, omega, 0.1, direction="both", transient_periods=400, record_periods=40,
-                          initial_state=[1.1, 0.0])
+    return modelgen.sweep(
+        spur, omega, 0.1, direction="both", transient_periods=400, record_periods=40, initial_state=[1.1, 0.0]
+    )
 
 
 def test_declared_defaults_and_the_one_mode(spur):
@@ -49,7 +50,10 @@ def test_up_and_down_sweeps_show_the_softening_jump(both):
     # softening: the two branches coexist below the linear resonance Omega = 1
     assert 0.7 <= w.jump_down_rpm < w.jump_up_rpm < 1.0
     window = (both["rpm"] >= w.start_rpm) & (both["rpm"] <= w.end_rpm)
-    up, down = both.sel(direction="up").where(window, drop=True), both.sel(direction="down").where(window, drop=True)
+    up, down = (
+        both.sel(direction="up").where(window, drop=True),
+        both.sel(direction="down").where(window, drop=True),
+    )
     amp_up = (up["delta_max"] - up["delta_min"]) / 2
     amp_down = (down["delta_max"] - down["delta_min"]) / 2
     assert np.all(amp_down > 2 * amp_up)  # the down sweep stays on the large, contact-loss branch
@@ -59,12 +63,17 @@ def test_up_and_down_sweeps_show_the_softening_jump(both):
 def test_spur_refuses_what_it_does_not_have():
     with pytest.raises(ParameterError, match="model 'spur' has no cases"):
         modelgen.load_model(model="spur", case=2)
-    with pytest.raises(ParameterError, match=r"parameter 'zeta' = 2.0 is refused: it must be a finite number >= 0 and in \[0, 1\]"):
+    with pytest.raises(
+        ParameterError,
+        match=r"parameter 'zeta' = 2.0 is refused: it must be a finite number >= 0 and in \[0, 1\]",
+    ):
         modelgen.load_model(model="spur", overrides={"zeta": 2.0})
     with pytest.raises(ParameterError, match="parameter 'k_0' .* is unknown to model 'spur'"):
         modelgen.load_model(model="spur", overrides={"k_0": 1.0})
     spur = modelgen.load_model(model="spur")
-    with pytest.raises(ParameterError, match=r"speed Omega = -1.0 is refused: it must be a finite number > 0"):
+    with pytest.raises(
+        ParameterError, match=r"speed Omega = -1.0 is refused: it must be a finite number > 0"
+    ):
         spur.mesh_frequency(-1.0)
     with pytest.raises(ParameterError, match=r"parameter 'F_m' = 500.0 is refused"):
         modelgen.run(spur, 1.0, 500.0)
