@@ -71,9 +71,9 @@ class StateEquation:
     jacobian: Matrix
     A_tau: Matrix
     B_tau: Matrix
-    # (rhs, jacobian) with f(delta) forced to each branch of the backlash (Backlash.MODES), for
+    # (rhs, jacobian) with f(delta) forced to each branch of the backlash (Backlash.SIDES), for
     # integrators that locate the crossings of |delta| = B; empty without a nonlinearity
-    modes: tuple[tuple[Matrix, Matrix], ...] = ()
+    sides: tuple[tuple[Matrix, Matrix], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -280,7 +280,7 @@ def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> Sta
     A[n:, n:] = -Minv * red.damping / w
     B = sp.zeros(2 * n, n)
     B[n:, :] = Minv / w**2
-    modes = []
+    sides = []
     if spec.nonlinearity is not None:  # the right-hand side on each side of the backlash, smooth beyond it
         delta_s = sp.Symbol("delta", real=True)
         for branch in spec.nonlinearity.branches(delta_s):
@@ -290,7 +290,7 @@ def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> Sta
             side = Matrix(
                 [*xd, *(Minv * (red.force - red.mesh_column * forced - red.damping * xd - red.stiffness * x))]
             )
-            modes.append((side, Matrix(side.jacobian(X))))
+            sides.append((side, Matrix(side.jacobian(X))))
     return StateEquation(
         state=X,
         mesh_force=mesh,
@@ -298,7 +298,7 @@ def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> Sta
         jacobian=Matrix(rhs.jacobian(X)),
         A_tau=Matrix(A),
         B_tau=Matrix(B),
-        modes=tuple(modes),
+        sides=tuple(sides),
     )
 
 
@@ -326,7 +326,7 @@ def _check_constants(spec: ModelSpec, state: StateEquation, red: ReducedSystem) 
         "mesh force": Matrix([state.mesh_force]),
         "mesh deflection": Matrix([red.mesh_coordinate]),
     }
-    for i, (rhs, jac) in enumerate(state.modes):
+    for i, (rhs, jac) in enumerate(state.sides):
         matrices[f"rhs ({i})"], matrices[f"jacobian ({i})"] = rhs, jac
     for what, matrix in matrices.items():
         for number in matrix.atoms(sp.Number):

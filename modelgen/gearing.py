@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from modelgen.series import FourierSeries
+from modelgen.fourier import FourierSeries
 
 
 def pitch_radius(module_mm: float, teeth: int) -> float:

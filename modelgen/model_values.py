@@ -16,7 +16,7 @@ from modelgen.errors import ParameterError
 from modelgen.fileio import read_toml
 from modelgen.parameter_sets import Inputs, ModelParameters, ParameterSet
 from modelgen.parameters import NONNEGATIVE, POSITIVE, REAL, Rule, between, check
-from modelgen.series import FourierSeries
+from modelgen.fourier import FourierSeries
 
 SIGN_RULES = {"positive": POSITIVE, "nonnegative": NONNEGATIVE, "real": REAL}
 

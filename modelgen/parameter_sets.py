@@ -28,7 +28,7 @@ from types import MappingProxyType
 from typing import Any
 
 from modelgen.errors import ParameterError
-from modelgen.series import FourierSeries
+from modelgen.fourier import FourierSeries
 
 GROUP = "modelgen.parameter_sets"
 

@@ -82,14 +82,14 @@ class Backlash:
 
     half_backlash: sp.Symbol
 
-    MODES = ("above", "gap", "below")  # delta > B, |delta| <= B, delta < -B
+    SIDES = ("above", "gap", "below")  # delta > B, |delta| <= B, delta < -B
 
     def __call__(self, delta: sp.Expr) -> sp.Expr:
         B = self.half_backlash
         return sp.Piecewise((delta - B, delta > B), (delta + B, delta < -B), (0, True))
 
     def branches(self, delta: sp.Expr) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-        """f(delta) on each side, in the order of MODES: each a smooth function beyond its side."""
+        """f(delta) on each side, in the order of SIDES: each a smooth function beyond its side."""
         B = self.half_backlash
         return (delta - B, sp.Integer(0), delta + B)
 

@@ -31,7 +31,7 @@ from pathlib import Path
 from modelgen.errors import ParameterError
 from modelgen.parameter_sets import (DerivationNotes, Inputs, ModelParameters, OperatingRange, ParameterSet,
                                      Reference)
-from modelgen.series import FourierSeries
+from modelgen.fourier import FourierSeries
 
 DEFAULTS = {"mass_kg": 1.0, "stiffness_N_per_m": 1.0e8, "damping_ratio": 0.05, "half_backlash_um": 10.0,
             "teeth": 20, "ripple": 0.2, "load_ratio": 0.05}

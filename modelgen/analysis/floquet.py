@@ -19,7 +19,7 @@ from modelgen.errors import ParameterError
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
 from modelgen.runtime import Model
 from modelgen.simulate import steps_per_period
-from modelgen.series import FourierSeries
+from modelgen.fourier import FourierSeries
 
 UNIT_CIRCLE_TOL = 1e-9
 

@@ -92,13 +92,13 @@ def model_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
     )
 
 
-def mode_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
+def side_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
     """C-only: the right-hand side and Jacobian on each side of the backlash (smooth beyond it),
     which the generated flow integrates between located crossings of |delta| = B."""
     if model.spec.nonlinearity is None:
         return ()
     out = []
-    for mode, (rhs, jac) in zip(model.spec.nonlinearity.MODES, model.state.modes):
+    for mode, (rhs, jac) in zip(model.spec.nonlinearity.SIDES, model.state.sides):
         out.append(
             MatrixFunction(
                 f"rhs_{mode}",
@@ -212,7 +212,7 @@ def emit_model(model: DerivedModel, derivation_markdown: str) -> EmittedModel:
     exported = interfaces(model, functions)
     info = manifest(model, digest, functions, exported)
     try:
-        c_source = emit_c(model, functions + mode_functions(model), digest, exported)
+        c_source = emit_c(model, functions + side_functions(model), digest, exported)
     except PrintMethodNotImplementedError as exc:  # a function the derivation made that C cannot print
         raise DerivationError(
             f"model '{model.spec.name}': the derived equations cannot be printed as C: "

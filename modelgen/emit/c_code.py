@@ -253,7 +253,7 @@ def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest
             )
             for fn in functions
         ],
-        modes=[f.name.split("_", 1)[1] for f in functions if f.internal and f.name.startswith("rhs_")],
+        sides=list(model.spec.nonlinearity.SIDES) if model.spec.nonlinearity else [],
         n_states=len(states),
         n_inputs=len(model.inputs),
         n_parameters=len(model.parameters),

@@ -14,7 +14,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 
 from modelgen.geometry.tca import TCAResult
-from modelgen.series import FourierSeries
+from modelgen.fourier import FourierSeries
 
 
 @dataclass(frozen=True)

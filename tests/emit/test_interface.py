@@ -8,7 +8,7 @@ import jinja2.meta
 import numpy as np
 import pytest
 
-from modelgen.emit import interfaces, mode_functions, model_functions
+from modelgen.emit import interfaces, side_functions, model_functions
 from modelgen.emit.c_code import C_TEMPLATES, HEADER_TEMPLATE, c_context, environment, header_context
 from modelgen.regenerate import generate_all
 from modelgen.resources import generated_dir, templates_dir
@@ -27,7 +27,7 @@ def test_every_template_is_one_of_the_rendered_ones():
 def test_c_templates_use_exactly_the_context_they_are_given(derived):
     functions = model_functions(derived)
     context = c_context(
-        derived, functions + mode_functions(derived), "0" * 64, interfaces(derived, functions)
+        derived, functions + side_functions(derived), "0" * 64, interfaces(derived, functions)
     )
     used = {name: _undeclared(name) for name in C_TEMPLATES}
     for name, variables in used.items():  # model.c.j2 includes the others: they share its context

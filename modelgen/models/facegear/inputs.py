@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from modelgen import gearing
 from modelgen.errors import ParameterError
 from modelgen.models.facegear.parameters import FaceGearParameters
-from modelgen.series import FourierSeries
+from modelgen.fourier import FourierSeries
 
 CASES: dict[object, tuple[bool, bool]] = {  # case -> (arm varies, mesh stiffness varies)
     1: (False, False),
