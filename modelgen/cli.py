@@ -376,7 +376,7 @@ def _simulate(args: argparse.Namespace) -> int:
 
 def _tca(args: argparse.Namespace) -> int:
     from modelgen.geometry.arm import fit_arm
-    from modelgen.geometry.calibration import calibrate_modification
+    from modelgen.geometry.modification_fit import calibrate_modification
     from modelgen.geometry.limits import check_radial_limits, checked_design
     from modelgen.geometry.tca import tooth_contact_analysis
     from modelgen.parameter_sets import find

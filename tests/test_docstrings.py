@@ -5,6 +5,9 @@ import doctest
 import pytest
 
 import modelgen
+from modelgen.analysis.dynamic_factor import dynamic_factor_map
+from modelgen.analysis.lyapunov import lyapunov
+from modelgen.analysis.resonance import campbell_crossings, modes
 from modelgen.flow import flow
 
 ENTRY_POINTS = [
@@ -14,6 +17,10 @@ ENTRY_POINTS = [
     flow,
     modelgen.shoot,
     modelgen.continue_orbit,
+    modes,
+    campbell_crossings,
+    dynamic_factor_map,
+    lyapunov,
 ]
 
 

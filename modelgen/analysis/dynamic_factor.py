@@ -152,7 +152,32 @@ def dynamic_factor_map(
 ) -> DynamicFactorMap:
     """DF against speed for all time-varying inputs together and each alone (or `sources`: input
     names and/or "all"). RK4 steps per mesh period: the sweep's rule, rounded up to a power of two
-    so that neighbouring speeds share one integration."""
+    so that neighbouring speeds share one integration.
+
+    Parameters
+    ----------
+    model, load :
+        As for `run` (DF does not depend on the load; it sets the static deflection).
+    speed : sequence of float
+        The speeds, in the model's unit.
+    sources : tuple of str, optional
+        Input names and/or "all" (default: "all", then each time-varying input alone).
+
+    Returns
+    -------
+    DynamicFactorMap
+        `factor` and `radius` over (source, speed); DF = 1 is where the teeth first separate
+        (`separation_level`), `backside_level` where the back side first touches.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.dynamic_factor import dynamic_factor_map
+    >>> spur = modelgen.load_model(model="spur")  # F_a / (2 zeta) = 0.2 at resonance, static 0.1
+    >>> df = dynamic_factor_map(spur, [0.5, 1.0], 0.1)
+    >>> df.sources, [round(float(f), 3) for f in df.factor[0]]  # at resonance the teeth separate
+    (('all', 'e'), [0.266, 2.0])
+    """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     speeds = np.sort(np.asarray(rpm, dtype=float).reshape(-1))
     if speeds.size == 0:

@@ -70,7 +70,31 @@ def lyapunov(
     seed: int = 0,
 ) -> GearLyapunov:
     """Two-trajectory estimate at one speed, renormalised every mesh period; distances are measured
-    with each state scaled by its amplitude over a period of the reference trajectory."""
+    with each state scaled by its amplitude over a period of the reference trajectory.
+
+    Parameters
+    ----------
+    model, speed, load, transient_periods, initial_state :
+        As for `run`.
+    periods : int
+        Mesh periods over which the separation's growth is averaged.
+    separation : float
+        Initial (scaled) distance of the second trajectory; `seed` picks its direction.
+
+    Returns
+    -------
+    GearLyapunov
+        The largest exponent per second (per unit time) and per mesh period; > 0 is chaos.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.lyapunov import lyapunov
+    >>> spur = modelgen.load_model(model="spur")  # in mesh at Omega = 0.5: decays, near -zeta
+    >>> exponent = lyapunov(spur, 0.5, 0.1, transient_periods=50, periods=50)
+    >>> bool(-0.06 < exponent.per_second < -0.03)
+    True
+    """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     base = run(
         model,

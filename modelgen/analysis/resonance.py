@@ -73,7 +73,28 @@ def contact_system(
 
 
 def modes(model: Model) -> tuple[Mode, ...]:
-    """The modes at the inputs' means, with mesh participation and modal damping ratio."""
+    """The modes at the inputs' means, with mesh participation and modal damping ratio.
+
+    Parameters
+    ----------
+    model : Model
+        From `load_model`.
+
+    Returns
+    -------
+    tuple of Mode
+        Ascending in frequency: each mode's frequency (Hz, or per unit time), its share of strain
+        energy in the mesh spring (k dlambda/dk / lambda, from the Jacobian in contact minus in the
+        gap), its modal damping ratio and its shape.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.resonance import modes
+    >>> (mode,) = modes(modelgen.load_model(model="spur"))
+    >>> round(mode.frequency, 6), mode.mesh_participation, round(mode.damping_ratio, 6)
+    (0.159155, 1.0, 0.05)
+    """
     u = model.mean_input_vector()
     p = model.parameter_vector(0.0)
     n = len(model.state_names) // 2
@@ -140,7 +161,31 @@ def campbell_crossings(
     (combination), at speeds in `speed_range`, sorted by speed. The weight of a direct crossing is
     the mode's mesh participation times the largest relative amplitude of harmonic n of any input;
     of a parametric or combination one, the participation(s) times that of the inputs that change
-    the system's matrix (parametric_inputs). Zero-weight crossings are kept (the table says so)."""
+    the system's matrix (parametric_inputs). Zero-weight crossings are kept (the table says so).
+
+    Parameters
+    ----------
+    model : Model
+        From `load_model`.
+    speed_range : (low, high)
+        In the model's speed unit.
+    found : tuple of Mode, optional
+        `modes(model)`, if computed already.
+
+    Returns
+    -------
+    tuple of Crossing
+        Each with its speed, mesh order, kind ('direct', 'parametric', 'combination'), modes,
+        frequency and weight.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.resonance import campbell_crossings
+    >>> spur = modelgen.load_model(model="spur")  # natural frequency 1/(2 pi): resonance at Omega = 1
+    >>> [(round(c.speed, 6), c.order, c.kind) for c in campbell_crossings(spur, (0.5, 2.5))]
+    [(1.0, 1, 'direct'), (2.0, 1, 'parametric')]
+    """
     lo, hi = sorted(float(s) for s in speed_range)
     model.mesh_frequency(lo), model.mesh_frequency(hi)  # refuses bad speeds
     found = modes(model) if found is None else found
