@@ -170,7 +170,7 @@ def score(
         workers=workers,
         locate_impacts=True,
     )
-    rpm = zoom["rpm"].values
+    rpm = zoom["speed"].values
     windows = jump_windows(zoom)
     if windows_at(windows, *PAPER_JUMP, SPEED_TOL):
         jump = 1.0

@@ -31,10 +31,15 @@ from modelgen.sweeps import sweep
 @dataclass(frozen=True)
 class Bifurcation:
     kind: str  # "fold", "period-doubling", "neimark-sacker", "branch-point" or "corner" (non-smooth turn)
-    rpm: float  # located to the tolerance
+    speed: float  # located to the tolerance
     state: np.ndarray
     multipliers: np.ndarray
     period: int  # of the branch it lies on
+
+    @property
+    def rpm(self):
+        """`speed` under the face gear's name (modelgen.drive_names)."""
+        return self.speed
 
 
 @dataclass(frozen=True)
@@ -42,13 +47,18 @@ class Branch:
     """Corrected points of one branch, in order of arclength."""
 
     period: int
-    rpm: np.ndarray  # (points,)
+    speed: np.ndarray  # (points,)
     states: np.ndarray  # (points, n): on the Poincaré section
     multipliers: np.ndarray  # (points, n), largest modulus first
     stable: np.ndarray  # (points,) bool
     bifurcations: tuple[Bifurcation, ...] = field(default=())
     steps: int = 0
     stopped: str = ""  # why continuation ended
+
+    @property
+    def rpm(self):
+        """`speed` under the face gear's name (modelgen.drive_names)."""
+        return self.speed
 
 
 @dataclass

@@ -35,8 +35,8 @@ def _mesh_scale(ds: xr.Dataset) -> tuple[float, str]:
 
 
 def _speed_label(ds: xr.Dataset) -> str:
-    attrs = ds["rpm"].attrs
-    unit = attrs.get("units", "rpm")
+    attrs = ds["speed"].attrs
+    unit = attrs.get("units", "speed")
     return attrs.get("long_name", "speed") + ("" if unit == "1" else f" ({unit})")
 
 
@@ -60,7 +60,7 @@ def _map(ax, ds: xr.Dataset, state: str | None, *, alpha: float = 0.8) -> list[s
     for direction in directions:
         block = ds.sel(direction=direction) if "direction" in ds.dims else ds
         points = _section(block, state) * scale  # (rpm, period)
-        rpm = np.repeat(block["rpm"].values[:, None], points.shape[1], axis=1)
+        rpm = np.repeat(block["speed"].values[:, None], points.shape[1], axis=1)
         ax.plot(
             rpm.ravel(),
             points.ravel(),
@@ -73,7 +73,9 @@ def _map(ax, ds: xr.Dataset, state: str | None, *, alpha: float = 0.8) -> list[s
         )
         bad = block["diverged"].values
         if bad.any():
-            ax.plot(block["rpm"].values[bad], np.zeros(bad.sum()), "x", color="tab:orange", label="diverged")
+            ax.plot(
+                block["speed"].values[bad], np.zeros(bad.sum()), "x", color="tab:orange", label="diverged"
+            )
     return directions
 
 
@@ -175,7 +177,7 @@ def map_with_dynamic_factor(
         ax.legend(markerscale=6, loc="best", fontsize=8)
     _dynamic_factor_panel(bx, dynamic_factor, log=False)
     bx.set_xlabel(_speed_label(ds))
-    lo, hi = float(ds["rpm"].min()), float(ds["rpm"].max())
+    lo, hi = float(ds["speed"].min()), float(ds["speed"].max())
     _speed_marks((ax, bx), marks, lo, hi)
     bx.set_xlim(lo, hi)
     fig.tight_layout()

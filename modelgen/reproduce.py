@@ -117,8 +117,8 @@ class ZoomFindings:
 def _harmonics(ds: xr.Dataset, per_speed: float) -> np.ndarray:
     """(rpm, 8) amplitudes of mesh orders 1..8 of delta, from the sweep's series."""
     out = []
-    for k, rpm in enumerate(ds["rpm"].values):
-        x = ds["series"].isel(rpm=k, output=0).values
+    for k, rpm in enumerate(ds["speed"].values):
+        x = ds["series"].isel(speed=k, output=0).values
         x = x[np.isfinite(x)]
         out.append(
             mesh_harmonics(x, float(ds["series_dt"].values[k]), per_speed * rpm)
@@ -129,9 +129,9 @@ def _harmonics(ds: xr.Dataset, per_speed: float) -> np.ndarray:
 
 
 def _sub_mesh_share(ds: xr.Dataset, per_speed: float, k: int) -> float:
-    x = ds["series"].isel(rpm=k, output=0).values
+    x = ds["series"].isel(speed=k, output=0).values
     x = x[np.isfinite(x)]
-    orders, amp = spectrum(x, float(ds["series_dt"].values[k]), per_speed * float(ds["rpm"].values[k]))
+    orders, amp = spectrum(x, float(ds["series_dt"].values[k]), per_speed * float(ds["speed"].values[k]))
     energy = amp**2
     return float(energy[(orders > 0) & (orders < 0.95)].sum() / max(energy[orders > 0].sum(), 1e-300))
 
@@ -175,9 +175,11 @@ def reproduce(
         heavy, findings["unmodified"].dynamic_factor, out / "fig07-bifurcation-600Nm.png", marks=_marks()
     )
     h_light, h_heavy = _harmonics(light, per_speed), _harmonics(heavy, per_speed)
-    figures["fig08"] = _harmonic_map(light["rpm"].values, h_light, "10 N m", out / "fig08-harmonics-10Nm.png")
+    figures["fig08"] = _harmonic_map(
+        light["speed"].values, h_light, "10 N m", out / "fig08-harmonics-10Nm.png"
+    )
     figures["fig09"] = _harmonic_map(
-        heavy["rpm"].values, h_heavy, "600 N m", out / "fig09-harmonics-600Nm.png"
+        heavy["speed"].values, h_heavy, "600 N m", out / "fig09-harmonics-600Nm.png"
     )
     figures["fig10"] = _force_extremes(heavy, cases[3], out / "fig10-force-extremes.png")
     figures["fig11"] = _rms_mean(cases, out / "fig11-rms-mean-cases.png")
@@ -260,7 +262,7 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
     windows = jump_windows(zoom)
     impacts = impact_class(zoom)
     classes = up_down_classes(zoom)
-    rpm = zoom["rpm"].values
+    rpm = zoom["speed"].values
     doublings = [(p.rpm, d, p.text) for d, motions in classes.items() for p in period_doublings(rpm, motions)]
     chaos = []
     for d, motions in classes.items():
@@ -311,7 +313,7 @@ def _confirm_chaos(model, ds: xr.Dataset, motions, torque: float, most: int) -> 
     candidates = chaotic_indices(motions)
     out = []
     for k in candidates[:: max(1, len(candidates) // max(most, 1))][:most]:
-        rpm = float(ds["rpm"].values[k])
+        rpm = float(ds["speed"].values[k])
         ly = lyapunov(
             model, rpm, torque, transient_periods=100, periods=200, initial_state=ds["final_state"].values[k]
         )
@@ -325,7 +327,7 @@ def _lyapunov_text(checks) -> str:
 
 def _continuation(model, zoom: xr.Dataset) -> Branch | str:
     """The period-1 branch from the up sweep's first attractor across the zoom range, or why not."""
-    speeds = zoom["rpm"].values
+    speeds = zoom["speed"].values
     try:
         orbit = shoot(model, float(speeds[0]), 600.0, zoom.sel(direction="up")["final_state"].values[0])
         return continue_orbit(model, orbit, (float(speeds[0]), float(speeds[-1])))
@@ -365,7 +367,7 @@ def _force_extremes(unmodified, modified, path):
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
     for ax, what in zip(axes, ("max", "min")):
         for ds, label, style in ((unmodified, "unmodified", "r-"), (modified, "modified (case 3)", "b--")):
-            ax.plot(ds["rpm"], ds[f"force_{what}"] / 1e3, style, lw=1, label=label)
+            ax.plot(ds["speed"], ds[f"force_{what}"] / 1e3, style, lw=1, label=label)
         ax.set_xlabel("pinion speed (rpm)")
         ax.set_ylabel(f"{what} dynamic mesh force (kN)")
         ax.legend()
@@ -378,8 +380,8 @@ def _force_extremes(unmodified, modified, path):
 def _rms_mean(cases, path):
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
     for c, ds in cases.items():
-        axes[0].plot(ds["rpm"], ds["delta_rms"] * 1e6, lw=1, label=f"case {c}")
-        axes[1].plot(ds["rpm"], ds["delta_mean"] * 1e6, lw=1, label=f"case {c}")
+        axes[0].plot(ds["speed"], ds["delta_rms"] * 1e6, lw=1, label=f"case {c}")
+        axes[1].plot(ds["speed"], ds["delta_mean"] * 1e6, lw=1, label=f"case {c}")
     for ax, what in zip(axes, ("rms", "mean")):
         ax.set_xlabel("pinion speed (rpm)")
         ax.set_ylabel(f"{what} of δ (µm)")
@@ -412,14 +414,19 @@ def _hysteresis(zoom, impacts, label, path):
         block = zoom.sel(direction=direction)
         for ax, what in zip(axes, ("rms", "mean")):
             ax.plot(
-                block["rpm"], block[f"delta_{what}"] * 1e6, "-", color=color, lw=1, label=f"{direction} sweep"
+                block["speed"],
+                block[f"delta_{what}"] * 1e6,
+                "-",
+                color=color,
+                lw=1,
+                label=f"{direction} sweep",
             )
             labels = impacts.sel(direction=direction).values
             for name, marker in marks.items():
                 sel = labels == name
                 if sel.any():
                     ax.plot(
-                        block["rpm"].values[sel],
+                        block["speed"].values[sel],
                         block[f"delta_{what}"].values[sel] * 1e6,
                         marker,
                         color=color,
@@ -642,7 +649,7 @@ class FullSweeps:
 
     @property
     def rpm(self) -> np.ndarray:
-        return self.light["rpm"].values
+        return self.light["speed"].values
 
 
 FULL = "sweep 100-10000 rpm from rest"
@@ -681,7 +688,7 @@ def _resonance_claim(s: FullSweeps) -> Claim:
     classes_band = [m for m, b in zip(s.light_classes, band) if b]
     unmodified = s.model
     checks = _confirm_chaos(
-        unmodified, light.isel(rpm=np.nonzero(band)[0]), classes_band, 10.0, s.grids.lyapunov_checks
+        unmodified, light.isel(speed=np.nonzero(band)[0]), classes_band, 10.0, s.grids.lyapunov_checks
     )
     has_both = any(m.kind == "period-n" for m in classes_band) and any(ly > 0 for _, ly in checks)
     h = s.light_harmonics[band]
@@ -708,7 +715,7 @@ def _light_chaos_claim(s: FullSweeps) -> Claim:
     non_periodic = sum(m.kind != "period-n" for m in classes_above)
     sub = [_sub_mesh_share(s.light, s.per_speed, k) for k in np.nonzero(above)[0]]
     checks = _confirm_chaos(
-        s.model, s.light.isel(rpm=np.nonzero(above)[0]), classes_above, 10.0, s.grids.lyapunov_checks
+        s.model, s.light.isel(speed=np.nonzero(above)[0]), classes_above, 10.0, s.grids.lyapunov_checks
     )
     return Claim(
         "Light load: chaos above 6000 rpm with frequencies below the mesh frequency",
@@ -766,7 +773,7 @@ def _zoom_case(f: ZoomFindings) -> str:
 
 
 def _jump_claim(f: ZoomFindings) -> Claim:
-    rpm = f.zoom["rpm"].values
+    rpm = f.zoom["speed"].values
     up_impacts = f.impacts.sel(direction="up").values
     text = (
         "; ".join(
@@ -888,7 +895,7 @@ def _doubling_claim(f: ZoomFindings) -> Claim:
 
 
 def _chaos_claim(f: ZoomFindings) -> Claim:
-    rpm = f.zoom["rpm"].values
+    rpm = f.zoom["speed"].values
     onsets = [(r, d) for d, motions in f.classes.items() for r in chaos_onsets(rpm, motions)]
     confirmed = [(r, d, ly) for r, d, ly in f.chaos if ly > 0]
     lyap = "; ".join(f"{r:.0f} rpm ({d}): {ly:+.3f}" for r, d, ly in f.chaos) or "no chaotic speed to test"
@@ -992,7 +999,7 @@ def _dynamic_factor_section(findings) -> list[str]:
             for src in df.sources
         )
         up = f.zoom.sel(direction="up")
-        bands = _bands(up["rpm"].values, up["separation_periods"].values > 0)
+        bands = _bands(up["speed"].values, up["separation_periods"].values > 0)
         shown = ", ".join(f"{a:.0f}-{b:.0f}" for a, b in bands) or "none"
         lines.append(f"| {_label(case)} | {by_source} | {back} (level {df.backside_level:.2f}) | {shown} |")
     return lines

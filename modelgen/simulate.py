@@ -40,8 +40,8 @@ METHODS = ("rk4", "cvodes")
 class RunResult:
     """What one run at one speed gives (SI units; force in N)."""
 
-    rpm: float
-    torque: float
+    speed: float  # the model's speed (model.drive)
+    load: float  # the model's load
     method: str
     steps_per_period: int
     poincare: np.ndarray  # (record_periods, n_states): state at the end of each recorded period
@@ -56,6 +56,16 @@ class RunResult:
     series_dt: float = 0.0
     locate_impacts: bool = False  # steps were split at the crossings of +-B
     split_steps: int = 0  # crossings of +-B located in the recorded periods (locate_impacts only)
+
+    @property
+    def rpm(self):
+        """`speed` under the face gear's name (modelgen.drive_names)."""
+        return self.speed
+
+    @property
+    def torque(self) -> float:
+        """`load` under the face gear's name (modelgen.drive_names)."""
+        return self.load
 
 
 @drive_aliases

@@ -124,7 +124,7 @@ def test_sweep_command_writes_netcdf_and_the_map(tmp_path, capsys):
         == 0
     )
     ds = xr.load_dataset(out, engine="scipy")
-    assert ds.sizes == {"direction": 2, "rpm": 3, "period": 4, "state": 10}
+    assert ds.sizes == {"direction": 2, "speed": 3, "period": 4, "state": 10}
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "6 speeds done" in capsys.readouterr().out
 
@@ -199,8 +199,8 @@ def test_sweep_and_simulate_take_any_generated_model(tmp_path):
         == 0
     )
     with xr.open_dataset(out) as ds:
-        assert ds["rpm"].attrs["long_name"].endswith("(Omega)") and ds.attrs["load_parameter"] == "F_m"
-        assert ds.sizes["rpm"] == 5 and not ds["diverged"].any()
+        assert ds["speed"].attrs["long_name"].endswith("(Omega)") and ds.attrs["load_parameter"] == "F_m"
+        assert ds.sizes["speed"] == 5 and not ds["diverged"].any()
     assert (
         main(
             [

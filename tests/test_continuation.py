@@ -75,7 +75,7 @@ def test_trace_on_the_face_gear_keeps_one_stable_branch():
     assert branch.stable.all() and traced.bifurcations == []
     # the branch passes through the sweep's attractors
     ups = traced.sweep.sel(direction="up")
-    for speed, X in zip(ups["rpm"].values[1:-1], ups["poincare"].values[1:-1, -1]):
+    for speed, X in zip(ups["speed"].values[1:-1], ups["poincare"].values[1:-1, -1]):
         k = np.argmin(np.abs(branch.rpm - speed))
         assert abs(branch.rpm[k] - speed) < 60
         assert np.max(np.abs(branch.states[k] - X)) / np.max(np.abs(X)) < 5e-3

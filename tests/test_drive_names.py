@@ -16,6 +16,7 @@ def test_speed_and_load_or_their_aliases_give_the_same_run(spur):
     by_name = modelgen.run(spur, speed=1.1, load=0.1, transient_periods=20, record_periods=4)
     by_alias = modelgen.run(spur, rpm=1.1, torque=0.1, transient_periods=20, record_periods=4)
     np.testing.assert_array_equal(by_name.poincare, by_alias.poincare)
+    assert (by_name.speed, by_name.load) == (1.1, 0.1) == (by_name.rpm, by_name.torque)  # fields and aliases
     with pytest.raises(TypeError, match="got speed and its alias rpm"):
         modelgen.run(spur, speed=1.1, rpm=1.1, load=0.1)
     swept = modelgen.sweep(
@@ -26,9 +27,10 @@ def test_speed_and_load_or_their_aliases_give_the_same_run(spur):
 
 def test_a_nondimensional_sweep_says_its_own_units(spur):
     ds = modelgen.sweep(spur, [0.9, 1.1], 0.1, transient_periods=20, record_periods=4, workers=1)
+    assert ds["poincare"].dims == ("speed", "period", "state")
     assert list(ds["state_unit"].values) == ["1", "1"]
     assert ds["delta_rms"].attrs["units"] == "1" and ds["force_rms"].attrs["units"] == "1"
-    assert ds["rpm"].attrs["units"] == "1" and "Omega" in ds["rpm"].attrs["long_name"]
+    assert ds["speed"].attrs["units"] == "1" and "Omega" in ds["speed"].attrs["long_name"]
     assert (
         ds.attrs["speed_parameter"] == "Omega"
         and ds.attrs["load_parameter"] == "F_m"

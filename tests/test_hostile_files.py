@@ -167,7 +167,7 @@ def test_a_plot_that_fails_after_the_netcdf_says_so_and_keeps_it(tmp_path, capsy
         f"the NetCDF {store} is kept",
     )
     assert "cannot be written" in err
-    assert xr.load_dataset(store, engine="scipy").sizes["rpm"] == 2
+    assert xr.load_dataset(store, engine="scipy").sizes["speed"] == 2
 
 
 # ---- class 5: the compile cache ---------------------------------------------------------------

@@ -26,8 +26,8 @@ def model():
 
 def test_dataset_layout_and_attributes(model):
     ds = sweep(model, [9000.0, 8000.0, 8500.0], 600.0, transient_periods=20, record_periods=5, workers=1)
-    assert ds["poincare"].dims == ("rpm", "period", "state")
-    assert list(ds["rpm"].values) == [8000.0, 8500.0, 9000.0]
+    assert ds["poincare"].dims == ("speed", "period", "state")
+    assert list(ds["speed"].values) == [8000.0, 8500.0, 9000.0]
     assert list(ds["state"].values) == [
         "x_p",
         "y_p",
@@ -55,7 +55,7 @@ def test_dataset_layout_and_attributes(model):
         "diverged_reason",
         "steps_per_period",
     ):
-        assert ds[name].dims == ("rpm",)
+        assert ds[name].dims == ("speed",)
     attrs = ds.attrs
     assert (
         attrs["case"] == "1"
@@ -87,7 +87,7 @@ def test_up_and_down_agree_where_the_response_is_unique(model):
     )
     assert list(ds["direction"].values) == ["up", "down"]
     up, down = ds["poincare"].sel(direction="up"), ds["poincare"].sel(direction="down")
-    scale = np.abs(up).max(("rpm", "period"))
+    scale = np.abs(up).max(("speed", "period"))
     assert float((np.abs(up - down) / scale).max()) < 1e-6
     # and the chains really were continued: the up chain's first speed started from rest, its
     # second from the first's final state (a run from rest there differs in the transient)
@@ -227,7 +227,7 @@ def test_time_series_of_chosen_outputs_on_request(model, tmp_path):
         workers=1,
         store=tmp_path / "series.nc",
     )
-    assert ds["series"].dims == ("rpm", "sample", "output") and list(ds["output"].values) == [
+    assert ds["series"].dims == ("speed", "sample", "output") and list(ds["output"].values) == [
         "delta",
         "mesh_force",
     ]
@@ -236,7 +236,7 @@ def test_time_series_of_chosen_outputs_on_request(model, tmp_path):
     for k, rpm in enumerate(speeds):
         stride = steps_per_period(model, rpm) // 16
         r = run(model, rpm, 600.0, transient_periods=10, record_periods=3, series_stride=stride)
-        got = ds["series"].isel(rpm=k).values
+        got = ds["series"].isel(speed=k).values
         assert np.array_equal(got[: len(r.series)], r.series[:, [4, 11]])
         assert np.isnan(got[len(r.series) :]).all()
         assert ds["series_dt"].values[k] == pytest.approx(r.series_dt)

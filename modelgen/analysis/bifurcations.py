@@ -23,9 +23,14 @@ DIRECTIONS = ("up", "down")
 class PeriodDoubling:
     """A speed where the motion goes from period n at the speed before to period 2n."""
 
-    rpm: float
+    speed: float
     from_period: int
     to_period: int
+
+    @property
+    def rpm(self):
+        """`speed` under the face gear's name (modelgen.drive_names)."""
+        return self.speed
 
     @property
     def text(self) -> str:
@@ -34,7 +39,7 @@ class PeriodDoubling:
 
 def motion_classes(ds: xr.Dataset) -> list[Motion]:
     """The motion class of every speed of a one-direction sweep, from its Poincaré points."""
-    return [classify_motion(ds["poincare"].isel(rpm=k).values) for k in range(ds.sizes["rpm"])]
+    return [classify_motion(ds["poincare"].isel(speed=k).values) for k in range(ds.sizes["speed"])]
 
 
 def up_down_classes(ds: xr.Dataset) -> dict[str, list[Motion]]:
@@ -70,7 +75,7 @@ def chaos_onsets(rpm: Sequence[float], motions: Sequence[Motion]) -> list[float]
 def first_impact(ds: xr.Dataset, kind: str = "single-sided impact", direction: str = "up") -> float | None:
     """The lowest speed of one direction of a sweep whose impact class is `kind`, or None."""
     labels = impact_class(ds).sel(direction=direction).values
-    speeds = ds["rpm"].values[labels == kind]
+    speeds = ds["speed"].values[labels == kind]
     return float(speeds[0]) if len(speeds) else None
 
 

@@ -10,18 +10,24 @@ import xarray as xr
 
 @dataclass(frozen=True)
 class JumpWindow:
-    start_rpm: float  # first speed where the branches differ
-    end_rpm: float  # last speed where they differ
-    jump_up_rpm: float  # the up sweep leaves its branch just after this speed
-    jump_down_rpm: float  # the down sweep leaves its branch just before this speed
+    start: float  # first speed where the branches differ
+    end: float  # last speed where they differ
+    jump_up: float  # the up sweep leaves its branch just after this speed
+    jump_down: float  # the down sweep leaves its branch just before this speed
     largest_difference: float  # of the quantity, relative
+
+    # the face gear's names (modelgen.drive_names)
+    start_rpm = property(lambda self: self.start)
+    end_rpm = property(lambda self: self.end)
+    jump_up_rpm = property(lambda self: self.jump_up)
+    jump_down_rpm = property(lambda self: self.jump_down)
 
 
 def jump_windows(ds: xr.Dataset, quantity: str = "delta_rms", rtol: float = 0.02) -> list[JumpWindow]:
     """Windows of consecutive speeds where up and down differ by more than `rtol` (relative)."""
     if "direction" not in ds.dims:
         raise ValueError("jump_windows needs a sweep with direction='both'")
-    rpm = ds["rpm"].values
+    rpm = ds["speed"].values
     up = ds[quantity].sel(direction="up").values
     down = ds[quantity].sel(direction="down").values
     differ = np.abs(up - down) > rtol * np.maximum(np.abs(up), np.abs(down))

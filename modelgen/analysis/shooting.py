@@ -19,8 +19,8 @@ from modelgen.runtime import Model
 class PeriodicOrbit:
     """A period-n orbit: its state on the Poincaré section (mesh phase 0) and its multipliers."""
 
-    rpm: float  # the model's speed
-    torque: float  # the model's load
+    speed: float  # the model's speed
+    load: float  # the model's load
     period: int  # in mesh periods
     state: np.ndarray
     multipliers: np.ndarray  # of the n-period monodromy, largest modulus first
@@ -32,6 +32,16 @@ class PeriodicOrbit:
     @property
     def stable(self) -> bool:
         return is_stable(self.multipliers)
+
+    @property
+    def rpm(self):
+        """`speed` under the face gear's name (modelgen.drive_names)."""
+        return self.speed
+
+    @property
+    def torque(self) -> float:
+        """`load` under the face gear's name (modelgen.drive_names)."""
+        return self.load
 
 
 def state_scale(X: np.ndarray, floor: float = 1e-9) -> np.ndarray:

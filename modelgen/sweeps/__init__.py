@@ -192,7 +192,7 @@ def sweep(
     >>> spur = modelgen.load_model(model="spur")
     >>> ds = modelgen.sweep(spur, [0.8, 0.9, 1.3], 0.1, transient_periods=200, record_periods=4, workers=1)
     >>> dict(ds.sizes), ds["separation_periods"].values.tolist()   # the teeth separate at 0.9
-    ({'rpm': 3, 'period': 4, 'state': 2}, [0, 4, 0])
+    ({'speed': 3, 'period': 4, 'state': 2}, [0, 4, 0])
     """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     if method is not None and method not in METHODS:

@@ -27,27 +27,30 @@ def build_dataset(model, speeds, X0, chains, results, settings, fingerprint) -> 
         for quantity in ("delta", "force"):
             values = np.array([getattr(r, quantity) for r in rows])
             for k, figure in enumerate(FIGURES):
-                figures[f"{quantity}_{figure}"] = ("rpm", values[:, k])
+                figures[f"{quantity}_{figure}"] = ("speed", values[:, k])
         extra = _series_variables(model, rows, settings["series"]) if settings["series"] else {}
         poincare = np.array([r.poincare for r in rows])
         block = xr.Dataset(
             {
-                "poincare": (("rpm", "period", "state"), poincare),
+                "poincare": (("speed", "period", "state"), poincare),
                 "poincare_deflection": (
-                    ("rpm", "period"),
+                    ("speed", "period"),
                     _section_deflection(model, poincare, settings["torque"]),
                 ),
-                "final_state": (("rpm", "state"), np.array([r.final_state for r in rows])),
+                "final_state": (("speed", "state"), np.array([r.final_state for r in rows])),
                 **figures,
-                "separation_periods": ("rpm", np.array([r.separation_periods for r in rows], dtype=np.int32)),
-                "backside_periods": ("rpm", np.array([r.backside_periods for r in rows], dtype=np.int32)),
-                "diverged": ("rpm", np.array([r.diverged for r in rows])),
-                "diverged_reason": ("rpm", np.array([r.reason for r in rows], dtype=str)),
-                "steps_per_period": ("rpm", np.array([r.steps_per_period for r in rows], dtype=np.int32)),
+                "separation_periods": (
+                    "speed",
+                    np.array([r.separation_periods for r in rows], dtype=np.int32),
+                ),
+                "backside_periods": ("speed", np.array([r.backside_periods for r in rows], dtype=np.int32)),
+                "diverged": ("speed", np.array([r.diverged for r in rows])),
+                "diverged_reason": ("speed", np.array([r.reason for r in rows], dtype=str)),
+                "steps_per_period": ("speed", np.array([r.steps_per_period for r in rows], dtype=np.int32)),
                 **extra,
             },
             coords={
-                "rpm": speeds,
+                "speed": speeds,
                 "period": np.arange(record),
                 "state": names,
                 "state_unit": ("state", list(model.generated.state_units)),
@@ -83,8 +86,8 @@ def _series_variables(model: Model, rows: list[RunResult], outputs: list[str]) -
         if r.series is not None and not r.diverged:
             data[k, : len(r.series)] = r.series[:, columns]
     return {
-        "series": (("rpm", "sample", "output"), data),
-        "series_dt": ("rpm", np.array([r.series_dt for r in rows])),
+        "series": (("speed", "sample", "output"), data),
+        "series_dt": ("speed", np.array([r.series_dt for r in rows])),
     }
 
 
@@ -120,11 +123,11 @@ def _describe(ds: xr.Dataset, model: Model) -> None:
     )
     ds["backside_periods"].attrs["long_name"] = f"recorded periods with back-side contact ({coordinate} < -B)"
     ds["diverged"].attrs["long_name"] = "the run became non-finite or left the bound"
-    drive = model.drive  # the speed coordinate keeps the name rpm; its meaning is the model's
+    drive = model.drive  # the speed coordinate: its name and unit are the model's
     name = drive["speed_description"] + (
         "" if drive["speed"] == drive["speed_unit"] else f" ({drive['speed']})"
     )
-    ds["rpm"].attrs.update(long_name=name, units=drive["speed_unit"])
+    ds["speed"].attrs.update(long_name=name, units=drive["speed_unit"])
     if "series" in ds:
         ds["series"].attrs["long_name"] = (
             "sampled outputs over the recorded periods (sample k at k * series_dt)"

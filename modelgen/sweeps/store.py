@@ -149,8 +149,8 @@ class PartialStore:
                 if (str(data["chain"]), int(data["index"])) != key:
                     raise _Damaged("its chain and index differ from its name")
                 result = RunResult(
-                    rpm=float(data["rpm"]),
-                    torque=float(data["torque"]),
+                    speed=float(data["rpm"]),
+                    load=float(data["torque"]),
                     method=str(data["method"]),
                     steps_per_period=int(data["steps_per_period"]),
                     poincare=data["poincare"],

@@ -44,11 +44,11 @@ def test_gear_exponent_negative_on_a_period_1_response_and_positive_on_chaos():
 
 def _constructed(up, down, separation=None, backside=None):
     rpm = np.arange(len(up)) * 10.0 + 5000.0
-    data = {"delta_rms": (("direction", "rpm"), np.array([up, down]))}
+    data = {"delta_rms": (("direction", "speed"), np.array([up, down]))}
     if separation is not None:
-        data["separation_periods"] = ("rpm", np.array(separation))
-        data["backside_periods"] = ("rpm", np.array(backside))
-    return xr.Dataset(data, coords={"direction": ["up", "down"], "rpm": rpm})
+        data["separation_periods"] = ("speed", np.array(separation))
+        data["backside_periods"] = ("speed", np.array(backside))
+    return xr.Dataset(data, coords={"direction": ["up", "down"], "speed": rpm})
 
 
 def test_jump_windows_of_a_constructed_hysteresis():
@@ -62,8 +62,8 @@ def test_jump_windows_of_a_constructed_hysteresis():
 
 def test_impact_classes():
     ds = xr.Dataset(
-        {"separation_periods": ("rpm", [0, 5, 5]), "backside_periods": ("rpm", [0, 0, 2])},
-        coords={"rpm": [1.0, 2.0, 3.0]},
+        {"separation_periods": ("speed", [0, 5, 5]), "backside_periods": ("speed", [0, 0, 2])},
+        coords={"speed": [1.0, 2.0, 3.0]},
     )
     assert list(impact_class(ds).values) == ["no impact", "single-sided impact", "double-sided impact"]
 

@@ -72,11 +72,11 @@ def _sweep(poincare_up, poincare_down, separation, backside) -> xr.Dataset:
     rpm = np.array([100.0, 200.0, 300.0])
     return xr.Dataset(
         {
-            "poincare": (("direction", "rpm", "period", "state"), np.stack([poincare_up, poincare_down])),
-            "separation_periods": (("direction", "rpm"), np.array(separation)),
-            "backside_periods": (("direction", "rpm"), np.array(backside)),
+            "poincare": (("direction", "speed", "period", "state"), np.stack([poincare_up, poincare_down])),
+            "separation_periods": (("direction", "speed"), np.array(separation)),
+            "backside_periods": (("direction", "speed"), np.array(backside)),
         },
-        coords={"direction": ["up", "down"], "rpm": rpm},
+        coords={"direction": ["up", "down"], "speed": rpm},
     )
 
 
@@ -90,7 +90,7 @@ def test_on_a_constructed_sweep_the_classes_doublings_and_first_impact():
     classes = up_down_classes(ds)
     assert [(m.kind, m.period) for m in classes["up"]] == [("period-n", 1), ("period-n", 2), ("period-n", 2)]
     assert [m.period for m in motion_classes(ds.sel(direction="down"))] == [1, 1, 2]
-    assert period_doublings(ds["rpm"].values, classes["up"]) == [PeriodDoubling(200.0, 1, 2)]
+    assert period_doublings(ds["speed"].values, classes["up"]) == [PeriodDoubling(200.0, 1, 2)]
     assert first_impact(ds) == 200.0
     assert first_impact(ds, "double-sided impact") == 300.0
     assert first_impact(ds, direction="down") is None

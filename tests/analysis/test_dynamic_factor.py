@@ -11,7 +11,7 @@ from modelgen.sweeps import sweep
 
 def _first_separation(ds) -> float:
     separated = ds["separation_periods"].values > 0
-    return float(ds["rpm"].values[np.argmax(separated)]) if separated.any() else np.nan
+    return float(ds["speed"].values[np.argmax(separated)]) if separated.any() else np.nan
 
 
 @pytest.mark.parametrize(

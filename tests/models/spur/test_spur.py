@@ -35,7 +35,7 @@ def test_in_mesh_it_is_the_linear_oscillator(both):
     for direction in ("up", "down"):
         ds = both.sel(direction=direction)
         in_mesh = ds["separation_periods"].values == 0
-        omega = ds["rpm"].values[in_mesh]
+        omega = ds["speed"].values[in_mesh]
         amplitude = (ds["delta_max"] - ds["delta_min"]).values[in_mesh] / 2
         linear = F_a / np.sqrt((1 - omega**2) ** 2 + (2 * zeta * omega) ** 2)
         assert in_mesh.sum() >= 15
@@ -49,7 +49,7 @@ def test_up_and_down_sweeps_show_the_softening_jump(both):
     w = windows[0]
     # softening: the two branches coexist below the linear resonance Omega = 1
     assert 0.7 <= w.jump_down_rpm < w.jump_up_rpm < 1.0
-    window = (both["rpm"] >= w.start_rpm) & (both["rpm"] <= w.end_rpm)
+    window = (both["speed"] >= w.start_rpm) & (both["speed"] <= w.end_rpm)
     up, down = (
         both.sel(direction="up").where(window, drop=True),
         both.sel(direction="down").where(window, drop=True),
