@@ -15,10 +15,8 @@ from typing import Any
 from modelgen.errors import ParameterError
 from modelgen.fileio import read_toml
 from modelgen.parameter_sets import Inputs, ModelParameters, ParameterSet
-from modelgen.parameters import NONNEGATIVE, POSITIVE, REAL, Rule, between, check
+from modelgen.parameters import SIGNS, Rule, between, check
 from modelgen.fourier import FourierSeries
-
-SIGN_RULES = {"positive": POSITIVE, "nonnegative": NONNEGATIVE, "real": REAL}
 
 
 @dataclass(frozen=True)
@@ -33,7 +31,7 @@ class DeclaredParameter:
     bounds: tuple[float, float] | None = None
 
     def rule(self) -> Rule:
-        sign = SIGN_RULES[self.sign]
+        sign = SIGNS[self.sign].rule
         if self.bounds is None:
             return sign
         within = between(*self.bounds, closed_low=True, closed_high=True)

@@ -36,6 +36,29 @@ POSITIVE_INTEGER = Rule("must be an integer >= 1", lambda v: INTEGER.test(v) and
 NONNEGATIVE_INTEGER = Rule("must be an integer >= 0", lambda v: INTEGER.test(v) and v >= 0)
 
 
+@dataclass(frozen=True)
+class Sign:
+    """A model file's sign of a quantity: the rule its values obey, and the sympy assumptions its
+    symbol carries (so the derivation may simplify sqrt(m**2) to m)."""
+
+    name: str
+    rule: Rule
+    assumptions: tuple[tuple[str, bool], ...]
+
+
+# The one vocabulary of signs (model files, declared values, the generated manifest)
+SIGNS = {
+    "positive": Sign("positive", POSITIVE, (("real", True), ("positive", True))),
+    "nonnegative": Sign("nonnegative", NONNEGATIVE, (("real", True), ("nonnegative", True))),
+    "real": Sign("real", REAL, (("real", True),)),
+}
+
+
+def sign_of(symbol: Any) -> str:
+    """The name of the strongest sign a (sympy) symbol's assumptions give."""
+    return "positive" if symbol.is_positive else "nonnegative" if symbol.is_nonnegative else "real"
+
+
 def between(low: float, high: float, *, closed_low: bool = False, closed_high: bool = False) -> Rule:
     lo = "[" if closed_low else "("
     hi = "]" if closed_high else ")"

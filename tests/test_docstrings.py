@@ -5,6 +5,14 @@ import doctest
 import pytest
 
 import modelgen
+from modelgen.analysis import (
+    classify_motion,
+    coexisting_attractors,
+    impact_class,
+    jump_windows,
+    motion_classes,
+    period_doublings,
+)
 from modelgen.analysis.dynamic_factor import dynamic_factor_map
 from modelgen.analysis.lyapunov import lyapunov
 from modelgen.analysis.resonance import campbell_crossings, modes
@@ -21,6 +29,12 @@ ENTRY_POINTS = [
     campbell_crossings,
     dynamic_factor_map,
     lyapunov,
+    classify_motion,
+    motion_classes,
+    period_doublings,
+    impact_class,
+    jump_windows,
+    coexisting_attractors,
 ]
 
 

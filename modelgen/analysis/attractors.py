@@ -58,7 +58,34 @@ def coexisting_attractors(
     locate_impacts: bool = False,
 ) -> list[Attractor]:
     """Distinct attractors reached from `initial_states` (a grid or random set), most shared first;
-    locate_impacts: runs split their steps at the crossings of +-B (accurate through impacts)."""
+    locate_impacts: runs split their steps at the crossings of +-B (accurate through impacts).
+
+    Parameters
+    ----------
+    model, speed, load, transient_periods, record_periods, locate_impacts :
+        As for `run`.
+    initial_states : sequence of arrays
+        The states to start from (a grid, a random set, the final states of an up and a down sweep).
+    tol : float
+        Poincaré points closer than this (relative to the state's size) are one attractor.
+    workers : int, optional
+        Local processes (default all cores).
+
+    Returns
+    -------
+    list of Attractor
+        Each distinct attractor: its motion class, Poincaré points and share of the initial states.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis import coexisting_attractors
+    >>> spur = modelgen.load_model(model="spur")  # inside its jump window: in mesh, or losing contact
+    >>> ds = modelgen.sweep(spur, [0.75, 0.8, 0.85], 0.1, direction="both", record_periods=8, workers=1)
+    >>> starts = list(ds["final_state"].sel(speed=0.85).values)  # the up and the down sweep's
+    >>> [a.share for a in coexisting_attractors(spur, 0.85, 0.1, starts, record_periods=16, workers=1)]
+    [0.5, 0.5]
+    """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     results = sweep_states(
         model,

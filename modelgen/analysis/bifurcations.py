@@ -38,7 +38,27 @@ class PeriodDoubling:
 
 
 def motion_classes(ds: xr.Dataset) -> list[Motion]:
-    """The motion class of every speed of a one-direction sweep, from its Poincaré points."""
+    """The motion class of every speed of a one-direction sweep, from its Poincaré points.
+
+    Parameters
+    ----------
+    ds : Dataset
+        A sweep (one direction: `ds.sel(direction="up")` of a "both" sweep).
+
+    Returns
+    -------
+    list of Motion
+        In the sweep's speed order (`classify_motion` of each speed's Poincaré points).
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis import motion_classes
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.sweep(spur, [0.5, 1.2], 0.1, record_periods=8, workers=1)
+    >>> [m.kind for m in motion_classes(ds)]
+    ['period-n', 'period-n']
+    """
     return [classify_motion(ds["poincare"].isel(speed=k).values) for k in range(ds.sizes["speed"])]
 
 
@@ -48,7 +68,27 @@ def up_down_classes(ds: xr.Dataset) -> dict[str, list[Motion]]:
 
 
 def period_doublings(rpm: Sequence[float], motions: Sequence[Motion]) -> list[PeriodDoubling]:
-    """P_n -> P_2n between neighbouring speeds, in the order of `rpm` (the sweep's order)."""
+    """P_n -> P_2n between neighbouring speeds, in the order of `rpm` (the sweep's order).
+
+    Parameters
+    ----------
+    rpm : sequence of float
+        The speeds, in the sweep's order.
+    motions : sequence of Motion
+        Their motion classes (`motion_classes`).
+
+    Returns
+    -------
+    list of PeriodDoubling
+        The speed where period n became 2n, and n and 2n.
+
+    Examples
+    --------
+    >>> from modelgen.analysis import classify_motion, period_doublings
+    >>> motions = [classify_motion(x * 8) for x in ([1.0], [1.0, 2.0], [1.0, 2.0])]
+    >>> period_doublings([1.0, 2.0, 3.0], motions)
+    [PeriodDoubling(speed=2.0, from_period=1, to_period=2)]
+    """
     periods = [m.period if m.kind == "period-n" else None for m in motions]
     return [
         PeriodDoubling(float(rpm[k]), periods[k - 1], periods[k])

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from modelgen.analysis.floquet import linear_rk4_period
 from modelgen.drive_names import drive_aliases
 from modelgen.analysis.resonance import contact_state, contact_system, half_backlash
 from modelgen.errors import ModelgenError, ParameterError
@@ -74,22 +75,10 @@ class DynamicFactorMap:
 
 
 def _batch_rk4(table: np.ndarray, omega: np.ndarray, steps: int, Y: np.ndarray, visit=None) -> np.ndarray:
-    """One period of Y' = (table(theta) / omega) Y in the mesh phase for a batch of speeds, calling
-    visit(j, Y) at the start of each step j. table: (2 steps, m, m) at the half-step phases;
-    Y: (speeds, m, k)."""
-    h = 2.0 * math.pi / steps
-    scale = (h / omega)[:, None, None]
-    for j in range(steps):
-        if visit is not None:
-            visit(j, Y)
-        A0, A1 = table[2 * j], table[2 * j + 1]
-        A2 = table[2 * j + 2] if j + 1 < steps else table[0]
-        K1 = np.einsum("ij,sjk->sik", A0, Y)
-        K2 = np.einsum("ij,sjk->sik", A1, Y + 0.5 * scale * K1)
-        K3 = np.einsum("ij,sjk->sik", A1, Y + 0.5 * scale * K2)
-        K4 = np.einsum("ij,sjk->sik", A2, Y + scale * K3)
-        Y = Y + scale / 6.0 * (K1 + 2.0 * K2 + 2.0 * K3 + K4)
-    return Y
+    """One period of Y' = (table(theta) / omega) Y in the mesh phase for a batch of speeds (the
+    analyses' linear RK4, `floquet.linear_rk4_period`, with a step of 2 pi / steps / omega each).
+    table: (2 steps, m, m) at the half-step phases; Y: (speeds, m, k)."""
+    return linear_rk4_period(table, Y, (2.0 * math.pi / steps / omega)[:, None, None], visit)
 
 
 def _deflection_rows(model: Model, U: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -53,24 +53,31 @@ def crossing(before: np.ndarray, after: np.ndarray, tol: float = UNIT_CIRCLE_TOL
     return "fold"
 
 
-def linear_monodromy(table: np.ndarray, dt: float) -> np.ndarray:
-    """Monodromy matrices of x' = A(t) x over one period for a batch of systems.
-
-    `table` holds A at t_k = k dt, k = 0 .. 2 steps - 1, shape (batch, 2 steps, n, n); each RK4
-    step spans 2 dt, with its stages at t, t + dt, t + dt and t + 2 dt."""
-    batch, half_steps, n, _ = table.shape
-    steps = half_steps // 2
-    h = 2.0 * dt
-    Phi = np.broadcast_to(np.eye(n), (batch, n, n)).copy()
+def linear_rk4_period(table: np.ndarray, Y: np.ndarray, h, visit=None) -> np.ndarray:
+    """Y' = A(t) Y over one period by RK4, for a batch at once: the one linear integrator of the
+    analyses (this chart, the dynamic factor). `table` holds A at the half steps t_k = k h / 2,
+    k = 0 .. 2 steps - 1 (axis -3; the period wraps to k = 0); each step's stages are at t, t + h/2,
+    t + h/2 and t + h. `h` is a number or an array that broadcasts against Y (a step per system);
+    visit(j, Y), if given, sees Y at the start of step j."""
+    steps = table.shape[-3] // 2
     for j in range(steps):
-        A0, A1 = table[:, 2 * j], table[:, 2 * j + 1]
-        A2 = table[:, 2 * j + 2] if j + 1 < steps else table[:, 0]
-        K1 = A0 @ Phi
-        K2 = A1 @ (Phi + 0.5 * h * K1)
-        K3 = A1 @ (Phi + 0.5 * h * K2)
-        K4 = A2 @ (Phi + h * K3)
-        Phi = Phi + (h / 6.0) * (K1 + 2.0 * K2 + 2.0 * K3 + K4)
-    return Phi
+        if visit is not None:
+            visit(j, Y)
+        A0, A1 = table[..., 2 * j, :, :], table[..., 2 * j + 1, :, :]
+        A2 = table[..., (2 * j + 2) % (2 * steps), :, :]
+        K1 = A0 @ Y
+        K2 = A1 @ (Y + 0.5 * h * K1)
+        K3 = A1 @ (Y + 0.5 * h * K2)
+        K4 = A2 @ (Y + h * K3)
+        Y = Y + (h / 6.0) * (K1 + 2.0 * K2 + 2.0 * K3 + K4)
+    return Y
+
+
+def linear_monodromy(table: np.ndarray, dt: float) -> np.ndarray:
+    """Monodromy matrices of x' = A(t) x over one period for a batch of systems: `table` holds A at
+    t_k = k dt, k = 0 .. 2 steps - 1, shape (batch, 2 steps, n, n); each RK4 step spans 2 dt."""
+    batch, _, n, _ = table.shape
+    return linear_rk4_period(table, np.broadcast_to(np.eye(n), (batch, n, n)).copy(), 2.0 * dt)
 
 
 def spectral_radius(monodromies: np.ndarray) -> np.ndarray:

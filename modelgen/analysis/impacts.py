@@ -9,7 +9,27 @@ NO_IMPACT, SINGLE_SIDED, DOUBLE_SIDED = "no impact", "single-sided impact", "dou
 
 
 def impact_class(ds: xr.Dataset) -> xr.DataArray:
-    """From a sweep's counts: back-side contact means double-sided impact, separation alone single."""
+    """From a sweep's counts: back-side contact means double-sided impact, separation alone single.
+
+    Parameters
+    ----------
+    ds : Dataset
+        A sweep (its separation_periods and backside_periods).
+
+    Returns
+    -------
+    DataArray
+        'no impact', 'single-sided impact' or 'double-sided impact' at each speed.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis import impact_class
+    >>> spur = modelgen.load_model(model="spur")  # at resonance the teeth separate every period
+    >>> ds = modelgen.sweep(spur, [0.5, 1.0], 0.1, record_periods=8, workers=1)
+    >>> impact_class(ds).values.tolist()
+    ['no impact', 'single-sided impact']
+    """
     separation = ds["separation_periods"].values
     backside = ds["backside_periods"].values
     labels = np.where(backside > 0, DOUBLE_SIDED, np.where(separation > 0, SINGLE_SIDED, NO_IMPACT))

@@ -24,7 +24,32 @@ class JumpWindow:
 
 
 def jump_windows(ds: xr.Dataset, quantity: str = "delta_rms", rtol: float = 0.02) -> list[JumpWindow]:
-    """Windows of consecutive speeds where up and down differ by more than `rtol` (relative)."""
+    """Windows of consecutive speeds where up and down differ by more than `rtol` (relative).
+
+    Parameters
+    ----------
+    ds : Dataset
+        A sweep with direction="both".
+    quantity : str
+        The per-speed figure compared (default the rms of the mesh deflection).
+    rtol : float
+        Relative difference above which the branches differ.
+
+    Returns
+    -------
+    list of JumpWindow
+        Each window's first and last speed, the speeds where the up and the down sweep jump, and
+        the largest relative difference.
+
+    Examples
+    --------
+    >>> import numpy as np, modelgen
+    >>> from modelgen.analysis import jump_windows
+    >>> spur = modelgen.load_model(model="spur")  # the softening jump of the spur pair
+    >>> ds = modelgen.sweep(spur, np.linspace(0.7, 1.0, 7), 0.1, direction="both", record_periods=8, workers=1)
+    >>> [(round(w.start, 3), round(w.end, 3)) for w in jump_windows(ds)]
+    [(0.8, 0.85)]
+    """
     if "direction" not in ds.dims:
         raise ValueError("jump_windows needs a sweep with direction='both'")
     rpm = ds["speed"].values

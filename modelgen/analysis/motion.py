@@ -371,7 +371,28 @@ def classify_motion(
     Periods are sought up to `max_period` (default: half the sequence, so that each is seen at
     least twice); `tol` is relative to each coordinate's largest magnitude; `chaos_rate` is the
     divergence per iteration above which neighbours are said to separate. Raises ModelgenError
-    for input that is not a sequence of at least two points."""
+    for input that is not a sequence of at least two points.
+
+    Parameters
+    ----------
+    samples : array
+        Poincaré points, (points,) or (points, coordinates).
+    tol, max_period, chaos_rate :
+        As above.
+
+    Returns
+    -------
+    Motion
+        Its kind ('period-n', 'transient', 'quasi-periodic', 'chaotic', 'diverged'), period and the
+        evidence that decided it.
+
+    Examples
+    --------
+    >>> from modelgen.analysis import classify_motion
+    >>> motion = classify_motion([1.0, 2.0] * 8)
+    >>> motion.kind, motion.period
+    ('period-n', 2)
+    """
     raw = _as_sequence(samples)
     bad = np.nonzero(~np.all(np.isfinite(raw), axis=1))[0]
     if len(bad):

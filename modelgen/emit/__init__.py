@@ -19,6 +19,7 @@ from modelgen.emit.c_code import MatrixFunction, emit_c, emit_header
 from modelgen.emit.interface import CFunction, Sizes, kernel_interfaces, matrix_interface
 from modelgen.emit.casadi_functions import emit_casadi
 from modelgen.errors import DerivationError
+from modelgen.parameters import sign_of
 from modelgen.resources import templates_dir
 
 # Bump when the emitted files change for a reason neither the spec nor the generator's source shows.
@@ -26,7 +27,16 @@ EMITTER_VERSION = "1"
 # The generator's own source is part of the hash: a change to how a model file is read (the
 # parser, spec.py's Backlash and its piecewise force), derived, documented or printed is a change to
 # what the generated files came from. Globs relative to the package, every match hashed.
-GENERATOR_SOURCES = ("spec.py", "parameter_sets.py", "modelfile/*.py", "derive.py", "docs.py", "emit/*.py")
+GENERATOR_SOURCES = (
+    "spec.py",
+    "parameter_sets.py",
+    "parameters.py",
+    "fourier.py",
+    "modelfile/*.py",
+    "derive.py",
+    "docs.py",
+    "emit/*.py",
+)
 
 
 def generator_sources() -> list[tuple[str, Path]]:
@@ -137,10 +147,6 @@ def input_hash(model: DerivedModel, document: str) -> str:
     return h.hexdigest()
 
 
-def _sign(symbol: sp.Symbol) -> str:
-    return "positive" if symbol.is_positive else "nonnegative" if symbol.is_nonnegative else "real"
-
-
 def interfaces(model: DerivedModel, functions: tuple[MatrixFunction, ...]) -> tuple[CFunction, ...]:
     """The recorded interface of every exported C function: the matrix functions, then the kernels."""
     sizes = Sizes(len(model.state_descriptions), len(model.inputs), len(model.parameters))
@@ -168,7 +174,7 @@ def manifest(
                 "name": q.name,
                 "description": q.description,
                 "unit": q.unit,
-                "sign": _sign(q.symbol),
+                "sign": sign_of(q.symbol),
                 "series": None if q.series is None else dataclasses.asdict(q.series),
             }
             for q in model.inputs
@@ -178,7 +184,7 @@ def manifest(
                 "name": q.name,
                 "description": q.description,
                 "unit": q.unit,
-                "sign": _sign(q.symbol),
+                "sign": sign_of(q.symbol),
                 "default": q.default,
                 "range": None if q.bounds is None else list(q.bounds),
             }

@@ -29,6 +29,7 @@ from modelgen.errors import ModelFileError, ParameterError
 from modelgen.modelfile.expressions import ExpressionError, parse_expression
 from modelgen.modelfile.names import MESH_COORDINATE, derived_names, refusal
 from modelgen.modelfile.wellposed import check_well_posed
+from modelgen.parameters import SIGNS
 from modelgen.spec import Backlash, Coordinate, Drive, InputSeries, ModelSpec, Quantity
 
 SECTIONS = {
@@ -60,11 +61,6 @@ SECTIONS = {
         "parameter_set",
         "cases",
     },
-}
-SIGNS = {
-    "positive": {"real": True, "positive": True},
-    "nonnegative": {"real": True, "nonnegative": True},
-    "real": {"real": True},
 }
 ENTRY_KEYS = {
     "coordinates": {"description", "unit", "sign"},
@@ -136,12 +132,12 @@ def load_model_file(path: str | Path) -> ModelSpec:
     names: dict[str, Any] = {}
     coordinates = []
     for name, entry in _entries(data, "coordinates", path, sign_default="real"):
-        function = sp.Function(name, **SIGNS[entry["sign"]])(t)
+        function = sp.Function(name, **dict(SIGNS[entry["sign"]].assumptions))(t)
         coordinates.append(Coordinate(function, entry["description"], entry["unit"]))
         names[name] = function
     parameters = []
     for name, entry in _entries(data, "parameters", path, sign_default="real"):
-        symbol = sp.Symbol(name, **SIGNS[entry["sign"]])
+        symbol = sp.Symbol(name, **dict(SIGNS[entry["sign"]].assumptions))
         bounds = _bounds(entry, f"model file {path}: [parameters.{name}]")
         default = _default(entry, bounds, f"model file {path}: [parameters.{name}]")
         parameters.append(Quantity(symbol, entry["description"], entry["unit"], default, bounds))
@@ -149,13 +145,13 @@ def load_model_file(path: str | Path) -> ModelSpec:
     drive = _drive(data, path, {q.name for q in parameters})
     inputs = []
     for name, entry in _entries(data, "inputs", path, sign_default="real"):
-        function = sp.Function(name, **SIGNS[entry["sign"]])(t)
+        function = sp.Function(name, **dict(SIGNS[entry["sign"]].assumptions))(t)
         series = _series(entry, f"model file {path}: [inputs.{name}]", {q.name for q in parameters}, drive)
         inputs.append(
             (
                 function,
                 Quantity(
-                    sp.Symbol(name, **SIGNS[entry["sign"]]),
+                    sp.Symbol(name, **dict(SIGNS[entry["sign"]].assumptions)),
                     entry["description"],
                     entry["unit"],
                     series=series,
@@ -317,7 +313,7 @@ def _default(entry: dict, bounds: tuple[float, float] | None, where: str) -> flo
     if not _number(value):
         raise ModelFileError(f"{where}: default {value!r} must be a finite number")
     sign = entry["sign"]
-    if (sign == "positive" and value <= 0) or (sign == "nonnegative" and value < 0):
+    if not SIGNS[sign].rule.test(value):
         raise ModelFileError(f"{where}: default {value!r} contradicts its sign '{sign}'")
     if bounds is not None and not bounds[0] <= value <= bounds[1]:
         raise ModelFileError(f"{where}: default {value!r} is outside its range [{bounds[0]}, {bounds[1]}]")
