@@ -21,7 +21,7 @@ from modelgen.drive_names import drive_aliases
 from modelgen.analysis.floquet import crossing, is_stable, multipliers
 from modelgen.analysis.shooting import PeriodicOrbit, shoot, state_scale
 from modelgen.errors import ModelgenError, ParameterError
-from modelgen.parameters import check_integer
+from modelgen.value_rules import check_integer
 from modelgen.flow import flow
 from modelgen.runtime import Model
 from modelgen.simulate import run, steps_per_period

@@ -21,7 +21,7 @@ import numpy as np
 
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import ModelgenError, ParameterError
-from modelgen.parameters import check_integer
+from modelgen.value_rules import check_integer
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_steps
 from modelgen.runtime import Model
 from modelgen.simulate import input_coefficients, phase_dae, resolve_method, steps_per_period

@@ -11,7 +11,7 @@ with no change to modelgen. A parameter set reads its own parameter file (values
 provenance), gives the generated model's parameters their values, supplies the time-varying inputs
 of a case, and may carry a reference table (the paper's Table 3), an operating range, speeds a
 publication names, and its own paragraphs of the derivation document. Models that name no parameter
-set take the model file's declared defaults and input series (`modelgen.model_values`).
+set take the model file's declared defaults and input series (`modelgen.declared_values`).
 
 Nothing here imports a parameter set: generic modules find them through `find`.
 """

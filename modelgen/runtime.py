@@ -3,7 +3,7 @@ parameters and inputs. Reads generated/NAME (or a generated model's folder); nev
 
 Where a model's values come from is what its model.json says: the parameter set its model file
 names (a plugin, `modelgen.parameter_sets`: values, provenance and the inputs of each case), or the
-model file's declared defaults and series (`modelgen.model_values.DeclaredValues`).
+model file's declared defaults and series (`modelgen.declared_values.DeclaredValues`).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ import numpy as np
 from modelgen import build
 from modelgen.errors import BuildError, GeneratedFilesError, ModelgenError, ParameterError
 from modelgen import parameter_sets
-from modelgen.model_values import DeclaredParameter, DeclaredValues, resolve
+from modelgen.declared_values import DeclaredParameter, DeclaredValues, resolve
 from modelgen.parameter_sets import (
     Inputs,
     MarkedSpeed,

@@ -22,7 +22,7 @@ import numpy as np
 
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import ParameterError
-from modelgen.parameters import check_integer
+from modelgen.value_rules import check_integer
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps
 from modelgen.runtime import CasadiBackend, CBackend, Model
 

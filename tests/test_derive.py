@@ -8,7 +8,7 @@ import sympy as sp
 
 from modelgen.derive import derive
 from modelgen.errors import DerivationError
-from modelgen.models.facegear.parameters import effective_mass, load_parameters
+from modelgen.models.facegear.parameter_file import effective_mass, load_parameters
 
 
 def test_gamma_is_the_gradient_of_eq_4(derived):

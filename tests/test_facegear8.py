@@ -9,7 +9,7 @@ import pytest
 
 from modelgen.derive import derive
 from modelgen.modelfile.loader import load_model_file
-from modelgen.models.facegear.parameters import load_parameters, symbol_values
+from modelgen.models.facegear.parameter_file import load_parameters, symbol_values
 
 ROOT = Path(__file__).resolve().parent.parent / "modelgen" / "models"
 

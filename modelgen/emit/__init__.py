@@ -19,7 +19,7 @@ from modelgen.emit.c_code import MatrixFunction, emit_c, emit_header
 from modelgen.emit.interface import CFunction, Sizes, kernel_interfaces, matrix_interface
 from modelgen.emit.casadi_functions import emit_casadi
 from modelgen.errors import DerivationError
-from modelgen.parameters import sign_of
+from modelgen.value_rules import sign_of
 from modelgen.resources import templates_dir
 
 # Bump when the emitted files change for a reason neither the spec nor the generator's source shows.
@@ -30,7 +30,7 @@ EMITTER_VERSION = "1"
 GENERATOR_SOURCES = (
     "spec.py",
     "parameter_sets.py",
-    "parameters.py",
+    "value_rules.py",
     "fourier.py",
     "modelfile/*.py",
     "derive.py",

@@ -29,7 +29,7 @@ from modelgen.errors import ModelFileError, ParameterError
 from modelgen.modelfile.expressions import ExpressionError, parse_expression
 from modelgen.modelfile.names import MESH_COORDINATE, derived_names, refusal
 from modelgen.modelfile.wellposed import check_well_posed
-from modelgen.parameters import SIGNS
+from modelgen.value_rules import SIGNS
 from modelgen.spec import Backlash, Coordinate, Drive, InputSeries, ModelSpec, Quantity
 
 SECTIONS = {

@@ -33,7 +33,7 @@ import xarray as xr
 
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import Interrupted, ParameterError
-from modelgen.parameters import check_integer
+from modelgen.value_rules import check_integer
 from modelgen.fileio import check_output_file
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
 from modelgen.runtime import Model

@@ -8,7 +8,7 @@ from modelgen.geometry.arm import fit_arm
 from modelgen.geometry.limits import checked_design, radial_limits
 from modelgen.geometry.surfaces import broadcast, numeric
 from modelgen.geometry.tca import tooth_contact_analysis
-from modelgen.models.facegear.parameters import load_parameters
+from modelgen.models.facegear.parameter_file import load_parameters
 
 
 @pytest.fixture(scope="module")

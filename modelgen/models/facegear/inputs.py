@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from modelgen import gearing
 from modelgen.errors import ParameterError
-from modelgen.models.facegear.parameters import FaceGearParameters
+from modelgen.models.facegear.parameter_file import FaceGearParameters
 from modelgen.fourier import FourierSeries
 
 CASES: dict[object, tuple[bool, bool]] = {  # case -> (arm varies, mesh stiffness varies)

@@ -1,7 +1,7 @@
 """The face gear's parameter set, the plugin its model files name (`[drive] parameter_set = "facegear"`,
 an entry point of the group modelgen.parameter_sets in pyproject.toml).
 
-It reads the face gear's parameter file (`parameters.py`), gives the model files' symbols their
+It reads the face gear's parameter file (`parameter_file.py`), gives the model files' symbols their
 values, supplies the inputs of the four cases (`inputs.py`), the paper's Table 3, its operating range,
 the speeds its Sect. 3 names (`paper.py`) and the paper's equation numbers for the derivation document.
 """
@@ -14,7 +14,7 @@ from typing import Any
 
 from modelgen.models.facegear import inputs as case_inputs
 from modelgen.models.facegear.paper import CLAIMED_SPEEDS
-from modelgen.models.facegear.parameters import load_parameters, symbol_values
+from modelgen.models.facegear.parameter_file import load_parameters, symbol_values
 from modelgen.parameter_sets import (
     DerivationNotes,
     Inputs,

@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from modelgen.errors import ParameterError, PathError
-from modelgen.model_values import DeclaredParameter, evaluate_series, resolve
+from modelgen.declared_values import DeclaredParameter, evaluate_series, resolve
 
 DECLARED = (
     DeclaredParameter("zeta", "damping ratio", "1", "nonnegative", 0.05, (0.0, 1.0)),

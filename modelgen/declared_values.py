@@ -15,7 +15,7 @@ from typing import Any
 from modelgen.errors import ParameterError
 from modelgen.fileio import read_toml
 from modelgen.parameter_sets import Inputs, ModelParameters, ParameterSet
-from modelgen.parameters import SIGNS, Rule, between, check
+from modelgen.value_rules import SIGNS, Rule, between, check
 from modelgen.fourier import FourierSeries
 
 

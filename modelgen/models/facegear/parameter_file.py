@@ -19,7 +19,7 @@ from modelgen import gearing
 from modelgen.errors import ParameterError
 from modelgen.fileio import read_toml
 from modelgen.parameter_sets import ModelParameters
-from modelgen.parameters import (
+from modelgen.value_rules import (
     NONNEGATIVE,
     NONNEGATIVE_INTEGER,
     POSITIVE,

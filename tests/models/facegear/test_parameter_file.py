@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from modelgen.errors import ParameterError, PathError
-from modelgen.models.facegear.parameters import REFERENCE_FILE, effective_mass, load_parameters
+from modelgen.models.facegear.parameter_file import REFERENCE_FILE, effective_mass, load_parameters
 
 
 @pytest.fixture(scope="module")
