@@ -31,6 +31,59 @@ from modelgen.fileio import check_output_folder, write_atomic
 # updates into shuffled vector code that lengthens the integrator's dependency chain (1.2x slower
 # per RK4 step, measured by benchmarks/sweep.py); loop vectorisation stays on.
 CFLAGS = ("-O2", "-fno-tree-slp-vectorize", "-std=c99", "-fPIC", "-shared", "-Wall", "-Wextra", "-Werror")
+# The lane build (NAME_run_rk4_lanes, `vector_flags`): the whole straight-line step vectorised
+# across lanes for this CPU; no contraction into FMA, so that every lane's arithmetic is the scalar
+# build's operation for operation (the scalar build targets baseline x86-64, which has no FMA).
+VECTOR_CFLAGS = (
+    "-O3",
+    "-march=native",
+    "-mprefer-vector-width=512",
+    "-ffp-contract=off",
+    "-fopenmp-simd",
+    "-DMODELGEN_SIMD",
+    "-std=c99",
+    "-fPIC",
+    "-shared",
+    "-Wall",
+    "-Wextra",
+    "-Werror",
+)
+
+
+@lru_cache(maxsize=1)
+def host_cpu() -> str:
+    """This CPU's model and instruction-set flags (a -march=native build is only for it)."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        import platform
+
+        return f"{platform.machine()} {platform.processor()}"
+    fields = {}
+    for line in text.splitlines():
+        if not line.strip():
+            break  # the first processor is enough
+        key, _, value = line.partition(":")
+        fields[key.strip()] = value.strip()
+    return f"{fields.get('model name', '')} | {fields.get('flags', fields.get('Features', ''))}"
+
+
+def lane_width() -> int:
+    """Lanes of the vector build for this CPU: 8 with AVX-512, 4 with AVX2, else 1;
+    $MODELGEN_LANES (1, 2, 4, 8 or 16) chooses another."""
+    chosen = os.environ.get("MODELGEN_LANES")
+    if chosen:
+        if chosen not in ("1", "2", "4", "8", "16"):
+            raise BuildError(f"MODELGEN_LANES={chosen!r} is refused: choose 1, 2, 4, 8 or 16")
+        return int(chosen)
+    flags = set(host_cpu().split("|")[-1].split())
+    return 8 if "avx512f" in flags else 4 if "avx2" in flags else 1
+
+
+def vector_flags(name: str, width: int) -> tuple[str, ...]:
+    """The lane build's flags for model `name` with `width` lanes (width 1: the scalar flags)."""
+    lanes = f"-D{name.upper()}_LANES={width}"
+    return (*CFLAGS, lanes) if width == 1 else (*VECTOR_CFLAGS, lanes)
 
 
 def cache_dir() -> Path:
@@ -59,12 +112,17 @@ def _compiler_identity(command: tuple[str, ...]) -> str:
     return out.stdout.strip()
 
 
-def library_path(source: str, name: str, headers: Mapping[str, str] | None = None) -> Path:
-    """Where the library built from `source` (and the `headers` it includes) lives in the cache."""
+def library_path(
+    source: str, name: str, headers: Mapping[str, str] | None = None, flags: tuple[str, ...] = CFLAGS
+) -> Path:
+    """Where the library built from `source` (and the `headers` it includes) with `flags` lives in
+    the cache; a build for the host CPU (-march=native) is keyed by the CPU's model and flags too,
+    so that a cache shared between machines never loads code built for another CPU."""
     command = tuple(compiler())
     included = [part for file, text in sorted((headers or {}).items()) for part in (file, text)]
+    cpu = [host_cpu()] if "-march=native" in flags else []
     key = hashlib.sha256(
-        "\0".join([source, *included, _compiler_identity(command), *command, *CFLAGS]).encode()
+        "\0".join([source, *included, _compiler_identity(command), *command, *flags, *cpu]).encode()
     ).hexdigest()[:24]
     return cache_dir() / f"{name}-{key}.so"
 
@@ -105,13 +163,15 @@ def _check_cache_folder(folder: Path) -> None:
         ) from None
 
 
-def build(source: str, name: str, headers: Mapping[str, str] | None = None) -> Path:
+def build(
+    source: str, name: str, headers: Mapping[str, str] | None = None, flags: tuple[str, ...] = CFLAGS
+) -> Path:
     """Return the cached library for `source`, compiling it first if it is missing or damaged.
     `headers`: file name -> text of the headers the source includes ("NAME.h"), written beside it."""
     for file in headers or {}:
         if Path(file).name != file or not file.endswith(".h"):
             raise BuildError(f"header {file!r} is refused: a header is a plain file name ending in .h")
-    target = library_path(source, name, headers)
+    target = library_path(source, name, headers, flags)
     if target.exists():
         data, damage = _damage(target)
         if data is not None:
@@ -130,7 +190,7 @@ def build(source: str, name: str, headers: Mapping[str, str] | None = None) -> P
         for file, text in (headers or {}).items():
             (Path(tmp) / file).write_text(text)
         so_tmp = Path(tmp) / f"{name}.so"
-        command = [*compiler(), *CFLAGS, str(c_file), "-o", str(so_tmp), "-lm"]
+        command = [*compiler(), *flags, str(c_file), "-o", str(so_tmp), "-lm"]
         result = subprocess.run(command, capture_output=True, text=True)
         if result.returncode != 0:
             raise BuildError(f"compiling {name} failed ({shlex.join(command)}):\n{result.stderr.strip()}")

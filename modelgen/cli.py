@@ -291,6 +291,7 @@ def _sweep(args: argparse.Namespace) -> int:
                 method=args.method,
                 locate_impacts=args.locate_impacts,
                 progress=progress,
+                lanes=False if args.no_lanes else None,
             )
         except Interrupted:
             raise Interrupted(
@@ -298,7 +299,9 @@ def _sweep(args: argparse.Namespace) -> int:
                 f"run the same command again (same --out {args.out}) to resume from them"
             ) from None
     diverged = int(ds["diverged"].values.sum())
-    print(f"{total} speeds done -> {args.out}" + (f" ({diverged} diverged)" if diverged else ""))
+    lanes = int(ds.attrs["lanes"])
+    how = f"{lanes} lanes per kernel call" if lanes > 1 else "speed by speed"
+    print(f"{total} speeds done ({how}) -> {args.out}" + (f" ({diverged} diverged)" if diverged else ""))
     if args.plot:
         try:
             png = bifurcation_map(ds, Path(args.plot))
@@ -718,6 +721,12 @@ def parser() -> argparse.ArgumentParser:
     sw.add_argument("--workers", type=int, help="local processes (default: all cores)")
     sw.add_argument("--scheduler", help="address of a Dask scheduler (tcp://host:port) to run on")
     sw.add_argument("--plot", help="write the bifurcation map to this PNG")
+    sw.add_argument(
+        "--no-lanes",
+        action="store_true",
+        help="run independent speeds one by one with the scalar "
+        "kernel (default: W neighbouring speeds per call of the lane kernel, W = 8 on AVX-512)",
+    )
     sw.set_defaults(run=_sweep, paths={"params": "file", "out": "output", "plot": "output"})
 
     sim = sub.add_parser("simulate", help="one speed: time series, phase portrait, spectrum")

@@ -252,7 +252,10 @@ class CBackend:
                 f"{generated.c_source} or {generated.c_header} does not match model.json: "
                 "run `modelgen regenerate`"
             )
-        self.library_path = build.build(source, generated.name, {generated.c_header: header})
+        self._source, self._headers = source, {generated.c_header: header}
+        self._generated = generated
+        self._lanes: tuple[int, Kernel] | None = None
+        self.library_path = build.build(source, generated.name, self._headers)
         self._lib = build.load(self.library_path)
         self._functions = {
             fn.name: (Kernel(self._lib, fn.interface).cfunction, fn.shape)
@@ -261,6 +264,21 @@ class CBackend:
         # NAME_run_rk4, NAME_run_rk4_located, NAME_flow, NAME_rhs_batch, ..., called by argument name
         self.kernels = frozen({name: Kernel(self._lib, k) for name, k in generated.kernels.items()})
         self.rhs_batch = self.kernels["rhs_batch"].cfunction  # bare, for per-call benchmarks
+
+    def lane_kernel(self) -> tuple[int, Kernel]:
+        """(width, NAME_run_rk4_lanes) of the vector build for this CPU (`build.lane_width`: 8 lanes
+        with AVX-512, 4 with AVX2, 1 otherwise), built once on first use."""
+        if self._lanes is None:
+            width = build.lane_width()
+            flags = build.vector_flags(self._generated.name, width)
+            library = build.load(build.build(self._source, self._generated.name, self._headers, flags))
+            built = int(Kernel(library, self._generated.kernels["lanes"]).cfunction())
+            if built != width:
+                raise BuildError(
+                    f"the lane build of {self._generated.name} has {built} lanes where {width} were asked"
+                )
+            self._lanes = (width, Kernel(library, self._generated.kernels["run_rk4_lanes"]))
+        return self._lanes
 
     def __call__(self, name: str, *args: np.ndarray) -> np.ndarray:
         cfn, shape = self._functions[name]

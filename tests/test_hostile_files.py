@@ -232,7 +232,9 @@ def test_a_run_over_a_damaged_cache_goes_on_and_says_so_in_one_line(tmp_path):
 # ---- class 6: the sweep store -----------------------------------------------------------------
 
 SPEEDS = np.linspace(6000.0, 7500.0, 6)
-RUN = dict(transient_periods=10, record_periods=3, workers=1)
+RUN = dict(
+    transient_periods=10, record_periods=3, workers=1, lanes=False
+)  # speed by speed: the store per speed
 
 
 @pytest.fixture(scope="module")
@@ -326,6 +328,7 @@ def test_a_store_file_of_another_sweep_is_refused_by_name(model, tmp_path, capsy
             "1",
             "--case",
             "1",
+            "--no-lanes",
             "--out",
             str(tmp_path / "s.nc"),
         ]

@@ -6,6 +6,8 @@ inputs and parameters it reads unpacked into named locals, so the C reads like t
 
 from __future__ import annotations
 
+import re
+
 from dataclasses import dataclass
 
 import jinja2
@@ -182,6 +184,24 @@ def _body(
     }
 
 
+# the state functions the lane kernel evaluates for all its lanes at once
+LANE_FUNCTIONS = ("rhs", "mesh_deflection", "mesh_force")
+
+
+def _lanes(body: dict) -> dict:
+    """A printed function (with the constants c) in lane form: each constant c[k] is the lane's own,
+    c[k * L + l] (the state and the outputs are indexed so by the template)."""
+
+    def lane(code: str) -> str:
+        return re.sub(r"\bc\[(\d+)\]", r"c[\1 * L + l]", code)
+
+    return dict(
+        body,
+        lane_cse=[dict(c, code=lane(c["code"])) for c in body["cse"]],
+        lane_entries=[dict(e, code=lane(e["code"])) for e in body["entries"]],
+    )
+
+
 def environment() -> jinja2.Environment:
     """The templates' environment: an unknown variable is an error, not an empty string."""
     return jinja2.Environment(
@@ -194,7 +214,7 @@ def environment() -> jinja2.Environment:
 
 
 # the templates the C source is rendered from (model.c.j2 includes the others) and the header's
-C_TEMPLATES = ("model.c.j2", "step.c.j2", "crossings.c.j2", "rk4.c.j2", "variational.c.j2")
+C_TEMPLATES = ("model.c.j2", "step.c.j2", "crossings.c.j2", "rk4.c.j2", "variational.c.j2", "lanes.c.j2")
 HEADER_TEMPLATE = "model.h.j2"
 
 
@@ -226,6 +246,7 @@ def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest
         for fn, matrix in zip(hoisted, matrices)
     }
     spec = model.spec
+    lane_functions = [_lanes(fast[n]) for n in LANE_FUNCTIONS]
     return dict(
         name=spec.name,
         title=spec.title,
@@ -254,6 +275,7 @@ def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest
             for fn in functions
         ],
         sides=list(model.spec.nonlinearity.SIDES) if model.spec.nonlinearity else [],
+        lane_functions=lane_functions,
         n_states=len(states),
         n_inputs=len(model.inputs),
         n_parameters=len(model.parameters),

@@ -32,6 +32,7 @@ import numpy as np
 import xarray as xr
 
 from modelgen.drive_names import drive_aliases
+from modelgen.lanes import lane_width
 from modelgen.errors import Interrupted, ParameterError
 from modelgen.value_rules import check_integer
 from modelgen.fileio import check_output_file
@@ -148,6 +149,7 @@ def sweep(
     samples_per_period: int = 32,
     progress: Callable[[int], object] | None = None,
     limits: Limits = DEFAULT_LIMITS,
+    lanes: bool | None = None,
 ) -> xr.Dataset:
     """Run every speed and return the Poincaré sections and per-speed figures as a Dataset.
 
@@ -171,6 +173,11 @@ def sweep(
         killed sweep started again with the same arguments resumes (bit for bit).
     scheduler : str, optional
         "tcp://host:port" of a Dask scheduler to run the speeds on instead.
+    lanes : bool, optional
+        Independent speeds W neighbours at a time through the lane kernel (`modelgen.lanes`),
+        each batch with the largest step count of its speeds; None (default) wherever it serves
+        (direction 'independent', plain RK4, no series), False speed by speed. The width used is
+        the Dataset's attribute `lanes`.
     series, samples_per_period :
         Outputs to keep as time series (state names, "mesh_deflection", "mesh_force"), about
         `samples_per_period` samples per mesh period.
@@ -226,6 +233,7 @@ def sweep(
         bound=float(bound),
         series=list(outputs),
         samples_per_period=int(samples_per_period) if outputs else 0,
+        lanes=_lanes(model, lanes, direction, method, locate_impacts, outputs),
     )
     fingerprint = sweep_fingerprint(model, speeds, X0, settings)
     store_path = Path(store) if store is not None else None
@@ -258,6 +266,22 @@ def sweep(
         write_netcdf(dataset, store_path)
         partial.remove()
     return dataset
+
+
+def _lanes(
+    model: Model, lanes: bool | None, direction: str, method: str, locate_impacts: bool, outputs
+) -> int:
+    """The lane width the sweep's independent speeds run with (1: one by one). Lanes serve plain
+    RK4 runs without series; None chooses them wherever they serve."""
+    serves = direction == "independent" and method == "rk4" and not locate_impacts and not outputs
+    if lanes and not serves:
+        raise ParameterError(
+            "lanes=True is refused here: lanes run independent speeds (direction='independent') with the plain "
+            "RK4 kernel (method='rk4', locate_impacts=False, no series)"
+        )
+    if lanes is False or not serves:
+        return 1
+    return lane_width(model)
 
 
 def _series_outputs(model: Model, series: Sequence[str], samples_per_period: int) -> tuple[str, ...]:

@@ -151,9 +151,10 @@ def _attributes(model: Model, X0, settings, fingerprint) -> dict:
         "parameter_set": model.parameter_set.name,
         "direction": settings["direction"],
         "method": settings["method"],
-        "locate_impacts": int(
-            settings["locate_impacts"]
-        ),  # 1: steps split at the crossings of +-B (NetCDF has no bool)
+        # 1: steps split at the crossings of +-B (NetCDF has no bool)
+        "locate_impacts": int(settings["locate_impacts"]),
+        # trajectories per generated-kernel call (1: the scalar kernel, speed by speed)
+        "lanes": settings["lanes"],
         "transient_periods": settings["transient_periods"],
         "record_periods": settings["record_periods"],
         "divergence_bound": settings["bound"],

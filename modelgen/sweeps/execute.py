@@ -22,6 +22,7 @@ import numpy as np
 
 from modelgen.errors import ClusterError, ModelgenError
 from modelgen.runtime import Model
+from modelgen.lanes import run_lanes
 from modelgen.simulate import RunResult, run, steps_per_period
 
 
@@ -90,6 +91,40 @@ def _run_task(
     )
 
 
+def _run_batch(
+    tasks: tuple[Task, ...],
+    steps: int,
+    torque: float,
+    transient: int,
+    record: int,
+    bound: float,
+    model: Model | None = None,
+) -> list[RunResult]:
+    """Independent speeds W at a time through the lane kernel, with one step count (the largest of
+    their fixed batch's, so that each still meets the step rule)."""
+    model = model if model is not None else _worker_model
+    return run_lanes(
+        model,
+        [t.rpm for t in tasks],
+        torque,
+        transient_periods=transient,
+        record_periods=record,
+        initial_states=np.array([t.initial_state for t in tasks]),
+        steps=steps,
+        bound=bound,
+    )
+
+
+def lane_batches(speeds, width: int, steps_of) -> list[tuple[list[int], int]]:
+    """The independent speeds (ascending) cut into fixed batches of `width` neighbours, each with its
+    step count: fixed by index, so that a resumed sweep runs every speed with the same steps."""
+    out = []
+    for first in range(0, len(speeds), width):
+        indices = list(range(first, min(first + width, len(speeds))))
+        out.append((indices, max(steps_of(float(speeds[i])) for i in indices)))
+    return out
+
+
 def chain_orders(direction: str, n: int) -> dict[str, list[int]]:
     """The order speeds run in, per chain (indices into the ascending speeds)."""
     up, down = list(range(n)), list(range(n - 1, -1, -1))
@@ -137,14 +172,34 @@ def run_chains(speeds, X0, chains, done, settings, executor, partial, progress):
         settings["locate_impacts"],
     )
     in_flight = {}
-    # independent speeds: slowest (lowest rpm, most steps per period) first, for balance
+    width = settings.get("lanes", 1)
+    # independent speeds: slowest (lowest rpm, most steps per period) first, for balance; with
+    # lanes, W neighbouring speeds per task
     for name in chains:
-        for task in pending_tasks(name):
+        pending = pending_tasks(name)
+        if width > 1 and not continued[name]:
+            by_index = {t.index: t for t in pending}
+            steps_of = lambda s: steps_per_period(executor.model, s)  # noqa: E731
+            for indices, steps in lane_batches(speeds, width, steps_of):
+                batch = tuple(by_index[i] for i in indices if i in by_index)
+                if batch:
+                    lane_args = (steps, args[0], args[1], args[2], args[4])
+                    in_flight[executor.submit_batch(batch, lane_args)] = batch
+            continue
+        for task in pending:
             in_flight[executor.submit(task, args)] = task
     while in_flight:
         finished = executor.wait(list(in_flight))
         for future in finished:
             task = in_flight.pop(future)
+            if isinstance(task, tuple):  # a batch of lanes
+                for one, result in zip(task, future.result()):
+                    results[(one.chain, one.index)] = result
+                    if partial is not None:
+                        partial.save(one, result)
+                if progress:
+                    progress(len(task))
+                continue
             result = future.result()
             results[(task.chain, task.index)] = result
             if partial is not None:
@@ -194,6 +249,13 @@ class Executor:
         if self._pool is not None:
             return self._pool.submit(_run_task, task, *args)
         return _Done(_run_task(task, *args, model=self.model))
+
+    def submit_batch(self, tasks: tuple[Task, ...], args):
+        if self._client is not None:
+            return self._client.submit(_run_batch, tasks, *args, model=self._model_future, pure=False)
+        if self._pool is not None:
+            return self._pool.submit(_run_batch, tasks, *args)
+        return _Done(_run_batch(tasks, *args, model=self.model))
 
     def wait(self, futures):
         if self._client is not None:

@@ -1,0 +1,136 @@
+"""Lane-kernel benchmark: ns per trajectory-step of NAME_run_rk4_lanes (W lanes in lockstep, vector
+instructions) against the scalar NAME_run_rk4, both called bare on the same speeds, steps and
+periods; and the same batch of runs through the Python API (`run_lanes` against `run` one by one).
+With --map, the 1000-speed x (300 + 100)-period bifurcation map with lanes against the scalar path,
+on all cores.
+
+Prints figures (ratios within this run); asserts nothing.
+Run: python benchmarks/lanes.py [--runs 64] [--map]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+
+import numpy as np
+
+import modelgen
+from timing import best  # benchmarks/timing.py, beside this script
+from modelgen import build
+from modelgen.lanes import lane_width, run_lanes
+from modelgen.simulate import stage_table
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument(
+        "--runs", type=int, default=64, help="trajectories (a multiple of the lane width is fairest)"
+    )
+    ap.add_argument("--steps", type=int, default=128)
+    ap.add_argument("--periods", type=int, default=100)
+    ap.add_argument(
+        "--map", action="store_true", help="also the 1000-speed map, lanes against the scalar path"
+    )
+    args = ap.parse_args()
+    model = modelgen.load_model(case="unmodified", backend="c")
+    width, lanes_kernel = model.backend.lane_kernel()
+    scalar_kernel = model.backend.kernels["run_rk4"]
+    speeds = np.linspace(2000.0, 9000.0, args.runs)
+    steps, periods, n = args.steps, args.periods, len(model.state_names)
+    table = stage_table(model, steps)
+    p = model.parameter_vector(600.0)
+    print(
+        f"facegear (unmodified), 600 N m, {args.runs} speeds 2000-9000 rpm, {steps} steps x {periods} periods"
+    )
+    print(
+        f"lane width {width} (host: {build.host_cpu().split('|')[0].strip()}); "
+        f"lane build flags {' '.join(build.vector_flags(model.name, width))}"
+    )
+
+    def scalar():
+        X_final, poincare, stats = np.empty(n), np.empty((1, n)), np.empty(8)
+        counts = np.zeros(3, dtype=np.int64)
+        for s in speeds:
+            scalar_kernel(
+                X0=np.zeros(n),
+                u_table=table,
+                p=p,
+                steps=steps,
+                h=1.0 / (model.mesh_frequency(s) * steps),
+                n_transient=periods - 1,
+                n_record=1,
+                bound=1e3,
+                X_final=X_final,
+                poincare=poincare,
+                stats=stats,
+                counts=counts,
+                series=None,
+                stride=1,
+            )
+
+    P = np.ascontiguousarray(np.repeat(p[:, None], width, axis=1))
+
+    def lanes():
+        X_final, poincare, stats = np.empty((n, width)), np.empty((1, n, width)), np.empty((8, width))
+        counts, codes = np.zeros((3, width), dtype=np.int64), np.zeros(width, dtype=np.int64)
+        for first in range(0, len(speeds), width):
+            group = speeds[first : first + width]
+            group = np.concatenate([group, np.repeat(group[-1:], width - len(group))])
+            h = np.array([1.0 / (model.mesh_frequency(s) * steps) for s in group])
+            lanes_kernel(
+                X0=np.zeros((n, width)),
+                u_table=table,
+                p=P,
+                h=h,
+                lanes=width,
+                steps=steps,
+                n_transient=periods - 1,
+                n_record=1,
+                bound=1e3,
+                X_final=X_final,
+                poincare=poincare,
+                stats=stats,
+                counts=counts,
+                codes=codes,
+            )
+
+    trajectory_steps = len(speeds) * steps * periods
+    t_scalar, t_lanes = best(scalar), best(lanes)
+    print(
+        f"kernels called bare:  scalar {1e9 * t_scalar / trajectory_steps:6.2f} ns per trajectory-step, "
+        f"lanes {1e9 * t_lanes / trajectory_steps:6.2f} ns: {t_scalar / t_lanes:.2f}x"
+    )
+
+    def api_scalar():
+        for s in speeds:
+            modelgen.run(model, s, 600.0, transient_periods=periods - 1, record_periods=1, steps=steps)
+
+    def api_lanes():
+        run_lanes(model, speeds, 600.0, transient_periods=periods - 1, record_periods=1, steps=steps)
+
+    a_scalar, a_lanes = best(api_scalar), best(api_lanes)
+    print(
+        f"through the API:      run one by one {a_scalar * 1e3:7.1f} ms, run_lanes {a_lanes * 1e3:7.1f} ms: "
+        f"{a_scalar / a_lanes:.2f}x"
+    )
+
+    if args.map:
+        rpms = np.linspace(100.0, 10000.0, 1000)
+        cores = os.cpu_count()
+
+        def scalar_map():
+            modelgen.sweep(model, rpms, 600.0, transient_periods=300, record_periods=100, lanes=False)
+
+        def lane_map():
+            modelgen.sweep(model, rpms, 600.0, transient_periods=300, record_periods=100, lanes=True)
+
+        m_scalar, m_lanes = best(scalar_map, 1), best(lane_map, 1)
+        print(
+            f"1000-speed x 400-period map on {cores} cores: scalar path {m_scalar:.2f} s, lanes {m_lanes:.2f} s: "
+            f"{m_scalar / m_lanes:.2f}x (lane width {lane_width(model)})"
+        )
+
+
+if __name__ == "__main__":
+    main()

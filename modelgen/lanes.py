@@ -1,0 +1,210 @@
+"""Many runs per generated-kernel call: `run_lanes` integrates a batch of trajectories (speeds,
+loads, initial states) W at a time through NAME_run_rk4_lanes, the generated kernel that advances W
+lanes in lockstep with vector instructions (W = 8 on AVX-512, 4 on AVX2, 1 otherwise). Each lane
+equals a scalar `simulate.run` of the same speed, load, initial state and steps bit for bit.
+
+Lanes of one call share the steps per mesh period (the tabulated inputs are periodic in the mesh
+phase, so they serve every speed); a batch takes the largest of its speeds' step counts, so each
+speed still meets the convergence rule.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from modelgen.errors import ParameterError
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
+from modelgen.runtime import CBackend, Model
+from modelgen.simulate import (
+    DIVERGENCE_BOUND,
+    RunResult,
+    _diverged,
+    _figures,
+    check_run,
+    check_size,
+    run,
+    stage_table,
+    steps_per_period,
+)
+from modelgen.value_rules import check_integer
+
+
+def lane_width(model: Model) -> int:
+    """The lanes one kernel call advances together for this model on this machine (1 without a
+    compiler: runs then go one by one)."""
+    return model.backend.lane_kernel()[0] if isinstance(model.backend, CBackend) else 1
+
+
+def _broadcast(values, count: int, what: str) -> np.ndarray:
+    out = np.asarray(values, dtype=float)
+    if out.ndim == 0:
+        return np.full(count, float(out))
+    if out.shape != (count,):
+        raise ParameterError(f"{what} has {out.size} values for {count} speeds: give one, or one per speed")
+    return out
+
+
+def run_lanes(
+    model: Model,
+    speeds: Sequence[float],
+    loads,
+    *,
+    transient_periods: int = 300,
+    record_periods: int = 100,
+    initial_states=None,
+    steps: int | None = None,
+    bound: float = DIVERGENCE_BOUND,
+    limits: Limits = DEFAULT_LIMITS,
+) -> list[RunResult]:
+    """One RunResult per speed (each with its load and initial state), computed W lanes at a time.
+
+    Parameters
+    ----------
+    model : Model
+        From `load_model`.
+    speeds : sequence of float
+        The runs' speeds (any order; repeats allowed: other loads or initial states).
+    loads : float or sequence of float
+        One load for all, or one per speed.
+    transient_periods, record_periods, bound :
+        As for `run`.
+    initial_states : array, optional
+        (speeds, states); zeros by default.
+    steps : int, optional
+        RK4 steps per mesh period for every run (default: the largest the step rule gives any of
+        them, so that each still meets it).
+
+    Returns
+    -------
+    list of RunResult
+        In the order of `speeds`; a run that diverged is marked as `run` marks it, the others
+        are unaffected.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.lanes import run_lanes
+    >>> spur = modelgen.load_model(model="spur")
+    >>> together = run_lanes(spur, [0.9, 1.3], 0.1, transient_periods=50, record_periods=4, steps=64)
+    >>> alone = modelgen.run(spur, 1.3, 0.1, transient_periods=50, record_periods=4, steps=64)
+    >>> bool((together[1].poincare == alone.poincare).all())  # bit for bit
+    True
+    """
+    speeds = np.asarray(speeds, dtype=float).reshape(-1)
+    if speeds.size == 0:
+        raise ParameterError("speeds must hold at least one speed")
+    count = len(speeds)
+    loads = _broadcast(loads, count, "loads")
+    n = len(model.state_names)
+    starts = np.zeros((count, n)) if initial_states is None else np.asarray(initial_states, dtype=float)
+    if starts.shape != (count, n):
+        raise ParameterError(
+            f"initial_states has shape {starts.shape}: it must be ({count}, {n}), one state per speed"
+        )
+    X0 = np.array(
+        [
+            check_run(model, s, q, transient_periods, record_periods, x, "rk4")
+            for s, q, x in zip(speeds, loads, starts)
+        ]
+    )
+    if steps is None:
+        steps = max(steps_per_period(model, s) for s in speeds)
+    steps = check_integer("steps", steps, 2, "(steps per mesh period)")
+    check_size(model, steps, transient_periods, record_periods, 0, limits)
+    check_array(count * (record_periods + 2) * n, 8, f"{count} runs' Poincaré points", limits)
+    if not isinstance(model.backend, CBackend):  # no compiler: the runs one by one, through CasADi
+        return [
+            run(
+                model,
+                s,
+                q,
+                transient_periods=transient_periods,
+                record_periods=record_periods,
+                initial_state=x,
+                steps=steps,
+                bound=bound,
+            )
+            for s, q, x in zip(speeds, loads, X0)
+        ]
+    width, kernel = model.backend.lane_kernel()
+    table = stage_table(model, steps)
+    results: list[RunResult] = []
+    for first in range(0, count, width):
+        batch = list(range(first, min(first + width, count)))
+        lanes = batch + [batch[-1]] * (width - len(batch))  # the last call's spare lanes repeat its last run
+        results += _call(
+            model,
+            kernel,
+            width,
+            table,
+            steps,
+            speeds[lanes],
+            loads[lanes],
+            X0[lanes],
+            int(transient_periods),
+            int(record_periods),
+            float(bound),
+        )[: len(batch)]
+    return results
+
+
+def _call(
+    model, kernel, width, table, steps, speeds, loads, X0, n_transient, n_record, bound
+) -> list[RunResult]:
+    n = X0.shape[1]
+    p = np.stack([model.parameter_vector(q) for q in loads], axis=1)  # [parameter, lane]
+    h = np.array([1.0 / (model.mesh_frequency(s) * steps) for s in speeds])
+    X_final = np.zeros((n, width))
+    poincare = np.full((n_record, n, width), np.nan)
+    stats = np.zeros((8, width))
+    counts = np.zeros((3, width), dtype=np.int64)
+    codes = np.zeros(width, dtype=np.int64)
+    status = kernel(
+        X0=np.ascontiguousarray(X0.T),
+        u_table=table,
+        p=np.ascontiguousarray(p),
+        h=h,
+        lanes=width,
+        steps=steps,
+        n_transient=n_transient,
+        n_record=n_record,
+        bound=bound,
+        X_final=X_final,
+        poincare=poincare,
+        stats=stats,
+        counts=counts,
+        codes=codes,
+    )
+    if status != 0:
+        raise ParameterError(f"the lane kernel refused the call (code {status}): lanes {width}")
+    samples = n_record * steps
+    out = []
+    for lane in range(width):
+        points = np.ascontiguousarray(poincare[:, :, lane])
+        final = X_final[:, lane].copy()
+        if codes[lane]:
+            period = int(counts[2, lane])
+            reason = (
+                f"state became non-finite in mesh period {period}"
+                if codes[lane] == 1
+                else f"|state| exceeded {bound:g} in mesh period {period}"
+            )
+            out.append(_diverged(speeds[lane], loads[lane], "rk4", steps, points, final, reason))
+            continue
+        out.append(
+            RunResult(
+                float(speeds[lane]),
+                float(loads[lane]),
+                "rk4",
+                steps,
+                points,
+                final,
+                _figures(stats[:4, lane], samples),
+                _figures(stats[4:, lane], samples),
+                int(counts[0, lane]),
+                int(counts[1, lane]),
+            )
+        )
+    return out

@@ -1,0 +1,153 @@
+"""The lane kernel (NAME_run_rk4_lanes): every lane equals the scalar kernel's run bit for bit, at
+speeds with and without impacts, with lanes of different speeds, loads and initial states, and with
+a lane that diverges while the others go on; the width is the CPU's, and a build without vector
+units gives the same numbers."""
+
+import numpy as np
+import pytest
+
+import modelgen
+from modelgen import build
+from modelgen.lanes import lane_width, run_lanes
+
+
+@pytest.fixture(scope="module")
+def unmodified():
+    return modelgen.load_model(case="unmodified")
+
+
+def _same(a, b):
+    assert np.array_equal(a.poincare, b.poincare, equal_nan=True)
+    assert np.array_equal(a.final_state, b.final_state)
+    assert a.delta == b.delta and a.force == b.force
+    assert (a.separation_periods, a.backside_periods, a.diverged, a.reason) == (
+        b.separation_periods,
+        b.backside_periods,
+        b.diverged,
+        b.reason,
+    )
+
+
+# 3000 rpm: double-sided impact at 600 N m; 5300, 8000: tooth separation; the others in contact
+SPEEDS = [3000.0, 5300.0, 6600.0, 2000.0, 4000.0, 7000.0, 8000.0, 9000.0, 1000.0]
+
+
+def test_every_lane_equals_the_scalar_run_bit_for_bit(unmodified):
+    together = run_lanes(unmodified, SPEEDS, 600.0, transient_periods=60, record_periods=12, steps=128)
+    impacts = set()
+    for speed, lane in zip(SPEEDS, together):
+        alone = modelgen.run(unmodified, speed, 600.0, transient_periods=60, record_periods=12, steps=128)
+        _same(lane, alone)
+        impacts.add((alone.separation_periods > 0, alone.backside_periods > 0))
+    assert impacts == {(False, False), (True, False), (True, True)}  # all three kinds were in the batch
+
+
+def test_lanes_with_their_own_loads_and_initial_states(unmodified):
+    loads = np.array([10.0, 600.0, 300.0, 50.0, 600.0, 10.0])
+    speeds = [3000.0, 3000.0, 5500.0, 6000.0, 6500.0, 2500.0]
+    rng = np.random.default_rng(1)
+    starts = rng.normal(scale=[1e-6] * 5 + [1e-3] * 5, size=(6, 10))
+    together = run_lanes(
+        unmodified, speeds, loads, initial_states=starts, transient_periods=40, record_periods=8
+    )
+    steps = together[0].steps_per_period
+    assert steps == max(modelgen.simulate.steps_per_period(unmodified, s) for s in speeds)
+    for s, q, x, lane in zip(speeds, loads, starts, together):
+        _same(
+            lane,
+            modelgen.run(
+                unmodified, s, q, transient_periods=40, record_periods=8, initial_state=x, steps=steps
+            ),
+        )
+
+
+def test_a_diverging_lane_is_marked_and_the_others_go_on():
+    spur = modelgen.load_model(model="spur")
+    starts = np.array([[0.0, 0.0], [5e3, 0.0], [0.5, 0.1]])  # the second leaves the bound in its first period
+    together = run_lanes(
+        spur, [1.1, 1.1, 0.9], 0.1, initial_states=starts, transient_periods=30, record_periods=4, steps=64
+    )
+    assert together[1].diverged and "exceeded 1000 in mesh period 0" in together[1].reason
+    assert not together[0].diverged and not together[2].diverged
+    for x, s, lane in zip(starts, [1.1, 1.1, 0.9], together):
+        _same(
+            lane,
+            modelgen.run(spur, s, 0.1, transient_periods=30, record_periods=4, initial_state=x, steps=64),
+        )
+
+
+def test_the_width_is_the_cpus_and_a_build_without_vector_units_agrees(unmodified, monkeypatch):
+    width = lane_width(unmodified)
+    assert width == build.lane_width() and width in (1, 4, 8)
+    flags = set(build.host_cpu().split("|")[-1].split())
+    assert width == (8 if "avx512f" in flags else 4 if "avx2" in flags else 1)
+    vector = run_lanes(unmodified, SPEEDS[:4], 600.0, transient_periods=30, record_periods=6, steps=96)
+    monkeypatch.setenv("MODELGEN_LANES", "1")
+    scalar_build = modelgen.load_model(case="unmodified")
+    assert lane_width(scalar_build) == 1
+    plain = run_lanes(scalar_build, SPEEDS[:4], 600.0, transient_periods=30, record_periods=6, steps=96)
+    for a, b in zip(vector, plain):
+        _same(a, b)
+    monkeypatch.setenv("MODELGEN_LANES", "3")
+    with pytest.raises(modelgen.errors.BuildError, match="MODELGEN_LANES='3' is refused"):
+        build.lane_width()
+
+
+def test_a_build_for_the_host_cpu_is_keyed_by_the_cpu(monkeypatch):
+    flags = build.vector_flags("spur", 8)
+    here = build.library_path("int x;", "spur", None, flags)
+    monkeypatch.setattr(build, "host_cpu", lambda: "another CPU | sse2")
+    assert build.library_path("int x;", "spur", None, flags) != here
+    assert build.library_path("int x;", "spur") == build.library_path(
+        "int x;", "spur"
+    )  # the scalar build: no CPU in its key
+
+
+def test_a_sweep_runs_its_independent_speeds_in_lanes_and_resumes_by_batch(unmodified, tmp_path):
+    speeds = np.linspace(2500.0, 7000.0, 19)  # 3 batches of 8 (the last one short) on AVX-512
+    ds = modelgen.sweep(unmodified, speeds, 600.0, transient_periods=30, record_periods=6, workers=2)
+    width = lane_width(unmodified)
+    assert ds.attrs["lanes"] == width
+    for k in (0, 7, 8, 18):  # each speed is the scalar run with its batch's steps
+        alone = modelgen.run(
+            unmodified,
+            speeds[k],
+            600.0,
+            transient_periods=30,
+            record_periods=6,
+            steps=int(ds["steps_per_period"].values[k]),
+        )
+        assert np.array_equal(ds["poincare"].values[k], alone.poincare)
+    plain = modelgen.sweep(
+        unmodified, speeds, 600.0, transient_periods=30, record_periods=6, workers=1, lanes=False
+    )
+    assert plain.attrs["lanes"] == 1
+    assert list(plain["steps_per_period"].values) == [
+        modelgen.simulate.steps_per_period(unmodified, s) for s in speeds
+    ]
+    seen = []
+
+    def stop_after_a_batch(count):
+        seen.append(count)
+        if sum(seen) >= width:
+            raise KeyboardInterrupt
+
+    store = tmp_path / "lanes.nc"
+    with pytest.raises(modelgen.errors.Interrupted):
+        modelgen.sweep(
+            unmodified,
+            speeds,
+            600.0,
+            transient_periods=30,
+            record_periods=6,
+            workers=1,
+            store=store,
+            progress=stop_after_a_batch,
+        )
+    resumed = modelgen.sweep(
+        unmodified, speeds, 600.0, transient_periods=30, record_periods=6, workers=1, store=store
+    )
+    for name in ("poincare", "final_state", "steps_per_period", "delta_rms"):
+        assert np.array_equal(resumed[name].values, ds[name].values), name
+    with pytest.raises(modelgen.errors.ParameterError, match="lanes=True is refused here"):
+        modelgen.sweep(unmodified, speeds, 600.0, direction="up", lanes=True)
