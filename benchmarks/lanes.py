@@ -5,7 +5,10 @@ With --map, the 1000-speed x (300 + 100)-period bifurcation map with lanes again
 on all cores.
 
 Prints figures (ratios within this run); asserts nothing.
-Run: python benchmarks/lanes.py [--runs 64] [--map]
+With --basins, 200 x 200 basin maps at 5651 rpm (cases 1 and 2); with --regimes, a 60-load x
+1000-speed regime chart.
+
+Run: python benchmarks/lanes.py [--runs 64] [--map] [--basins] [--regimes]
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ import modelgen
 from timing import best  # benchmarks/timing.py, beside this script
 from modelgen import build
 from modelgen.lanes import lane_width, run_lanes
-from modelgen.simulate import stage_table
+from modelgen.simulate import stage_table, steps_per_period
 
 
 def main() -> None:
@@ -28,6 +31,12 @@ def main() -> None:
         "--runs", type=int, default=64, help="trajectories (a multiple of the lane width is fairest)"
     )
     ap.add_argument("--steps", type=int, default=128)
+    ap.add_argument(
+        "--regimes", action="store_true", help="also a 60-load x 1000-speed regime chart (case 1)"
+    )
+    ap.add_argument(
+        "--basins", action="store_true", help="also 200 x 200 basin maps at 5651 rpm (cases 1 and 2)"
+    )
     ap.add_argument("--periods", type=int, default=100)
     ap.add_argument(
         "--map", action="store_true", help="also the 1000-speed map, lanes against the scalar path"
@@ -129,6 +138,27 @@ def main() -> None:
         print(
             f"1000-speed x 400-period map on {cores} cores: scalar path {m_scalar:.2f} s, lanes {m_lanes:.2f} s: "
             f"{m_scalar / m_lanes:.2f}x (lane width {lane_width(model)})"
+        )
+
+    if args.basins:
+        grid = {"delta": (-2e-4, 4e-4, 200), "delta_dot": (-0.2, 0.2, 200)}
+        for case in (1, 2):
+            m = modelgen.load_model(case=case, backend="c")
+            steps = steps_per_period(m, 5651.0)
+            t = best(lambda m=m: modelgen.basins(m, 5651.0, 600.0, grid=grid), 1)
+            work = 200 * 200 * 400 * steps
+            print(
+                f"200 x 200 basin map, case {case}, 5651 rpm, 300 + 100 periods of {steps} steps on {os.cpu_count()} "
+                f"cores: {t:.1f} s ({work:.3g} trajectory-steps, {1e9 * t * os.cpu_count() / work:.1f} core-ns each)"
+            )
+
+    if args.regimes:
+        m = modelgen.load_model(case=1, backend="c")
+        rpms, loads = np.linspace(100.0, 10000.0, 1000), np.linspace(10.0, 600.0, 60)
+        t = best(lambda: modelgen.regime_chart(m, rpms, loads, transient_periods=300, record_periods=100), 1)
+        print(
+            f"60-load x 1000-speed regime chart, case 1, up chains, 300 + 100 periods, {os.cpu_count()} cores: "
+            f"{t:.1f} s (goal <= 240 s)"
         )
 
 

@@ -36,6 +36,9 @@ _LAZY = {  # name -> the module that defines it
     "period_doublings": "modelgen.analysis.bifurcations",
     "chaos_onsets": "modelgen.analysis.bifurcations",
     "jump_windows": "modelgen.analysis.jumps",
+    "run_lanes": "modelgen.lanes",
+    "basins": "modelgen.analysis.basins",
+    "regime_chart": "modelgen.analysis.regimes",
 }
 
 __all__ = [

@@ -570,6 +570,107 @@ def _chart(args: argparse.Namespace) -> int:
     return 0
 
 
+def grid_from_text(text: str) -> dict[str, tuple[float, float, int]]:
+    """'name:low:high:count[,name:low:high:count]' -> {name: (low, high, count)}."""
+    grid = {}
+    for part in text.split(","):
+        pieces = part.strip().split(":")
+        try:
+            if len(pieces) != 4 or not pieces[0] or not float(pieces[3]).is_integer():
+                raise ValueError
+            name, low, high, count = pieces[0], float(pieces[1]), float(pieces[2]), int(float(pieces[3]))
+        except ValueError:
+            raise ParameterError(
+                f"--grid {text!r} is refused: give name:low:high:count for one or two states, comma-separated "
+                "(e.g. delta:-2e-4:4e-4:200,delta_dot:-0.2:0.2:200)"
+            ) from None
+        if name in grid:
+            raise ParameterError(f"--grid {text!r} is refused: state {name!r} is given twice")
+        grid[name] = (low, high, count)
+    check_array(float(np.prod([c for _, _, c in grid.values()])), 8, f"--grid {text!r}")
+    return grid
+
+
+def _basins(args: argparse.Namespace) -> int:
+    from modelgen.analysis.basins import basins
+    from modelgen.fileio import write_atomic as write
+    from modelgen.plots import basin_map
+    from modelgen.runtime import load_model
+
+    grid = grid_from_text(args.grid)
+    model = load_model(args.params, model=args.model, case=args.case)
+    ds = basins(
+        model,
+        args.rpm,
+        args.torque,
+        grid=grid,
+        transient_periods=args.transient,
+        record_periods=args.record,
+        workers=args.workers,
+    )
+    out = Path(args.out)
+    write(out / "basins.nc", ds.to_netcdf(None, engine="scipy"))
+    png = basin_map(ds, out / "basins.png") if len(grid) == 2 else None
+    drive = model.drive
+    diverged = float((ds["basin"].values < 0).mean())
+    speed_unit = "" if drive["speed_unit"] == "1" else f" {drive['speed_unit']}"
+    load_unit = "" if drive["load_unit"] == "1" else f" {drive['load_unit']}"
+    print(
+        f"basins of {model.name}{'' if model.case is None else f', case {model.case}'} at {drive['speed']} = "
+        f"{args.rpm:g}{speed_unit}, {drive['load']} = {args.torque:g}{load_unit}: "
+        f"{ds.sizes['attractor']} attractor(s) from {ds['basin'].size} initial states "
+        f"({ds.attrs['lanes']} lanes per kernel call)"
+        + (f"; {100 * diverged:.1f} % diverged" if diverged else "")
+    )
+    coordinate = model.generated.mesh_coordinate
+    k = list(model.state_names).index(coordinate)
+    for a in range(ds.sizes["attractor"]):
+        points = ds["points"].values[a, :, k]
+        shown = ", ".join(f"{v:.5g}" for v in points[np.isfinite(points)][:4])
+        period = int(ds["period"].values[a])
+        print(
+            f"  attractor {a}: {ds['kind'].values[a]}{f' (period {period})' if period else ''}, basin "
+            f"{100 * float(ds['share'].values[a]):.1f} %, rms {coordinate} {float(ds['delta_rms'].values[a]):.5g}"
+            + (f"; Poincare {coordinate}: {shown}" if shown else "")
+        )
+    print(f"basins -> {out / 'basins.nc'}" + (f"\nmap -> {png}" if png else ""))
+    return 0
+
+
+def _regimes(args: argparse.Namespace) -> int:
+    from modelgen.analysis.regimes import regime_chart
+    from modelgen.plots import regime_map
+    from modelgen.runtime import load_model
+
+    speeds = speeds_from_text(args.rpm)
+    loads = speeds_from_text(args.torque, "--load")
+    model = load_model(args.params, model=args.model, case=args.case)
+    ds = regime_chart(
+        model,
+        speeds,
+        loads,
+        direction=args.direction,
+        transient_periods=args.transient,
+        record_periods=args.record,
+        workers=args.workers,
+    )
+    out = Path(args.out)
+    write_atomic(out / "regimes.nc", ds.to_netcdf(None, engine="scipy"))
+    png = regime_map(ds, out / "regimes.png")
+    kinds, counts = np.unique(ds["motion"].values, return_counts=True)
+    print(
+        f"regime chart of {model.name}{'' if model.case is None else f', case {model.case}'}: {len(loads)} loads "
+        f"x {len(speeds)} speeds, {args.direction} chains, {ds.attrs['lanes']} lanes per kernel call: "
+        + ", ".join(f"{k} {c}" for k, c in zip(kinds, counts))
+    )
+    for q, row in zip(loads, ds["impact"].values):
+        first = np.nonzero(row != "no impact")[0]
+        where = f"impacts from {speeds[first[0]]:g}" if len(first) else "no impact"
+        print(f"  {model.drive['load']} = {q:g}: {where}")
+    print(f"chart -> {out / 'regimes.nc'}\nmap -> {png}")
+    return 0
+
+
 def _reproduce(args: argparse.Namespace) -> int:
     from modelgen.reproduce import reproduce
 
@@ -827,6 +928,82 @@ def parser() -> argparse.ArgumentParser:
     )
     chart.add_argument("--out", default="results/chart", help="output folder (default results/chart)")
     chart.set_defaults(run=_chart, paths={"params": "file", "out": "folder"})
+
+    bas = sub.add_parser(
+        "basins", help="basins of attraction at one speed over a grid of initial states (lanes)"
+    )
+    bas.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
+    bas.add_argument(
+        "--case",
+        type=_case,
+        help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
+    )
+    bas.add_argument("--params", help="parameter TOML file (default: the reference set)")
+    bas.add_argument(
+        "--speed",
+        "--rpm",
+        dest="rpm",
+        metavar="SPEED",
+        type=float,
+        required=True,
+        help="the model's drive.speed (the face gear's pinion rpm)",
+    )
+    bas.add_argument(
+        "--load",
+        "--torque",
+        dest="torque",
+        metavar="LOAD",
+        type=float,
+        required=True,
+        help="the run's load, the model's drive.load (the face gear's T_1 in N m)",
+    )
+    bas.add_argument(
+        "--grid",
+        required=True,
+        help="name:low:high:count for one or two states, comma-separated "
+        "(states as in the sweep Dataset; the others start at 0), e.g. "
+        "delta:-2e-4:4e-4:200,delta_dot:-0.2:0.2:200",
+    )
+    bas.add_argument("--transient", type=int, default=300, help="transient mesh periods (default 300)")
+    bas.add_argument("--record", type=int, default=100, help="recorded mesh periods (default 100)")
+    bas.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    bas.add_argument("--out", default="results/basins", help="output folder (default results/basins)")
+    bas.set_defaults(run=_basins, paths={"params": "file", "out": "folder"})
+
+    reg = sub.add_parser(
+        "regimes", help="speed x load chart of the motion type and the impacts (a chain per load, lanes)"
+    )
+    reg.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
+    reg.add_argument(
+        "--case",
+        type=_case,
+        help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
+    )
+    reg.add_argument("--params", help="parameter TOML file (default: the reference set)")
+    reg.add_argument(
+        "--speed",
+        "--rpm",
+        dest="rpm",
+        metavar="SPEEDS",
+        required=True,
+        help="speeds, start:stop:count or a,b,c (the model's drive.speed)",
+    )
+    reg.add_argument(
+        "--load",
+        "--torque",
+        dest="torque",
+        metavar="LOADS",
+        required=True,
+        help="loads, start:stop:count or a,b,c (the model's drive.load)",
+    )
+    reg.add_argument(
+        "--direction", default="up", choices=("up", "down"), help="order of each load's chain (default up)"
+    )
+    reg.add_argument("--transient", type=int, default=300, help="transient mesh periods (default 300)")
+    reg.add_argument("--record", type=int, default=100, help="recorded mesh periods (default 100)")
+    reg.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    reg.add_argument("--out", default="results/regimes", help="output folder (default results/regimes)")
+    reg.set_defaults(run=_regimes, paths={"params": "file", "out": "folder"})
 
     rep = sub.add_parser("reproduce", help="the paper's Figs 6-15 from this model, and report.md")
     rep.add_argument("--quick", action="store_true", help="coarser speed grids and fewer periods (minutes)")

@@ -461,3 +461,116 @@ def campbell_diagram(
     axes[-1, 0].set_xlabel(speed_label)
     fig.tight_layout()
     return save_figure(fig, path)
+
+
+def basin_map(ds: xr.Dataset, path: Path) -> Path:
+    """Basins of attraction over a grid of two state coordinates, coloured by the attractor each
+    initial state reaches, with the periodic attractors' Poincaré points projected on the plane
+    (the paper's Fig 14 coexisting solutions, with their basins)."""
+    axes = [d for d in ds["basin"].dims]
+    if len(axes) != 2:
+        raise ValueError("basin_map draws a grid over two state coordinates")
+    x, y = axes  # the grid's first axis across, its second up
+    count = ds.sizes["attractor"]
+    colours = plt.get_cmap("tab10")
+    fig, ax = plt.subplots(figsize=(6.5, 5.2), layout="constrained")
+    labels = ds["basin"].values.astype(float)
+    labels[labels < 0] = np.nan
+    cmap = matplotlib.colors.ListedColormap([colours(k % 10) for k in range(max(count, 1))])
+    ax.pcolormesh(
+        ds[x].values,
+        ds[y].values,
+        labels.T,
+        cmap=cmap,
+        vmin=-0.5,
+        vmax=max(count, 1) - 0.5,
+        shading="nearest",
+        rasterized=True,
+    )
+    names = list(ds["state"].values)
+    for a in range(count):
+        kind, period, share = (
+            str(ds["kind"].values[a]),
+            int(ds["period"].values[a]),
+            float(ds["share"].values[a]),
+        )
+        text = f"{kind.replace('-n', f'-{period}') if period else kind}, {100 * share:.0f} % of the states"
+        points = ds["points"].values[a]
+        ax.plot(points[:, names.index(x)], points[:, names.index(y)], "x", color="black", ms=8, mew=2)
+        ax.plot([], [], "s", color=colours(a % 10), ms=10, label=f"attractor {a}: {text}")
+    if np.isnan(labels).any():
+        ax.plot([], [], "s", color="white", mec="grey", ms=10, label="diverged")
+    ax.plot([], [], "x", color="black", label="its Poincare points")
+    ax.set_xlabel(f"{x} at t = 0")
+    ax.set_ylabel(f"{y} at t = 0")
+    unit = "" if ds.attrs.get("speed_unit") == "1" else f" {ds.attrs.get('speed_unit')}"
+    load_unit = "" if ds.attrs.get("load_unit") == "1" else f" {ds.attrs.get('load_unit')}"
+    case = ds.attrs.get("case", "None")
+    ax.set_title(
+        f"basins of attraction, {ds.attrs.get('model')} {ds.attrs.get('speed_parameter')} = "
+        f"{ds.attrs.get('speed'):g}{unit}, {ds.attrs.get('load_parameter')} = {ds.attrs.get('load'):g}"
+        f"{load_unit}" + ("" if case == "None" else f", case {case}"),
+        fontsize=9,
+    )
+    ax.legend(fontsize=7, loc="upper right", framealpha=0.85)
+    return save_figure(fig, path)
+
+
+REGIMES = ("period-1", "period-n (n > 1)", "transient", "quasi-periodic", "chaotic", "diverged")
+
+
+def regime_map(ds: xr.Dataset, path: Path) -> Path:
+    """The (speed, load) plane coloured by the motion class, with the impact boundaries drawn: where
+    teeth first separate (single-sided impact) and where the back side is hit (double-sided)."""
+    kind, period = ds["motion"].values, ds["period"].values
+    label = np.where(kind == "period-n", np.where(period == 1, 0, 1), 0)
+    for k, name in enumerate(REGIMES[2:], start=2):
+        label = np.where(kind == name, k, label)  # the last four are the motion classes' own names
+    colours = ["#d9e6f2", "#6a9fd4", "#f2d16b", "#7fbf7f", "#c0392b", "#444444"]
+    fig, ax = plt.subplots(figsize=(8, 4.8), layout="constrained")
+    speeds, loads = ds["speed"].values, ds["load"].values
+    ax.pcolormesh(
+        speeds,
+        loads,
+        label,
+        cmap=matplotlib.colors.ListedColormap(colours),
+        vmin=-0.5,
+        vmax=len(REGIMES) - 0.5,
+        shading="nearest",
+        rasterized=True,
+    )
+    impact = np.select(
+        [ds["impact"].values == "double-sided impact", ds["impact"].values == "single-sided impact"],
+        [2.0, 1.0],
+        0.0,
+    )
+    if len(speeds) > 1 and len(loads) > 1 and impact.min() < impact.max():
+        lines = ax.contour(
+            speeds,
+            loads,
+            impact,
+            levels=[0.5, 1.5],
+            colors=["black", "black"],
+            linestyles=["--", "-"],
+            linewidths=1.2,
+        )
+        lines.set_label("impact boundaries")
+    for k, name in enumerate(REGIMES):
+        if (label == k).any():
+            ax.plot([], [], "s", color=colours[k], ms=10, label=name)
+    ax.plot([], [], "--", color="black", label="edge of tooth separation (single-sided impact)")
+    ax.plot([], [], "-", color="black", label="edge of back-side contact (double-sided impact)")
+    unit = ds.attrs.get("speed_unit", "")
+    ax.set_xlabel(f"{ds['speed'].attrs.get('long_name', 'speed')}" + ("" if unit == "1" else f" ({unit})"))
+    load_unit = ds.attrs.get("load_unit", "")
+    ax.set_ylabel(
+        f"{ds.attrs.get('load_parameter', 'load')}" + ("" if load_unit == "1" else f" ({load_unit})")
+    )
+    case = ds.attrs.get("case", "None")
+    ax.set_title(
+        f"motion regimes, {ds.attrs.get('model')}, {ds.attrs.get('direction')} chains"
+        + ("" if case == "None" else f", case {case}"),
+        fontsize=9,
+    )
+    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    return save_figure(fig, path)

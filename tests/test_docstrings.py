@@ -17,6 +17,7 @@ from modelgen.analysis.dynamic_factor import dynamic_factor_map
 from modelgen.analysis.lyapunov import lyapunov
 from modelgen.analysis.resonance import campbell_crossings, modes
 from modelgen.flow import flow
+from modelgen.lanes import run_lanes
 
 ENTRY_POINTS = [
     modelgen.load_model,
@@ -35,6 +36,9 @@ ENTRY_POINTS = [
     impact_class,
     jump_windows,
     coexisting_attractors,
+    run_lanes,
+    modelgen.basins,
+    modelgen.regime_chart,
 ]
 
 

@@ -363,6 +363,32 @@ def _regular_or_chaotic(raw: np.ndarray, max_period: int, chaos_rate: float, dis
     )
 
 
+def periodic_motion(samples, *, tol: float = 1e-6, max_period: int | None = None) -> Motion | None:
+    """The cheap part of `classify_motion`: 'diverged' or 'period-n' (n up to max_period), else None
+    (the sequence needs the full classification). Basin maps call it on every run."""
+    raw = _as_sequence(samples)
+    bad = np.nonzero(~np.all(np.isfinite(raw), axis=1))[0]
+    if len(bad):
+        first = int(bad[0])
+        return Motion(
+            "diverged",
+            None,
+            None,
+            _distinct(raw[:first], tol),
+            f"values not finite from iteration {first} on ({len(bad)} of {len(raw)} points)",
+            diverged_at=first,
+        )
+    size = _size(raw)
+    max_period = max(1, len(raw) // 2) if max_period is None else max_period
+    for n in range(1, min(max_period, len(raw) - 1) + 1):
+        head = min(8, len(raw) - n)
+        if np.max(np.abs(raw[n : n + head] - raw[:head]) / size) > tol:
+            continue  # the first pairs already differ: spare the rest
+        if np.max(np.abs(raw[n:] - raw[:-n]) / size) <= tol:
+            return Motion("period-n", n, None, n, f"x[k+{n}] = x[k] to {tol:g} for all {len(raw) - n} pairs")
+    return None
+
+
 def classify_motion(
     samples, *, tol: float = 1e-6, max_period: int | None = None, chaos_rate: float = 0.05
 ) -> Motion:
@@ -394,25 +420,11 @@ def classify_motion(
     ('period-n', 2)
     """
     raw = _as_sequence(samples)
-    bad = np.nonzero(~np.all(np.isfinite(raw), axis=1))[0]
-    if len(bad):
-        first = int(bad[0])
-        return Motion(
-            "diverged",
-            None,
-            None,
-            _distinct(raw[:first], tol),
-            f"values not finite from iteration {first} on ({len(bad)} of {len(raw)} points)",
-            diverged_at=first,
-        )
-    size = _size(raw)
     max_period = max(1, len(raw) // 2) if max_period is None else max_period
-    for n in range(1, min(max_period, len(raw) - 1) + 1):
-        head = min(8, len(raw) - n)
-        if np.max(np.abs(raw[n : n + head] - raw[:head]) / size) > tol:
-            continue  # the first pairs already differ: spare the rest
-        if np.max(np.abs(raw[n:] - raw[:-n]) / size) <= tol:
-            return Motion("period-n", n, None, n, f"x[k+{n}] = x[k] to {tol:g} for all {len(raw) - n} pairs")
+    found = periodic_motion(raw, tol=tol, max_period=max_period)
+    if found is not None:
+        return found
+    size = _size(raw)
     distinct = _distinct(raw, tol)
     transient = _transient(raw, size, tol, max_period, distinct)
     if transient is not None:

@@ -115,6 +115,10 @@ def _run_batch(
     )
 
 
+def _call(function, args: tuple, model: Model | None = None):
+    return function(model if model is not None else _worker_model, *args)
+
+
 def lane_batches(speeds, width: int, steps_of) -> list[tuple[list[int], int]]:
     """The independent speeds (ascending) cut into fixed batches of `width` neighbours, each with its
     step count: fixed by index, so that a resumed sweep runs every speed with the same steps."""
@@ -256,6 +260,14 @@ class Executor:
         if self._pool is not None:
             return self._pool.submit(_run_batch, tasks, *args)
         return _Done(_run_batch(tasks, *args, model=self.model))
+
+    def submit_call(self, function, args):
+        """function(model, *args) where the runs are (a worker, the cluster, this process)."""
+        if self._client is not None:
+            return self._client.submit(_call, function, args, model=self._model_future, pure=False)
+        if self._pool is not None:
+            return self._pool.submit(_call, function, args)
+        return _Done(_call(function, args, model=self.model))
 
     def wait(self, futures):
         if self._client is not None:

@@ -1,0 +1,174 @@
+"""Speed x load regime charts: where in load and speed the drive stops being linear. Each load is
+an up (or down) chain of speeds, each speed starting from the previous one's final state (Sect.
+3.3); the loads are the lanes of one lane-kernel call per speed, so a chart of L loads costs about
+L / W sweeps. Every chain equals `sweep(model, speeds, load, direction=...)` bit for bit (the same
+steps per speed: lanes of one call share a speed).
+
+Each run is reduced where it ran: its motion class (`classify_motion` of its Poincaré points:
+period-n, transient, quasi-periodic, chaotic), its impact class and the rms of the mesh deflection.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+
+import numpy as np
+import xarray as xr
+
+from modelgen.analysis.impacts import DOUBLE_SIDED, NO_IMPACT, SINGLE_SIDED
+from modelgen.analysis.motion import classify_motion
+from modelgen.errors import ParameterError
+from modelgen.lanes import lane_width, run_lanes
+from modelgen.runtime import Model
+from modelgen.simulate import DIVERGENCE_BOUND, check_run, steps_per_period
+from modelgen.sweeps.execute import Executor
+
+DIRECTIONS = ("up", "down")
+
+
+def _chains(model: Model, speeds, loads, transient, record, bound, start):
+    """Worker side: the chains of these loads over the speeds (in order), reduced run by run."""
+    states = np.repeat(np.asarray(start, dtype=float)[None, :], len(loads), axis=0)
+    kind = np.empty((len(loads), len(speeds)), dtype=object)
+    period = np.zeros((len(loads), len(speeds)), dtype=np.int32)
+    impact = np.empty((len(loads), len(speeds)), dtype=object)
+    rms = np.full((len(loads), len(speeds)), np.nan)
+    for j, speed in enumerate(speeds):
+        results = run_lanes(
+            model,
+            [speed] * len(loads),
+            loads,
+            initial_states=states,
+            transient_periods=transient,
+            record_periods=record,
+            steps=steps_per_period(model, speed),
+            bound=bound,
+        )
+        for i, r in enumerate(results):
+            impact[i, j] = (
+                DOUBLE_SIDED if r.backside_periods else SINGLE_SIDED if r.separation_periods else NO_IMPACT
+            )
+            if (
+                r.diverged
+            ):  # as a continued sweep: the chain carries on from the last state that did not diverge
+                kind[i, j] = "diverged"
+                continue
+            motion = classify_motion(r.poincare)
+            kind[i, j], period[i, j], rms[i, j] = motion.kind, motion.period or 0, r.delta[0]
+            states[i] = r.final_state
+    return kind, period, impact, rms
+
+
+def regime_chart(
+    model: Model,
+    speeds: Sequence[float],
+    loads: Sequence[float],
+    *,
+    direction: str = "up",
+    transient_periods: int = 300,
+    record_periods: int = 100,
+    initial_state=None,
+    workers: int | None = None,
+    bound: float = DIVERGENCE_BOUND,
+) -> xr.Dataset:
+    """Motion class, impact class and rms of the mesh deflection over (load, speed).
+
+    Parameters
+    ----------
+    model, transient_periods, record_periods, bound :
+        As for `run`.
+    speeds : sequence of float
+        The speeds (distinct; each chain runs them ascending for 'up', descending for 'down').
+    loads : sequence of float
+        The loads, each a chain in its own lane.
+    direction : {'up', 'down'}
+        The order of each chain.
+    initial_state : array, optional
+        Where every chain starts (zeros by default).
+    workers : int, optional
+        Local processes (default all cores): the loads are split between them.
+
+    Returns
+    -------
+    Dataset
+        `motion` ('period-n', 'transient', 'quasi-periodic', 'chaotic', 'diverged'), `period`,
+        `impact` and `delta_rms` over (load, speed), speeds ascending.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.regime_chart(spur, [0.5, 0.9, 1.3], [0.05, 0.1], record_periods=16, workers=1)
+    >>> ds["motion"].shape, ds["impact"].values[0].tolist()  # the lighter load separates at resonance
+    ((2, 3), ['no impact', 'single-sided impact', 'no impact'])
+    """
+    if direction not in DIRECTIONS:
+        raise ParameterError(f"direction {direction!r} is refused: a regime chart runs chains 'up' or 'down'")
+    speeds = np.sort(np.asarray(speeds, dtype=float).reshape(-1))
+    loads = np.asarray(loads, dtype=float).reshape(-1)
+    if speeds.size < 1 or loads.size < 1:
+        raise ParameterError("a regime chart needs at least one speed and one load")
+    if len(np.unique(speeds)) != len(speeds):
+        raise ParameterError("speeds are refused: they must be distinct")
+    start = (
+        np.zeros(len(model.state_names)) if initial_state is None else np.asarray(initial_state, dtype=float)
+    )
+    for q in loads:
+        check_run(model, float(speeds[0]), float(q), transient_periods, record_periods, start, "rk4")
+    order = speeds if direction == "up" else speeds[::-1]
+    width = lane_width(model)
+    cores = workers or os.cpu_count() or 1
+    # loads in groups of whole lane batches, about one group per core
+    per_group = width * max(1, int(np.ceil(len(loads) / (width * cores))))
+    groups = [slice(k, min(k + per_group, len(loads))) for k in range(0, len(loads), per_group)]
+    kind = np.empty((len(loads), len(speeds)), dtype=object)
+    period = np.zeros((len(loads), len(speeds)), dtype=np.int32)
+    impact = np.empty((len(loads), len(speeds)), dtype=object)
+    rms = np.full((len(loads), len(speeds)), np.nan)
+    with Executor(model, workers, None) as executor:
+        futures = {
+            executor.submit_call(
+                _chains, (order, loads[g], int(transient_periods), int(record_periods), float(bound), start)
+            ): g
+            for g in groups
+        }
+        while futures:
+            for future in executor.wait(list(futures)):
+                g = futures.pop(future)
+                k, p, i, r = future.result()
+                if direction == "down":  # back to ascending speeds
+                    k, p, i, r = k[:, ::-1], p[:, ::-1], i[:, ::-1], r[:, ::-1]
+                kind[g], period[g], impact[g], rms[g] = k, p, i, r
+    drive = model.drive
+    ds = xr.Dataset(
+        {
+            "motion": (("load", "speed"), kind.astype(str)),
+            "period": (("load", "speed"), period),
+            "impact": (("load", "speed"), impact.astype(str)),
+            "delta_rms": (("load", "speed"), rms),
+        },
+        coords={"load": loads, "speed": speeds},
+    )
+    ds["speed"].attrs.update(long_name=drive["speed_description"], units=drive["speed_unit"])
+    ds["load"].attrs.update(long_name=f"load {drive['load']}", units=drive["load_unit"])
+    ds["delta_rms"].attrs.update(
+        long_name=f"rms of the mesh deflection {model.generated.mesh_coordinate}",
+        units=model.generated.mesh_unit,
+    )
+    ds["period"].attrs["long_name"] = "period of a period-n motion (0: not periodic)"
+    ds.attrs.update(
+        title=f"modelgen regime chart of {model.generated.title}",
+        model=model.name,
+        case=str(model.case),
+        direction=direction,
+        transient_periods=int(transient_periods),
+        record_periods=int(record_periods),
+        speed_parameter=drive["speed"],
+        speed_unit=drive["speed_unit"],
+        load_parameter=drive["load"],
+        load_unit=drive["load_unit"],
+        lanes=width,
+        model_input_hash=model.generated.input_hash,
+    )
+    return ds
