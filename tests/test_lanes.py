@@ -151,3 +151,16 @@ def test_a_sweep_runs_its_independent_speeds_in_lanes_and_resumes_by_batch(unmod
         assert np.array_equal(resumed[name].values, ds[name].values), name
     with pytest.raises(modelgen.errors.ParameterError, match="lanes=True is refused here"):
         modelgen.sweep(unmodified, speeds, 600.0, direction="up", lanes=True)
+
+
+def test_many_initial_states_at_one_speed_run_in_lanes_and_equal_their_scalar_runs(unmodified):
+    rng = np.random.default_rng(3)
+    starts = rng.normal(scale=[2e-5] * 5 + [2e-2] * 5, size=(11, 10))
+    results = modelgen.sweep_states(
+        unmodified, 3000.0, 600.0, list(starts), transient_periods=30, record_periods=6, workers=2
+    )
+    for x, lane in zip(starts, results):
+        _same(
+            lane,
+            modelgen.run(unmodified, 3000.0, 600.0, transient_periods=30, record_periods=6, initial_state=x),
+        )

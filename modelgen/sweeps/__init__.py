@@ -333,12 +333,26 @@ def sweep_states(
         bool(locate_impacts),
     )
     results: dict[int, RunResult] = {}
+    tasks = [Task("independent", i, float(rpm), tuple(x)) for i, x in enumerate(states)]
+    width = _lanes(model, None, "independent", method, locate_impacts, ())
     with Executor(model, workers, scheduler) as executor:
-        in_flight = {
-            executor.submit(Task("independent", i, float(rpm), tuple(x)), args): i
-            for i, x in enumerate(states)
-        }
+        if width > 1:  # one speed: the lanes share its steps, each equals its scalar run bit for bit
+            steps = steps_per_period(model, float(rpm))
+            lane_args = (steps, float(torque), int(transient_periods), int(record_periods), float(bound))
+            cores = workers or os.cpu_count() or 1
+            chunk = width * max(1, math.ceil(len(tasks) / (width * cores * 4)))  # about 4 batches per core
+            in_flight = {
+                executor.submit_batch(tuple(tasks[k : k + chunk]), lane_args): tuple(
+                    range(k, min(k + chunk, len(tasks)))
+                )
+                for k in range(0, len(tasks), chunk)
+            }
+        else:
+            in_flight = {executor.submit(task, args): (task.index,) for task in tasks}
         while in_flight:
             for future in executor.wait(list(in_flight)):
-                results[in_flight.pop(future)] = future.result()
+                indices = in_flight.pop(future)
+                found = future.result()
+                for i, result in zip(indices, found if isinstance(found, list) else [found]):
+                    results[i] = result
     return [results[i] for i in range(len(states))]
