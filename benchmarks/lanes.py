@@ -124,6 +124,16 @@ def main() -> None:
         f"{a_scalar / a_lanes:.2f}x"
     )
 
+    from modelgen.analysis.lyapunov import lyapunov, lyapunov_speeds
+
+    chaotic = [6600.0 + 10 * k for k in range(8)]
+    one = best(lambda: [lyapunov(model, s, 600.0, transient_periods=100, periods=100) for s in chaotic])
+    paired = best(lambda: lyapunov_speeds(model, chaotic, 600.0, transient_periods=100, periods=100))
+    print(
+        f"Lyapunov exponents at 8 speeds (100 + 100 periods): one by one {one:.3f} s, in lane pairs {paired:.3f} s: "
+        f"{one / paired:.2f}x"
+    )
+
     if args.map:
         rpms = np.linspace(100.0, 10000.0, 1000)
         cores = os.cpu_count()

@@ -30,7 +30,7 @@ from modelgen.analysis.bifurcations import (  # noqa: E402
     windows_at,
 )
 from modelgen.analysis.dynamic_factor import DynamicFactorMap, dynamic_factor_map  # noqa: E402
-from modelgen.analysis.lyapunov import lyapunov  # noqa: E402
+from modelgen.analysis.lyapunov import lyapunov_speeds  # noqa: E402
 from modelgen.analysis.resonance import Crossing, campbell_crossings, modes  # noqa: E402
 from modelgen.analysis.shooting import shoot  # noqa: E402
 from modelgen.calibration import CALIBRATION_FILE, PAPER_CHAOS, PAPER_DOUBLINGS, PAPER_JUMP, SPEED_TOL  # noqa: E402
@@ -311,14 +311,19 @@ def _confirm_chaos(model, ds: xr.Dataset, motions, torque: float, most: int) -> 
     """(speed, largest Lyapunov exponent per mesh period) at up to `most` of the speeds classified
     chaotic, spread over them, each from the sweep's final state there."""
     candidates = chaotic_indices(motions)
-    out = []
-    for k in candidates[:: max(1, len(candidates) // max(most, 1))][:most]:
-        rpm = float(ds["speed"].values[k])
-        ly = lyapunov(
-            model, rpm, torque, transient_periods=100, periods=200, initial_state=ds["final_state"].values[k]
-        )
-        out.append((rpm, ly.per_mesh_period))
-    return out
+    chosen = candidates[:: max(1, len(candidates) // max(most, 1))][:most]
+    if not chosen:
+        return []
+    speeds = [float(ds["speed"].values[k]) for k in chosen]
+    found = lyapunov_speeds(  # the speeds in pairs of lanes: lyapunov at each, bit for bit
+        model,
+        speeds,
+        torque,
+        transient_periods=100,
+        periods=200,
+        initial_states=ds["final_state"].values[chosen],
+    )
+    return [(rpm, ly.per_mesh_period) for rpm, ly in zip(speeds, found)]
 
 
 def _lyapunov_text(checks) -> str:

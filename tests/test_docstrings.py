@@ -14,7 +14,7 @@ from modelgen.analysis import (
     period_doublings,
 )
 from modelgen.analysis.dynamic_factor import dynamic_factor_map
-from modelgen.analysis.lyapunov import lyapunov
+from modelgen.analysis.lyapunov import lyapunov, lyapunov_speeds
 from modelgen.analysis.resonance import campbell_crossings, modes
 from modelgen.flow import flow
 from modelgen.lanes import run_lanes
@@ -39,6 +39,7 @@ ENTRY_POINTS = [
     run_lanes,
     modelgen.basins,
     modelgen.regime_chart,
+    lyapunov_speeds,
 ]
 
 

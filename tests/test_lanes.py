@@ -164,3 +164,15 @@ def test_many_initial_states_at_one_speed_run_in_lanes_and_equal_their_scalar_ru
             lane,
             modelgen.run(unmodified, 3000.0, 600.0, transient_periods=30, record_periods=6, initial_state=x),
         )
+
+
+def test_lyapunov_at_several_speeds_in_lane_pairs_equals_lyapunov_at_each(unmodified):
+    from modelgen.analysis.lyapunov import lyapunov, lyapunov_speeds
+
+    speeds = [6600.0, 6620.0, 3000.0, 9000.0, 9100.0]  # 6600/6620 chaotic in the up sweeps; mixed steps
+    starts = np.random.default_rng(5).normal(scale=[1e-5] * 5 + [1e-2] * 5, size=(5, 10))
+    many = lyapunov_speeds(unmodified, speeds, 600.0, transient_periods=40, periods=12, initial_states=starts)
+    for speed, x, estimate in zip(speeds, starts, many):
+        assert estimate == lyapunov(
+            unmodified, speed, 600.0, transient_periods=40, periods=12, initial_state=x
+        )

@@ -14,8 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from modelgen.drive_names import drive_aliases
+from modelgen.lanes import lane_width, run_lanes
 from modelgen.runtime import Model
-from modelgen.simulate import run
+from modelgen.simulate import run, steps_per_period
 
 
 def lyapunov_exponent(
@@ -120,3 +121,97 @@ def lyapunov(
         b = a + (b - a) * (separation / d)
     per_period = total / periods
     return GearLyapunov(per_period * model.mesh_frequency(rpm), per_period, periods)
+
+
+def lyapunov_speeds(
+    model: Model,
+    speeds,
+    load: float,
+    *,
+    transient_periods: int = 300,
+    periods: int = 200,
+    initial_states=None,
+    separation: float = 1e-8,
+    seed: int = 0,
+) -> list[GearLyapunov]:
+    """`lyapunov` at several speeds, the reference and the perturbed trajectory of each a pair of
+    lanes (`modelgen.lanes`): speeds with the same steps per mesh period share kernel calls, W/2
+    speeds a call, so each estimate equals `lyapunov` at its speed bit for bit (tested).
+
+    Parameters
+    ----------
+    model, load, transient_periods, periods, separation, seed :
+        As for `lyapunov`.
+    speeds : sequence of float
+        The speeds.
+    initial_states : array, optional
+        (speeds, states): where each speed's reference starts (zeros by default).
+
+    Returns
+    -------
+    list of GearLyapunov
+        In the order of `speeds`.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.lyapunov import lyapunov, lyapunov_speeds
+    >>> spur = modelgen.load_model(model="spur")
+    >>> many = lyapunov_speeds(spur, [0.5, 1.3], 0.1, transient_periods=50, periods=20)
+    >>> many[1] == lyapunov(spur, 1.3, 0.1, transient_periods=50, periods=20)
+    True
+    """
+    speeds = [float(s) for s in np.asarray(speeds, dtype=float).reshape(-1)]
+    n = len(model.state_names)
+    starts_at = (
+        np.zeros((len(speeds), n)) if initial_states is None else np.asarray(initial_states, dtype=float)
+    )
+    width = max(2, lane_width(model) // 2 * 2)
+    groups: dict[int, list[int]] = {}
+    for k, s in enumerate(speeds):
+        groups.setdefault(steps_per_period(model, s), []).append(k)
+    out: dict[int, GearLyapunov] = {}
+    for steps, members in groups.items():
+        for first in range(0, len(members), width // 2):
+            chunk = members[first : first + width // 2]
+            starts, scales = [], []
+            for k in chunk:  # as lyapunov: the reference after the transient, its scale, the perturbation
+                base = run(
+                    model,
+                    speeds[k],
+                    load,
+                    transient_periods=transient_periods,
+                    record_periods=1,
+                    initial_state=starts_at[k],
+                    series_stride=1,
+                    steps=steps,
+                )
+                scale = np.max(np.abs(base.series[:, :n]), axis=0)
+                scale[scale == 0] = 1.0
+                direction = np.random.default_rng(seed).normal(size=n)
+                a = base.final_state
+                starts += [a, a + separation * scale * direction / np.linalg.norm(direction)]
+                scales.append(scale)
+            states = np.array(starts)
+            totals = np.zeros(len(chunk))
+            lane_speeds = [speeds[k] for k in chunk for _ in (0, 1)]
+            for _ in range(periods):
+                ends = run_lanes(
+                    model,
+                    lane_speeds,
+                    load,
+                    transient_periods=0,
+                    record_periods=1,
+                    initial_states=states,
+                    steps=steps,
+                )
+                states = np.array([r.final_state for r in ends])
+                for j in range(len(chunk)):
+                    a, b = states[2 * j], states[2 * j + 1]
+                    d = np.linalg.norm((b - a) / scales[j])
+                    totals[j] += math.log(d / separation)
+                    states[2 * j + 1] = a + (b - a) * (separation / d)
+            for j, k in enumerate(chunk):
+                per_period = totals[j] / periods
+                out[k] = GearLyapunov(per_period * model.mesh_frequency(speeds[k]), per_period, periods)
+    return [out[k] for k in range(len(speeds))]
