@@ -271,7 +271,19 @@ class CBackend:
         if self._lanes is None:
             width = build.lane_width()
             flags = build.vector_flags(self._generated.name, width)
-            library = build.load(build.build(self._source, self._generated.name, self._headers, flags))
+            try:
+                library = build.load(build.build(self._source, self._generated.name, self._headers, flags))
+            except BuildError as exc:
+                if width == 1:
+                    raise
+                warnings.warn(  # a compiler without these flags: the lanes run one at a time, same numbers
+                    f"modelgen: the vector build of {self._generated.name} failed, so lanes run one at a time "
+                    f"(same numbers, slower). Reason: {str(exc).splitlines()[0]}",
+                    RuntimeWarning,
+                    stacklevel=2,
+                )
+                width, flags = 1, build.vector_flags(self._generated.name, 1)
+                library = build.load(build.build(self._source, self._generated.name, self._headers, flags))
             built = int(Kernel(library, self._generated.kernels["lanes"]).cfunction())
             if built != width:
                 raise BuildError(

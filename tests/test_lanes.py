@@ -176,3 +176,14 @@ def test_lyapunov_at_several_speeds_in_lane_pairs_equals_lyapunov_at_each(unmodi
         assert estimate == lyapunov(
             unmodified, speed, 600.0, transient_periods=40, periods=12, initial_state=x
         )
+
+
+def test_a_compiler_that_cannot_build_the_vector_kernel_falls_back_to_one_lane(monkeypatch):
+    vector = build.VECTOR_CFLAGS
+    monkeypatch.setattr(build, "VECTOR_CFLAGS", (*vector, "-fno-such-flag-for-this-test"))
+    spur = modelgen.load_model(model="spur")
+    with pytest.warns(RuntimeWarning, match="the vector build of spur failed, so lanes run one at a time"):
+        width = lane_width(spur)
+    assert width == 1
+    together = run_lanes(spur, [0.9, 1.3], 0.1, transient_periods=20, record_periods=4, steps=64)
+    _same(together[1], modelgen.run(spur, 1.3, 0.1, transient_periods=20, record_periods=4, steps=64))
