@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 import json
 import logging
+import re
 import sys
+import time
 import warnings
 from pathlib import Path
 
@@ -17,7 +19,7 @@ from modelgen.limits import check_array
 from modelgen.resources import DEFAULT_MODEL, generated_dir
 
 MODEL_HELP = (
-    f"a shipped model (facegear, facegear8, spur; default {DEFAULT_MODEL}) or the folder of a generated model "
+    "a shipped model (facegear, facegear8, spur) or the folder of a generated model "
     "(what `modelgen regenerate --model FILE --out DIR` writes as DIR/NAME)"
 )
 
@@ -47,6 +49,17 @@ def _regenerate(args: argparse.Namespace) -> int:
 
     out = Path(args.out) if args.out else generated_dir()
     emitted = generate_all(files=[Path(f) for f in args.model] if args.model else None)
+    if args.model and not args.out and not args.check:
+        from modelgen.regenerate import SHIPPED_MODELS, MODELS_DIR
+
+        for file, model in zip(args.model, emitted):
+            shipped = MODELS_DIR / model.name / "model.toml"
+            if model.name in SHIPPED_MODELS and Path(file).resolve() != shipped.resolve():
+                raise PathError(
+                    f"--model {file} is refused without --out: it names its model '{model.name}', a shipped model, "
+                    f"whose files in {out / model.name} it would overwrite; give --out DIR (then load it as "
+                    f"--model DIR/{model.name}, or load_model(model='DIR/{model.name}'))"
+                )
     if args.check:
         problems = stale_files(out, emitted)
         if problems:
@@ -364,7 +377,8 @@ def _simulate(args: argparse.Namespace) -> int:
             for k, row in enumerate(result.series)
         )
     )
-    write_atomic(out / f"{stem}.csv", table + "\n")
+    if args.csv:
+        write_atomic(out / f"{stem}.csv", table + "\n")
     rms, mean, mx, mn = result.delta
     scale, unit = (1e6, "um") if model.generated.mesh_unit == "m" else (1.0, model.generated.mesh_unit)
     print(
@@ -373,7 +387,7 @@ def _simulate(args: argparse.Namespace) -> int:
         f"{rms * scale:.4g} {unit}, mean {mean * scale:.4g} {unit}, range [{mn * scale:.4g}, {mx * scale:.4g}] {unit}; "
         f"separation in {result.separation_periods} and back-side contact in {result.backside_periods} of {args.record} periods"
     )
-    print(f"panels -> {png}\ntime series -> {out / (stem + '.csv')}")
+    print(f"panels -> {png}" + (f"\ntime series -> {out / (stem + '.csv')}" if args.csv else ""))
     return 0
 
 
@@ -705,16 +719,45 @@ def _calibrate(args: argparse.Namespace) -> int:
             )
     for name, shown in zip(PHENOMENA, best.shown):
         print(f"  {shown:.1f}  {name}")
-    path = write_outcome(
-        candidates, Path(args.out) if args.out else CALIBRATION_FILE, screened=len(combinations(SCREEN_SPACE))
-    )
-    print(f"search -> {path}")
+    path = write_outcome(candidates, Path(args.out), screened=len(combinations(SCREEN_SPACE)))
+    print(f"search -> {path} (the package's own record, read by reproduce, is {CALIBRATION_FILE})")
     return 0
 
 
+class _DefaultsInHelp(argparse.HelpFormatter):
+    """Every option's default at the end of its help (argparse's own, without None and False)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.default in (None, False, argparse.SUPPRESS) or not action.option_strings:
+            return text
+        return f"{text} (default: %(default)s)"
+
+
+_STATED_DEFAULT = re.compile(r"\s*\(default:? [^()]*(\([^()]*\)[^()]*)*\)")
+
+
+def _defaults_in_help(parser: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    """One way of stating defaults: the help texts' own "(default ...)" give way to the formatter's."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                _defaults_in_help(sub)
+        elif action.help and action.default not in (None, False, argparse.SUPPRESS):
+            action.help = _STATED_DEFAULT.sub("", action.help)
+    parser.formatter_class = _DefaultsInHelp
+    return parser
+
+
 def parser() -> argparse.ArgumentParser:
+    return _defaults_in_help(_parser())
+
+
+def _parser() -> argparse.ArgumentParser:
     top = argparse.ArgumentParser(prog="modelgen", description=__doc__)
-    top.add_argument("-v", "--verbose", action="store_true", help="log the time of each stage")
+    top.add_argument(
+        "-v", "--verbose", action="store_true", help="log what each stage does and how long it takes"
+    )
     sub = top.add_subparsers(dest="command", required=True)
     regen = sub.add_parser(
         "regenerate", help="rewrite generated/ (derivation docs, C, CasADi) deterministically"
@@ -842,6 +885,11 @@ def parser() -> argparse.ArgumentParser:
         help="the model's drive.speed (the face gear's pinion rpm, the spur's Omega)",
     )
     sim.add_argument("--out", default="results", help="output folder (default: results)")
+    sim.add_argument(
+        "--csv",
+        action="store_true",
+        help="also write every sample of the recorded periods as CSV (tens of MB at the default 100 periods)",
+    )
     sim.set_defaults(run=_simulate, paths={"params": "file", "out": "folder"})
 
     tca = sub.add_parser(
@@ -1016,7 +1064,7 @@ def parser() -> argparse.ArgumentParser:
         help="search of case, contact ratio, stiffness harmonics, damping, load ratio and "
         "backlash against the speeds of Sect. 3.3 (dynamic-factor screen, then sweeps)",
     )
-    cal.add_argument("--out", help="where the search is written (default: the package's calibration.json)")
+    cal.add_argument("--out", default="results/calibration.json", help="where the search is written (JSON)")
     cal.add_argument(
         "--transient",
         type=int,
@@ -1066,9 +1114,12 @@ def main(argv: list[str] | None = None) -> int:
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(message)s")
     shown = warnings.showwarning
     warnings.showwarning = _show_warning
+    started = time.perf_counter()
     try:
         _check_paths(args)
-        return args.run(args)
+        code = args.run(args)
+        logging.getLogger("modelgen").info("%s took %.2f s", args.command, time.perf_counter() - started)
+        return code
     except ModelgenError as exc:
         print(f"modelgen: error: {exc}", file=sys.stderr)
         return 2

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import ctypes
 import json
+import logging
 import math
 import re
 import warnings
@@ -35,6 +36,8 @@ from modelgen.parameter_sets import (
     Reference,
 )
 from modelgen.resources import DEFAULT_MODEL, generated_dir
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -651,6 +654,14 @@ def load_model(
             f"model '{generated.name}': parameter set {chosen.name or '(declared)'} supplies no "
             f"input {', '.join(unknown)}"
         )
+    log.info(
+        "model %s%s: values from %s (%s), backend %s",
+        generated.name,
+        "" if case is None else f", case {case}",
+        chosen.name or "its model file",
+        resolved.path or "defaults",
+        backend,
+    )
     shipped = isinstance(model, str) and model == generated.name
     recipe = Recipe(model if shipped else str(generated.root.resolve()), resolved, case, own, backend)
     return Model(generated, _backend(generated, backend), chosen, resolved, case, inputs, base, recipe)

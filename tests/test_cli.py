@@ -144,6 +144,7 @@ def test_simulate_command_writes_panels_and_series(tmp_path, capsys):
                 "30",
                 "--record",
                 "10",
+                "--csv",
                 "--out",
                 str(tmp_path),
             ]
@@ -221,7 +222,10 @@ def test_sweep_and_simulate_take_any_generated_model(tmp_path):
         )
         == 0
     )
-    assert (tmp_path / "simulate-0.85Omega-0.1F_m.csv").exists()
+    assert (tmp_path / "simulate-0.85Omega-0.1F_m.png").exists()
+    assert not (
+        tmp_path / "simulate-0.85Omega-0.1F_m.csv"
+    ).exists()  # the CSV of every sample is opt-in (--csv)
     # the 8DOF drive keeps full coordinates: its mesh deflection is an output, not a state
     assert (
         main(
@@ -365,3 +369,69 @@ def test_speed_grid_text():
     assert list(speeds_from_text("5651,5781")) == [5651.0, 5781.0]
     with pytest.raises(ParameterError, match="start:stop:count"):
         speeds_from_text("100-200")
+
+
+def test_help_states_every_default_once():
+    from modelgen.cli import parser
+
+    top = parser()
+    helps = {
+        name: " ".join(sub.format_help().split())
+        for name, sub in top._subparsers._group_actions[0].choices.items()
+    }
+    assert "(default: independent)" in helps["sweep"] and "(default: 101)" in helps["continue"]
+    assert (
+        "(default: 1000)" in helps["calibrate"]
+        and "(default: results/calibration.json)" in helps["calibrate"]
+    )
+    from modelgen.cli import _DefaultsInHelp
+
+    formatter = _DefaultsInHelp("modelgen")
+    for name, sub in top._subparsers._group_actions[0].choices.items():
+        for action in sub._actions:
+            text = formatter._get_help_string(action) if action.help else ""
+            stated = text.count("(default:") + text.count("(default ")
+            assert stated <= 1, (name, action.dest, text)  # stated once: by the formatter, or in words
+
+
+def test_regenerate_of_a_file_named_as_a_shipped_model_needs_out(tmp_path, capsys):
+    from modelgen.regenerate import MODELS_DIR
+
+    copy = tmp_path / "spur.toml"
+    copy.write_text((MODELS_DIR / "spur" / "model.toml").read_text())
+    assert main(["regenerate", "--model", str(copy)]) == 2
+    assert "is refused without --out: it names its model 'spur', a shipped model" in capsys.readouterr().err
+    assert main(["regenerate", "--model", str(copy), "--out", str(tmp_path / "gen")]) == 0
+    assert (tmp_path / "gen" / "spur" / "model.json").is_file()
+
+
+def test_verbose_logs_what_a_command_does(tmp_path, caplog):
+    import logging
+
+    with caplog.at_level(logging.INFO, logger="modelgen"):
+        assert (
+            main(
+                [
+                    "-v",
+                    "sweep",
+                    "--model",
+                    "spur",
+                    "--speed",
+                    "0.9,1.1",
+                    "--load",
+                    "0.1",
+                    "--record",
+                    "4",
+                    "--transient",
+                    "10",
+                    "--workers",
+                    "1",
+                    "--out",
+                    str(tmp_path / "s.nc"),
+                ]
+            )
+            == 0
+        )
+    text = caplog.text
+    assert "model spur: values from its model file" in text and "lanes per kernel call" in text
+    assert "sweep took" in text

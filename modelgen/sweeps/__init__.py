@@ -23,6 +23,7 @@ dataset  the Dataset, its attributes, NetCDF
 
 from __future__ import annotations
 
+import logging
 import math
 import os
 from collections.abc import Callable, Sequence
@@ -234,6 +235,13 @@ def sweep(
         series=list(outputs),
         samples_per_period=int(samples_per_period) if outputs else 0,
         lanes=_lanes(model, lanes, direction, method, locate_impacts, outputs),
+    )
+    logging.getLogger(__name__).info(
+        "sweep: %d speeds %s, %s, %s",
+        len(speeds),
+        direction,
+        f"{settings['lanes']} lanes per kernel call" if settings["lanes"] > 1 else "speed by speed",
+        f"{workers or os.cpu_count()} local workers" if scheduler is None else f"Dask scheduler {scheduler}",
     )
     fingerprint = sweep_fingerprint(model, speeds, X0, settings)
     store_path = Path(store) if store is not None else None
