@@ -323,22 +323,52 @@ def run_panels(
     return save_figure(fig, path)
 
 
+def on_tooth(radius: np.ndarray, height: np.ndarray, design) -> np.ndarray:
+    """Where points lie on the face-gear tooth's surface: within the face width and below the top land."""
+    return (
+        (radius >= design.inner_radius) & (radius <= design.outer_radius) & (height <= design.face_top + 1e-9)
+    )
+
+
+def _masked(values: np.ndarray, keep: np.ndarray) -> np.ndarray:
+    return np.where(keep, values, np.nan)  # a gap in the drawn line where the point leaves the tooth
+
+
 def contact_path(result, path: Path) -> Path:
-    """The paper's Fig 3a: contact points on the face-gear tooth (radius against height)."""
+    """The paper's Fig 3a: contact points on the face-gear tooth (radius against height), drawn only
+    where they lie on the tooth (`on_tooth`), with the face width's ends and the top land marked."""
     fig, ax = plt.subplots(figsize=(7, 4.5))
     d = result.design
     ax.axvspan(d.inner_radius, d.outer_radius, color="0.93", label="face width")
+    for r in (d.inner_radius, d.outer_radius):
+        ax.axvline(r, color="k", lw=0.8, ls=":")
     active = result.in_active()
     points = np.array([p.face_point for p in result.points])
     radius = np.hypot(points[:, 0], points[:, 1])
     if result.contact == "line":
         for line in result.lines[:: max(1, len(result.lines) // 12)]:
-            ax.plot(np.hypot(line[:, 0], line[:, 1]), line[:, 2], "r-", lw=1)
+            r_line = np.hypot(line[:, 0], line[:, 1])
+            keep = on_tooth(r_line, line[:, 2], d)
+            ax.plot(_masked(r_line, keep), _masked(line[:, 2], keep), "r-", lw=1)
         ax.plot([], [], "r-", label="contact lines (standard drive)")
     else:
-        ax.plot(radius, points[:, 2], "-", color="0.6", lw=1, label="path (all pairs' range)")
-        ax.plot(radius[active], points[active, 2], "b.-", label="active contact (modified drive)")
+        keep = on_tooth(radius, points[:, 2], d)
+        ax.plot(
+            _masked(radius, keep),
+            _masked(points[:, 2], keep),
+            "-",
+            color="0.6",
+            lw=1,
+            label="path (all pairs' range)",
+        )
+        ax.plot(
+            _masked(radius, keep & active),
+            _masked(points[:, 2], keep & active),
+            "b.-",
+            label="active contact (modified drive)",
+        )
     ax.axhline(d.face_top, color="k", lw=0.8, ls="--", label="top land")
+    ax.plot([], [], ":", color="k", lw=0.8, label="ends of the face width")
     ax.set_xlabel("face-gear radius (mm)")
     ax.set_ylabel("height z_2 (mm)")
     ax.set_title(f"Contact on the face-gear tooth ({result.contact} contact)")

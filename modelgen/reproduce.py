@@ -355,10 +355,21 @@ def _branch_text(branch: Branch | str | None) -> str:
 # ---- figures ----------------------------------------------------------------------------------
 
 
+# harmonics below this fraction of the largest one drawn are round-off, not response: the axes stop there
+HARMONIC_FLOOR = 1e-6
+
+
+def _floored(values: np.ndarray, top: float) -> tuple[np.ndarray, float]:
+    floor = HARMONIC_FLOOR * top
+    return np.where(values >= floor, values, np.nan), floor
+
+
 def _harmonic_map(rpm, harmonics, load, path):
     fig, ax = plt.subplots(figsize=(9, 4.5))
+    shown, floor = _floored(harmonics[:, :8] * 1e6, float(np.nanmax(harmonics[:, :8])) * 1e6)
     for k in range(8):
-        ax.semilogy(rpm, harmonics[:, k] * 1e6, lw=1, label=f"{k + 1}x mesh")
+        ax.semilogy(rpm, shown[:, k], lw=1, label=f"{k + 1}x mesh")
+    ax.set_ylim(bottom=floor)
     ax.set_xlabel("pinion speed (rpm)")
     ax.set_ylabel("amplitude of δ (µm)")
     ax.set_title(f"Mesh harmonics of δ against speed, unmodified, {load} (Figs 8-9)")
@@ -399,12 +410,17 @@ def _rms_mean(cases, path):
 
 def _case_harmonics(rpm, h_cases, path):
     fig, axes = plt.subplots(2, 3, figsize=(14, 7), sharex=True)
+    top = max(float(np.nanmax(h[:, 2:8])) for h in h_cases.values()) * 1e6
     for k, ax in zip(range(2, 8), axes.ravel()):
         for c, h in h_cases.items():
-            ax.semilogy(rpm, h[:, k] * 1e6, lw=1, label=f"case {c}")
+            shown, floor = _floored(h[:, k] * 1e6, top)
+            ax.semilogy(rpm, shown, lw=1, label=f"case {c}")
+        ax.set_ylim(bottom=floor)
         ax.set_title(f"{k + 1}x mesh")
         ax.grid(alpha=0.3)
     axes[0, 0].legend()
+    for ax in axes[:, 0]:
+        ax.set_ylabel("amplitude of δ (µm)")
     for ax in axes[1]:
         ax.set_xlabel("pinion speed (rpm)")
     fig.suptitle("Harmonics 3-8 of δ, cases 1-3, 600 N m (µm; Fig 12)")
