@@ -724,6 +724,26 @@ def _calibrate(args: argparse.Namespace) -> int:
     return 0
 
 
+CASE_HELP = "the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)"
+
+
+def _model_options(p: argparse.ArgumentParser, case_help: str = CASE_HELP) -> None:
+    """--model, --case, --params: which generated model, its case and its parameter file."""
+    p.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
+    p.add_argument("--case", type=_case, help=case_help)
+    p.add_argument("--params", help="parameter TOML file (default: the reference set)")
+
+
+def _period_options(p: argparse.ArgumentParser) -> None:
+    """--transient, --record: the mesh periods each run throws away, then records."""
+    p.add_argument("--transient", type=int, default=300, help="transient mesh periods")
+    p.add_argument("--record", type=int, default=100, help="recorded mesh periods")
+
+
+def _workers_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--workers", type=int, help="local processes (default: all cores)")
+
+
 class _DefaultsInHelp(argparse.HelpFormatter):
     """Every option's default at the end of its help (argparse's own, without None and False)."""
 
@@ -775,26 +795,14 @@ def _parser() -> argparse.ArgumentParser:
         help="natural frequencies, mesh strain and damping of each mode (beside a reference table where the "
         "parameter set has one: the face gear's Table 3)",
     )
-    modes.add_argument("--params", help="parameter TOML file (default: the reference set)")
-    modes.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    modes.add_argument(
-        "--case",
-        type=_case,
-        help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
-    )
+    _model_options(modes)
     modes.add_argument("--json", action="store_true", help="print JSON")
     modes.set_defaults(run=_modes, paths={"params": "file"})
 
     camp = sub.add_parser(
         "campbell", help="Campbell diagram (modes, mesh orders, parametric resonances) and dynamic factor"
     )
-    camp.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    camp.add_argument(
-        "--case",
-        type=_case,
-        help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
-    )
-    camp.add_argument("--params", help="parameter TOML file (default: the reference set)")
+    _model_options(camp)
     camp.add_argument(
         "--speed",
         "--rpm",
@@ -820,7 +828,7 @@ def _parser() -> argparse.ArgumentParser:
     camp.set_defaults(run=_campbell, paths={"params": "file", "out": "folder"})
 
     def common(p: argparse.ArgumentParser) -> None:
-        p.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
+        _model_options(p)
         p.add_argument(
             "--load",
             "--torque",
@@ -831,14 +839,7 @@ def _parser() -> argparse.ArgumentParser:
             help="the run's load, the model's drive.load (the face gear's pinion "
             "torque T_1 in N m, the spur's F_m)",
         )
-        p.add_argument(
-            "--case",
-            type=_case,
-            help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
-        )
-        p.add_argument("--params", help="parameter TOML file (default: the reference set)")
-        p.add_argument("--transient", type=int, default=300, help="transient mesh periods (default 300)")
-        p.add_argument("--record", type=int, default=100, help="recorded mesh periods (default 100)")
+        _period_options(p)
         p.add_argument(
             "--method", default="rk4", help="rk4 (generated C, default) or cvodes (CasADi, adaptive)"
         )
@@ -862,7 +863,7 @@ def _parser() -> argparse.ArgumentParser:
     )
     sw.add_argument("--direction", default="independent", help="independent, up, down or both")
     sw.add_argument("--out", required=True, help="NetCDF file; an interrupted sweep resumes from it")
-    sw.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    _workers_option(sw)
     sw.add_argument("--scheduler", help="address of a Dask scheduler (tcp://host:port) to run on")
     sw.add_argument("--plot", help="write the bifurcation map to this PNG")
     sw.add_argument(
@@ -908,7 +909,7 @@ def _parser() -> argparse.ArgumentParser:
     con = sub.add_parser(
         "continue", help="periodic orbits continued in speed: branches, folds, period doublings"
     )
-    con.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
+    _model_options(con)
     con.add_argument(
         "--load",
         "--torque",
@@ -926,12 +927,6 @@ def _parser() -> argparse.ArgumentParser:
         required=True,
         help="speed range low:high (e.g. 5500:7500)",
     )
-    con.add_argument(
-        "--case",
-        type=_case,
-        help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
-    )
-    con.add_argument("--params", help="parameter TOML file (default: the reference set)")
     con.add_argument(
         "--points", type=int, default=101, help="speeds of the up and down sweeps drawn under the branches"
     )
@@ -953,11 +948,7 @@ def _parser() -> argparse.ArgumentParser:
     chart = sub.add_parser(
         "chart", help="parametric-instability chart of the linear time-varying model (Floquet)"
     )
-    chart.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    chart.add_argument(
-        "--case", type=_case, help="face gear: unmodified or 3 (a varying mesh stiffness), 1, 2"
-    )
-    chart.add_argument("--params", help="parameter TOML file (default: the reference set)")
+    _model_options(chart, case_help="face gear: unmodified or 3 (a varying mesh stiffness), 1, 2")
     chart.add_argument(
         "--speed",
         "--rpm",
@@ -980,13 +971,7 @@ def _parser() -> argparse.ArgumentParser:
     bas = sub.add_parser(
         "basins", help="basins of attraction at one speed over a grid of initial states (lanes)"
     )
-    bas.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    bas.add_argument(
-        "--case",
-        type=_case,
-        help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
-    )
-    bas.add_argument("--params", help="parameter TOML file (default: the reference set)")
+    _model_options(bas)
     bas.add_argument(
         "--speed",
         "--rpm",
@@ -1012,22 +997,15 @@ def _parser() -> argparse.ArgumentParser:
         "(states as in the sweep Dataset; the others start at 0), e.g. "
         "delta:-2e-4:4e-4:200,delta_dot:-0.2:0.2:200",
     )
-    bas.add_argument("--transient", type=int, default=300, help="transient mesh periods (default 300)")
-    bas.add_argument("--record", type=int, default=100, help="recorded mesh periods (default 100)")
-    bas.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    _period_options(bas)
+    _workers_option(bas)
     bas.add_argument("--out", default="results/basins", help="output folder (default results/basins)")
     bas.set_defaults(run=_basins, paths={"params": "file", "out": "folder"})
 
     reg = sub.add_parser(
         "regimes", help="speed x load chart of the motion type and the impacts (a chain per load, lanes)"
     )
-    reg.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
-    reg.add_argument(
-        "--case",
-        type=_case,
-        help="the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)",
-    )
-    reg.add_argument("--params", help="parameter TOML file (default: the reference set)")
+    _model_options(reg)
     reg.add_argument(
         "--speed",
         "--rpm",
@@ -1047,16 +1025,15 @@ def _parser() -> argparse.ArgumentParser:
     reg.add_argument(
         "--direction", default="up", choices=("up", "down"), help="order of each load's chain (default up)"
     )
-    reg.add_argument("--transient", type=int, default=300, help="transient mesh periods (default 300)")
-    reg.add_argument("--record", type=int, default=100, help="recorded mesh periods (default 100)")
-    reg.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    _period_options(reg)
+    _workers_option(reg)
     reg.add_argument("--out", default="results/regimes", help="output folder (default results/regimes)")
     reg.set_defaults(run=_regimes, paths={"params": "file", "out": "folder"})
 
     rep = sub.add_parser("reproduce", help="the paper's Figs 6-15 from this model, and report.md")
     rep.add_argument("--quick", action="store_true", help="coarser speed grids and fewer periods (minutes)")
     rep.add_argument("--out", default="results/reproduce", help="output folder (default results/reproduce)")
-    rep.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    _workers_option(rep)
     rep.set_defaults(run=_reproduce, paths={"out": "folder"})
 
     cal = sub.add_parser(
@@ -1080,7 +1057,7 @@ def _parser() -> argparse.ArgumentParser:
         default=3,
         help="best candidates swept again on the 10 rpm grid, with the reference values (default 3; 0: none)",
     )
-    cal.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    _workers_option(cal)
     cal.set_defaults(run=_calibrate, paths={"out": "output"})
     return top
 

@@ -82,8 +82,6 @@ def flow(
     ((2, 2), True)
     """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    if method not in (None, "rk4", "cvodes"):
-        raise ParameterError(f"method {method!r} is unknown: choose rk4 or cvodes")
     method, _ = resolve_method(model, method)
     n = len(model.state_names)
     X0 = np.ascontiguousarray(X0, dtype=float).reshape(-1)

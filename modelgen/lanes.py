@@ -10,6 +10,8 @@ speed still meets the convergence rule.
 
 from __future__ import annotations
 
+import math
+import os
 from collections.abc import Sequence
 
 import numpy as np
@@ -35,6 +37,12 @@ def lane_width(model: Model) -> int:
     """The lanes one kernel call advances together for this model on this machine (1 without a
     compiler: runs then go one by one)."""
     return model.backend.lane_kernel()[0] if isinstance(model.backend, CBackend) else 1
+
+
+def batch_size(count: int, width: int, workers: int | None) -> int:
+    """Runs per worker task: whole lane batches, about four tasks per core (balance against overhead)."""
+    cores = workers or os.cpu_count() or 1
+    return width * max(1, math.ceil(count / (width * cores * 4)))
 
 
 def _broadcast(values, count: int, what: str) -> np.ndarray:

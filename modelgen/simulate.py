@@ -179,6 +179,8 @@ def resolve_method(model: Model, method: str | None, locate_impacts: bool = Fals
     without it "rk4" runs as "cvodes" (slower; said once), which adapts its step and so has no
     impacts to locate."""
     global _warned_fallback
+    if method is not None and method not in METHODS:
+        raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
     if method is None:  # the model's load already said, once, if it runs through CasADi
         return ("rk4", locate_impacts) if isinstance(model.backend, CBackend) else ("cvodes", False)
     if method == "rk4" and not isinstance(model.backend, CBackend):
@@ -276,8 +278,6 @@ def run(
     ((4, 2), 0, False)
     """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    if method is not None and method not in METHODS:
-        raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
     method, locate_impacts = resolve_method(model, method, locate_impacts)
     X0 = check_run(
         model,

@@ -11,17 +11,16 @@ chaotic, transient) from its first member's deflection sequence.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Mapping, Sequence
 
 import numpy as np
 import xarray as xr
 
-from modelgen.analysis.impacts import DOUBLE_SIDED, NO_IMPACT, SINGLE_SIDED
+from modelgen.analysis.impacts import impact_of
 from modelgen.analysis.motion import Motion, classify_motion, periodic_motion
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import ParameterError
-from modelgen.lanes import lane_width, run_lanes
+from modelgen.lanes import batch_size, lane_width, run_lanes
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
 from modelgen.runtime import Model
 from modelgen.simulate import DIVERGENCE_BOUND, check_run
@@ -74,7 +73,7 @@ def _reduce(model: Model, speed, load, states, transient, record, bound, coordin
         record_periods=record,
         bound=bound,
     ):
-        impact = DOUBLE_SIDED if r.backside_periods else SINGLE_SIDED if r.separation_periods else NO_IMPACT
+        impact = impact_of(r)
         if r.diverged:
             out.append(("diverged", None, None, None, None, impact))
             continue
@@ -164,8 +163,8 @@ def basins(
             raise ParameterError(
                 f"initial_states must be (runs, {len(model.state_names)}): got {states.shape}"
             )
-    for x in states[:1]:
-        check_run(model, speed, load, transient_periods, record_periods, x, "rk4")
+    # a bad speed, load or period count is refused before any worker starts
+    check_run(model, speed, load, transient_periods, record_periods, states[0], "rk4")
     check_array(
         len(states) * (MAX_PERIOD + 2) * len(model.state_names),
         8,
@@ -173,19 +172,13 @@ def basins(
         limits,
     )
     coordinate = list(model.state_names).index(model.generated.mesh_coordinate)
-    width = lane_width(model)
-    cores = workers or os.cpu_count() or 1
-    chunk = max(width, width * int(np.ceil(len(states) / (width * cores * 4))))  # about 4 tasks per core
-    reduced: list = [None] * len(states)
+    chunk = batch_size(len(states), lane_width(model), workers)
     fixed = (float(speed), float(load))
     run_args = (int(transient_periods), int(record_periods), float(bound), coordinate)
+    parts = [slice(k, min(k + chunk, len(states))) for k in range(0, len(states), chunk)]
     with Executor(model, workers, None) as executor:
-        parts = [slice(k, min(k + chunk, len(states))) for k in range(0, len(states), chunk)]
-        futures = {executor.submit_call(_reduce, (*fixed, states[part], *run_args)): part for part in parts}
-        while futures:
-            for future in executor.wait(list(futures)):
-                part = futures.pop(future)
-                reduced[part] = future.result()
+        done = executor.gather(_reduce, [(*fixed, states[part], *run_args) for part in parts])
+    reduced = [run for runs in done for run in runs]  # the parts are consecutive, in order
     return _dataset(model, speed, load, axes, states, reduced, tol, transient_periods, record_periods)
 
 

@@ -40,3 +40,10 @@ def impact_class(ds: xr.Dataset) -> xr.DataArray:
         name="impact",
         attrs={"long_name": "impact class of the recorded periods"},
     )
+
+
+def impact_of(result) -> str:
+    """The impact class of one run (a RunResult), as `impact_class` gives it per speed of a sweep."""
+    return (
+        DOUBLE_SIDED if result.backside_periods else SINGLE_SIDED if result.separation_periods else NO_IMPACT
+    )

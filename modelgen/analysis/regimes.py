@@ -16,7 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 import xarray as xr
 
-from modelgen.analysis.impacts import DOUBLE_SIDED, NO_IMPACT, SINGLE_SIDED
+from modelgen.analysis.impacts import impact_of
 from modelgen.analysis.motion import classify_motion
 from modelgen.errors import ParameterError
 from modelgen.lanes import lane_width, run_lanes
@@ -46,9 +46,7 @@ def _chains(model: Model, speeds, loads, transient, record, bound, start):
             bound=bound,
         )
         for i, r in enumerate(results):
-            impact[i, j] = (
-                DOUBLE_SIDED if r.backside_periods else SINGLE_SIDED if r.separation_periods else NO_IMPACT
-            )
+            impact[i, j] = impact_of(r)
             if (
                 r.diverged
             ):  # as a continued sweep: the chain carries on from the last state that did not diverge
@@ -126,20 +124,15 @@ def regime_chart(
     period = np.zeros((len(loads), len(speeds)), dtype=np.int32)
     impact = np.empty((len(loads), len(speeds)), dtype=object)
     rms = np.full((len(loads), len(speeds)), np.nan)
+    arguments = [
+        (order, loads[g], int(transient_periods), int(record_periods), float(bound), start) for g in groups
+    ]
     with Executor(model, workers, None) as executor:
-        futures = {
-            executor.submit_call(
-                _chains, (order, loads[g], int(transient_periods), int(record_periods), float(bound), start)
-            ): g
-            for g in groups
-        }
-        while futures:
-            for future in executor.wait(list(futures)):
-                g = futures.pop(future)
-                k, p, i, r = future.result()
-                if direction == "down":  # back to ascending speeds
-                    k, p, i, r = k[:, ::-1], p[:, ::-1], i[:, ::-1], r[:, ::-1]
-                kind[g], period[g], impact[g], rms[g] = k, p, i, r
+        done = executor.gather(_chains, arguments)
+    for g, (k, p, i, r) in zip(groups, done):
+        if direction == "down":  # back to ascending speeds
+            k, p, i, r = k[:, ::-1], p[:, ::-1], i[:, ::-1], r[:, ::-1]
+        kind[g], period[g], impact[g], rms[g] = k, p, i, r
     drive = model.drive
     ds = xr.Dataset(
         {

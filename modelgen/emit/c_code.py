@@ -189,11 +189,12 @@ LANE_FUNCTIONS = ("rhs", "mesh_deflection", "mesh_force")
 
 
 def _lanes(body: dict) -> dict:
-    """A printed function (with the constants c) in lane form: each constant c[k] is the lane's own,
-    c[k * L + l] (the state and the outputs are indexed so by the template)."""
+    """A printed function (with the constants c) in lane form: constant c[k] is c[k * cs + l * ls], the
+    lane's own (cs = LANES, ls = 1) or shared (cs = 1, ls = 0); the template indexes the state and the
+    outputs."""
 
     def lane(code: str) -> str:
-        return re.sub(r"\bc\[(\d+)\]", r"c[\1 * L + l]", code)
+        return re.sub(r"\bc\[(\d+)\]", r"c[\1 * cs + l * ls]", code)
 
     return dict(
         body,

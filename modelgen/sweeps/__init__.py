@@ -33,7 +33,7 @@ import numpy as np
 import xarray as xr
 
 from modelgen.drive_names import drive_aliases
-from modelgen.lanes import lane_width
+from modelgen.lanes import batch_size, lane_width
 from modelgen.errors import Interrupted, ParameterError
 from modelgen.value_rules import check_integer
 from modelgen.fileio import check_output_file
@@ -41,7 +41,6 @@ from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
 from modelgen.runtime import Model
 from modelgen.simulate import (
     DIVERGENCE_BOUND,
-    METHODS,
     RunResult,
     check_run,
     check_size,
@@ -203,8 +202,6 @@ def sweep(
     ({'speed': 3, 'period': 4, 'state': 2}, [0, 4, 0])
     """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    if method is not None and method not in METHODS:
-        raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
     method, locate_impacts = resolve_method(model, method, locate_impacts)
     speeds, X0 = _check(
         model,
@@ -320,8 +317,6 @@ def sweep_states(
 ) -> list[RunResult]:
     """One speed from many initial states, run like the speeds of an independent sweep."""
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    if method is not None and method not in METHODS:
-        raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
     method, locate_impacts = resolve_method(model, method, locate_impacts)
     states = [
         check_run(
@@ -347,8 +342,7 @@ def sweep_states(
         if width > 1:  # one speed: the lanes share its steps, each equals its scalar run bit for bit
             steps = steps_per_period(model, float(rpm))
             lane_args = (steps, float(torque), int(transient_periods), int(record_periods), float(bound))
-            cores = workers or os.cpu_count() or 1
-            chunk = width * max(1, math.ceil(len(tasks) / (width * cores * 4)))  # about 4 batches per core
+            chunk = batch_size(len(tasks), width, workers)
             in_flight = {
                 executor.submit_batch(tuple(tasks[k : k + chunk]), lane_args): tuple(
                     range(k, min(k + chunk, len(tasks)))

@@ -269,6 +269,15 @@ class Executor:
             return self._pool.submit(_call, function, args)
         return _Done(_call(function, args, model=self.model))
 
+    def gather(self, function, arguments: list[tuple]) -> list:
+        """[function(model, *args) for args in arguments], run where the runs are, in that order."""
+        futures = {self.submit_call(function, args): k for k, args in enumerate(arguments)}
+        out: list = [None] * len(arguments)
+        while futures:
+            for future in self.wait(list(futures)):
+                out[futures.pop(future)] = future.result()
+        return out
+
     def wait(self, futures):
         if self._client is not None:
             from distributed import wait as dask_wait  # noqa: PLC0415
