@@ -22,10 +22,9 @@ from modelgen.runtime import CBackend, Model
 from modelgen.simulate import (
     DIVERGENCE_BOUND,
     RunResult,
-    _diverged,
-    _figures,
     check_run,
     check_size,
+    kernel_result,
     run,
     stage_table,
     steps_per_period,
@@ -187,32 +186,18 @@ def _call(
     )
     if status != 0:
         raise ParameterError(f"the lane kernel refused the call (code {status}): lanes {width}")
-    samples = n_record * steps
-    out = []
-    for lane in range(width):
-        points = np.ascontiguousarray(poincare[:, :, lane])
-        final = X_final[:, lane].copy()
-        if codes[lane]:
-            period = int(counts[2, lane])
-            reason = (
-                f"state became non-finite in mesh period {period}"
-                if codes[lane] == 1
-                else f"|state| exceeded {bound:g} in mesh period {period}"
-            )
-            out.append(_diverged(speeds[lane], loads[lane], "rk4", steps, points, final, reason))
-            continue
-        out.append(
-            RunResult(
-                float(speeds[lane]),
-                float(loads[lane]),
-                "rk4",
-                steps,
-                points,
-                final,
-                _figures(stats[:4, lane], samples),
-                _figures(stats[4:, lane], samples),
-                int(counts[0, lane]),
-                int(counts[1, lane]),
-            )
+    return [
+        kernel_result(
+            speeds[lane],
+            loads[lane],
+            steps,
+            int(codes[lane]),
+            counts[:, lane],
+            np.ascontiguousarray(poincare[:, :, lane]),
+            X_final[:, lane].copy(),
+            stats[:, lane],
+            n_record,
+            bound,
         )
-    return out
+        for lane in range(width)
+    ]

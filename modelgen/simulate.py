@@ -346,29 +346,55 @@ def run(
         code = backend.kernels["run_rk4_located"](coef=coef, H=H, **arguments)
     else:
         code = backend.kernels["run_rk4"](**arguments)
-    samples = record_periods * steps
-    reason = ""
-    if code == 1:
-        reason = f"state became non-finite in mesh period {counts[2]}"
-    elif code == 2:
-        reason = f"|state| exceeded {bound:g} in mesh period {counts[2]}"
-    if code:
-        return _diverged(rpm, torque, "rk4", steps, poincare, X_final, reason, locate_impacts)
-    return RunResult(
-        float(rpm),
-        float(torque),
-        "rk4",
+    return kernel_result(
+        rpm,
+        torque,
         steps,
+        code,
+        counts,
         poincare,
         X_final,
-        _figures(stats[:4], samples),
-        _figures(stats[4:], samples),
-        int(counts[0]),
-        int(counts[1]),
+        stats,
+        record_periods,
+        bound,
         series=series if stride else None,
         series_dt=h * stride if stride else 0.0,
         locate_impacts=bool(locate_impacts),
         split_steps=int(counts[3]),
+    )
+
+
+def kernel_result(
+    speed, load, steps, code, counts, poincare, final, stats, n_record, bound, **extra
+) -> RunResult:
+    """The RunResult of a generated RK4 kernel's outputs (one run, or one lane): its return code,
+    counts (separated periods, back-side periods, periods completed), Poincare points, final state
+    and the statistics' eight sums."""
+    if code:
+        what = "state became non-finite" if code == 1 else f"|state| exceeded {bound:g}"
+        return _diverged(
+            speed,
+            load,
+            "rk4",
+            steps,
+            poincare,
+            final,
+            f"{what} in mesh period {int(counts[2])}",
+            extra.get("locate_impacts", False),
+        )
+    samples = n_record * steps
+    return RunResult(
+        float(speed),
+        float(load),
+        "rk4",
+        steps,
+        poincare,
+        final,
+        _figures(stats[:4], samples),
+        _figures(stats[4:], samples),
+        int(counts[0]),
+        int(counts[1]),
+        **extra,
     )
 
 

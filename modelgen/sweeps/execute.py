@@ -8,6 +8,7 @@ the sweep, even under SIGKILL, and leave Ctrl-C to it) or on a Dask cluster.
 from __future__ import annotations
 
 import ctypes
+import functools
 import multiprocessing
 import os
 import signal
@@ -183,8 +184,9 @@ def run_chains(speeds, X0, chains, done, settings, executor, partial, progress):
         pending = pending_tasks(name)
         if width > 1 and not continued[name]:
             by_index = {t.index: t for t in pending}
-            steps_of = lambda s: steps_per_period(executor.model, s)  # noqa: E731
-            for indices, steps in lane_batches(speeds, width, steps_of):
+            for indices, steps in lane_batches(
+                speeds, width, functools.partial(steps_per_period, executor.model)
+            ):
                 batch = tuple(by_index[i] for i in indices if i in by_index)
                 if batch:
                     lane_args = (steps, args[0], args[1], args[2], args[4])
