@@ -398,8 +398,10 @@ def _tca(args: argparse.Namespace) -> int:
     from modelgen.geometry.tca import tooth_contact_analysis
     from modelgen.parameter_sets import find
     from modelgen.plots import arm_of_meshing_force, contact_path
+    from modelgen.runtime import GeneratedModel
 
-    params = find("facegear").resolve(args.params, None)  # the TCA reads the face gear's design data
+    # the TCA reads the design data of the default model's parameter set (the face gear's parameter file)
+    params = find(GeneratedModel.read(DEFAULT_MODEL).drive["parameter_set"]).resolve(args.params, None)
     values = dict(params.values)
     if args.calibrate:
         cal = calibrate_modification(values)
