@@ -669,6 +669,7 @@ def _regimes(args: argparse.Namespace) -> int:
         transient_periods=args.transient,
         record_periods=args.record,
         workers=args.workers,
+        locate_impacts=args.locate_impacts,
     )
     out = Path(args.out)
     write_atomic(out / "regimes.nc", ds.to_netcdf(None, engine="scipy"))
@@ -734,6 +735,15 @@ def _model_options(p: argparse.ArgumentParser, case_help: str = CASE_HELP) -> No
     p.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
     p.add_argument("--case", type=_case, help=case_help)
     p.add_argument("--params", help="parameter TOML file (default: the reference set)")
+
+
+def _locate_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--locate-impacts",
+        action="store_true",
+        help="rk4: split each step where delta crosses +-B at "
+        "the crossing (accurate through impacts; about 1.1-1.3x the cost)",
+    )
 
 
 def _period_options(p: argparse.ArgumentParser) -> None:
@@ -845,12 +855,7 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument(
             "--method", default="rk4", help="rk4 (generated C, default) or cvodes (CasADi, adaptive)"
         )
-        p.add_argument(
-            "--locate-impacts",
-            action="store_true",
-            help="rk4: split each step where delta crosses +-B at "
-            "the crossing (accurate through impacts; about 1.1-1.3x the cost)",
-        )
+        _locate_option(p)
 
     sw = sub.add_parser("sweep", help="speed sweep: Poincare sections and per-speed figures to NetCDF")
     common(sw)
@@ -1024,10 +1029,9 @@ def _parser() -> argparse.ArgumentParser:
         required=True,
         help="loads, start:stop:count or a,b,c (the model's drive.load)",
     )
-    reg.add_argument(
-        "--direction", default="up", choices=("up", "down"), help="order of each load's chain (default up)"
-    )
+    reg.add_argument("--direction", default="up", choices=("up", "down"), help="order of each load's chain")
     _period_options(reg)
+    _locate_option(reg)
     _workers_option(reg)
     reg.add_argument("--out", default="results/regimes", help="output folder (default results/regimes)")
     reg.set_defaults(run=_regimes, paths={"params": "file", "out": "folder"})

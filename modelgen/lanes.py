@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
@@ -24,6 +24,7 @@ from modelgen.simulate import (
     RunResult,
     check_run,
     check_size,
+    input_coefficients,
     kernel_result,
     run,
     stage_table,
@@ -63,6 +64,8 @@ def run_lanes(
     initial_states=None,
     steps: int | None = None,
     bound: float = DIVERGENCE_BOUND,
+    locate_impacts: bool = False,
+    parameter_vectors=None,
     limits: Limits = DEFAULT_LIMITS,
 ) -> list[RunResult]:
     """One RunResult per speed (each with its load and initial state), computed W lanes at a time.
@@ -82,6 +85,14 @@ def run_lanes(
     steps : int, optional
         RK4 steps per mesh period for every run (default: the largest the step rule gives any of
         them, so that each still meets it).
+    locate_impacts : bool
+        Split every step whose mesh deflection crosses +-B, as `run(..., locate_impacts=True)`
+        does (NAME_run_rk4_lanes_located: the lanes take whole steps together, and a lane whose step
+        crosses takes the scalar split step).
+    parameter_vectors : array, optional
+        (speeds, parameters): each run's own parameter vector, in place of the model's at its load:
+        `Model.parameter_vector` of a variant of this model (other values, the same generated code
+        and inputs, as `variant_vectors` checks).
 
     Returns
     -------
@@ -112,15 +123,28 @@ def run_lanes(
         )
     X0 = np.array(
         [
-            check_run(model, s, q, transient_periods, record_periods, x, "rk4")
+            check_run(model, s, q, transient_periods, record_periods, x, "rk4", locate_impacts=locate_impacts)
             for s, q, x in zip(speeds, loads, starts)
         ]
     )
+    if parameter_vectors is None:
+        P = np.stack([model.parameter_vector(q) for q in loads])
+    else:
+        P = np.asarray(parameter_vectors, dtype=float)
+        if P.shape != (count, len(model.generated.parameters)):
+            raise ParameterError(
+                f"parameter_vectors has shape {P.shape}: it must be ({count}, {len(model.generated.parameters)}), "
+                "one parameter vector per speed"
+            )
     if steps is None:
         steps = max(steps_per_period(model, s) for s in speeds)
     steps = check_integer("steps", steps, 2, "(steps per mesh period)")
     check_size(model, steps, transient_periods, record_periods, 0, limits)
     check_array(count * (record_periods + 2) * n, 8, f"{count} runs' Poincaré points", limits)
+    if not isinstance(model.backend, CBackend) and parameter_vectors is not None:
+        raise ParameterError(
+            "parameter_vectors needs the generated C (a compiler): run each variant with `run`"
+        )
     if not isinstance(model.backend, CBackend):  # no compiler: the runs one by one, through CasADi
         return [
             run(
@@ -132,11 +156,13 @@ def run_lanes(
                 initial_state=x,
                 steps=steps,
                 bound=bound,
+                locate_impacts=locate_impacts,
             )
             for s, q, x in zip(speeds, loads, X0)
         ]
-    width, kernel = model.backend.lane_kernel()
+    width, kernel = model.backend.lane_kernel(bool(locate_impacts))
     table = stage_table(model, steps)
+    series = input_coefficients(model) if locate_impacts else None
     results: list[RunResult] = []
     for first in range(0, count, width):
         batch = list(range(first, min(first + width, count)))
@@ -149,24 +175,27 @@ def run_lanes(
             steps,
             speeds[lanes],
             loads[lanes],
+            P[lanes],
             X0[lanes],
             int(transient_periods),
             int(record_periods),
             float(bound),
+            series,
         )[: len(batch)]
     return results
 
 
 def _call(
-    model, kernel, width, table, steps, speeds, loads, X0, n_transient, n_record, bound
+    model, kernel, width, table, steps, speeds, loads, P, X0, n_transient, n_record, bound, series
 ) -> list[RunResult]:
+    """One lane-kernel call; `series` is the inputs' (coef, H) for the located kernel, else None."""
     n = X0.shape[1]
-    p = np.stack([model.parameter_vector(q) for q in loads], axis=1)  # [parameter, lane]
+    p = P.T  # [parameter, lane]
     h = np.array([1.0 / (model.mesh_frequency(s) * steps) for s in speeds])
     X_final = np.zeros((n, width))
     poincare = np.full((n_record, n, width), np.nan)
     stats = np.zeros((8, width))
-    counts = np.zeros((3, width), dtype=np.int64)
+    counts = np.zeros((3 if series is None else 4, width), dtype=np.int64)
     codes = np.zeros(width, dtype=np.int64)
     status = kernel(
         X0=np.ascontiguousarray(X0.T),
@@ -183,6 +212,7 @@ def _call(
         stats=stats,
         counts=counts,
         codes=codes,
+        **({} if series is None else dict(coef=series[0], H=series[1])),
     )
     if status != 0:
         raise ParameterError(f"the lane kernel refused the call (code {status}): lanes {width}")
@@ -198,6 +228,78 @@ def _call(
             stats[:, lane],
             n_record,
             bound,
+            **({} if series is None else dict(locate_impacts=True, split_steps=int(counts[3, lane]))),
         )
         for lane in range(width)
     ]
+
+
+def variant_vectors(model: Model, variants: Sequence[Model], load: float) -> np.ndarray:
+    """(variants, parameters): the parameter vectors of variants of `model` (the same generated
+    model with other parameter values) at `load`, for `parameter_vectors`. Refused unless each has
+    the model's generated code, inputs, mesh frequency and highest natural frequency, which the lanes
+    of one call share (the input table, the steps per period)."""
+    coef, _ = input_coefficients(model)
+    rows = []
+    for k, variant in enumerate(variants):
+        differs = [
+            what
+            for what, same in (
+                ("generated model", variant.generated.input_hash == model.generated.input_hash),
+                ("inputs", np.array_equal(input_coefficients(variant)[0], coef)),
+                ("mesh frequency", variant.mesh_frequency(1.0) == model.mesh_frequency(1.0)),
+                (
+                    "highest natural frequency",
+                    variant.highest_natural_frequency == model.highest_natural_frequency,
+                ),
+            )
+            if not same
+        ]
+        if differs:
+            raise ParameterError(
+                f"variant {k} is refused as a lane of {model.name}: its {', '.join(differs)} differ "
+                "(lanes of one call share the generated code, the input table and the steps per period)"
+            )
+        rows.append(variant.parameter_vector(load))
+    return np.array(rows)
+
+
+def chain_lanes(
+    model: Model,
+    speeds: Sequence[float],
+    loads,
+    initial_states,
+    *,
+    parameter_vectors=None,
+    transient_periods: int = 300,
+    record_periods: int = 100,
+    bound: float = DIVERGENCE_BOUND,
+    locate_impacts: bool = False,
+    reduce: Callable[[RunResult], object] = lambda r: r,
+) -> list[list]:
+    """Chains side by side: chain k runs `speeds` in order at load k (and parameter vector k), each
+    speed from the chain's previous final state (the last that did not diverge), as an up or down
+    sweep does; the chains are the lanes of one call per speed, with the speed's own step count, so
+    each equals its `sweep(..., direction='up' or 'down')` bit for bit. [chain][speed]: `reduce` of
+    each run (default the RunResult itself)."""
+    states = np.array(initial_states, dtype=float)
+    loads = _broadcast(loads, len(states), "loads")
+    out: list[list] = [[] for _ in states]
+    for speed in speeds:
+        results = run_lanes(
+            model,
+            [float(speed)] * len(states),
+            loads,
+            initial_states=states,
+            transient_periods=transient_periods,
+            record_periods=record_periods,
+            steps=steps_per_period(model, float(speed)),
+            bound=bound,
+            locate_impacts=locate_impacts,
+            parameter_vectors=parameter_vectors,
+        )
+        for k, r in enumerate(results):
+            out[k].append(reduce(r))
+            if not r.diverged:
+                states[k] = r.final_state
+    return out

@@ -257,7 +257,7 @@ class CBackend:
             )
         self._source, self._headers = source, {generated.c_header: header}
         self._generated = generated
-        self._lanes: tuple[int, Kernel] | None = None
+        self._lanes: tuple[int, Mapping[bool, Kernel]] | None = None
         self.library_path = build.build(source, generated.name, self._headers)
         self._lib = build.load(self.library_path)
         self._functions = {
@@ -268,9 +268,9 @@ class CBackend:
         self.kernels = frozen({name: Kernel(self._lib, k) for name, k in generated.kernels.items()})
         self.rhs_batch = self.kernels["rhs_batch"].cfunction  # bare, for per-call benchmarks
 
-    def lane_kernel(self) -> tuple[int, Kernel]:
-        """(width, NAME_run_rk4_lanes) of the vector build for this CPU (`build.lane_width`: 8 lanes
-        with AVX-512, 4 with AVX2, 1 otherwise), built once on first use."""
+    def lane_kernel(self, located: bool = False) -> tuple[int, Kernel]:
+        """(width, NAME_run_rk4_lanes, or NAME_run_rk4_lanes_located) of the vector build for this CPU
+        (`build.lane_width`: 8 lanes with AVX-512, 4 with AVX2, 1 otherwise), built once on first use."""
         if self._lanes is None:
             width = build.lane_width()
             flags = build.vector_flags(self._generated.name, width)
@@ -292,8 +292,16 @@ class CBackend:
                 raise BuildError(
                     f"the lane build of {self._generated.name} has {built} lanes where {width} were asked"
                 )
-            self._lanes = (width, Kernel(library, self._generated.kernels["run_rk4_lanes"]))
-        return self._lanes
+            kernels = self._generated.kernels
+            self._lanes = (
+                width,
+                {
+                    False: Kernel(library, kernels["run_rk4_lanes"]),
+                    True: Kernel(library, kernels["run_rk4_lanes_located"]),
+                },
+            )
+        width, kernels = self._lanes
+        return width, kernels[located]
 
     def __call__(self, name: str, *args: np.ndarray) -> np.ndarray:
         cfn, shape = self._functions[name]

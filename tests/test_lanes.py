@@ -17,6 +17,7 @@ def unmodified():
 
 
 def _same(a, b):
+    assert a.split_steps == b.split_steps and a.locate_impacts == b.locate_impacts
     assert np.array_equal(a.poincare, b.poincare, equal_nan=True)
     assert np.array_equal(a.final_state, b.final_state)
     assert a.delta == b.delta and a.force == b.force
@@ -61,19 +62,112 @@ def test_lanes_with_their_own_loads_and_initial_states(unmodified):
         )
 
 
-def test_a_diverging_lane_is_marked_and_the_others_go_on():
+@pytest.mark.parametrize("located", [False, True])
+def test_a_diverging_lane_is_marked_and_the_others_go_on(located):
     spur = modelgen.load_model(model="spur")
     starts = np.array([[0.0, 0.0], [5e3, 0.0], [0.5, 0.1]])  # the second leaves the bound in its first period
     together = run_lanes(
-        spur, [1.1, 1.1, 0.9], 0.1, initial_states=starts, transient_periods=30, record_periods=4, steps=64
+        spur,
+        [1.1, 1.1, 0.9],
+        0.1,
+        initial_states=starts,
+        transient_periods=30,
+        record_periods=4,
+        steps=64,
+        locate_impacts=located,
     )
     assert together[1].diverged and "exceeded 1000 in mesh period 0" in together[1].reason
     assert not together[0].diverged and not together[2].diverged
     for x, s, lane in zip(starts, [1.1, 1.1, 0.9], together):
         _same(
             lane,
-            modelgen.run(spur, s, 0.1, transient_periods=30, record_periods=4, initial_state=x, steps=64),
+            modelgen.run(
+                spur,
+                s,
+                0.1,
+                transient_periods=30,
+                record_periods=4,
+                initial_state=x,
+                steps=64,
+                locate_impacts=located,
+            ),
         )
+    if located:
+        assert together[2].split_steps > 0  # 0.9 impacts: its located steps were split
+
+
+def test_located_lanes_equal_the_scalar_located_run_bit_for_bit(unmodified):
+    """The located lane kernel: whole steps in vector form, a lane whose step crosses +-B takes the
+    scalar split step; lanes of other speeds, loads, initial states and impact kinds in one call."""
+    loads = np.array([600.0, 600.0, 600.0, 50.0, 600.0, 10.0, 300.0, 600.0, 600.0])
+    starts = np.random.default_rng(2).normal(scale=[1e-6] * 5 + [1e-3] * 5, size=(len(SPEEDS), 10))
+    together = run_lanes(
+        unmodified,
+        SPEEDS,
+        loads,
+        initial_states=starts,
+        transient_periods=60,
+        record_periods=12,
+        steps=128,
+        locate_impacts=True,
+    )
+    kinds = set()
+    for speed, q, x, lane in zip(SPEEDS, loads, starts, together):
+        alone = modelgen.run(
+            unmodified,
+            speed,
+            q,
+            transient_periods=60,
+            record_periods=12,
+            initial_state=x,
+            steps=128,
+            locate_impacts=True,
+        )
+        _same(lane, alone)
+        kinds.add((alone.split_steps > 0, alone.backside_periods > 0))
+    assert kinds == {(False, False), (True, False), (True, True)}  # crossings of +B and of -B were in it
+
+
+def test_variants_of_a_model_run_as_lanes_of_their_chains(unmodified):
+    """A lane per parameter set: variants (other backlash and damping) as chains side by side, each
+    equal to its own up sweep with located impacts; a variant with other inputs is refused."""
+    from modelgen.lanes import chain_lanes, variant_vectors
+
+    base = unmodified.params
+    variants = [
+        modelgen.load_model(case="unmodified", overrides=dict(half_backlash=b, mesh_damping_ratio=z))
+        for b, z in ((base["half_backlash"], base["mesh_damping_ratio"]), (20e-6, 0.02), (100e-6, 0.01))
+    ]
+    speeds = [2600.0, 2900.0, 3200.0]
+    chains = chain_lanes(
+        unmodified,
+        speeds,
+        600.0,
+        np.zeros((3, 10)),
+        parameter_vectors=variant_vectors(unmodified, variants, 600.0),
+        transient_periods=40,
+        record_periods=6,
+        locate_impacts=True,
+    )
+    crossed = 0
+    for variant, chain in zip(variants, chains):
+        ds = modelgen.sweep(
+            variant,
+            speeds,
+            600.0,
+            direction="up",
+            transient_periods=40,
+            record_periods=6,
+            locate_impacts=True,
+            workers=1,
+        )
+        assert np.array_equal(np.array([r.poincare for r in chain]), ds["poincare"].values)
+        assert [r.delta[0] for r in chain] == ds["delta_rms"].values.tolist()
+        assert [r.backside_periods for r in chain] == ds["backside_periods"].values.tolist()
+        crossed += sum(r.split_steps for r in chain)
+    assert crossed > 0
+    with pytest.raises(modelgen.errors.ParameterError, match="variant 0 is refused .* inputs"):
+        variant_vectors(unmodified, [modelgen.load_model(case=2)], 600.0)
 
 
 def test_the_width_is_the_cpus_and_a_build_without_vector_units_agrees(unmodified, monkeypatch):
@@ -81,13 +175,18 @@ def test_the_width_is_the_cpus_and_a_build_without_vector_units_agrees(unmodifie
     assert width == build.lane_width() and width in (1, 4, 8)
     flags = set(build.host_cpu().split("|")[-1].split())
     assert width == (8 if "avx512f" in flags else 4 if "avx2" in flags else 1)
-    vector = run_lanes(unmodified, SPEEDS[:4], 600.0, transient_periods=30, record_periods=6, steps=96)
     monkeypatch.setenv("MODELGEN_LANES", "1")
     scalar_build = modelgen.load_model(case="unmodified")
     assert lane_width(scalar_build) == 1
-    plain = run_lanes(scalar_build, SPEEDS[:4], 600.0, transient_periods=30, record_periods=6, steps=96)
-    for a, b in zip(vector, plain):
-        _same(a, b)
+    for located in (False, True):
+        vector, plain = (
+            run_lanes(
+                m, SPEEDS[:4], 600.0, transient_periods=30, record_periods=6, steps=96, locate_impacts=located
+            )
+            for m in (unmodified, scalar_build)
+        )
+        for a, b in zip(vector, plain):
+            _same(a, b)
     monkeypatch.setenv("MODELGEN_LANES", "3")
     with pytest.raises(modelgen.errors.BuildError, match="MODELGEN_LANES='3' is refused"):
         build.lane_width()
@@ -187,3 +286,23 @@ def test_a_compiler_that_cannot_build_the_vector_kernel_falls_back_to_one_lane(m
     assert width == 1
     together = run_lanes(spur, [0.9, 1.3], 0.1, transient_periods=20, record_periods=4, steps=64)
     _same(together[1], modelgen.run(spur, 1.3, 0.1, transient_periods=20, record_periods=4, steps=64))
+
+
+def test_a_located_sweep_runs_its_independent_speeds_in_the_located_lanes(unmodified):
+    speeds = [2800.0, 3000.0, 3200.0, 5300.0]
+    ds = modelgen.sweep(
+        unmodified, speeds, 600.0, transient_periods=30, record_periods=6, workers=1, locate_impacts=True
+    )
+    assert ds.attrs["lanes"] == lane_width(unmodified)
+    for i, speed in enumerate(speeds):
+        alone = modelgen.run(
+            unmodified,
+            speed,
+            600.0,
+            transient_periods=30,
+            record_periods=6,
+            steps=int(ds["steps_per_period"].values[i]),
+            locate_impacts=True,
+        )
+        assert np.array_equal(ds["poincare"].values[i], alone.poincare)
+        assert ds["backside_periods"].values[i] == alone.backside_periods

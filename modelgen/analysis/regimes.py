@@ -19,43 +19,37 @@ import xarray as xr
 from modelgen.analysis.impacts import impact_of
 from modelgen.analysis.motion import classify_motion
 from modelgen.errors import ParameterError
-from modelgen.lanes import lane_width, run_lanes
+from modelgen.lanes import chain_lanes, lane_width
 from modelgen.runtime import Model
-from modelgen.simulate import DIVERGENCE_BOUND, check_run, steps_per_period
+from modelgen.simulate import DIVERGENCE_BOUND, check_run
 from modelgen.sweeps.execute import Executor
 
 DIRECTIONS = ("up", "down")
 
 
-def _chains(model: Model, speeds, loads, transient, record, bound, start):
+def _reduced(r) -> tuple[str, int, str, float]:
+    """(motion, period, impact, rms of delta) of one run, where it ran."""
+    if r.diverged:
+        return "diverged", 0, impact_of(r), np.nan
+    motion = classify_motion(r.poincare)
+    return motion.kind, motion.period or 0, impact_of(r), r.delta[0]
+
+
+def _chains(model: Model, speeds, loads, transient, record, bound, start, locate_impacts=False):
     """Worker side: the chains of these loads over the speeds (in order), reduced run by run."""
-    states = np.repeat(np.asarray(start, dtype=float)[None, :], len(loads), axis=0)
-    kind = np.empty((len(loads), len(speeds)), dtype=object)
-    period = np.zeros((len(loads), len(speeds)), dtype=np.int32)
-    impact = np.empty((len(loads), len(speeds)), dtype=object)
-    rms = np.full((len(loads), len(speeds)), np.nan)
-    for j, speed in enumerate(speeds):
-        results = run_lanes(
-            model,
-            [speed] * len(loads),
-            loads,
-            initial_states=states,
-            transient_periods=transient,
-            record_periods=record,
-            steps=steps_per_period(model, speed),
-            bound=bound,
-        )
-        for i, r in enumerate(results):
-            impact[i, j] = impact_of(r)
-            if (
-                r.diverged
-            ):  # as a continued sweep: the chain carries on from the last state that did not diverge
-                kind[i, j] = "diverged"
-                continue
-            motion = classify_motion(r.poincare)
-            kind[i, j], period[i, j], rms[i, j] = motion.kind, motion.period or 0, r.delta[0]
-            states[i] = r.final_state
-    return kind, period, impact, rms
+    rows = chain_lanes(
+        model,
+        speeds,
+        loads,
+        np.repeat(np.asarray(start, dtype=float)[None, :], len(loads), axis=0),
+        transient_periods=transient,
+        record_periods=record,
+        bound=bound,
+        locate_impacts=locate_impacts,
+        reduce=_reduced,
+    )
+    kind, period, impact, rms = (np.array([[run[f] for run in row] for row in rows]) for f in range(4))
+    return kind.astype(object), period.astype(np.int32), impact.astype(object), rms.astype(float)
 
 
 def regime_chart(
@@ -69,6 +63,7 @@ def regime_chart(
     initial_state=None,
     workers: int | None = None,
     bound: float = DIVERGENCE_BOUND,
+    locate_impacts: bool = False,
 ) -> xr.Dataset:
     """Motion class, impact class and rms of the mesh deflection over (load, speed).
 
@@ -86,6 +81,8 @@ def regime_chart(
         Where every chain starts (zeros by default).
     workers : int, optional
         Local processes (default all cores): the loads are split between them.
+    locate_impacts : bool
+        Split the steps that cross +-B, as `run(..., locate_impacts=True)` (the located lane kernel).
 
     Returns
     -------
@@ -113,7 +110,16 @@ def regime_chart(
         np.zeros(len(model.state_names)) if initial_state is None else np.asarray(initial_state, dtype=float)
     )
     for q in loads:
-        check_run(model, float(speeds[0]), float(q), transient_periods, record_periods, start, "rk4")
+        check_run(
+            model,
+            float(speeds[0]),
+            float(q),
+            transient_periods,
+            record_periods,
+            start,
+            "rk4",
+            locate_impacts=locate_impacts,
+        )
     order = speeds if direction == "up" else speeds[::-1]
     width = lane_width(model)
     cores = workers or os.cpu_count() or 1
@@ -125,7 +131,16 @@ def regime_chart(
     impact = np.empty((len(loads), len(speeds)), dtype=object)
     rms = np.full((len(loads), len(speeds)), np.nan)
     arguments = [
-        (order, loads[g], int(transient_periods), int(record_periods), float(bound), start) for g in groups
+        (
+            order,
+            loads[g],
+            int(transient_periods),
+            int(record_periods),
+            float(bound),
+            start,
+            bool(locate_impacts),
+        )
+        for g in groups
     ]
     with Executor(model, workers, None) as executor:
         done = executor.gather(_chains, arguments)
@@ -155,6 +170,7 @@ def regime_chart(
         model=model.name,
         case=str(model.case),
         direction=direction,
+        locate_impacts=int(bool(locate_impacts)),
         transient_periods=int(transient_periods),
         record_periods=int(record_periods),
         speed_parameter=drive["speed"],

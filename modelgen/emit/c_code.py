@@ -247,7 +247,9 @@ def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest
         for fn, matrix in zip(hoisted, matrices)
     }
     spec = model.spec
-    lane_functions = [_lanes(fast[n]) for n in LANE_FUNCTIONS]
+    sides = list(model.spec.nonlinearity.SIDES) if model.spec.nonlinearity else []
+    # the located lane kernel also takes each side's right-hand side
+    lane_functions = [_lanes(fast[n]) for n in LANE_FUNCTIONS + tuple(f"rhs_{side}" for side in sides)]
     return dict(
         name=spec.name,
         title=spec.title,
@@ -275,7 +277,7 @@ def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest
             )
             for fn in functions
         ],
-        sides=list(model.spec.nonlinearity.SIDES) if model.spec.nonlinearity else [],
+        sides=sides,
         lane_functions=lane_functions,
         n_states=len(states),
         n_inputs=len(model.inputs),

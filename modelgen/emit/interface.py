@@ -190,6 +190,75 @@ def kernel_interfaces(model: str, sizes: Sizes) -> tuple[CFunction, ...]:
             CArgument(a.name, a.c_type, a.role, doc, (length,)) if a.name == "counts" else a for a in tail
         )
 
+    def lanes_kernel(located: bool) -> CFunction:
+        """run_rk4 (or run_rk4_located) for LANES trajectories at once: the same arguments laid out
+        [i * LANES + l], each lane its own step and parameter vector, a code per lane."""
+        rows = 4 if located else 3
+        head = (
+            _in("X0", "the initial states, [state * LANES + lane]", n, "lanes"),
+            _in(
+                "u_table",
+                "the inputs at the 2*steps half steps of one mesh period, row-major",
+                2,
+                "steps",
+                ni,
+            ),
+        )
+        return CFunction(
+            "run_rk4_lanes_located" if located else "run_rk4_lanes",
+            f"{model}_run_rk4_lanes_located" if located else f"{model}_run_rk4_lanes",
+            (
+                "run_rk4_located for LANES trajectories at once (a lane whose step crosses +-B takes the scalar "
+                "split step), arrays laid out [i * LANES + l]; codes per lane"
+                if located
+                else "run_rk4 for LANES trajectories at once, arrays laid out [i * LANES + l]; codes per lane"
+            ),
+            head
+            + ((coef, H) if located else ())
+            + (
+                _in("p", "the lanes' parameter vectors, [parameter * LANES + lane]", np_, "lanes"),
+                _in("h", "each lane's step (its mesh period / steps)", "lanes"),
+                _scalar("lanes", "long", "LANES, as the library's NAME_lanes() says (checked)"),
+                _scalar("steps", "long", "RK4 steps per mesh period"),
+                _scalar("n_transient", "long", "mesh periods run before recording"),
+                _scalar("n_record", "long", "mesh periods recorded"),
+                _scalar("bound", "double", "|X_i| beyond this is a blow-up"),
+                CArgument(
+                    "X_final",
+                    "double *",
+                    "out",
+                    "each lane's state at the end (its last finite one)",
+                    (n, "lanes"),
+                ),
+                CArgument(
+                    "poincare",
+                    "double *",
+                    "out",
+                    "the states at the end of each recorded period, [(period * N + state) * LANES + lane]",
+                    ("n_record", n, "lanes"),
+                ),
+                CArgument(
+                    "stats",
+                    "double *",
+                    "out",
+                    "run_rk4's 8 figures per lane, [figure * LANES + lane]",
+                    (8, "lanes"),
+                ),
+                CArgument(
+                    "counts",
+                    "long *",
+                    "out",
+                    f"{'run_rk4_located' if located else 'run_rk4'}'s {rows} counts per lane, [count * LANES + lane]",
+                    (rows, "lanes"),
+                ),
+                CArgument(
+                    "codes", "long *", "out", "per lane: 0, 1 non-finite, 2 beyond the bound", ("lanes",)
+                ),
+            ),
+            "int",
+            ((0, "finished (each lane's own code in codes)"), (3, "lanes differs from the library's LANES")),
+        )
+
     return (
         CFunction(
             "input_hash",
@@ -230,61 +299,8 @@ def kernel_interfaces(model: str, sizes: Sizes) -> tuple[CFunction, ...]:
             RUN_CODES,
         ),
         CFunction("lanes", f"{model}_lanes", "the lanes of run_rk4_lanes (fixed at build time)", (), "int"),
-        CFunction(
-            "run_rk4_lanes",
-            f"{model}_run_rk4_lanes",
-            "run_rk4 for LANES trajectories at once, arrays laid out [i * LANES + l]; codes per lane",
-            (
-                _in("X0", "the initial states, [state * LANES + lane]", n, "lanes"),
-                _in(
-                    "u_table",
-                    "the inputs at the 2*steps half steps of one mesh period, row-major",
-                    2,
-                    "steps",
-                    ni,
-                ),
-                _in("p", "the lanes' parameter vectors, [parameter * LANES + lane]", np_, "lanes"),
-                _in("h", "each lane's step (its mesh period / steps)", "lanes"),
-                _scalar("lanes", "long", "LANES, as the library's NAME_lanes() says (checked)"),
-                _scalar("steps", "long", "RK4 steps per mesh period"),
-                _scalar("n_transient", "long", "mesh periods run before recording"),
-                _scalar("n_record", "long", "mesh periods recorded"),
-                _scalar("bound", "double", "|X_i| beyond this is a blow-up"),
-                CArgument(
-                    "X_final",
-                    "double *",
-                    "out",
-                    "each lane's state at the end (its last finite one)",
-                    (n, "lanes"),
-                ),
-                CArgument(
-                    "poincare",
-                    "double *",
-                    "out",
-                    "the states at the end of each recorded period, [(period * N + state) * LANES + lane]",
-                    ("n_record", n, "lanes"),
-                ),
-                CArgument(
-                    "stats",
-                    "double *",
-                    "out",
-                    "run_rk4's 8 figures per lane, [figure * LANES + lane]",
-                    (8, "lanes"),
-                ),
-                CArgument(
-                    "counts",
-                    "long *",
-                    "out",
-                    "run_rk4's 3 counts per lane, [count * LANES + lane]",
-                    (3, "lanes"),
-                ),
-                CArgument(
-                    "codes", "long *", "out", "per lane: 0, 1 non-finite, 2 beyond the bound", ("lanes",)
-                ),
-            ),
-            "int",
-            ((0, "finished (each lane's own code in codes)"), (3, "lanes differs from the library's LANES")),
-        ),
+        lanes_kernel(False),
+        lanes_kernel(True),
         CFunction(
             "flow",
             f"{model}_flow",

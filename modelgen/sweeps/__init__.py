@@ -176,7 +176,7 @@ def sweep(
     lanes : bool, optional
         Independent speeds W neighbours at a time through the lane kernel (`modelgen.lanes`),
         each batch with the largest step count of its speeds; None (default) wherever it serves
-        (direction 'independent', plain RK4, no series), False speed by speed. The width used is
+        (direction 'independent', RK4 plain or located, no series), False speed by speed. The width used is
         the Dataset's attribute `lanes`.
     series, samples_per_period :
         Outputs to keep as time series (state names, "mesh_deflection", "mesh_force"), about
@@ -276,13 +276,13 @@ def sweep(
 def _lanes(
     model: Model, lanes: bool | None, direction: str, method: str, locate_impacts: bool, outputs
 ) -> int:
-    """The lane width the sweep's independent speeds run with (1: one by one). Lanes serve plain
-    RK4 runs without series; None chooses them wherever they serve."""
-    serves = direction == "independent" and method == "rk4" and not locate_impacts and not outputs
+    """The lane width the sweep's independent speeds run with (1: one by one). Lanes serve RK4 runs
+    (plain or located) without series; None chooses them wherever they serve."""
+    serves = direction == "independent" and method == "rk4" and not outputs
     if lanes and not serves:
         raise ParameterError(
-            "lanes=True is refused here: lanes run independent speeds (direction='independent') with the plain "
-            "RK4 kernel (method='rk4', locate_impacts=False, no series)"
+            "lanes=True is refused here: lanes run independent speeds (direction='independent') with the "
+            "RK4 kernels (method='rk4', no series)"
         )
     if lanes is False or not serves:
         return 1
@@ -341,7 +341,14 @@ def sweep_states(
     with Executor(model, workers, scheduler) as executor:
         if width > 1:  # one speed: the lanes share its steps, each equals its scalar run bit for bit
             steps = steps_per_period(model, float(rpm))
-            lane_args = (steps, float(torque), int(transient_periods), int(record_periods), float(bound))
+            lane_args = (
+                steps,
+                float(torque),
+                int(transient_periods),
+                int(record_periods),
+                float(bound),
+                bool(locate_impacts),
+            )
             chunk = batch_size(len(tasks), width, workers)
             in_flight = {
                 executor.submit_batch(tuple(tasks[k : k + chunk]), lane_args): tuple(

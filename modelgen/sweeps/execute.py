@@ -99,6 +99,7 @@ def _run_batch(
     transient: int,
     record: int,
     bound: float,
+    locate_impacts: bool = False,
     model: Model | None = None,
 ) -> list[RunResult]:
     """Independent speeds W at a time through the lane kernel, with one step count (the largest of
@@ -113,6 +114,7 @@ def _run_batch(
         initial_states=np.array([t.initial_state for t in tasks]),
         steps=steps,
         bound=bound,
+        locate_impacts=locate_impacts,
     )
 
 
@@ -189,7 +191,7 @@ def run_chains(speeds, X0, chains, done, settings, executor, partial, progress):
             ):
                 batch = tuple(by_index[i] for i in indices if i in by_index)
                 if batch:
-                    lane_args = (steps, args[0], args[1], args[2], args[4])
+                    lane_args = (steps, args[0], args[1], args[2], args[4], args[6])
                     in_flight[executor.submit_batch(batch, lane_args)] = batch
             continue
         for task in pending:
