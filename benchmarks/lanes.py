@@ -8,7 +8,9 @@ Prints figures (ratios within this run); asserts nothing.
 With --basins, 200 x 200 basin maps at 5651 rpm (cases 1 and 2); with --regimes, a 60-load x
 1000-speed regime chart.
 
-Run: python benchmarks/lanes.py [--runs 64] [--map] [--basins] [--regimes]
+With --calibrate, `modelgen calibrate`'s scoring of three backlash candidates as lanes against one by one.
+
+Run: python benchmarks/lanes.py [--runs 64] [--map] [--basins] [--regimes] [--calibrate]
 """
 
 from __future__ import annotations
@@ -38,6 +40,11 @@ def main() -> None:
         "--basins", action="store_true", help="also 200 x 200 basin maps at 5651 rpm (cases 1 and 2)"
     )
     ap.add_argument("--periods", type=int, default=100)
+    ap.add_argument(
+        "--calibrate",
+        action="store_true",
+        help="also calibrate's scoring of 3 candidates, lanes against one by one",
+    )
     ap.add_argument(
         "--map", action="store_true", help="also the 1000-speed map, lanes against the scalar path"
     )
@@ -124,6 +131,36 @@ def main() -> None:
         f"{a_scalar / a_lanes:.2f}x"
     )
 
+    def api_located(lanes):
+        if lanes:
+            return lambda: run_lanes(
+                model,
+                speeds,
+                600.0,
+                transient_periods=periods - 1,
+                record_periods=1,
+                steps=steps,
+                locate_impacts=True,
+            )
+        return lambda: [
+            modelgen.run(
+                model,
+                s,
+                600.0,
+                transient_periods=periods - 1,
+                record_periods=1,
+                steps=steps,
+                locate_impacts=True,
+            )
+            for s in speeds
+        ]
+
+    l_scalar, l_lanes = best(api_located(False)), best(api_located(True))
+    print(
+        f"located (steps split at +-B): run one by one {l_scalar * 1e3:7.1f} ms, run_lanes {l_lanes * 1e3:7.1f} ms: "
+        f"{l_scalar / l_lanes:.2f}x"
+    )
+
     from modelgen.analysis.lyapunov import lyapunov, lyapunov_speeds
 
     chaotic = [6600.0 + 10 * k for k in range(8)]
@@ -133,6 +170,19 @@ def main() -> None:
         f"Lyapunov exponents at 8 speeds (100 + 100 periods): one by one {one:.3f} s, in lane pairs {paired:.3f} s: "
         f"{one / paired:.2f}x"
     )
+
+    if args.calibrate:
+        from modelgen.calibration import REFERENCE, score_many
+
+        choices = [dict(REFERENCE, half_backlash=b) for b in (20e-6, 50e-6, 100e-6)]
+        options = dict(speeds=51, transient=1000, record=100)
+        one = best(lambda: score_many(choices, lanes=False, **options), 1)
+        together = best(lambda: score_many(choices, **options), 1)
+        print(
+            f"calibrate's scoring of 3 backlash candidates (case 2, up + down sweeps of 51 speeds, 1000 + 100 "
+            f"periods, located) on {os.cpu_count()} cores: one by one {one:.1f} s, as lanes {together:.1f} s: "
+            f"{one / together:.2f}x"
+        )
 
     if args.map:
         rpms = np.linspace(100.0, 10000.0, 1000)

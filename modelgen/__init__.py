@@ -26,6 +26,7 @@ _LAZY = {  # name -> the module that defines it
     "run": "modelgen.simulate",
     "sweep": "modelgen.sweeps",
     "sweep_states": "modelgen.sweeps",
+    "sweep_variants": "modelgen.sweeps",
     "PeriodicOrbit": "modelgen.analysis.shooting",
     "shoot": "modelgen.analysis.shooting",
     "Branch": "modelgen.continuation",

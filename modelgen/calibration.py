@@ -41,7 +41,8 @@ from modelgen.analysis.dynamic_factor import dynamic_factor_map
 from modelgen.errors import ParameterError
 from modelgen.fileio import write_atomic
 from modelgen.runtime import load_model
-from modelgen.sweeps import sweep
+from modelgen.lanes import variant_vectors
+from modelgen.sweeps import sweep, sweep_variants
 
 # Plausible ranges (gear-dynamics literature: mesh damping ratios of 1-10 %, backlash of tens of
 # micrometres for a module of 2.5 mm, transmission-error excitation of 5-50 % of the load; a
@@ -147,29 +148,77 @@ def score(
     screened: float = math.nan,
 ) -> Candidate:
     """The phenomena a parameter choice shows at the paper's speeds, from diagnostic sweeps."""
+    return score_many(
+        [choice], speeds=speeds, transient=transient, record=record, workers=workers, screened=[screened]
+    )[0]
+
+
+def _lane_groups(models: list) -> list[list[int]]:
+    """The models in groups that can be lanes of one call (`variant_vectors`: the same inputs and
+    frequencies; they differ in backlash, damping), in order."""
+    groups: list[list[int]] = []
+    for k, m in enumerate(models):
+        for g in groups:
+            try:
+                variant_vectors(models[g[0]], [m], 600.0)
+            except ParameterError:
+                continue
+            g.append(k)
+            break
+        else:
+            groups.append([k])
+    return groups
+
+
+def score_many(
+    choices: list[dict],
+    *,
+    speeds: int = 51,
+    transient: int = 1000,
+    record: int = 100,
+    workers: int | None = None,
+    screened=None,
+    lanes: bool = True,
+) -> list[Candidate]:
+    """`score` of each choice. Choices that differ only in values the lanes may vary (backlash,
+    Rayleigh and mesh damping: the same inputs) run their up and down sweeps side by side, a lane per
+    choice (`sweep_variants`), which gives each the numbers of its own sweep bit for bit;
+    lanes=False sweeps them one by one."""
     reference = load_model().params
-    overrides = _overrides(reference, choice)
-    light = load_model(case="unmodified", overrides=overrides)
-    low = sweep(
-        light,
-        np.linspace(300, 2400, 5),
-        10.0,
-        transient_periods=transient,
-        record_periods=record,
-        workers=workers,
-    )
-    periodic_low = all(m.kind == "period-n" for m in motion_classes(low))
-    model = load_model(case=choice["case"], overrides=overrides)
-    zoom = sweep(
-        model,
-        np.linspace(*RANGE, speeds),
-        600.0,
-        direction="both",
-        transient_periods=transient,
-        record_periods=record,
-        workers=workers,
-        locate_impacts=True,
-    )
+    screened = [math.nan] * len(choices) if screened is None else list(screened)
+    overrides = [_overrides(reference, c) for c in choices]
+    models = [load_model(case=c["case"], overrides=o) for c, o in zip(choices, overrides)]
+    grid = np.linspace(*RANGE, speeds)
+    options = dict(direction="both", transient_periods=transient, record_periods=record, workers=workers)
+    zooms: dict[int, object] = {}
+    for group in _lane_groups(models) if lanes else [[k] for k in range(len(models))]:
+        if lanes:
+            found = sweep_variants([models[k] for k in group], grid, 600.0, locate_impacts=True, **options)
+        else:
+            found = [sweep(models[k], grid, 600.0, locate_impacts=True, **options) for k in group]
+        zooms.update(zip(group, found))
+    out = []
+    for k, choice in enumerate(choices):
+        light = load_model(case="unmodified", overrides=overrides[k])
+        low = sweep(
+            light,
+            np.linspace(300, 2400, 5),
+            10.0,
+            transient_periods=transient,
+            record_periods=record,
+            workers=workers,
+        )
+        periodic_low = all(m.kind == "period-n" for m in motion_classes(low))
+        shown = (1.0 if periodic_low else 0.0, *_phenomena(zooms[k]))
+        out.append(
+            Candidate(dict(choice), shown, screened[k], _table3_deviation(models[k]), speeds, transient)
+        )
+    return out
+
+
+def _phenomena(zoom) -> tuple[float, float, float, float]:
+    """Jump window, first single-sided impact, period doublings and chaos of an up/down sweep over
+    RANGE, each graded against the paper."""
     rpm = zoom["speed"].values
     windows = jump_windows(zoom)
     if windows_at(windows, *PAPER_JUMP, SPEED_TOL):
@@ -184,8 +233,7 @@ def score(
         chaos += chaotic_speeds(rpm, motions)
     at_paper = len(matched(doublings, PAPER_DOUBLINGS, SPEED_TOL))
     doubling = at_paper / len(PAPER_DOUBLINGS) if at_paper else (0.5 if doublings else 0.0)
-    shown = (1.0 if periodic_low else 0.0, jump, impacts, doubling, _graded(chaos, PAPER_CHAOS))
-    return Candidate(dict(choice), shown, screened, _table3_deviation(model), speeds, transient)
+    return jump, impacts, doubling, _graded(chaos, PAPER_CHAOS)
 
 
 def combinations(space: dict) -> list[dict]:
@@ -243,10 +291,11 @@ def calibrate(
             ref_screen = next((s for s, c in screened if all(c.get(k) == baseline[k] for k in c)), math.nan)
             chosen.append((ref_screen, baseline))
     log(f"scoring {len(chosen)} candidates by up and down sweeps")
-    candidates = []
-    for s, c in chosen:
-        candidates.append(score(c, workers=workers, screened=s, **options))
-        log(f"  {candidates[-1].score:.2f}: {c}")
+    candidates = score_many(
+        [c for _, c in chosen], workers=workers, screened=[s for s, _ in chosen], **options
+    )
+    for c in candidates:
+        log(f"  {c.score:.2f}: {c.values}")
 
     def distance(c: Candidate) -> float:
         return sum(1 for k, v in REFERENCE.items() if c.values.get(k) != v)
@@ -261,19 +310,16 @@ def calibrate(
         log(
             f"confirming {len(again)} candidates on {confirm_speeds} speeds, {confirm_transient} transient periods"
         )
-    confirmed = []
-    for c in again:
-        confirmed.append(
-            score(
-                c.values,
-                workers=workers,
-                screened=c.screen,
-                speeds=confirm_speeds,
-                transient=confirm_transient,
-                **{k: v for k, v in options.items() if k == "record"},
-            )
-        )
-        log(f"  {confirmed[-1].score:.2f} (coarse {c.score:.2f}): {c.values}")
+    confirmed = score_many(
+        [c.values for c in again],
+        workers=workers,
+        screened=[c.screen for c in again],
+        speeds=confirm_speeds,
+        transient=confirm_transient,
+        **{k: v for k, v in options.items() if k == "record"},
+    )
+    for c, first in zip(confirmed, again):
+        log(f"  {c.score:.2f} (coarse {first.score:.2f}): {c.values}")
     return order(confirmed) + [c for c in candidates if c not in again]
 
 

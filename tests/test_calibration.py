@@ -61,3 +61,19 @@ def test_search_orders_best_first_and_includes_the_reference():
     assert [c.speeds for c in found] == [4, 4] and [c.transient for c in found] == [60, 60]
     with pytest.raises(ParameterError):
         calibrate(space, top=0)
+
+
+def test_candidates_that_share_inputs_are_scored_as_lanes_with_the_numbers_of_their_own_sweeps():
+    from modelgen import calibration, load_model
+
+    choices = [
+        dict(REFERENCE, case="unmodified", half_backlash=b, mesh_damping_ratio=z)
+        for b, z in ((20e-6, 0.02), (50e-6, 0.01), (100e-6, 0.02))
+    ] + [dict(REFERENCE, case="unmodified", load_ratio=0.3)]  # other inputs: a group of its own
+    reference = load_model().params
+    models = [load_model(case=c["case"], overrides=calibration._overrides(reference, c)) for c in choices]
+    assert calibration._lane_groups(models) == [[0, 1, 2], [3]]
+    options = dict(speeds=5, transient=60, record=12, workers=1)
+    together = calibration.score_many(choices, **options)
+    alone = calibration.score_many(choices, lanes=False, **options)
+    assert together == alone

@@ -23,6 +23,7 @@ ENTRY_POINTS = [
     modelgen.load_model,
     modelgen.run,
     modelgen.sweep,
+    modelgen.sweep_variants,
     flow,
     modelgen.shoot,
     modelgen.continue_orbit,

@@ -264,3 +264,19 @@ def test_the_mesh_deflection_at_the_poincare_points_is_the_reduced_models_delta_
     ds = sweep(model, [3000.0, 6000.0], 600.0, transient_periods=20, record_periods=4, workers=1)
     assert np.array_equal(ds["poincare_deflection"].values, ds["poincare"].sel(state="delta").values)
     assert ds["poincare_deflection"].attrs["units"] == "m"
+
+
+def test_variants_sweep_side_by_side_and_each_equals_its_own_sweep():
+    spur = [
+        modelgen.load_model(model="spur", overrides={"zeta": z, "b": b}) for z, b in ((0.02, 1.0), (0.1, 0.5))
+    ]
+    speeds = [0.7, 0.85, 0.9, 1.2]
+    options = dict(transient_periods=150, record_periods=6, workers=2, locate_impacts=True)
+    together = modelgen.sweep_variants(spur, speeds, 0.1, **options)
+    for variant, ds in zip(spur, together):
+        alone = modelgen.sweep(variant, speeds, 0.1, direction="both", **options)
+        for name in alone.data_vars:
+            assert np.array_equal(alone[name].values, ds[name].values), name
+    assert not np.array_equal(together[0]["delta_rms"].values, together[1]["delta_rms"].values)
+    with pytest.raises(modelgen.errors.ParameterError, match="direction 'independent' is refused"):
+        modelgen.sweep_variants(spur, speeds, 0.1, direction="independent")

@@ -33,7 +33,7 @@ import numpy as np
 import xarray as xr
 
 from modelgen.drive_names import drive_aliases
-from modelgen.lanes import batch_size, lane_width
+from modelgen.lanes import batch_size, chain_lanes, lane_width, variant_vectors
 from modelgen.errors import Interrupted, ParameterError
 from modelgen.value_rules import check_integer
 from modelgen.fileio import check_output_file
@@ -54,7 +54,15 @@ from modelgen.sweeps.store import PartialStore, load_finished, sweep_fingerprint
 DIRECTIONS = ("independent", "up", "down", "both")
 _fingerprint = sweep_fingerprint  # the name tests/test_located.py imports
 
-__all__ = ["DIRECTIONS", "FIGURES", "scheduler_address", "sweep", "sweep_fingerprint", "sweep_states"]
+__all__ = [
+    "DIRECTIONS",
+    "FIGURES",
+    "scheduler_address",
+    "sweep",
+    "sweep_fingerprint",
+    "sweep_states",
+    "sweep_variants",
+]
 
 
 # ---- checking the arguments -------------------------------------------------------------------
@@ -271,6 +279,134 @@ def sweep(
         write_netcdf(dataset, store_path)
         partial.remove()
     return dataset
+
+
+def _variant_chain(model: Model, speeds, load, starts, vectors, transient, record, bound, locate_impacts):
+    """Worker side: one chain's speeds (in order) for these variants' parameter vectors, as lanes."""
+    return chain_lanes(
+        model,
+        speeds,
+        load,
+        starts,
+        parameter_vectors=vectors,
+        transient_periods=transient,
+        record_periods=record,
+        bound=bound,
+        locate_impacts=locate_impacts,
+    )
+
+
+@drive_aliases
+def sweep_variants(
+    models: Sequence[Model],
+    speed: Sequence[float],
+    load: float,
+    *,
+    direction: str = "both",
+    transient_periods: int = 300,
+    record_periods: int = 100,
+    initial_state=None,
+    workers: int | None = None,
+    locate_impacts: bool = False,
+    bound: float = DIVERGENCE_BOUND,
+    limits: Limits = DEFAULT_LIMITS,
+) -> list[xr.Dataset]:
+    """Up/down sweeps of variants of one model (other parameter values: backlash, damping), a lane
+    per variant: at each speed of a chain the variants run side by side in one lane-kernel call.
+
+    Parameters
+    ----------
+    models : sequence of Model
+        The variants: the same generated model with the same inputs, mesh and highest natural
+        frequency (`lanes.variant_vectors` refuses others; load_model with other `overrides`).
+    direction : {'up', 'down', 'both'}
+        The chains (independent speeds already run in lanes in `sweep`).
+    speed, load, transient_periods, record_periods, initial_state, workers, locate_impacts, bound, limits :
+        As for `sweep`.
+
+    Returns
+    -------
+    list of xarray.Dataset
+        One per variant, each equal to `sweep(variant, ...)` in every variable bit for bit (its
+        attribute `lanes` says the lanes it ran in).
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> variants = [modelgen.load_model(model="spur", overrides={"zeta": z}) for z in (0.02, 0.1)]
+    >>> light, damped = modelgen.sweep_variants(
+    ...     variants, [0.8, 0.9, 1.0], 0.1, transient_periods=200, record_periods=4, workers=1)
+    >>> [ds["separation_periods"].sel(direction="up").values.tolist() for ds in (light, damped)]
+    [[4, 4, 4], [0, 0, 4]]
+    """
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
+    models = list(models)
+    if not models:
+        raise ParameterError("models must hold at least one variant")
+    if direction == "independent":
+        raise ParameterError(
+            "direction 'independent' is refused here: sweep_variants runs chains ('up', 'down', 'both'); "
+            "independent speeds of each variant already run in lanes in sweep"
+        )
+    model = models[0]
+    speeds, X0 = _check(
+        model,
+        rpm,
+        torque,
+        transient_periods,
+        record_periods,
+        direction,
+        initial_state,
+        workers,
+        "rk4",
+        bound,
+        locate_impacts,
+        None,
+        None,
+        limits,
+    )
+    vectors = variant_vectors(model, models, float(torque))
+    width = lane_width(model)
+    settings = dict(
+        torque=float(torque),
+        transient_periods=int(transient_periods),
+        record_periods=int(record_periods),
+        direction=direction,
+        method="rk4",
+        locate_impacts=bool(locate_impacts),
+        bound=float(bound),
+        series=[],
+        samples_per_period=0,
+        lanes=width,
+    )
+    chains = chain_orders(direction, len(speeds))
+    # a task per chain and group of W variants
+    groups = [slice(k, min(k + width, len(models))) for k in range(0, len(models), width)]
+    tasks = [(name, g) for name in chains for g in groups]
+    arguments = [
+        (
+            speeds[chains[name]],
+            float(torque),
+            np.repeat(X0[None, :], g.stop - g.start, axis=0),
+            vectors[g],
+            int(transient_periods),
+            int(record_periods),
+            float(bound),
+            bool(locate_impacts),
+        )
+        for name, g in tasks
+    ]
+    with Executor(model, workers, None) as executor:
+        done = executor.gather(_variant_chain, arguments)
+    results: list[dict] = [{} for _ in models]
+    for (name, g), rows in zip(tasks, done):
+        for k, row in zip(range(g.start, g.stop), rows):
+            for i, r in zip(chains[name], row):
+                results[k][(name, i)] = r
+    return [
+        build_dataset(m, speeds, X0, chains, found, settings, sweep_fingerprint(m, speeds, X0, settings))
+        for m, found in zip(models, results)
+    ]
 
 
 def _lanes(
