@@ -78,7 +78,7 @@ def run_lanes(
         The runs' speeds (any order; repeats allowed: other loads or initial states).
     loads : float or sequence of float
         One load for all, or one per speed.
-    transient_periods, record_periods, bound :
+    transient_periods, record_periods, bound, limits :
         As for `run`.
     initial_states : array, optional
         (speeds, states); zeros by default.

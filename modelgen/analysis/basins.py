@@ -124,11 +124,13 @@ def basins(
 
     Parameters
     ----------
-    model, speed, load, transient_periods, record_periods, bound :
+    model, speed, load, transient_periods, record_periods, bound, limits :
         As for `run`.
     grid : mapping, optional
         {state name: (low, high, count)} over one or two state coordinates; the other states at
-        `base` (zeros by default).
+        `base`.
+    base : array, optional
+        The state the grid varies from (zeros by default).
     initial_states : array, optional
         (runs, states) instead of a grid.
     tol : float

@@ -151,6 +151,8 @@ def dynamic_factor_map(
         The speeds, in the model's unit.
     sources : tuple of str, optional
         Input names and/or "all" (default: "all", then each time-varying input alone).
+    limits : Limits
+        The memory the map may take (`modelgen.limits`).
 
     Returns
     -------

@@ -80,7 +80,9 @@ def lyapunov(
     periods : int
         Mesh periods over which the separation's growth is averaged.
     separation : float
-        Initial (scaled) distance of the second trajectory; `seed` picks its direction.
+        Initial (scaled) distance of the second trajectory.
+    seed : int
+        Picks the second trajectory's direction (reproducibly).
 
     Returns
     -------

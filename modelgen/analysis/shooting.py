@@ -81,7 +81,7 @@ def shoot(
     period : int
         n of the period-n orbit, in mesh periods.
     steps, tol, max_iterations, scale :
-        RK4 steps per period; the tolerance on |P^n(X) - X| relative to `scale` (default: the
+        RK4 steps per period; the tolerance on ``|P^n(X) - X|`` relative to `scale` (default: the
         orbit's size); Newton's iterations.
 
     Returns

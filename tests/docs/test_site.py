@@ -1,0 +1,178 @@
+"""The documentation site: built with warnings as errors (gallery and reproduction report
+included), then read in headless Chromium as a user's browser would show it: every equation
+rendered by the shipped MathJax (no raw TeX left in the page's text), every image loaded, no link
+inside the site broken; a screenshot is saved beside the build."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from html.parser import HTMLParser
+from pathlib import Path
+from urllib.parse import unquote, urlsplit
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+pytestmark = pytest.mark.browser
+REQUIRED = os.environ.get("MODELGEN_BROWSER") == "1"  # .ci/run: a missing browser fails, never skips
+
+
+def _need(what: str, present: bool) -> None:
+    if not present:
+        if REQUIRED:
+            pytest.fail(f"the site's browser test needs {what} (MODELGEN_BROWSER=1)")
+        pytest.skip(f"needs {what}")
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory) -> Path:
+    try:
+        import myst_parser  # noqa: F401
+        import selenium  # noqa: F401
+        import sphinx_gallery  # noqa: F401
+    except ImportError:
+        _need("the docs extra (pip install -e '.[docs]')", False)
+    out = tmp_path_factory.mktemp("site") / "html"
+    env = dict(os.environ, MPLBACKEND="Agg")
+    build = subprocess.run(
+        [sys.executable, "-m", "sphinx", "-E", "-W", "--keep-going", "-q", "-b", "html", "docs", str(out)],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    assert build.returncode == 0, build.stdout + build.stderr
+    return out
+
+
+class _Links(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.hrefs, self.ids = [], set()
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if "id" in attrs:
+            self.ids.add(attrs["id"])
+        if tag == "a" and attrs.get("href"):
+            self.hrefs.append(attrs["href"])
+        if tag in ("img", "script") and attrs.get("src"):
+            self.hrefs.append(attrs["src"])
+        if tag == "link" and attrs.get("href"):
+            self.hrefs.append(attrs["href"])
+
+
+def _parsed(path: Path) -> _Links:
+    parser = _Links()
+    parser.feed(path.read_text(errors="replace"))
+    return parser
+
+
+def test_no_link_inside_the_site_is_broken(site):
+    pages = {p: _parsed(p) for p in site.rglob("*.html")}
+    broken = []
+    for page, parsed in pages.items():
+        for href in parsed.hrefs:
+            parts = urlsplit(href)
+            if parts.scheme or href.startswith(("mailto:", "//", "javascript:")):
+                continue
+            target = (page.parent / unquote(parts.path)).resolve() if parts.path else page
+            if target.is_dir():
+                target = target / "index.html"
+            if not target.exists():
+                broken.append(f"{page.relative_to(site)}: {href}")
+            elif parts.fragment and target.suffix == ".html":
+                ids = pages[target].ids if target in pages else _parsed(target).ids
+                if unquote(parts.fragment) not in ids:
+                    broken.append(f"{page.relative_to(site)}: {href} (no such anchor)")
+    assert len(pages) > 20
+    assert not broken, "\n".join(broken[:20])
+
+
+@pytest.fixture(scope="module")
+def browser():
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser") or shutil.which("google-chrome")
+    driver_path = shutil.which("chromedriver")
+    _need(
+        "Chromium and chromedriver (apt-get install -y chromium chromium-driver)",
+        bool(chromium and driver_path),
+    )
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = chromium
+    for flag in (
+        "--headless=new",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-dev-shm-usage",
+        "--window-size=1280,1600",
+    ):
+        options.add_argument(flag)
+    driver = webdriver.Chrome(service=Service(driver_path), options=options)
+    yield driver
+    driver.quit()
+
+
+RAW_TEX = re.compile(
+    r"\$\$|\\(frac|dot|ddot|left|right|begin|end|mathrm|partial|bar|sqrt|alpha|delta|theta)\b"
+)
+
+
+def _open(driver, page: Path) -> dict:
+    driver.get(page.as_uri())
+    # MathJax typesets after the page loads: wait for it (its startup promise), then read the page
+    driver.set_script_timeout(60)
+    typeset = driver.execute_async_script(
+        "const done = arguments[arguments.length - 1];"
+        "if (!window.MathJax || !MathJax.startup) { done(-1); return; }"
+        "MathJax.startup.promise.then(() => done(document.querySelectorAll('mjx-container').length),"
+        " () => done(-2));"
+    )
+    broken_images = driver.execute_async_script(
+        "const done = arguments[arguments.length - 1];"
+        "Promise.all([...document.images].map(i => i.complete ? null : new Promise(r => { i.onload = i.onerror = r; })))"
+        ".then(() => done([...document.images].filter(i => i.naturalWidth === 0).map(i => i.src)));"
+    )
+    images = driver.execute_script("return document.images.length;")
+    math_errors = driver.execute_script(
+        "return [...document.querySelectorAll('mjx-merror')].map(e => e.getAttribute('data-mjx-error') || e.textContent);"
+    )
+    text = driver.execute_script("return document.body.innerText;")
+    return dict(
+        typeset=typeset, broken_images=broken_images, images=images, text=text, math_errors=math_errors
+    )
+
+
+def test_the_derivation_page_renders_every_equation_offline(site, browser):
+    page = site / "_generated" / "models" / "facegear.html"
+    seen = _open(browser, page)
+    assert seen["typeset"] > 50, seen["typeset"]  # MathJax (shipped in _static/mathjax) ran and typeset
+    assert not seen["math_errors"], seen["math_errors"][:5]  # every equation typeset without a TeX error
+    raw = RAW_TEX.search(seen["text"])
+    assert raw is None, seen["text"][max(0, raw.start() - 80) : raw.end() + 80]
+    assert "Lagrange" in seen["text"] and "eq" in seen["text"]
+    assert not seen["broken_images"]
+    assert (site / "_static" / "mathjax" / "tex-chtml.js").exists()
+    assert "cdn.jsdelivr" not in page.read_text()  # nothing fetched from the network
+    browser.save_screenshot(str(site.parent / "screenshot-derivation.png"))
+    assert (site.parent / "screenshot-derivation.png").stat().st_size > 10_000
+
+
+def test_a_gallery_page_shows_its_figure_and_output(site, browser):
+    page = site / "auto_examples" / "plot_2_up_down_jump.html"
+    seen = _open(browser, page)
+    assert seen["images"] >= 1 and not seen["broken_images"], seen["broken_images"]
+    assert "JumpWindow(" in seen["text"]  # the example ran and its output is on the page
+    browser.save_screenshot(str(site.parent / "screenshot-gallery.png"))
+
+
+def test_the_reproduction_report_shows_its_figures(site, browser):
+    seen = _open(browser, site / "reproduction.html")
+    assert seen["images"] >= 10 and not seen["broken_images"], seen["broken_images"]
+    assert "reproduced" in seen["text"]
