@@ -235,10 +235,33 @@ def _call(
 
 
 def variant_vectors(model: Model, variants: Sequence[Model], load: float) -> np.ndarray:
-    """(variants, parameters): the parameter vectors of variants of `model` (the same generated
-    model with other parameter values) at `load`, for `parameter_vectors`. Refused unless each has
-    the model's generated code, inputs, mesh frequency and highest natural frequency, which the lanes
-    of one call share (the input table, the steps per period)."""
+    """The parameter vectors of variants of `model` at `load`, for `run_lanes(parameter_vectors=)`.
+
+    Parameters
+    ----------
+    model : Model
+        The model whose lanes the variants run in.
+    variants : sequence of Model
+        The same generated model with other parameter values (`load_model(overrides=...)`).
+    load : float
+        The load of every run.
+
+    Returns
+    -------
+    ndarray
+        (variants, parameters). A variant whose generated code, inputs, mesh frequency or highest
+        natural frequency differ from the model's is refused by name (the lanes of one call share
+        the input table and the steps per period).
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.lanes import variant_vectors
+    >>> spur = modelgen.load_model(model="spur")
+    >>> damped = modelgen.load_model(model="spur", overrides={"zeta": 0.1})
+    >>> variant_vectors(spur, [spur, damped], 0.1).shape
+    (2, 4)
+    """
     coef, _ = input_coefficients(model)
     rows = []
     for k, variant in enumerate(variants):
@@ -277,11 +300,45 @@ def chain_lanes(
     locate_impacts: bool = False,
     reduce: Callable[[RunResult], object] = lambda r: r,
 ) -> list[list]:
-    """Chains side by side: chain k runs `speeds` in order at load k (and parameter vector k), each
-    speed from the chain's previous final state (the last that did not diverge), as an up or down
-    sweep does; the chains are the lanes of one call per speed, with the speed's own step count, so
-    each equals its `sweep(..., direction='up' or 'down')` bit for bit. [chain][speed]: `reduce` of
-    each run (default the RunResult itself)."""
+    """Chains side by side, the lanes of one call per speed.
+
+    Chain k runs `speeds` in order at load k (and parameter vector k), each speed from the chain's
+    previous final state (the last that did not diverge), as an up or down sweep does; each speed
+    takes its own step count, so each chain equals its `sweep(..., direction='up' or 'down')` bit
+    for bit.
+
+    Parameters
+    ----------
+    model : Model
+        From `load_model`.
+    speeds : sequence of float
+        The speeds, in the order every chain runs them.
+    loads : float or sequence of float
+        One load for all chains, or one per chain.
+    initial_states : array
+        (chains, states): where each chain starts.
+    parameter_vectors : array, optional
+        (chains, parameters), from `variant_vectors`: each chain's own values.
+    transient_periods, record_periods, bound, locate_impacts :
+        As for `run`.
+    reduce : callable, optional
+        Applied to each RunResult where it ran (default: keep the RunResult).
+
+    Returns
+    -------
+    list of list
+        [chain][speed]: `reduce` of each run.
+
+    Examples
+    --------
+    >>> import numpy as np, modelgen
+    >>> from modelgen.lanes import chain_lanes
+    >>> spur = modelgen.load_model(model="spur")
+    >>> rows = chain_lanes(spur, [0.8, 0.9, 1.0], [0.05, 0.3], np.zeros((2, 2)), transient_periods=200,
+    ...                    record_periods=4, reduce=lambda r: r.separation_periods)
+    >>> rows  # the lighter load loses contact
+    [[4, 4, 4], [0, 0, 0]]
+    """
     states = np.array(initial_states, dtype=float)
     loads = _broadcast(loads, len(states), "loads")
     out: list[list] = [[] for _ in states]

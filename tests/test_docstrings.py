@@ -17,13 +17,14 @@ from modelgen.analysis.dynamic_factor import dynamic_factor_map
 from modelgen.analysis.lyapunov import lyapunov, lyapunov_speeds
 from modelgen.analysis.resonance import campbell_crossings, modes
 from modelgen.flow import flow
-from modelgen.lanes import run_lanes
+from modelgen.lanes import chain_lanes, run_lanes, variant_vectors
 
 ENTRY_POINTS = [
     modelgen.load_model,
     modelgen.run,
     modelgen.sweep,
     modelgen.sweep_variants,
+    modelgen.sweep_states,
     flow,
     modelgen.shoot,
     modelgen.continue_orbit,
@@ -38,6 +39,8 @@ ENTRY_POINTS = [
     jump_windows,
     coexisting_attractors,
     run_lanes,
+    chain_lanes,
+    variant_vectors,
     modelgen.basins,
     modelgen.regime_chart,
     lyapunov_speeds,

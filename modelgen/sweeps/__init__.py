@@ -451,7 +451,30 @@ def sweep_states(
     bound: float = DIVERGENCE_BOUND,
     locate_impacts: bool = False,
 ) -> list[RunResult]:
-    """One speed from many initial states, run like the speeds of an independent sweep."""
+    """One speed from many initial states, run like the speeds of an independent sweep (in lanes).
+
+    Parameters
+    ----------
+    model, speed, load, transient_periods, record_periods, method, bound, locate_impacts :
+        As for `run`.
+    initial_states : sequence of array
+        The states to start from, in `model.state_names` order.
+    workers, scheduler :
+        As for `sweep`.
+
+    Returns
+    -------
+    list of RunResult
+        In the order of `initial_states`.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> spur = modelgen.load_model(model="spur")  # in its jump window two attractors coexist
+    >>> runs = modelgen.sweep_states(spur, 0.85, 0.1, [[0.0, 0.0], [1.0, 0.0]], workers=1)
+    >>> [r.separation_periods for r in runs]  # from rest it loses contact; from 1.0 it stays in mesh
+    [100, 0]
+    """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     method, locate_impacts = resolve_method(model, method, locate_impacts)
     states = [
