@@ -41,7 +41,7 @@ from modelgen.analysis.dynamic_factor import dynamic_factor_map
 from modelgen.errors import ParameterError
 from modelgen.fileio import write_atomic
 from modelgen.runtime import load_model
-from modelgen.lanes import variant_vectors
+from modelgen.lanes import lane_key
 from modelgen.sweeps import sweep, sweep_variants
 
 # Plausible ranges (gear-dynamics literature: mesh damping ratios of 1-10 %, backlash of tens of
@@ -154,20 +154,12 @@ def score(
 
 
 def _lane_groups(models: list) -> list[list[int]]:
-    """The models in groups that can be lanes of one call (`variant_vectors`: the same inputs and
+    """The models in groups that can be lanes of one call (equal `lane_key`: the same inputs and
     frequencies; they differ in backlash, damping), in order."""
-    groups: list[list[int]] = []
+    groups: dict = {}
     for k, m in enumerate(models):
-        for g in groups:
-            try:
-                variant_vectors(models[g[0]], [m], 600.0)
-            except ParameterError:
-                continue
-            g.append(k)
-            break
-        else:
-            groups.append([k])
-    return groups
+        groups.setdefault(lane_key(m), []).append(k)
+    return list(groups.values())
 
 
 def score_many(

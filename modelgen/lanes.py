@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Callable, Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -45,12 +46,12 @@ def batch_size(count: int, width: int, workers: int | None) -> int:
     return width * max(1, math.ceil(count / (width * cores * 4)))
 
 
-def _broadcast(values, count: int, what: str) -> np.ndarray:
+def _broadcast(values, count: int, what: str, per: str = "speed") -> np.ndarray:
     out = np.asarray(values, dtype=float)
     if out.ndim == 0:
         return np.full(count, float(out))
     if out.shape != (count,):
-        raise ParameterError(f"{what} has {out.size} values for {count} speeds: give one, or one per speed")
+        raise ParameterError(f"{what} has {out.size} values for {count} {per}s: give one, or one per {per}")
     return out
 
 
@@ -234,6 +235,25 @@ def _call(
     ]
 
 
+class LaneKey(NamedTuple):
+    """What the lanes of one call share: models with equal keys can run as each other's lanes."""
+
+    generated_model: str  # the input hash of the generated code
+    inputs: bytes  # the input series' coefficients
+    mesh_frequency: float  # per unit speed
+    highest_natural_frequency: float  # it sets the steps per period
+
+
+def lane_key(model: Model) -> LaneKey:
+    """The model's `LaneKey` (variants that differ only in backlash or damping share one)."""
+    return LaneKey(
+        model.generated.input_hash,
+        input_coefficients(model)[0].tobytes(),
+        model.mesh_frequency(1.0),
+        model.highest_natural_frequency,
+    )
+
+
 def variant_vectors(model: Model, variants: Sequence[Model], load: float) -> np.ndarray:
     """The parameter vectors of variants of `model` at `load`, for `run_lanes(parameter_vectors=)`.
 
@@ -262,22 +282,11 @@ def variant_vectors(model: Model, variants: Sequence[Model], load: float) -> np.
     >>> variant_vectors(spur, [spur, damped], 0.1).shape
     (2, 4)
     """
-    coef, _ = input_coefficients(model)
+    key = lane_key(model)
     rows = []
     for k, variant in enumerate(variants):
-        differs = [
-            what
-            for what, same in (
-                ("generated model", variant.generated.input_hash == model.generated.input_hash),
-                ("inputs", np.array_equal(input_coefficients(variant)[0], coef)),
-                ("mesh frequency", variant.mesh_frequency(1.0) == model.mesh_frequency(1.0)),
-                (
-                    "highest natural frequency",
-                    variant.highest_natural_frequency == model.highest_natural_frequency,
-                ),
-            )
-            if not same
-        ]
+        theirs = lane_key(variant)
+        differs = [name.replace("_", " ") for name, a, b in zip(LaneKey._fields, key, theirs) if a != b]
         if differs:
             raise ParameterError(
                 f"variant {k} is refused as a lane of {model.name}: its {', '.join(differs)} differ "
@@ -340,7 +349,7 @@ def chain_lanes(
     [[4, 4, 4], [0, 0, 0]]
     """
     states = np.array(initial_states, dtype=float)
-    loads = _broadcast(loads, len(states), "loads")
+    loads = _broadcast(loads, len(states), "loads", "chain")
     out: list[list] = [[] for _ in states]
     for speed in speeds:
         results = run_lanes(

@@ -98,9 +98,11 @@ def stage_table(model: Model, steps: int) -> np.ndarray:
 
 
 @lru_cache(maxsize=64)
+@lru_cache(maxsize=64)
 def input_coefficients(model: Model) -> tuple[np.ndarray, int]:
     """Per input [mean, cos_1 .. cos_H, sin_1 .. sin_H] (read-only), H the most harmonics of any
-    input: what the generated code evaluates the inputs from between table points."""
+    input: what the generated code evaluates the inputs from between table points (once per model,
+    as `stage_table`)."""
     series = model.input_series()
     H = max((s.harmonics for s in series), default=0)
     coef = np.zeros((max(len(series), 1), 1 + 2 * H))
