@@ -443,9 +443,45 @@ def trace(
     workers: int | None = None,
     progress=None,
 ) -> Traced:
-    """Sweep the range up and down; continue the period-1 orbit from the up sweep's first speed
-    (upwards) and from the down sweep's first speed (downwards) where that is another branch; switch
-    onto the period-2 branch at each period doubling and continue it across the range."""
+    """Sweep the range up and down, and continue the periodic orbits found across it.
+
+    The period-1 orbit is continued from the up sweep's first speed (upwards) and from the down
+    sweep's first speed (downwards) where that is another branch; at each period doubling it
+    switches onto the period-2 branch and continues that across the range (both ways).
+
+    Parameters
+    ----------
+    model, load :
+        As for `run` (`torque=` is an alias).
+    speed_range : (low, high)
+        The speeds to sweep and continue over (`rpm_range=` is an alias).
+    sweep_points : int
+        Evenly spaced speeds of the sweep, ends included.
+    transient_periods, record_periods : int
+        As for `sweep`.
+    speed_tol : float, optional
+        Bifurcations are located to this (default 1e-4 of the range).
+    max_points : int
+        At most this many orbits per branch (`continue_orbit`).
+    workers, progress :
+        As for `sweep`.
+
+    Returns
+    -------
+    Traced
+        The `sweep` (a Dataset with an up and a down direction), the continued `branches` and their
+        `bifurcations`, ordered by speed.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> spur = modelgen.load_model(model="spur")
+    >>> traced = modelgen.trace(spur, 0.1, (0.7, 1.0), sweep_points=31, record_periods=16, workers=1)
+    >>> len(traced.branches), dict(traced.sweep.sizes)["direction"]  # one branch through the window
+    (1, 2)
+    >>> [(e.kind, round(e.speed, 2)) for e in traced.bifurcations]  # the folds at its ends
+    [('fold', 0.8), ('fold', 0.91)]
+    """
     rpm_range, torque = speed_range, load  # the body's names for them (modelgen.drive_names)
     lo, hi = sorted(float(r) for r in rpm_range)
     if not (lo > 0 and lo < hi):

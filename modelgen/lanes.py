@@ -36,7 +36,27 @@ from modelgen.value_rules import check_integer
 
 def lane_width(model: Model) -> int:
     """The lanes one kernel call advances together for this model on this machine (1 without a
-    compiler: runs then go one by one)."""
+    compiler: runs then go one by one).
+
+    Parameters
+    ----------
+    model : Model
+        From `load_model`; its C backend builds the vector kernel on first use.
+
+    Returns
+    -------
+    int
+        8 with AVX-512, 4 with AVX2, 1 otherwise or on the CasADi backend.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.lanes import lane_width
+    >>> lane_width(modelgen.load_model(model="spur")) in (1, 4, 8)
+    True
+    >>> lane_width(modelgen.load_model(model="spur", backend="casadi"))
+    1
+    """
     return model.backend.lane_kernel()[0] if isinstance(model.backend, CBackend) else 1
 
 

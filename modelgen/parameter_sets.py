@@ -168,7 +168,19 @@ def _entry_points(path: tuple[str, ...]) -> Mapping[str, metadata.EntryPoint]:
 
 
 def available() -> tuple[str, ...]:
-    """Names of the installed parameter sets."""
+    """Names of the installed parameter sets.
+
+    Returns
+    -------
+    tuple of str
+        Sorted; each the name of an entry point of the group `modelgen.parameter_sets`.
+
+    Examples
+    --------
+    >>> from modelgen.parameter_sets import available
+    >>> "facegear" in available()  # the face gear's, declared in modelgen's own pyproject.toml
+    True
+    """
     return tuple(sorted(_entry_points(tuple(sys.path))))
 
 
@@ -184,7 +196,25 @@ def _load(name: str, value: str) -> ParameterSet:
 
 
 def find(name: str) -> ParameterSet:
-    """The installed parameter set of this name (an entry point of the group modelgen.parameter_sets)."""
+    """The installed parameter set of this name (an entry point of the group modelgen.parameter_sets).
+
+    Parameters
+    ----------
+    name : str
+        As a model file's `[drive] parameter_set` names it.
+
+    Returns
+    -------
+    ParameterSet
+        Refused with the installed names if there is none of this name.
+
+    Examples
+    --------
+    >>> from modelgen.parameter_sets import find
+    >>> values = find("facegear").resolve(None, None)  # its parameter file, with provenance
+    >>> values["teeth_pinion"], values["m_p"], values.sources["teeth_pinion"]
+    (19, 0.19, 'file')
+    """
     points = _entry_points(tuple(sys.path))
     if name not in points:
         known = ", ".join(sorted(points)) or "none"

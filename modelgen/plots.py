@@ -89,7 +89,38 @@ def _title(ds: xr.Dataset, what: str) -> str:
 
 
 def bifurcation_map(ds: xr.Dataset, path: Path, state: str | None = None) -> Path:
-    """Poincaré points of `state` against speed; up and down sweeps in red and blue."""
+    """Poincaré points of `state` against speed; up and down sweeps in red and blue.
+
+    Diverged speeds are marked with an orange cross at zero.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A sweep (`modelgen.sweep`): one chain, or up and down chains side by side (a `direction`
+        dimension, ``direction="both"``).
+    path : path
+        Where the PNG is written (its folder is created).
+    state : str, optional
+        The state whose Poincaré points are drawn (one of the model's `state_names`); None
+        (default): the mesh deflection.
+
+    Returns
+    -------
+    Path
+        The written figure.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import tempfile, modelgen
+    >>> from pathlib import Path
+    >>> from modelgen.plots import bifurcation_map
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.sweep(spur, [0.8, 0.9, 1.3], 0.1, transient_periods=200, record_periods=4, workers=1)
+    >>> png = bifurcation_map(ds, Path(tempfile.mkdtemp()) / "figures" / "map.png")
+    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
+    (True, '.png', True)
+    """
     fig, ax = plt.subplots(figsize=(9, 4.8))
     directions = _map(ax, ds, state)
     ax.set_xlabel(_speed_label(ds))
@@ -167,8 +198,45 @@ def map_with_dynamic_factor(
     state: str | None = None,
     marks: tuple[tuple[float, str], ...] = (),
 ) -> Path:
-    """A bifurcation map with, beneath it on the same speed axis, the dynamic factor by source and
-    its separation and back-side levels: each band of impacts beside the source that unloads the mesh."""
+    """A bifurcation map with, beneath it on the same speed axis, the dynamic factor by source.
+
+    The lower panel draws the dynamic factor's separation and back-side levels and ticks the speeds
+    where the linear system is unstable: each band of impacts beside the source that unloads the mesh.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A sweep (`modelgen.sweep`), as for `bifurcation_map`.
+    dynamic_factor : DynamicFactorMap
+        From `modelgen.analysis.dynamic_factor.dynamic_factor_map` over the sweep's speed range.
+    path : path
+        Where the PNG is written (its folder is created).
+    state : str, optional
+        The state whose Poincaré points are drawn; None (default): the mesh deflection.
+    marks : sequence of (float, str)
+        Speeds drawn as vertical lines on both panels, with their labels; those outside the
+        sweep's speed range are left out.
+
+    Returns
+    -------
+    Path
+        The written figure.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import tempfile, modelgen
+    >>> from pathlib import Path
+    >>> from modelgen.analysis.dynamic_factor import dynamic_factor_map
+    >>> from modelgen.plots import map_with_dynamic_factor
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.sweep(spur, [0.8, 0.9, 1.3], 0.1, transient_periods=200, record_periods=4, workers=1)
+    >>> df = dynamic_factor_map(spur, ds["speed"].values, 0.1)
+    >>> path = Path(tempfile.mkdtemp()) / "map-df.png"
+    >>> png = map_with_dynamic_factor(ds, df, path, marks=((1.0, "resonance"),))
+    >>> png == path, png.stat().st_size > 10_000
+    (True, True)
+    """
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
     directions = _map(ax, ds, state)
     ax.set_ylabel(f"Poincaré {state or 'mesh deflection'} ({_mesh_scale(ds)[1]})")
@@ -191,9 +259,52 @@ def continuation_map(
     path: Path,
     state: str | None = None,
 ) -> Path:
-    """The sweep's bifurcation map with the continued branches over it: each branch as (speed,
-    deflections (points, n), stable, period), stable solid and unstable dashed; folds, period
-    doublings and Neimark-Sacker points (kind, speed, deflection) marked."""
+    """The sweep's bifurcation map with the continued branches over it.
+
+    Each branch is drawn stable solid and unstable dashed, coloured by its period; folds, period
+    doublings, Neimark-Sacker points, branch points and corners are marked.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A sweep (`modelgen.sweep`), drawn faintly beneath the branches.
+    branches : list of (array, array, array, int)
+        Per continued branch (`modelgen.continue_orbit`): its speeds (`Branch.rpm`), the mesh
+        deflection at each orbit's n Poincaré points, shape (points, n)
+        (`modelgen.continuation.section_deflections`), whether each orbit is stable
+        (`Branch.stable`), and its period n.
+    bifurcations : list of (str, float, float)
+        (kind, speed, mesh deflection) of each point marked; kind one of 'fold',
+        'period-doubling', 'neimark-sacker', 'branch-point', 'corner' (`Branch.bifurcations`).
+    path : path
+        Where the PNG is written (its folder is created).
+    state : str, optional
+        The sweep's state drawn; None (default): the mesh deflection, which the branches show.
+
+    Returns
+    -------
+    Path
+        The written figure.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import tempfile, modelgen
+    >>> from pathlib import Path
+    >>> from modelgen.continuation import section_deflections
+    >>> from modelgen.plots import continuation_map
+    >>> spur = modelgen.load_model(model="spur")  # its softening jump: the in-mesh branch folds back
+    >>> ds = modelgen.sweep(spur, [0.8, 0.9, 1.0], 0.1, transient_periods=200, record_periods=4, workers=1)
+    >>> start = modelgen.shoot(spur, 0.8, 0.1, ds["final_state"].values[0])
+    >>> branch = modelgen.continue_orbit(spur, start, (0.7, 1.0))
+    >>> drawn = [(branch.rpm, section_deflections(spur, branch, 0.1), branch.stable, branch.period)]
+    >>> marks = [(b.kind, b.speed, b.state[0]) for b in branch.bifurcations]  # the spur's delta
+    >>> sorted({kind for kind, _, _ in marks})
+    ['fold']
+    >>> png = continuation_map(ds, drawn, marks, Path(tempfile.mkdtemp()) / "continuation.png")
+    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
+    (True, '.png', True)
+    """
     scale, unit = _mesh_scale(ds)
     fig, ax = plt.subplots(figsize=(9, 5.2))
     _map(ax, ds, state, alpha=0.35)
@@ -238,8 +349,44 @@ def continuation_map(
 
 
 def stability_chart(chart, drive, path: Path) -> Path:
-    """Spectral radius of the linear time-varying model over (speed, variation); the unstable region
-    (radius > 1) shaded, its boundary drawn."""
+    """Spectral radius of the linear time-varying model over (speed, variation).
+
+    The unstable region (radius > 1) is shaded, its boundary drawn where the grid has one.
+
+    Parameters
+    ----------
+    chart : StabilityChart
+        From `modelgen.analysis.floquet.parametric_chart`: `speeds`, `variation` and `radius`
+        over (variation, speed).
+    drive : mapping
+        The model's `drive` (`model.drive`): its `speed_description` and `speed_unit` label the
+        speed axis.
+    path : path
+        Where the PNG is written (its folder is created).
+
+    Returns
+    -------
+    Path
+        The written figure.
+
+    Examples
+    --------
+    The spur pair's mesh stiffness is constant (nothing to scale), so the chart is the face gear's,
+    whose unmodified case has a varying one:
+
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import tempfile, modelgen
+    >>> from pathlib import Path
+    >>> from modelgen.analysis.floquet import parametric_chart
+    >>> from modelgen.plots import stability_chart
+    >>> model = modelgen.load_model(case="unmodified")
+    >>> chart = parametric_chart(model, [5000.0, 6000.0, 7000.0], [0.0, 1.0, 2.0])
+    >>> chart.unstable.tolist()  # twice the variation: unstable at 6000 rpm
+    [[False, False, False], [False, False, False], [False, True, False]]
+    >>> png = stability_chart(chart, model.drive, Path(tempfile.mkdtemp()) / "stability-chart.png")
+    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
+    (True, '.png', True)
+    """
     fig, ax = plt.subplots(figsize=(8, 4.8))
     radius = np.log10(np.maximum(chart.radius, 1e-12))
     mesh = ax.pcolormesh(
@@ -272,10 +419,58 @@ def run_panels(
     mesh_unit: str = "m",
     title: str | None = None,
 ) -> Path:
-    """Time series, phase portrait (with Poincaré points) and spectrum of the mesh deflection of
-    one run: the series' mesh-deflection column, so that any model works (a reduced one has it as
-    a state; one in full coordinates, such as the 8DOF drive, only as an output); its velocity is
-    the state's where there is one, else the series' time derivative."""
+    """Time series, phase portrait (with Poincaré points) and spectrum of the mesh deflection of one run.
+
+    The deflection is the series' mesh-deflection column, so that any model works (a reduced one
+    has it as a state; one in full coordinates, such as the 8DOF drive, only as an output); its
+    velocity is the state's where there is one, else the series' time derivative.
+
+    Parameters
+    ----------
+    result : RunResult
+        From `modelgen.run` with a `series_stride` (1: every step), so that it has a `series`.
+    mesh_frequency : float
+        The run's mesh frequency, `model.mesh_frequency(speed)` (Hz, or per unit time): the
+        Poincaré sections and the spectrum's mesh orders.
+    state_names : tuple of str
+        The model's `state_names`: the series' columns before the mesh deflection.
+    path : path
+        Where the PNG is written (its folder is created).
+    periods_shown : int
+        The last mesh periods drawn in the time series.
+    mesh_coordinate : str
+        The mesh deflection's name (`model.generated.mesh_coordinate`); the state
+        ``<mesh_coordinate>_dot``, if there is one, is its velocity.
+    mesh_unit : str
+        The mesh deflection's unit (`model.generated.mesh_unit`): 'm' is drawn in µm over ms,
+        any other as it is over the model's time.
+    title : str, optional
+        The figure's title (default: the run's rpm, torque in N m, method and steps per period).
+
+    Returns
+    -------
+    Path
+        The written figure.
+
+    Raises
+    ------
+    ValueError
+        If the run has no series (it was run without `series_stride`).
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import tempfile, modelgen
+    >>> from pathlib import Path
+    >>> from modelgen.plots import run_panels
+    >>> spur = modelgen.load_model(model="spur")
+    >>> r = modelgen.run(spur, 1.3, 0.1, transient_periods=200, record_periods=8, series_stride=1)
+    >>> png = run_panels(r, spur.mesh_frequency(1.3), spur.state_names, Path(tempfile.mkdtemp()) / "run.png",
+    ...                  mesh_coordinate=spur.generated.mesh_coordinate, mesh_unit=spur.generated.mesh_unit,
+    ...                  title="spur pair, Omega = 1.3, F_m = 0.1")
+    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
+    (True, '.png', True)
+    """
     if result.series is None:
         raise ValueError("run_panels needs a run recorded with series_stride")
     n = len(state_names)
@@ -335,8 +530,42 @@ def _masked(values: np.ndarray, keep: np.ndarray) -> np.ndarray:
 
 
 def contact_path(result, path: Path) -> Path:
-    """The paper's Fig 3a: contact points on the face-gear tooth (radius against height), drawn only
-    where they lie on the tooth (`on_tooth`), with the face width's ends and the top land marked."""
+    """The paper's Fig 3a: contact points on the face-gear tooth (radius against height).
+
+    They are drawn only where they lie on the tooth (`on_tooth`), with the face width's ends and
+    the top land marked: contact lines for line contact (the standard drive), the path and its
+    active part for point contact (the modified drive).
+
+    Parameters
+    ----------
+    result : TCAResult
+        From `modelgen.geometry.tca.tooth_contact_analysis` of a design
+        (`modelgen.geometry.limits.checked_design`).
+    path : path
+        Where the PNG is written (its folder is created).
+
+    Returns
+    -------
+    Path
+        The written figure.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from modelgen.geometry.limits import checked_design
+    >>> from modelgen.geometry.tca import tooth_contact_analysis
+    >>> from modelgen.parameter_sets import find
+    >>> from modelgen.plots import contact_path
+    >>> values = dict(find("facegear").resolve(None, None).values)  # the face gear's parameter file
+    >>> result = tooth_contact_analysis(checked_design(values, modified=True))
+    >>> result.contact
+    'point'
+    >>> png = contact_path(result, Path(tempfile.mkdtemp()) / "fig3a-contact.png")
+    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
+    (True, '.png', True)
+    """
     fig, ax = plt.subplots(figsize=(7, 4.5))
     d = result.design
     ax.axvspan(d.inner_radius, d.outer_radius, color="0.93", label="face width")
@@ -379,7 +608,41 @@ def contact_path(result, path: Path) -> Path:
 
 
 def arm_of_meshing_force(result, fit, path: Path) -> Path:
-    """The paper's Fig 3b: the arm against pinion rotation, and its fitted series over a cycle."""
+    """The paper's Fig 3b: the arm against pinion rotation, and its fitted series over a cycle.
+
+    Parameters
+    ----------
+    result : TCAResult
+        From `modelgen.geometry.tca.tooth_contact_analysis`: the arm over the whole range and the
+        active pair's part (left panel).
+    fit : ArmFit or None
+        From `modelgen.geometry.arm.fit_arm` of the result (point contact): the arm over one mesh
+        cycle and its series (right panel, left empty for None).
+    path : path
+        Where the PNG is written (its folder is created).
+
+    Returns
+    -------
+    Path
+        The written figure.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from modelgen.geometry.arm import fit_arm
+    >>> from modelgen.geometry.limits import checked_design
+    >>> from modelgen.geometry.tca import tooth_contact_analysis
+    >>> from modelgen.parameter_sets import find
+    >>> from modelgen.plots import arm_of_meshing_force
+    >>> params = find("facegear").resolve(None, None)  # the face gear's parameter file
+    >>> result = tooth_contact_analysis(checked_design(dict(params.values), modified=True))
+    >>> fit = fit_arm(result, params["contact_ratio"], params["arm_harmonics"])
+    >>> png = arm_of_meshing_force(result, fit, Path(tempfile.mkdtemp()) / "fig3b-arm.png")
+    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
+    (True, '.png', True)
+    """
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
     active = result.in_active()
     axes[0].plot(np.degrees(result.phi_1), result.arm, "-", color="0.6", lw=1, label="TCA, whole range")
@@ -416,9 +679,61 @@ def campbell_diagram(
     dynamic_factor=None,
     marks: tuple[tuple[float, str], ...] = (),
 ) -> Path:
-    """The Campbell diagram: natural frequencies (line width by mesh participation), mesh orders
-    n f_m, the crossings (direct, parametric, combination) sized by weight; below it, the dynamic
-    factor by source with the separation and back-side levels; `marks` (speed, label) drawn on both."""
+    """The Campbell diagram: natural frequencies, mesh orders n f_m and their crossings.
+
+    The natural frequencies' line width is by mesh participation, the crossings (direct,
+    parametric, combination) are sized by weight; below it, the dynamic factor by source with the
+    separation and back-side levels; `marks` (speed, label) drawn on both.
+
+    Parameters
+    ----------
+    found : tuple of Mode
+        From `modelgen.analysis.resonance.modes`.
+    crossings : tuple of Crossing
+        From `modelgen.analysis.resonance.campbell_crossings` over `speed_range`.
+    drive : mapping
+        The model's `drive` (`model.drive`): its `speed_description` and `speed_unit` label the
+        axes.
+    frequency_per_speed : float
+        The mesh frequency per unit of speed (`model.frequency_per_speed`): the slope of the
+        order lines.
+    speed_range : (float, float)
+        The speeds drawn, (low, high), in the model's unit.
+    path : path
+        Where the PNG is written (its folder is created).
+    orders : int
+        The mesh orders 1 .. `orders` drawn (the command line's: the highest crossing's order).
+    dynamic_factor : DynamicFactorMap, optional
+        From `modelgen.analysis.dynamic_factor.dynamic_factor_map` over `speed_range`, drawn in
+        a panel beneath; None (default): the diagram alone.
+    marks : sequence of (float, str)
+        Speeds drawn as vertical lines on every panel, with their labels; those outside
+        `speed_range` are left out.
+
+    Returns
+    -------
+    Path
+        The written figure.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import tempfile, modelgen, numpy as np
+    >>> from pathlib import Path
+    >>> from modelgen.analysis.dynamic_factor import dynamic_factor_map
+    >>> from modelgen.analysis.resonance import campbell_crossings, modes
+    >>> from modelgen.plots import campbell_diagram
+    >>> spur = modelgen.load_model(model="spur")
+    >>> found = modes(spur)
+    >>> crossings = campbell_crossings(spur, (0.5, 2.5), found=found)
+    >>> df = dynamic_factor_map(spur, np.linspace(0.5, 2.5, 21), 0.1)
+    >>> png = campbell_diagram(found, crossings, spur.drive, spur.frequency_per_speed, (0.5, 2.5),
+    ...                        Path(tempfile.mkdtemp()) / "campbell.png",
+    ...                        orders=max(c.order for c in crossings), dynamic_factor=df,
+    ...                        marks=((1.0, "resonance"),))
+    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
+    (True, '.png', True)
+    """
     lo, hi = speed_range
     rows = 2 if dynamic_factor is not None else 1
     fig, axes = plt.subplots(
@@ -494,9 +809,42 @@ def campbell_diagram(
 
 
 def basin_map(ds: xr.Dataset, path: Path) -> Path:
-    """Basins of attraction over a grid of two state coordinates, coloured by the attractor each
-    initial state reaches, with the periodic attractors' Poincaré points projected on the plane
-    (the paper's Fig 14 coexisting solutions, with their basins)."""
+    """Basins of attraction over a grid of two state coordinates, coloured by the attractor reached.
+
+    Each initial state is coloured by the attractor it reaches (white where it diverged), with the
+    periodic attractors' Poincaré points projected on the plane (the paper's Fig 14 coexisting
+    solutions, with their basins).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From `modelgen.basins` with a `grid` over two state coordinates.
+    path : path
+        Where the PNG is written (its folder is created).
+
+    Returns
+    -------
+    Path
+        The written figure.
+
+    Raises
+    ------
+    ValueError
+        If the basins are not over a grid of two state coordinates.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import tempfile, modelgen
+    >>> from pathlib import Path
+    >>> from modelgen.plots import basin_map
+    >>> spur = modelgen.load_model(model="spur")  # in its jump window: in mesh, or losing contact
+    >>> ds = modelgen.basins(spur, 0.85, 0.1, grid={"delta": (-2.0, 3.0, 6), "delta_dot": (-1.5, 1.5, 6)},
+    ...                      record_periods=16, workers=1)
+    >>> png = basin_map(ds, Path(tempfile.mkdtemp()) / "basins.png")
+    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
+    (True, '.png', True)
+    """
     axes = [d for d in ds["basin"].dims]
     if len(axes) != 2:
         raise ValueError("basin_map draws a grid over two state coordinates")
@@ -550,8 +898,35 @@ REGIMES = ("period-1", "period-n (n > 1)", "transient", "quasi-periodic", "chaot
 
 
 def regime_map(ds: xr.Dataset, path: Path) -> Path:
-    """The (speed, load) plane coloured by the motion class, with the impact boundaries drawn: where
-    teeth first separate (single-sided impact) and where the back side is hit (double-sided)."""
+    """The (speed, load) plane coloured by the motion class, with the impact boundaries drawn.
+
+    The boundaries are where the teeth first separate (single-sided impact) and where the back side
+    is hit (double-sided), drawn where the grid has more than one speed and load.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From `modelgen.regime_chart`: `motion`, `period` and `impact` over (load, speed).
+    path : path
+        Where the PNG is written (its folder is created).
+
+    Returns
+    -------
+    Path
+        The written figure.
+
+    Examples
+    --------
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import tempfile, modelgen
+    >>> from pathlib import Path
+    >>> from modelgen.plots import regime_map
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.regime_chart(spur, [0.5, 0.9, 1.3], [0.05, 0.1], record_periods=16, workers=1)
+    >>> png = regime_map(ds, Path(tempfile.mkdtemp()) / "regimes.png")
+    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
+    (True, '.png', True)
+    """
     kind, period = ds["motion"].values, ds["period"].values
     label = np.where(kind == "period-n", np.where(period == 1, 0, 1), 0)
     for k, name in enumerate(REGIMES[2:], start=2):
@@ -575,7 +950,7 @@ def regime_map(ds: xr.Dataset, path: Path) -> Path:
         0.0,
     )
     if len(speeds) > 1 and len(loads) > 1 and impact.min() < impact.max():
-        lines = ax.contour(
+        ax.contour(  # its legend entries are the two proxy lines below
             speeds,
             loads,
             impact,
@@ -584,7 +959,6 @@ def regime_map(ds: xr.Dataset, path: Path) -> Path:
             linestyles=["--", "-"],
             linewidths=1.2,
         )
-        lines.set_label("impact boundaries")
     for k, name in enumerate(REGIMES):
         if (label == k).any():
             ax.plot([], [], "s", color=colours[k], ms=10, label=name)

@@ -79,7 +79,37 @@ def steps_per_period(
 ) -> int:
     """RK4 steps per mesh period: `per_natural_period` steps per period of the highest natural
     frequency, `per_input_harmonic` per period of the highest harmonic of a time-varying input,
-    and never fewer than `minimum`. The count is the largest of the three."""
+    and never fewer than `minimum`. The count is the largest of the three.
+
+    Parameters
+    ----------
+    model : Model
+        From `load_model`.
+    speed : float
+        The speed in the model's drive (`model.drive`: the face gear's pinion rpm, the spur pair's
+        Omega); `rpm=` is an alias.
+    per_natural_period : float
+        RK4 steps per period of `model.highest_natural_frequency`.
+    per_input_harmonic : float
+        RK4 steps per period of the highest harmonic of the inputs that vary in time.
+    minimum : int
+        The fewest steps per mesh period.
+
+    Returns
+    -------
+    int
+        RK4 steps per mesh period.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.simulate import steps_per_period
+    >>> spur = modelgen.load_model(model="spur")
+    >>> steps_per_period(spur, 1.0)  # e's one harmonic: 160 steps
+    160
+    >>> steps_per_period(spur, 1.0, per_input_harmonic=50)  # 32 and 50 are fewer than the minimum
+    96
+    """
     rpm = speed  # the body's name for it (modelgen.drive_names)
     harmonics = max((s.harmonics for s in model.input_series() if not s.is_constant), default=0)
     natural = per_natural_period * model.highest_natural_frequency / model.mesh_frequency(rpm)

@@ -1,57 +1,55 @@
-"""The public entry points carry numpydoc sections, and their examples (on the spur pair) run."""
+"""The public API, as the site's API page lists it (docs/api.md): every function and method on it
+carries numpydoc sections, and its examples (on the spur pair where the face gear would be slow)
+run; every entry point the package exports is on the page."""
 
 import doctest
+import importlib
+import inspect
+import re
+from pathlib import Path
 
 import pytest
 
-import modelgen
-from modelgen.analysis import (
-    classify_motion,
-    coexisting_attractors,
-    impact_class,
-    jump_windows,
-    motion_classes,
-    period_doublings,
-)
-from modelgen.analysis.dynamic_factor import dynamic_factor_map
-from modelgen.analysis.lyapunov import lyapunov, lyapunov_speeds
-from modelgen.analysis.resonance import campbell_crossings, modes
-from modelgen.flow import flow
-from modelgen.lanes import chain_lanes, run_lanes, variant_vectors
 
-ENTRY_POINTS = [
-    modelgen.load_model,
-    modelgen.run,
-    modelgen.sweep,
-    modelgen.sweep_variants,
-    modelgen.sweep_states,
-    flow,
-    modelgen.shoot,
-    modelgen.continue_orbit,
-    modes,
-    campbell_crossings,
-    dynamic_factor_map,
-    lyapunov,
-    classify_motion,
-    motion_classes,
-    period_doublings,
-    impact_class,
-    jump_windows,
-    coexisting_attractors,
-    run_lanes,
-    chain_lanes,
-    variant_vectors,
-    modelgen.basins,
-    modelgen.regime_chart,
-    lyapunov_speeds,
-]
+API_PAGE = Path(__file__).resolve().parents[1] / "docs" / "api.md"
+LISTED = re.findall(r"^\.\. auto(function|method):: (\S+)$", API_PAGE.read_text(), flags=re.M)
+
+
+def _resolve(dotted: str):
+    """modelgen.a.b.name (or Class.method) -> the object, importing the longest module prefix."""
+    parts = dotted.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        for name in parts[cut:]:
+            obj = getattr(obj, name)
+        return obj
+    raise ImportError(dotted)
+
+
+ENTRY_POINTS = [_resolve(name) for _, name in LISTED]
+
+
+def test_every_exported_function_is_on_the_api_page():
+    import modelgen.analysis
+
+    exported = [getattr(modelgen, n) for n in modelgen._LAZY] + [
+        getattr(modelgen.analysis, n) for n in modelgen.analysis.__all__
+    ]
+    missing = {f.__name__ for f in exported if inspect.isfunction(f) and f not in ENTRY_POINTS}
+    assert not missing, f"exported but not on docs/api.md: {sorted(missing)}"
+    assert len(ENTRY_POINTS) > 40
 
 
 @pytest.mark.parametrize("function", ENTRY_POINTS, ids=lambda f: f.__name__)
 def test_entry_point_is_documented_and_its_example_runs(function):
     doc = function.__doc__ or ""
-    for section in ("Parameters\n    ----------", "Returns\n    -------", "Examples\n    --------"):
-        assert section in doc, f"{function.__name__} lacks {section.split()[0]}"
+    takes = [p for p in inspect.signature(function).parameters if p != "self"]
+    sections = (("Parameters", "----------"),) if takes else ()
+    for section, rule in (*sections, ("Returns", "-------"), ("Examples", "--------")):
+        assert re.search(rf"\n\s*{section}\n\s*{rule}\n", doc), f"{function.__name__} lacks {section}"
     finder = doctest.DocTestFinder(recurse=False)
     runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
     tests = finder.find(function, function.__name__, globs={})

@@ -63,7 +63,31 @@ def motion_classes(ds: xr.Dataset) -> list[Motion]:
 
 
 def up_down_classes(ds: xr.Dataset) -> dict[str, list[Motion]]:
-    """direction ("up", "down") -> the motion class of every speed, of a sweep with direction="both"."""
+    """direction ("up", "down") -> the motion class of every speed, of a sweep with direction="both".
+
+    Parameters
+    ----------
+    ds : Dataset
+        A sweep with direction="both" (its `direction` dimension holds "up" and "down").
+
+    Returns
+    -------
+    dict of str to list of Motion
+        "up" and "down" -> `motion_classes` of that direction, in the sweep's speed order.
+
+    Examples
+    --------
+    >>> import modelgen, numpy as np
+    >>> from modelgen.analysis import up_down_classes
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.sweep(spur, np.linspace(0.6, 1.1, 51), 0.1, direction="both",
+    ...                     transient_periods=300, record_periods=16, workers=1)
+    >>> classes = up_down_classes(ds)
+    >>> sorted(classes), len(classes["up"]), len(classes["down"])
+    (['down', 'up'], 51, 51)
+    >>> {(m.kind, m.period) for m in classes["up"] + classes["down"]}  # both branches of the jump: P1
+    {('period-n', 1)}
+    """
     return {d: motion_classes(ds.sel(direction=d)) for d in DIRECTIONS}
 
 
@@ -103,17 +127,105 @@ def chaotic_indices(motions: Sequence[Motion]) -> list[int]:
 
 
 def chaotic_speeds(rpm: Sequence[float], motions: Sequence[Motion]) -> list[float]:
-    """The speeds classified chaotic."""
+    """The speeds classified chaotic.
+
+    Parameters
+    ----------
+    rpm : sequence of float
+        The speeds, in the sweep's order.
+    motions : sequence of Motion
+        Their motion classes (`motion_classes`).
+
+    Returns
+    -------
+    list of float
+        The speeds whose motion is "chaotic", in the order of `rpm`.
+
+    Examples
+    --------
+    >>> import modelgen, numpy as np
+    >>> from modelgen.analysis import chaotic_speeds, classify_motion, up_down_classes
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.sweep(spur, np.linspace(0.6, 1.1, 51), 0.1, direction="both",
+    ...                     transient_periods=300, record_periods=16, workers=1)
+    >>> chaotic_speeds(ds["speed"].values, up_down_classes(ds)["down"])  # period 1 throughout
+    []
+    >>> x = [0.3]  # the logistic map at r = 4 is chaotic
+    >>> for _ in range(299):
+    ...     x.append(4 * x[-1] * (1 - x[-1]))
+    >>> regular, chaos = classify_motion(np.ones(300)), classify_motion(np.array(x))
+    >>> chaotic_speeds([0.6, 0.7, 0.8, 0.9, 1.0], [regular, chaos, chaos, regular, chaos])
+    [0.7, 0.8, 1.0]
+    """
     return [float(rpm[k]) for k in chaotic_indices(motions)]
 
 
 def chaos_onsets(rpm: Sequence[float], motions: Sequence[Motion]) -> list[float]:
-    """The first speed of every run of consecutive chaotic speeds."""
+    """The first speed of every run of consecutive chaotic speeds.
+
+    A run is of neighbours in the order of `rpm`, and its first speed is the first in that order
+    (the lowest, for the ascending speeds of a sweep's Dataset, in either direction).
+
+    Parameters
+    ----------
+    rpm : sequence of float
+        The speeds, in the sweep's order.
+    motions : sequence of Motion
+        Their motion classes (`motion_classes`).
+
+    Returns
+    -------
+    list of float
+        One speed per run of chaotic speeds, in the order of `rpm`.
+
+    Examples
+    --------
+    >>> import modelgen, numpy as np
+    >>> from modelgen.analysis import chaos_onsets, classify_motion, up_down_classes
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.sweep(spur, np.linspace(0.6, 1.1, 51), 0.1, direction="both",
+    ...                     transient_periods=300, record_periods=16, workers=1)
+    >>> chaos_onsets(ds["speed"].values, up_down_classes(ds)["up"])  # period 1 throughout
+    []
+    >>> x = [0.3]  # the logistic map at r = 4 is chaotic
+    >>> for _ in range(299):
+    ...     x.append(4 * x[-1] * (1 - x[-1]))
+    >>> regular, chaos = classify_motion(np.ones(300)), classify_motion(np.array(x))
+    >>> chaos_onsets([0.6, 0.7, 0.8, 0.9, 1.0], [regular, chaos, chaos, regular, chaos])
+    [0.7, 1.0]
+    """
     return [float(rpm[k]) for k in chaotic_indices(motions) if k == 0 or motions[k - 1].kind != "chaotic"]
 
 
 def first_impact(ds: xr.Dataset, kind: str = "single-sided impact", direction: str = "up") -> float | None:
-    """The lowest speed of one direction of a sweep whose impact class is `kind`, or None."""
+    """The lowest speed of one direction of a sweep whose impact class is `kind`, or None.
+
+    Parameters
+    ----------
+    ds : Dataset
+        A sweep with direction="both" (its separation_periods and backside_periods).
+    kind : {'single-sided impact', 'double-sided impact', 'no impact'}
+        The impact class looked for (`impact_class`).
+    direction : {'up', 'down'}
+        The sweep direction looked at.
+
+    Returns
+    -------
+    float or None
+        The lowest speed of that direction with that class; None if no speed has it.
+
+    Examples
+    --------
+    >>> import modelgen, numpy as np
+    >>> from modelgen.analysis import first_impact
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.sweep(spur, np.linspace(0.6, 1.1, 51), 0.1, direction="both",
+    ...                     transient_periods=300, record_periods=16, workers=1)
+    >>> first_impact(ds), first_impact(ds, direction="down")  # up: in mesh through the window
+    (0.91, 0.8)
+    >>> first_impact(ds, "double-sided impact") is None  # no back-side contact
+    True
+    """
     labels = impact_class(ds).sel(direction=direction).values
     speeds = ds["speed"].values[labels == kind]
     return float(speeds[0]) if len(speeds) else None

@@ -22,7 +22,54 @@ from modelgen.simulate import run, steps_per_period
 def lyapunov_exponent(
     rhs: Callable, jacobian: Callable, x0, *, dt: float, steps: int, transient_steps: int = 0, t0: float = 0.0
 ) -> float:
-    """Largest exponent (1/time unit of rhs) of x' = rhs(t, x), J = jacobian(t, x)."""
+    """Largest exponent (1/time unit of rhs) of x' = rhs(t, x), J = jacobian(t, x).
+
+    x and a tangent vector v (v' = J v) are integrated together by fixed-step RK4; v is brought
+    back to length 1 after every step, and the exponent is the mean growth of ``log |v|`` per unit
+    time over the `steps` that follow the `transient_steps`.
+
+    Parameters
+    ----------
+    rhs : callable
+        The right-hand side: rhs(t, x) -> array.
+    jacobian : callable
+        Its Jacobian d rhs / dx: jacobian(t, x) -> (n, n) array.
+    x0 : array
+        The state at `t0`.
+    dt : float
+        The RK4 step, in the time unit of `rhs`.
+    steps : int
+        Steps over which the growth is averaged.
+    transient_steps : int
+        Steps run first and not counted (the state and v settle).
+    t0 : float
+        The time the integration starts at.
+
+    Returns
+    -------
+    float
+        The largest Lyapunov exponent per unit time; > 0 is chaos.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from modelgen.analysis import lyapunov_exponent
+    >>> zeta = 0.05  # x'' + 2 zeta x' + x = 0: every solution decays like exp(-zeta t)
+    >>> def rhs(t, x):
+    ...     return np.array([x[1], -2 * zeta * x[1] - x[0]])
+    >>> def jacobian(t, x):
+    ...     return np.array([[0.0, 1.0], [-1.0, -2 * zeta]])
+    >>> round(lyapunov_exponent(rhs, jacobian, [1.0, 0.0], dt=0.05, steps=2000), 3)
+    -0.05
+    >>> def lorenz(t, x):  # s = 10, r = 28, b = 8/3: chaotic, largest exponent about 0.906
+    ...     return np.array([10 * (x[1] - x[0]), x[0] * (28 - x[2]) - x[1], x[0] * x[1] - 8 / 3 * x[2]])
+    >>> def lorenz_jacobian(t, x):
+    ...     return np.array([[-10.0, 10.0, 0.0], [28 - x[2], -1.0, -x[0]], [x[1], x[0], -8 / 3]])
+    >>> exponent = lyapunov_exponent(lorenz, lorenz_jacobian, [1.0, 1.0, 1.0], dt=0.01, steps=10000,
+    ...                              transient_steps=1000)
+    >>> round(exponent, 1)
+    0.9
+    """
     x = np.array(x0, dtype=float)
     n = len(x)
     t = t0

@@ -27,7 +27,39 @@ class ArmFit:
 
 
 def arm_cycle(result: TCAResult, contact_ratio: float, samples: int = 720) -> tuple[np.ndarray, np.ndarray]:
-    """(theta, r_m) over one mesh period, theta = 0 at the start of double-tooth contact."""
+    """(theta, r_m) over one mesh period, theta = 0 at the start of double-tooth contact.
+
+    The TCA's arm over its active interval (a cubic spline in phi_1), shifted so that the
+    transfer to the next pair sits at theta = pi (ICR - 1).
+
+    Parameters
+    ----------
+    result : TCAResult
+        From `modelgen.geometry.tca.tooth_contact_analysis`.
+    contact_ratio : float
+        The Tregold contact ratio ICR, in [1, 2).
+    samples : int
+        Mesh phases, evenly spaced over [0, 2 pi).
+
+    Returns
+    -------
+    theta : ndarray
+        The mesh phases, rad.
+    r_m : ndarray
+        The arm of meshing force at each, mm.
+
+    Examples
+    --------
+    >>> from modelgen.parameter_sets import find
+    >>> from modelgen.geometry.limits import checked_design
+    >>> params = find("facegear").resolve(None, None)
+    >>> design = checked_design(dict(params.values), modified=True)
+    >>> from modelgen.geometry.arm import arm_cycle
+    >>> from modelgen.geometry.tca import tooth_contact_analysis
+    >>> theta, r_m = arm_cycle(tooth_contact_analysis(design), params["contact_ratio"])
+    >>> theta.shape, round(float(r_m.min()), 2), round(float(r_m.max()), 2)
+    ((720,), 49.76, 56.55)
+    """
     pitch = result.design.pitch
     start = result.active[0]
     transfer = np.pi * (contact_ratio - 1.0)
@@ -38,7 +70,40 @@ def arm_cycle(result: TCAResult, contact_ratio: float, samples: int = 720) -> tu
 
 
 def fit_arm(result: TCAResult, contact_ratio: float, harmonics: int, samples: int = 720) -> ArmFit:
-    """Least-squares Fourier series of `harmonics` terms to the arm over one cycle."""
+    """Least-squares Fourier series of `harmonics` terms to the arm over one cycle.
+
+    Parameters
+    ----------
+    result : TCAResult
+        From `modelgen.geometry.tca.tooth_contact_analysis`.
+    contact_ratio : float
+        The Tregold contact ratio ICR, in [1, 2): it places the cycle (`arm_cycle`).
+    harmonics : int
+        Cosine and sine terms of the series.
+    samples : int
+        Mesh phases of the cycle fitted.
+
+    Returns
+    -------
+    ArmFit
+        The cycle fitted (`theta`, `arm`), the `series` (mm), and its largest and rms errors
+        relative to the mean arm.
+
+    Examples
+    --------
+    >>> from modelgen.parameter_sets import find
+    >>> from modelgen.geometry.limits import checked_design
+    >>> params = find("facegear").resolve(None, None)
+    >>> design = checked_design(dict(params.values), modified=True)
+    >>> from modelgen.geometry.arm import fit_arm
+    >>> from modelgen.geometry.tca import tooth_contact_analysis
+    >>> result = tooth_contact_analysis(design)
+    >>> fit = fit_arm(result, params["contact_ratio"], params["arm_harmonics"])
+    >>> fit.series.harmonics, round(fit.series.mean, 2)  # mm
+    (5, 52.63)
+    >>> round(fit.max_error, 3), round(fit.rms_error, 3)
+    (0.065, 0.012)
+    """
     theta, arm = arm_cycle(result, contact_ratio, samples)
     columns = [np.ones_like(theta)]
     for k in range(1, harmonics + 1):

@@ -130,7 +130,51 @@ def initial_guess(design: FaceGearDesign) -> np.ndarray:
 def tooth_contact_analysis(
     design: FaceGearDesign, *, samples: int = 121, span: float = 1.6, line_points: int = 21
 ) -> TCAResult:
-    """TCA over `span` angular pitches of pinion rotation centred on phi_1 = 0."""
+    """TCA over `span` angular pitches of pinion rotation centred on phi_1 = 0.
+
+    The contact at phi_1 = 0 starts from the pitch points (`initial_guess`), and each next angle
+    from the previous solutions; where the equations are singular the contact is a line, traced
+    across the face width.
+
+    Parameters
+    ----------
+    design : FaceGearDesign
+        The drive's geometry (`modelgen.geometry.limits.checked_design`).
+    samples : int
+        Pinion angles phi_1, evenly spaced over the span.
+    span : float
+        The pinion rotation covered, in angular pitches (2 pi / N_p).
+    line_points : int
+        Points across the face width of each contact line (line contact only).
+
+    Returns
+    -------
+    TCAResult
+        The contact kind ('point' or 'line'), the contact point at each phi_1 (arm of meshing
+        force, transmission error, edges), and the `active` interval of one pitch.
+
+    Raises
+    ------
+    ModelgenError
+        Where no contact is found at phi_1 = 0, or the contact is lost along the span.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from modelgen.parameter_sets import find
+    >>> from modelgen.geometry.limits import checked_design
+    >>> params = find("facegear").resolve(None, None)
+    >>> design = checked_design(dict(params.values), modified=True)
+    >>> from modelgen.geometry.tca import tooth_contact_analysis
+    >>> result = tooth_contact_analysis(design)
+    >>> result.contact, len(result.points)
+    ('point', 121)
+    >>> [round(float(a), 3) for a in np.degrees(result.active)]  # pinion rotation, deg
+    [-14.608, 4.339]
+    >>> arm = result.arm[result.in_active()]  # mm
+    >>> round(float(arm.min()), 2), round(float(arm.max()), 2)
+    (49.8, 56.52)
+    """
     pitch = design.pitch
     x0, r0, jac = solve(design, 0.0, initial_guess(design))
     singular = np.linalg.svd(jac, compute_uv=False)

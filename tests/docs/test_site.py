@@ -19,6 +19,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.browser
 REQUIRED = os.environ.get("MODELGEN_BROWSER") == "1"  # .ci/run: a missing browser fails, never skips
+# the site's build command, as .ci/run and the README give it: warnings are errors
+SPHINX_BUILD = ("-E", "-W", "--keep-going", "-q", "-b", "html", "docs")
 
 
 def _need(what: str, present: bool) -> None:
@@ -30,6 +32,12 @@ def _need(what: str, present: bool) -> None:
 
 @pytest.fixture(scope="module")
 def site(tmp_path_factory) -> Path:
+    """The built site: MODELGEN_DOCS_SITE's (`.ci/run` builds it with -W first), or built here."""
+    given = os.environ.get("MODELGEN_DOCS_SITE")
+    if given:
+        out = Path(given).resolve()
+        assert (out / "index.html").exists(), f"MODELGEN_DOCS_SITE={given} holds no built site"
+        return out
     try:
         import myst_parser  # noqa: F401
         import selenium  # noqa: F401
@@ -37,11 +45,10 @@ def site(tmp_path_factory) -> Path:
     except ImportError:
         _need("the docs extra (pip install -e '.[docs]')", False)
     out = tmp_path_factory.mktemp("site") / "html"
-    env = dict(os.environ, MPLBACKEND="Agg")
     build = subprocess.run(
-        [sys.executable, "-m", "sphinx", "-E", "-W", "--keep-going", "-q", "-b", "html", "docs", str(out)],
+        [sys.executable, "-m", "sphinx", *SPHINX_BUILD, str(out)],
         cwd=ROOT,
-        env=env,
+        env=dict(os.environ, MPLBACKEND="Agg"),
         capture_output=True,
         text=True,
     )
@@ -160,7 +167,7 @@ def test_the_derivation_page_renders_every_equation_offline(site, browser):
     assert not seen["broken_images"]
     assert (site / "_static" / "mathjax" / "tex-chtml.js").exists()
     assert "cdn.jsdelivr" not in page.read_text()  # nothing fetched from the network
-    browser.save_screenshot(str(site.parent / "screenshot-derivation.png"))
+    browser.save_screenshot(str(site.parent / "screenshot-derivation.png"))  # beside the build folder
     assert (site.parent / "screenshot-derivation.png").stat().st_size > 10_000
 
 
