@@ -134,6 +134,24 @@ def _check(
     return np.sort(speeds), X0
 
 
+def _settings(
+    torque, transient, record, direction, method, locate_impacts, bound, lanes, outputs=(), samples=0
+) -> dict:
+    """What a sweep ran with: its fingerprint's and its Dataset's attributes' source."""
+    return dict(
+        torque=float(torque),
+        transient_periods=int(transient),
+        record_periods=int(record),
+        direction=direction,
+        method=method,
+        locate_impacts=bool(locate_impacts),
+        bound=float(bound),
+        series=list(outputs),
+        samples_per_period=int(samples) if outputs else 0,
+        lanes=lanes,
+    )
+
+
 # ---- the sweep --------------------------------------------------------------------------------
 
 
@@ -229,17 +247,17 @@ def sweep(
     )
     outputs = _series_outputs(model, series, samples_per_period)
     torque = float(torque)
-    settings = dict(
-        torque=torque,
-        transient_periods=int(transient_periods),
-        record_periods=int(record_periods),
-        direction=direction,
-        method=method,
-        locate_impacts=bool(locate_impacts),
-        bound=float(bound),
-        series=list(outputs),
-        samples_per_period=int(samples_per_period) if outputs else 0,
-        lanes=_lanes(model, lanes, direction, method, locate_impacts, outputs),
+    settings = _settings(
+        torque,
+        transient_periods,
+        record_periods,
+        direction,
+        method,
+        locate_impacts,
+        bound,
+        _lanes(model, lanes, direction, method, locate_impacts, outputs),
+        outputs,
+        samples_per_period,
     )
     logging.getLogger(__name__).info(
         "sweep: %d speeds %s, %s, %s",
@@ -367,17 +385,8 @@ def sweep_variants(
     )
     vectors = variant_vectors(model, models, float(torque))
     width = lane_width(model)
-    settings = dict(
-        torque=float(torque),
-        transient_periods=int(transient_periods),
-        record_periods=int(record_periods),
-        direction=direction,
-        method="rk4",
-        locate_impacts=bool(locate_impacts),
-        bound=float(bound),
-        series=[],
-        samples_per_period=0,
-        lanes=width,
+    settings = _settings(
+        torque, transient_periods, record_periods, direction, "rk4", locate_impacts, bound, width
     )
     chains = chain_orders(direction, len(speeds))
     # a task per chain and group of W variants
