@@ -136,10 +136,14 @@ def _open(driver, page: Path) -> dict:
     # MathJax typesets after the page loads: wait for it (its startup promise), then read the page
     driver.set_script_timeout(60)
     typeset = driver.execute_async_script(
-        "const done = arguments[arguments.length - 1];"
-        "if (!window.MathJax || !MathJax.startup) { done(-1); return; }"
-        "MathJax.startup.promise.then(() => done(document.querySelectorAll('mjx-container').length),"
-        " () => done(-2));"
+        "const done = arguments[arguments.length - 1]; const start = Date.now();"
+        "(function wait() {"  # the MathJax script may still be loading: poll for its startup, 30 s at most
+        "  if (!document.querySelector('script[src*=\"mathjax\"]')) { done(0); }"  # a page without math
+        "  else if (window.MathJax && MathJax.startup && MathJax.startup.promise) {"
+        "    MathJax.startup.promise.then(() => done(document.querySelectorAll('mjx-container').length),"
+        "                                 () => done(-2));"
+        "  } else if (Date.now() - start > 30000) { done(-1); } else { setTimeout(wait, 50); }"
+        "})();"
     )
     broken_images = driver.execute_async_script(
         "const done = arguments[arguments.length - 1];"
