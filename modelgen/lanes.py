@@ -31,7 +31,7 @@ from modelgen.simulate import (
     stage_table,
     steps_per_period,
 )
-from modelgen.value_rules import check_integer
+from modelgen.value_rules import check_bound, check_integer, check_loads, check_speeds, check_states
 
 
 def lane_width(model: Model) -> int:
@@ -60,6 +60,12 @@ def lane_width(model: Model) -> int:
     return model.backend.lane_kernel()[0] if isinstance(model.backend, CBackend) else 1
 
 
+def _speed_note(model: Model) -> str:
+    """The drive's speed, as the refusal of a bad speed names it."""
+    d = model.drive
+    return f"{d['speed']}: {d['speed_description']}, {d['speed_unit']}"
+
+
 def batch_size(count: int, width: int, workers: int | None) -> int:
     """Runs per worker task: whole lane batches, about four tasks per core (balance against overhead)."""
     cores = workers or os.cpu_count() or 1
@@ -67,12 +73,27 @@ def batch_size(count: int, width: int, workers: int | None) -> int:
 
 
 def _broadcast(values, count: int, what: str, per: str = "speed") -> np.ndarray:
-    out = np.asarray(values, dtype=float)
-    if out.ndim == 0:
-        return np.full(count, float(out))
-    if out.shape != (count,):
-        raise ParameterError(f"{what} has {out.size} values for {count} {per}s: give one, or one per {per}")
-    return out
+    return check_loads(what, values, count, per)
+
+
+def _check_vectors(model: Model, vectors, loads: np.ndarray) -> np.ndarray:
+    """Refuse parameter vectors that break the model's parameter rules (signs, ranges) or whose load
+    differs from the run's: each run's RunResult names its load, so the two must agree."""
+    names = model.generated.parameters
+    P = check_states("parameter_vectors", vectors, names, len(loads), "run", "a parameter vector")
+    at = names.index(model.drive["load"])
+    for k, row in enumerate(P):
+        for rule, value in zip(model.generated.declared, row):
+            try:
+                rule.check(float(value))
+            except ParameterError as error:
+                raise ParameterError(f"parameter_vectors row {k}: {error}") from None
+        if row[at] != loads[k]:
+            raise ParameterError(
+                f"parameter_vectors row {k} is refused: its load {names[at]} = {float(row[at])!r} differs "
+                f"from the run's load {float(loads[k])!r} (give the vector at the run's load: variant_vectors)"
+            )
+    return P
 
 
 def run_lanes(
@@ -131,17 +152,16 @@ def run_lanes(
     >>> bool((together[1].poincare == alone.poincare).all())  # bit for bit
     True
     """
-    speeds = np.asarray(speeds, dtype=float).reshape(-1)
-    if speeds.size == 0:
-        raise ParameterError("speeds must hold at least one speed")
+    speeds = check_speeds("speeds", speeds, _speed_note(model))
     count = len(speeds)
     loads = _broadcast(loads, count, "loads")
     n = len(model.state_names)
-    starts = np.zeros((count, n)) if initial_states is None else np.asarray(initial_states, dtype=float)
-    if starts.shape != (count, n):
-        raise ParameterError(
-            f"initial_states has shape {starts.shape}: it must be ({count}, {n}), one state per speed"
-        )
+    starts = (
+        np.zeros((count, n))
+        if initial_states is None
+        else check_states("initial_states", initial_states, model.state_names, count)
+    )
+    bound = check_bound(bound)
     X0 = np.array(
         [
             check_run(model, s, q, transient_periods, record_periods, x, "rk4", locate_impacts=locate_impacts)
@@ -151,12 +171,7 @@ def run_lanes(
     if parameter_vectors is None:
         P = np.stack([model.parameter_vector(q) for q in loads])
     else:
-        P = np.asarray(parameter_vectors, dtype=float)
-        if P.shape != (count, len(model.generated.parameters)):
-            raise ParameterError(
-                f"parameter_vectors has shape {P.shape}: it must be ({count}, {len(model.generated.parameters)}), "
-                "one parameter vector per speed"
-            )
+        P = _check_vectors(model, parameter_vectors, loads)
     if steps is None:
         steps = max(steps_per_period(model, s) for s in speeds)
     steps = check_integer("steps", steps, 2, "(steps per mesh period)")
@@ -368,8 +383,12 @@ def chain_lanes(
     >>> rows  # the lighter load loses contact
     [[4, 4, 4], [0, 0, 0]]
     """
-    states = np.array(initial_states, dtype=float)
+    speeds = check_speeds("speeds", speeds, _speed_note(model))
+    states = check_states("initial_states", initial_states, model.state_names, None, "chain")
     loads = _broadcast(loads, len(states), "loads", "chain")
+    check_bound(bound)
+    if not callable(reduce):
+        raise ParameterError(f"reduce = {reduce!r} is refused: it must be a function of a RunResult")
     out: list[list] = [[] for _ in states]
     for speed in speeds:
         results = run_lanes(

@@ -181,13 +181,18 @@ def check_state(name: str, value: Any, names: Sequence[str]) -> np.ndarray:
 
 
 def check_states(
-    name: str, value: Any, names: Sequence[str], rows: int | None = None, per: str = "speed"
+    name: str,
+    value: Any,
+    names: Sequence[str],
+    rows: int | None = None,
+    per: str = "speed",
+    item: str = "a state",
 ) -> np.ndarray:
-    """States, one a row: a (rows, len(names)) array of finite real numbers (`rows` None: any
-    number >= 1); too few or too many rows are refused, not cut or left over."""
+    """States (or other vectors: `item`), one a row: a (rows, len(names)) array of finite real
+    numbers (`rows` None: any number >= 1); too few or too many rows are refused, not cut or left over."""
     n = len(names)
     shape = f"({'runs' if rows is None else rows}, {n})"
-    rule = f"an array of shape {shape} of finite real numbers, a state ({', '.join(names)}) per {per}"
+    rule = f"an array of shape {shape} of finite real numbers, {item} ({', '.join(names)}) per {per}"
     states = real_array(name, value, rule)
     if states.ndim != 2 or states.shape[1] != n or (rows is None and not len(states)):
         raise ParameterError(f"{name} has shape {states.shape}: it must be {rule}")
@@ -204,7 +209,7 @@ def check_speeds(name: str, value: Any, note: str = "") -> np.ndarray:
     suffix = f" ({note})" if note else ""
     if isinstance(value, (str, bytes)):
         raise ParameterError(
-            f"{name} = {value!r} is refused: give a number or a sequence of numbers (the speeds{suffix}), "
+            f"{name} = {value!r} is refused: give a number or a sequence of numbers, the speeds{suffix}, "
             "not a string"
         )
     speeds = (
