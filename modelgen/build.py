@@ -4,6 +4,13 @@ The cache key is a hash of the source, the compiler's identity and the flags: th
 change the binary. A library is compiled to a private temporary name and renamed into place, so
 two processes building at once both end with the same complete file.
 
+Whatever goes wrong while compiling is a BuildError naming the compiler or the cache path and what
+happened, so that `modelgen.runtime` falls back to CasADi (saying so once): no compiler, a compile
+that fails, one that exits 0 without writing the library, one that runs longer than COMPILE_TIMEOUT
+seconds (its whole process group is then killed), a `CC` that shlex cannot split, a write in the
+cache that fails (a full disk: ENOSPC). A cache folder that cannot be one (a file, read-only, a
+symbolic link loop) is a PathError, refused before compiling.
+
 Beside each library its size and sha256 are kept (NAME-KEY.so.sha256, written at build time). A
 library is loaded only if its bytes match them, and from a private copy of exactly those bytes, so a
 cached file cut short, emptied or changed (by a full disk, a killed copy, a user) is never mapped:
@@ -13,10 +20,12 @@ it is rebuilt, saying so, and a file damaged while a process runs cannot bring t
 from __future__ import annotations
 
 import ctypes
+import errno
 import hashlib
 import os
 import shlex
 import shutil
+import signal
 import subprocess
 import tempfile
 import warnings
@@ -26,6 +35,12 @@ from pathlib import Path
 
 from modelgen.errors import BuildError, PathError
 from modelgen.fileio import check_output_folder, write_atomic
+
+# Seconds a compiler call may take before it is stopped (a compiler that never returns would hang
+# modelgen): the largest generated model compiles in well under a minute; tests lower it.
+COMPILE_TIMEOUT = 600.0
+# Seconds `CC --version` may take (it names the compiler in the cache key).
+VERSION_TIMEOUT = 30.0
 
 # -fno-tree-slp-vectorize: gcc's straight-line vectoriser pairs the right-hand side's scalar
 # updates into shuffled vector code that lengthens the integrator's dependency chain (1.2x slower
@@ -95,18 +110,50 @@ def cache_dir() -> Path:
 
 
 def compiler() -> list[str]:
-    """The C compiler command: $CC, else cc."""
-    return shlex.split(os.environ.get("CC") or "cc")
+    """The C compiler command: $CC (split as a shell would), else cc."""
+    chosen = os.environ.get("CC") or "cc"
+    try:
+        command = shlex.split(chosen)
+    except ValueError as exc:  # an unterminated quote or a trailing backslash
+        raise BuildError(f"CC={chosen!r} is refused: {exc} (write it as a shell would)") from None
+    if not command:
+        raise BuildError(f"CC={chosen!r} is refused: it names no compiler")
+    return command
+
+
+def _run_compiler(command: list[str], timeout: float, limit: str) -> subprocess.CompletedProcess:
+    """Run `command` in its own process group; kill the whole group if it outlives `timeout` seconds
+    (`limit` names the constant) or this process is interrupted. The group, not the driver alone:
+    a driver's children (cc1, as) left running would hold its pipes open and hang the wait."""
+    try:
+        proc = subprocess.Popen(
+            command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+        )
+    except OSError as exc:
+        raise BuildError(f"the C compiler '{command[0]}' does not run: {exc}") from None
+    with proc:
+        try:
+            out, err = proc.communicate(timeout=timeout)
+        except BaseException as exc:  # the timeout, Ctrl-C, anything: the compiler does not outlive us
+            try:
+                os.killpg(proc.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            proc.communicate()
+            if isinstance(exc, subprocess.TimeoutExpired):
+                raise BuildError(
+                    f"the C compiler '{command[0]}' did not finish in {timeout:g} s and was stopped "
+                    f"(modelgen.build.{limit}; command: {shlex.join(command)})"
+                ) from None
+            raise
+    return subprocess.CompletedProcess(command, proc.returncode, out, err)
 
 
 @lru_cache(maxsize=8)
 def _compiler_identity(command: tuple[str, ...]) -> str:
     if shutil.which(command[0]) is None:
         raise BuildError(f"no C compiler: '{command[0]}' is not on PATH (set CC to choose one)")
-    try:
-        out = subprocess.run([*command, "--version"], capture_output=True, text=True, timeout=30)
-    except OSError as exc:
-        raise BuildError(f"the C compiler '{command[0]}' does not run: {exc}") from None
+    out = _run_compiler([*command, "--version"], VERSION_TIMEOUT, "VERSION_TIMEOUT")
     if out.returncode != 0:
         raise BuildError(f"the C compiler '{command[0]}' does not run: {out.stderr.strip()[:300]}")
     return out.stdout.strip()
@@ -154,13 +201,41 @@ def _damage(library: Path) -> tuple[bytes | None, str | None]:
 
 
 def _check_cache_folder(folder: Path) -> None:
+    """Refuse a cache folder that cannot be made or written (a file, read-only, a symbolic link loop
+    or one leading nowhere) in one line, and make it."""
     what = "MODELGEN_CACHE_DIR" if os.environ.get("MODELGEN_CACHE_DIR") else "the compile cache"
+    remedy = "the compiled models are kept there: set MODELGEN_CACHE_DIR to a writable folder"
     try:
         check_output_folder(folder, what)
     except PathError as exc:
-        raise PathError(
-            f"{exc} (the compiled models are kept there: set MODELGEN_CACHE_DIR to a writable folder)"
-        ) from None
+        raise PathError(f"{exc} ({remedy})") from None
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise PathError(f"{what} {folder} is refused: {_folder_reason(folder, exc)} ({remedy})") from None
+
+
+def _folder_reason(folder: Path, exc: OSError) -> str:
+    """Why `folder` could not be made, in words (a symbolic link on its way is the usual culprit)."""
+    try:
+        os.stat(folder)
+    except OSError as found:
+        if found.errno == errno.ELOOP:
+            return "it passes through a symbolic link loop (too many levels of symbolic links)"
+    for part in (folder, *folder.parents):
+        if part.is_symlink() and not part.exists():
+            return f"{part} is a symbolic link that leads nowhere"
+    if exc.errno == errno.EEXIST:
+        return "it exists and is not a folder"
+    return _reason(exc)
+
+
+def _reason(exc: OSError) -> str:
+    """An OSError in words ("no space left on device"), with the file it names if any."""
+    words = (
+        exc.strerror or (os.strerror(exc.errno) if exc.errno else str(exc) or type(exc).__name__)
+    ).lower()
+    return f"{words} ({exc.filename})" if exc.filename else words
 
 
 def build(
@@ -183,20 +258,28 @@ def build(
                 stacklevel=2,
             )
     _check_cache_folder(target.parent)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(dir=target.parent, prefix=f".{name}-build-") as tmp:
-        c_file = Path(tmp) / f"{name}.c"
-        c_file.write_text(source)
-        for file, text in (headers or {}).items():
-            (Path(tmp) / file).write_text(text)
-        so_tmp = Path(tmp) / f"{name}.so"
-        command = [*compiler(), *flags, str(c_file), "-o", str(so_tmp), "-lm"]
-        result = subprocess.run(command, capture_output=True, text=True)
-        if result.returncode != 0:
-            raise BuildError(f"compiling {name} failed ({shlex.join(command)}):\n{result.stderr.strip()}")
-        # the checksum first: a reader that finds the new library finds its checksum too
-        write_atomic(_checksum_path(target), _checksum(so_tmp.read_bytes()))
-        os.replace(so_tmp, target)
+    try:
+        with tempfile.TemporaryDirectory(dir=target.parent, prefix=f".{name}-build-") as tmp:
+            c_file = Path(tmp) / f"{name}.c"
+            c_file.write_text(source)
+            for file, text in (headers or {}).items():
+                (Path(tmp) / file).write_text(text)
+            so_tmp = Path(tmp) / f"{name}.so"
+            command = [*compiler(), *flags, str(c_file), "-o", str(so_tmp), "-lm"]
+            result = _run_compiler(command, COMPILE_TIMEOUT, "COMPILE_TIMEOUT")
+            if result.returncode != 0:
+                raise BuildError(f"compiling {name} failed ({shlex.join(command)}):\n{result.stderr.strip()}")
+            if not so_tmp.is_file() or so_tmp.stat().st_size == 0:
+                raise BuildError(
+                    f"the C compiler '{command[0]}' exited 0 but wrote no library "
+                    f"({shlex.join(command)} left {'an empty file' if so_tmp.is_file() else 'nothing'})"
+                )
+            # the checksum first: a reader that finds the new library finds its checksum too
+            write_atomic(_checksum_path(target), _checksum(so_tmp.read_bytes()))
+            os.replace(so_tmp, target)
+    except (OSError, PathError) as exc:  # a full disk (ENOSPC), a folder planted where the library goes
+        reason = _reason(exc) if isinstance(exc, OSError) else str(exc)
+        raise BuildError(f"building {name} in the compile cache {target.parent} failed: {reason}") from None
     return target
 
 
@@ -207,14 +290,17 @@ def load(path: Path) -> ctypes.CDLL:
     if data is None:
         raise BuildError(f"loading {path} refused: {damage} (build it with modelgen.build.build)")
     try:
-        fd, copy = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}-load-", suffix=".so")
-    except OSError:  # a cache one may read but not write: the system's temporary folder
-        fd, copy = tempfile.mkstemp(prefix=f".{path.stem}-load-", suffix=".so")
+        try:
+            fd, copy = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}-load-", suffix=".so")
+        except OSError:  # a cache one may read but not write: the system's temporary folder
+            fd, copy = tempfile.mkstemp(prefix=f".{path.stem}-load-", suffix=".so")
+    except OSError as exc:
+        raise BuildError(f"loading {path} failed: no private copy could be made ({_reason(exc)})") from None
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
         return ctypes.CDLL(copy)  # the mapping outlives the name removed below
-    except OSError as exc:
-        raise BuildError(f"loading {path} failed: {exc}") from None
+    except OSError as exc:  # a full disk (ENOSPC), or bytes that are no library
+        raise BuildError(f"loading {path} failed: {_reason(exc) if exc.errno else exc}") from None
     finally:
         Path(copy).unlink(missing_ok=True)
