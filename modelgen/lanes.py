@@ -18,7 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from modelgen.errors import ParameterError
-from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
 from modelgen.runtime import CBackend, Model
 from modelgen.simulate import (
     DIVERGENCE_BOUND,
@@ -154,6 +154,7 @@ def run_lanes(
     """
     speeds = check_speeds("speeds", speeds, _speed_note(model))
     count = len(speeds)
+    check_items(count, f"{count_text(count)} runs", limits)  # each is checked in Python below
     loads = _broadcast(loads, count, "loads")
     n = len(model.state_names)
     starts = (
@@ -176,7 +177,7 @@ def run_lanes(
         steps = max(steps_per_period(model, s) for s in speeds)
     steps = check_integer("steps", steps, 2, "(steps per mesh period)")
     check_size(model, steps, transient_periods, record_periods, 0, limits)
-    check_array(count * (record_periods + 2) * n, 8, f"{count} runs' Poincaré points", limits)
+    check_array(count * (record_periods + 2) * n, 8, f"{count_text(count)} runs' Poincaré points", limits)
     if not isinstance(model.backend, CBackend) and parameter_vectors is not None:
         raise ParameterError(
             "parameter_vectors needs the generated C (a compiler): run each variant with `run`"
@@ -193,6 +194,7 @@ def run_lanes(
                 steps=steps,
                 bound=bound,
                 locate_impacts=locate_impacts,
+                limits=limits,
             )
             for s, q, x in zip(speeds, loads, X0)
         ]
@@ -343,6 +345,7 @@ def chain_lanes(
     bound: float = DIVERGENCE_BOUND,
     locate_impacts: bool = False,
     reduce: Callable[[RunResult], object] = lambda r: r,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> list[list]:
     """Chains side by side, the lanes of one call per speed.
 
@@ -363,8 +366,8 @@ def chain_lanes(
         (chains, states): where each chain starts.
     parameter_vectors : array, optional
         (chains, parameters), from `variant_vectors`: each chain's own values.
-    transient_periods, record_periods, bound, locate_impacts :
-        As for `run`.
+    transient_periods, record_periods, bound, locate_impacts, limits :
+        As for `run` (the limits hold for every speed, checked before the first runs).
     reduce : callable, optional
         Applied to each RunResult where it ran (default: keep the RunResult).
 
@@ -389,6 +392,18 @@ def chain_lanes(
     check_bound(bound)
     if not callable(reduce):
         raise ParameterError(f"reduce = {reduce!r} is refused: it must be a function of a RunResult")
+    # every speed's run within the limits before the first runs (the lowest speed takes the most steps)
+    check_items(
+        len(speeds) * len(states),
+        f"{count_text(len(states))} chains of {count_text(len(speeds))} speeds",
+        limits,
+    )
+    if len(states):
+        check_run(
+            model, float(speeds[0]), float(loads[0]), transient_periods, record_periods, states[0], "rk4"
+        )
+    steps = max(steps_per_period(model, float(s)) for s in speeds)
+    check_size(model, steps, transient_periods, record_periods, 0, limits)
     out: list[list] = [[] for _ in states]
     for speed in speeds:
         results = run_lanes(
@@ -402,6 +417,7 @@ def chain_lanes(
             bound=bound,
             locate_impacts=locate_impacts,
             parameter_vectors=parameter_vectors,
+            limits=limits,
         )
         for k, r in enumerate(results):
             out[k].append(reduce(r))
