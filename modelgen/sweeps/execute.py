@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from modelgen.errors import ClusterError, ModelgenError
+from modelgen.limits import DEFAULT_LIMITS, Limits
 from modelgen.runtime import Model
 from modelgen.lanes import run_lanes
 from modelgen.simulate import RunResult, run, steps_per_period
@@ -74,6 +75,7 @@ def _run_task(
     bound: float,
     samples_per_period: int,
     locate_impacts: bool = False,
+    limits: Limits = DEFAULT_LIMITS,
     model: Model | None = None,
 ) -> RunResult:
     model = model if model is not None else _worker_model
@@ -89,6 +91,7 @@ def _run_task(
         bound=bound,
         series_stride=stride,
         locate_impacts=locate_impacts,
+        limits=limits,
     )
 
 
@@ -100,6 +103,7 @@ def _run_batch(
     record: int,
     bound: float,
     locate_impacts: bool = False,
+    limits: Limits = DEFAULT_LIMITS,
     model: Model | None = None,
 ) -> list[RunResult]:
     """Independent speeds W at a time through the lane kernel, with one step count (the largest of
@@ -115,6 +119,7 @@ def _run_batch(
         steps=steps,
         bound=bound,
         locate_impacts=locate_impacts,
+        limits=limits,
     )
 
 
@@ -143,8 +148,10 @@ def chain_orders(direction: str, n: int) -> dict[str, list[int]]:
     }[direction]
 
 
-def run_chains(speeds, X0, chains, done, settings, executor, partial, progress):
-    """Run what is not done: every chain's speeds in order, each from its predecessor's final state."""
+def run_chains(speeds, X0, chains, done, settings, executor, partial, progress, limits=DEFAULT_LIMITS):
+    """Run what is not done: every chain's speeds in order, each from its predecessor's final state.
+    `limits` reach every run, in whichever worker it runs (they are not in `settings`: they do not
+    change a result, so a sweep resumed with other limits uses the speeds already stored)."""
     results = dict(done)
     continued = {name: name != "independent" for name in chains}
     # per chain: the next position to run and the state it starts from
@@ -177,6 +184,7 @@ def run_chains(speeds, X0, chains, done, settings, executor, partial, progress):
         settings["bound"],
         settings["samples_per_period"],
         settings["locate_impacts"],
+        limits,
     )
     in_flight = {}
     width = settings.get("lanes", 1)
@@ -191,7 +199,7 @@ def run_chains(speeds, X0, chains, done, settings, executor, partial, progress):
             ):
                 batch = tuple(by_index[i] for i in indices if i in by_index)
                 if batch:
-                    lane_args = (steps, args[0], args[1], args[2], args[4], args[6])
+                    lane_args = (steps, args[0], args[1], args[2], args[4], args[6], limits)
                     in_flight[executor.submit_batch(batch, lane_args)] = batch
             continue
         for task in pending:
