@@ -12,6 +12,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from modelgen.errors import ParameterError
 from modelgen.fileio import read_toml
 from modelgen.parameter_sets import Inputs, ModelParameters, ParameterSet
@@ -97,6 +99,77 @@ def evaluate_series(series: Mapping[str, Any], values: Mapping[str, float]) -> F
     return FourierSeries(
         term(series["mean"]), tuple(map(term, series.get("cos", ()))), tuple(map(term, series.get("sin", ())))
     )
+
+
+def check_supplied_values(
+    owner: str,
+    values: Mapping[str, float],
+    supplies: tuple[str, ...],
+    declared: tuple[DeclaredParameter, ...],
+    load: str,
+) -> dict[str, float]:
+    """The values a parameter set's `model_values` gives, each checked against the model file's sign
+    and range of its parameter exactly as a value of the model file's own (a plugin's m_e = -1 or
+    B < 0 would give 0 Hz or a sweep of nonsense); a supplied parameter the model has but the set
+    gives no value is refused too (its supplies replace the model file's default; a run sets the
+    `load`). `owner` names the set in the message."""
+    by_name = {d.name: d for d in declared}
+    missing = [n for n in supplies if n in by_name and n != load and n not in values]
+    if missing:
+        raise ParameterError(
+            f"{owner} model_values gives no value to {', '.join(missing)}, which it supplies"
+        )
+    checked = dict(values)
+    for name, value in values.items():
+        if name in by_name:
+            try:
+                checked[name] = by_name[name].check(value)
+            except ParameterError as exc:
+                raise ParameterError(f"{owner} model_values: {exc}") from None
+    return checked
+
+
+def lowest_value(series: FourierSeries) -> float:
+    """The least of a series' values at 16 points per harmonic (at least 64) over one mesh period,
+    by one inverse FFT: a value below a sign's bound there breaks the sign for certain."""
+    harmonics = series.harmonics
+    points = 1 << max(6, math.ceil(math.log2(16 * (harmonics + 1))))
+    spectrum = np.zeros(points // 2 + 1, dtype=complex)
+    spectrum[0] = points * series.mean
+    cos = np.zeros(harmonics)
+    sin = np.zeros(harmonics)
+    cos[: len(series.cos)] = series.cos
+    sin[: len(series.sin)] = series.sin
+    spectrum[1 : harmonics + 1] = points * (cos - 1j * sin) / 2
+    return float(np.fft.irfft(spectrum, points).min())
+
+
+def check_input_signs(owner: str, series: Mapping[str, FourierSeries], signs: Mapping[str, str]) -> None:
+    """Refuse an input whose series falls below its model file's sign over a mesh period (a mesh
+    stiffness or an arm that turns negative): 'positive' needs every sampled value > 0,
+    'nonnegative' >= 0 (to round-off of the coefficients' size)."""
+    for name, sign in signs.items():
+        if sign == "real" or name not in series:
+            continue
+        found = series[name]
+        lowest = lowest_value(found)
+        size = abs(found.mean) + sum(map(abs, found.cos)) + sum(map(abs, found.sin))
+        if not (lowest > 0 if sign == "positive" else lowest >= -1e-12 * size):
+            raise ParameterError(
+                f"{owner} inputs: input '{name}' falls to {lowest:.6g} over a mesh period: its model file "
+                f"declares it {sign} (every value {'> 0' if sign == 'positive' else '>= 0'})"
+            )
+
+
+def check_loads(owner: str, loads: tuple[float, ...], rule: DeclaredParameter | None) -> None:
+    """Refuse an operating range's load that breaks the model file's sign or range of the load."""
+    if rule is None:
+        return
+    for load in loads:
+        try:
+            rule.check(load)
+        except ParameterError as exc:
+            raise ParameterError(f"{owner} operating_range: {exc}") from None
 
 
 class DeclaredValues(ParameterSet):

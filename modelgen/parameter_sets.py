@@ -19,6 +19,10 @@ Nothing here imports a parameter set: generic modules find them through `find`.
 from __future__ import annotations
 
 import functools
+import math
+import numbers
+import pickle
+import reprlib
 import sys
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -27,8 +31,10 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from modelgen.errors import ParameterError
-from modelgen.fourier import FourierSeries
+import numpy as np
+
+from modelgen.errors import ModelgenError, ParameterError
+from modelgen.fourier import MAX_HARMONICS, FourierSeries
 
 GROUP = "modelgen.parameter_sets"
 
@@ -114,6 +120,36 @@ class ParameterSet:
 
     `supplies` names the generated model's parameters it gives values to; every other parameter
     of a model (the load apart) takes the model file's default or an override.
+
+    modelgen trusts no plugin: `find` hands out each one wrapped (`CheckedParameterSet`), and a model
+    is loaded only once everything its set supplies passed these checks, before any build or run.
+    What a plugin must do, and what is checked:
+
+    1. `name` is the name of its entry point; `cases` a tuple of ints or strings (() for none) with
+       `default_case` among them (None without cases); `supplies` a tuple of strings; `notes` a
+       DerivationNotes of strings.
+    2. `check_case(case)` returns one of `cases` (None when it has none) or raises ParameterError.
+    3. `resolve(path, overrides)` returns a ModelParameters: `values` a mapping of string keys,
+       `parameter_set` equal to `name`, picklable (worker processes rebuild the model from it).
+    4. `model_values(params)` returns a mapping from names in `supplies` to real numbers (int,
+       float, numpy's; not bool or str), giving every supplied parameter the model has; each value
+       is checked against the model file's sign and range of its parameter exactly as a value of
+       the model file's own.
+    5. `inputs(params, case)` returns Inputs: a FourierSeries per input of the model, of finite
+       coefficients, at most `fourier.MAX_HARMONICS` harmonics each, not falling below 0 (sampled
+       over a mesh period) where the model file declares the input positive or nonnegative; and a
+       `frequency_per_speed` that is a finite number > 0.
+    6. `reference(params)` returns None or a Reference: a label, natural frequencies that are finite
+       numbers > 0, a note and the model names, strings.
+    7. `operating_range(params)` returns an OperatingRange: speeds None or (low, high), finite, with
+       0 < low < high; loads finite numbers, each checked against the model file's rule of its load.
+    8. `marked_speeds()` returns a tuple of MarkedSpeed: speeds finite and > 0, `where` and `what`
+       strings.
+
+    A list is taken where a tuple is asked for. A plugin's ParameterError (or other ModelgenError)
+    reaches the user as it is; any other exception, and any return that breaks these rules, is a
+    one-line ParameterError naming the set and the method ("parameter set 'NAME' failed in resolve:
+    ValueError: ...", "parameter set 'NAME' resolve returned a list [...], expected ...").
     """
 
     name: str = ""
@@ -162,6 +198,288 @@ class ParameterSet:
         return ()
 
 
+def one_line(text: object, limit: int = 300) -> str:
+    """`text` on one line (a plugin's message may hold newlines) and at most `limit` characters."""
+    flat = " ".join(str(text).split())
+    return flat if len(flat) <= limit else flat[: limit - 3] + "..."
+
+
+def shown(value: object) -> str:
+    """A value as a refusal shows it: None, or its type and a short repr ("a list [1, 2]")."""
+    if value is None:
+        return "None"
+    return f"a {type(value).__name__} {one_line(reprlib.repr(value), 80)}"
+
+
+def real_number(value: object) -> float | None:
+    """`value` as a float if it is a real number (int, float, numpy's; not a bool or a string), else
+    None (an int beyond any float too); finite or not, for the caller's rule to judge."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        return None
+    try:
+        return float(value)
+    except (OverflowError, TypeError, ValueError):
+        return None
+
+
+class CheckedParameterSet(ParameterSet):
+    """An installed plugin as modelgen uses it (what `find` returns): every call of the plugin is
+    wrapped, and everything it returns is checked for the obligations of `ParameterSet` (its numbered
+    list), so a plugin that raises or returns the wrong thing is one line naming it and the method,
+    never a traceback nor a silent wrong number. `plugin` is the plugin itself."""
+
+    def __init__(self, plugin: ParameterSet, name: str):
+        self.plugin = plugin
+        self.name = name
+        self._owner = f"parameter set '{name}'"
+        self.cases = tuple(self._sequence("cases", self._attribute("cases"), self._is_case, "an int or str"))
+        self.default_case = self._attribute("default_case")
+        if self.cases and (not self._is_case(self.default_case) or self.default_case not in self.cases):
+            raise ParameterError(
+                f"{self._owner} default_case is {shown(self.default_case)}, expected one of its cases"
+            )
+        supplies = self._attribute("supplies")
+        self.supplies = tuple(self._sequence("supplies", supplies, lambda v: isinstance(v, str), "a str"))
+        notes = self._attribute("notes")
+        if not (
+            isinstance(notes, DerivationNotes)
+            and all(
+                isinstance(m, Mapping)
+                and all(isinstance(k, str) and isinstance(v, str) for k, v in m.items())
+                for m in (notes.equation_numbers, notes.paragraphs)
+            )
+        ):
+            raise ParameterError(
+                f"{self._owner} notes is {shown(notes)}, expected a DerivationNotes of strings by step"
+            )
+        self.notes = notes
+
+    # calling the plugin
+    def _attribute(self, key: str) -> Any:
+        try:
+            return getattr(self.plugin, key)
+        except Exception as exc:
+            raise ParameterError(self._failed(key, exc)) from exc
+
+    def _failed(self, method: str, exc: BaseException) -> str:
+        return f"{self._owner} failed in {method}: {type(exc).__name__}: {one_line(exc)}"
+
+    def _call(self, method: str, *args: Any) -> Any:
+        """The plugin's `method`: its own ModelgenError as it is (on one line), any other as one line."""
+        try:
+            return getattr(self.plugin, method)(*args)
+        except ModelgenError as exc:
+            text = str(exc)
+            if text.strip() and "\n" not in text and "\r" not in text:
+                raise
+            raise ParameterError(self._failed(method, exc)) from exc
+        except Exception as exc:
+            raise ParameterError(self._failed(method, exc)) from exc
+
+    def _refuse(self, method: str, got: object, expected: str) -> ParameterError:
+        return ParameterError(f"{self._owner} {method} returned {shown(got)}, expected {expected}")
+
+    @staticmethod
+    def _is_case(value: object) -> bool:
+        return isinstance(value, (int, str)) and not isinstance(value, bool)
+
+    def _sequence(self, what: str, value: object, test, item: str) -> list:
+        """`value` as a list if it is a tuple or list whose every item passes `test`."""
+        if not isinstance(value, (tuple, list)):
+            raise ParameterError(f"{self._owner} {what} is {shown(value)}, expected a tuple of {item}")
+        for v in value:
+            if not test(v):
+                raise ParameterError(f"{self._owner} {what} holds {shown(v)}, expected {item}")
+        return list(value)
+
+    def _number(self, method: str, what: str, value: object, positive: bool = False) -> float:
+        found = real_number(value)
+        if found is None or not math.isfinite(found) or (positive and not found > 0):
+            rule = "a finite number > 0" if positive else "a finite number"
+            raise ParameterError(f"{self._owner} {method} returned {what} = {shown(value)}, expected {rule}")
+        return found
+
+    def _strings(self, method: str, what: str, value: object) -> tuple[str, ...]:
+        if not isinstance(value, (tuple, list)) or not all(isinstance(v, str) for v in value):
+            raise ParameterError(
+                f"{self._owner} {method} returned {what} = {shown(value)}, expected a tuple of str"
+            )
+        return tuple(value)
+
+    def _text(self, method: str, what: str, value: object) -> str:
+        if not isinstance(value, str):
+            raise ParameterError(f"{self._owner} {method} returned {what} = {shown(value)}, expected a str")
+        return value
+
+    # the interface, checked
+    def check_case(self, case: object) -> object:
+        found = self._call("check_case", case)
+        if self.cases and (not self._is_case(found) or found not in self.cases):
+            raise self._refuse("check_case", found, "one of its cases")
+        if not self.cases and found is not None:
+            raise self._refuse("check_case", found, "None (it has no cases)")
+        return found
+
+    def resolve(self, path: str | Path | None, overrides: Mapping[str, Any] | None) -> ModelParameters:
+        found = self._call("resolve", path, overrides)
+        if not isinstance(found, ModelParameters):
+            raise self._refuse("resolve", found, "a modelgen.parameter_sets.ModelParameters")
+        if not isinstance(found.values, Mapping) or not all(isinstance(k, str) for k in found.values):
+            raise ParameterError(
+                f"{self._owner} resolve returned values {shown(found.values)}, expected a mapping of str keys"
+            )
+        for what in ("sources", "tables"):
+            if not isinstance(getattr(found, what), Mapping):
+                raise ParameterError(
+                    f"{self._owner} resolve returned {what} {shown(getattr(found, what))}, expected a mapping"
+                )
+        if not all(isinstance(t, Mapping) for t in found.tables.values()):
+            raise ParameterError(f"{self._owner} resolve returned tables that are not all mappings")
+        if not isinstance(found.path, str):
+            raise ParameterError(f"{self._owner} resolve returned path {shown(found.path)}, expected a str")
+        if found.parameter_set != self.name:
+            raise ParameterError(
+                f"{self._owner} resolve returned values of parameter set {found.parameter_set!r}, "
+                f"expected its own name: ModelParameters(..., parameter_set={self.name!r})"
+            )
+        try:
+            pickle.dumps(found)
+        except Exception as exc:
+            raise ParameterError(
+                f"{self._owner} resolve returned values that cannot be pickled (worker processes rebuild "
+                f"the model from them): {type(exc).__name__}: {one_line(exc)}"
+            ) from exc
+        return found
+
+    def model_values(self, params: ModelParameters) -> Mapping[str, float]:
+        found = self._call("model_values", params)
+        if not isinstance(found, Mapping):
+            raise self._refuse("model_values", found, "a mapping of parameter names to numbers")
+        values: dict[str, float] = {}
+        for key, value in found.items():
+            if not isinstance(key, str) or key not in self.supplies:
+                raise ParameterError(
+                    f"{self._owner} model_values gives {key!r}, which is not in its supplies "
+                    f"({', '.join(self.supplies) or 'none'})"
+                )
+            number = real_number(value)
+            if number is None:
+                raise ParameterError(
+                    f"{self._owner} model_values gives {key} = {shown(value)}, expected a number"
+                )
+            values[key] = number
+        return values
+
+    def inputs(self, params: ModelParameters, case: object) -> Inputs:
+        found = self._call("inputs", params, case)
+        if not isinstance(found, Inputs):
+            raise self._refuse("inputs", found, "a modelgen.parameter_sets.Inputs")
+        if not isinstance(found.series, Mapping):
+            raise ParameterError(
+                f"{self._owner} inputs returned series {shown(found.series)}, expected a mapping of "
+                "input names to FourierSeries"
+            )
+        series: dict[str, FourierSeries] = {}
+        for key, value in found.series.items():
+            if not isinstance(key, str) or not isinstance(value, FourierSeries):
+                raise ParameterError(
+                    f"{self._owner} inputs returned input {key!r} = {shown(value)}, expected a "
+                    "modelgen.fourier.FourierSeries"
+                )
+            terms = {}
+            for part in ("cos", "sin"):
+                given = getattr(value, part)
+                if not isinstance(given, (tuple, list)):
+                    raise ParameterError(
+                        f"{self._owner} inputs returned input '{key}' {part} = {shown(given)}, expected a "
+                        "tuple of numbers"
+                    )
+                if len(given) > MAX_HARMONICS:
+                    raise ParameterError(
+                        f"{self._owner} inputs returned input '{key}' with {len(given)} {part} harmonics, "
+                        f"more than the limit of {MAX_HARMONICS}"
+                    )
+                terms[part] = tuple(
+                    self._number("inputs", f"input '{key}' {part}[{i}]", c) for i, c in enumerate(given)
+                )
+            mean = self._number("inputs", f"input '{key}' mean", value.mean)
+            series[key] = FourierSeries(mean, terms["cos"], terms["sin"])
+        frequency = self._number("inputs", "frequency_per_speed", found.frequency_per_speed, positive=True)
+        return Inputs(series, frequency)
+
+    def reference(self, params: ModelParameters) -> Reference | None:
+        found = self._call("reference", params)
+        if found is None:
+            return None
+        if not isinstance(found, Reference):
+            raise self._refuse("reference", found, "None or a modelgen.parameter_sets.Reference")
+        frequencies = found.natural_frequencies_hz
+        if not isinstance(frequencies, (tuple, list)) or not frequencies:
+            raise ParameterError(
+                f"{self._owner} reference returned natural_frequencies_hz = {shown(frequencies)}, expected "
+                "a tuple of finite numbers > 0"
+            )
+        return Reference(
+            self._text("reference", "label", found.label),
+            tuple(
+                self._number("reference", f"natural_frequencies_hz[{i}]", f, positive=True)
+                for i, f in enumerate(frequencies)
+            ),
+            self._text("reference", "note", found.note),
+            self._strings("reference", "models", found.models),
+        )
+
+    def operating_range(self, params: ModelParameters) -> OperatingRange:
+        found = self._call("operating_range", params)
+        if not isinstance(found, OperatingRange):
+            raise self._refuse("operating_range", found, "a modelgen.parameter_sets.OperatingRange")
+        speeds = found.speeds
+        if speeds is not None:
+            if not isinstance(speeds, (tuple, list)) or len(speeds) != 2:
+                raise ParameterError(
+                    f"{self._owner} operating_range returned speeds = {shown(speeds)}, expected None or "
+                    "(low, high)"
+                )
+            low, high = (
+                self._number("operating_range", f"speeds {end}", v, positive=True)
+                for end, v in zip(("low", "high"), speeds)
+            )
+            if not low < high:
+                raise ParameterError(
+                    f"{self._owner} operating_range returned speeds = ({low:g}, {high:g}), expected "
+                    "(low, high) with low < high"
+                )
+            speeds = (low, high)
+        loads = found.loads
+        if not isinstance(loads, (tuple, list)):
+            raise ParameterError(
+                f"{self._owner} operating_range returned loads = {shown(loads)}, expected a tuple of numbers"
+            )
+        return OperatingRange(
+            speeds, tuple(self._number("operating_range", f"loads[{i}]", t) for i, t in enumerate(loads))
+        )
+
+    def marked_speeds(self) -> tuple[MarkedSpeed, ...]:
+        found = self._call("marked_speeds")
+        if not isinstance(found, (tuple, list)):
+            raise self._refuse("marked_speeds", found, "a tuple of modelgen.parameter_sets.MarkedSpeed")
+        marks = []
+        for i, mark in enumerate(found):
+            if not isinstance(mark, MarkedSpeed):
+                raise ParameterError(
+                    f"{self._owner} marked_speeds returned [{i}] = {shown(mark)}, expected a "
+                    "modelgen.parameter_sets.MarkedSpeed"
+                )
+            marks.append(
+                MarkedSpeed(
+                    self._number("marked_speeds", f"[{i}].speed", mark.speed, positive=True),
+                    self._text("marked_speeds", f"[{i}].where", mark.where),
+                    self._text("marked_speeds", f"[{i}].what", mark.what),
+                )
+            )
+        return tuple(marks)
+
+
 @functools.lru_cache(maxsize=8)
 def _entry_points(path: tuple[str, ...]) -> Mapping[str, metadata.EntryPoint]:
     return MappingProxyType({ep.name: ep for ep in metadata.entry_points(group=GROUP)})
@@ -185,18 +503,31 @@ def available() -> tuple[str, ...]:
 
 
 @functools.lru_cache(maxsize=32)
-def _load(name: str, value: str) -> ParameterSet:
-    found = _entry_points(tuple(sys.path))[name].load()
+def _load(name: str, value: str) -> CheckedParameterSet:
+    try:
+        found = _entry_points(tuple(sys.path))[name].load()
+    except Exception as exc:  # the plugin's module does not import, or lacks the object named
+        raise ParameterError(
+            f"parameter set '{name}' ({value}) failed to load: {type(exc).__name__}: {one_line(exc)}"
+        ) from exc
     if not isinstance(found, ParameterSet):
         raise ParameterError(
             f"parameter set '{name}' ({value}) is not a modelgen.parameter_sets.ParameterSet "
             f"but {type(found).__name__}"
         )
-    return found
+    if isinstance(found, CheckedParameterSet):
+        found = found.plugin
+    own = getattr(found, "name", None)
+    if own != name:
+        raise ParameterError(
+            f"parameter set '{name}' ({value}) names itself {shown(own)}: its name must be its entry point's"
+        )
+    return CheckedParameterSet(found, name)
 
 
-def find(name: str) -> ParameterSet:
-    """The installed parameter set of this name (an entry point of the group modelgen.parameter_sets).
+def find(name: str) -> CheckedParameterSet:
+    """The installed parameter set of this name (an entry point of the group modelgen.parameter_sets),
+    wrapped so that each of its calls and returns is checked (`CheckedParameterSet`).
 
     Parameters
     ----------
@@ -205,8 +536,9 @@ def find(name: str) -> ParameterSet:
 
     Returns
     -------
-    ParameterSet
-        Refused with the installed names if there is none of this name.
+    CheckedParameterSet
+        The plugin behind its checks (`plugin`: the plugin itself); refused with the installed names
+        if there is none of this name.
 
     Examples
     --------

@@ -26,7 +26,14 @@ import numpy as np
 from modelgen import build
 from modelgen.errors import BuildError, GeneratedFilesError, ModelgenError, ParameterError
 from modelgen import parameter_sets
-from modelgen.declared_values import DeclaredParameter, DeclaredValues, resolve
+from modelgen.declared_values import (
+    DeclaredParameter,
+    DeclaredValues,
+    check_input_signs,
+    check_loads,
+    check_supplied_values,
+    resolve,
+)
 from modelgen.parameter_sets import (
     Inputs,
     MarkedSpeed,
@@ -125,6 +132,7 @@ class GeneratedModel:
         default_factory=dict
     )  # name -> {mean, cos, sin} of declared inputs
     drive: Mapping[str, Any] = field(default_factory=dict)
+    input_signs: Mapping[str, str] = field(default_factory=dict)  # name -> sign, as the model file declares
 
     @staticmethod
     def read(name: str | Path, root: Path | None = None) -> "GeneratedModel":
@@ -196,6 +204,7 @@ class GeneratedModel:
             ),
             input_series=frozen({q["name"]: q["series"] for q in info["inputs"] if q.get("series")}),
             drive=frozen(info["drive"]),
+            input_signs=frozen({q["name"]: q.get("sign", "real") for q in info["inputs"]}),
         )
 
 
@@ -1014,7 +1023,11 @@ def load_model(
         resolved = params
     else:
         resolved = chosen.resolve(params, overrides)
-    base = dict(chosen.model_values(resolved))
+    owner = f"parameter set '{chosen.name}'" if chosen.name else f"model '{generated.name}'"
+    # what the set supplies is checked as the model file's own values (its signs and ranges)
+    base = check_supplied_values(
+        owner, chosen.model_values(resolved), chosen.supplies, generated.declared, load
+    )
     base.update(resolve(own_declared, None, own, model=generated.name).values)
     missing = [n for n in generated.parameters if n != load and n not in base]
     if missing:
@@ -1029,6 +1042,15 @@ def load_model(
             f"model '{generated.name}': parameter set {chosen.name or '(declared)'} supplies no "
             f"input {', '.join(unknown)}"
         )
+    check_input_signs(owner, inputs.series, generated.input_signs)
+    # asked now, so that a set's bad reference, range or marks is refused at load, not mid-run
+    chosen.reference(resolved)
+    check_loads(
+        owner,
+        chosen.operating_range(resolved).loads,
+        next((d for d in generated.declared if d.name == load), None),
+    )
+    chosen.marked_speeds()
     log.info(
         "model %s%s: values from %s (%s), backend %s",
         generated.name,
