@@ -6,12 +6,14 @@ path that cannot be used is refused at once, naming the path and the rule, not a
 
 from __future__ import annotations
 
+import math
 import os
+import stat
 import tempfile
 import tomllib
 from pathlib import Path
 
-from modelgen.errors import ParameterError, PathError
+from modelgen.errors import ModelgenError, ParameterError, PathError
 
 
 def _umask() -> int:
@@ -48,19 +50,67 @@ def _reason(exc: OSError) -> str:
     return exc.strerror.lower() if exc.strerror else str(exc)
 
 
-def check_input_file(path: str | os.PathLike, what: str) -> Path:
-    """`path` must be an existing, readable file (`what` names the option, e.g. '--params')."""
-    path = Path(path)
-    if path.is_dir():
-        raise PathError(f"{what} {path} is a folder: give a file")
-    if not path.exists():
-        raise PathError(f"{what} {path} does not exist")
+MAX_INPUT_BYTES = 4 * 1024**2  # a model or parameter file is a few kB; anything over 4 MiB is refused unread
+MAX_TOML_DEPTH = 16  # tables and arrays within each other (a model file needs three)
+
+
+def _open_regular(path: Path, what: str) -> int:
+    """An open descriptor of `path`, which must be a regular file (not a folder, FIFO, device or
+    socket); opened without blocking, so a FIFO cannot hang the check."""
     try:
-        with open(path, "rb"):
-            pass
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    except FileNotFoundError:
+        raise PathError(f"{what} {path} does not exist") from None
     except OSError as exc:
         raise PathError(f"{what} {path} cannot be read: {_reason(exc)}") from None
+    mode = os.fstat(fd).st_mode
+    if not stat.S_ISREG(mode):
+        os.close(fd)
+        kind = (
+            "a folder: give a file" if stat.S_ISDIR(mode) else "not a regular file (a device, FIFO or socket)"
+        )
+        raise PathError(f"{what} {path} is {kind}")
+    return fd
+
+
+def check_input_file(path: str | os.PathLike, what: str) -> Path:
+    """`path` must be an existing, readable regular file (`what` names the option, e.g. '--params')."""
+    path = Path(path)
+    os.close(_open_regular(path, what))
     return path
+
+
+def read_text(path: str | os.PathLike, what: str, max_bytes: int = MAX_INPUT_BYTES) -> str:
+    """The UTF-8 text of the regular file `path`, refused by size before reading if it holds more
+    than `max_bytes`, and refused if it is not UTF-8 (naming the first bad byte)."""
+    path = Path(path)
+    fd = _open_regular(path, what)
+    try:
+        size = os.fstat(fd).st_size
+        if size > max_bytes:
+            raise PathError(f"{what} {path} is refused: {size} bytes, more than the limit of {max_bytes}")
+        chunks, total = [], 0
+        while total <= max_bytes:  # the file may grow while it is read: never more than the limit
+            chunk = os.read(fd, max_bytes + 1 - total)
+            if not chunk:
+                break
+            chunks.append(chunk)
+            total += len(chunk)
+    except OSError as exc:
+        raise PathError(f"{what} {path} cannot be read: {_reason(exc)}") from None
+    finally:
+        os.close(fd)
+    if total > max_bytes:
+        raise PathError(f"{what} {path} is refused: more than the limit of {max_bytes} bytes")
+    data = b"".join(chunks)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data[: exc.start].count(b"\n") + 1
+        raise PathError(
+            f"{what} {path} is not UTF-8 text: byte 0x{data[exc.start]:02x} on line {line} "
+            "(save the file as UTF-8)"
+        ) from None
 
 
 def _folder_problem(folder: Path) -> str | None:
@@ -103,12 +153,54 @@ def check_output_file(path: str | os.PathLike, what: str) -> Path:
     return path
 
 
-def read_toml(path: str | os.PathLike, what: str) -> dict:
-    """The TOML file `path` as a dict; a missing, unreadable or malformed file is refused by name
-    (`what` says what it is, e.g. 'parameter file')."""
-    path = check_input_file(path, what)
+class _RefusedNumber(ValueError):
+    pass
+
+
+def _float(text: str) -> float:
+    """A TOML float that stays what it says: refused when it under- or overflows a double."""
+    value = float(text)
+    digits = text.replace("_", "").lower().lstrip("+-")
+    if math.isinf(value) and digits not in ("inf",):
+        raise _RefusedNumber(f"the number {text} is beyond the range of a double (about 1.8e308)")
+    if value == 0 and any(ch in "123456789" for ch in digits.split("e")[0]):
+        raise _RefusedNumber(f"the number {text} is below the smallest double and would become 0")
+    return value
+
+
+def _check_shape(data: dict, where: str, error: type[ModelgenError]) -> None:
+    """Refuse nesting deeper than MAX_TOML_DEPTH and integers no double can hold."""
+    stack: list[tuple[object, int]] = [(data, 0)]
+    while stack:
+        value, depth = stack.pop()
+        if depth > MAX_TOML_DEPTH:
+            raise error(f"{where} nests tables or arrays more than {MAX_TOML_DEPTH} deep")
+        if isinstance(value, dict):
+            stack.extend((v, depth + 1) for v in value.values())
+        elif isinstance(value, list):
+            stack.extend((v, depth + 1) for v in value)
+        elif isinstance(value, int) and not isinstance(value, bool) and abs(value) > 2**1023:
+            raise error(f"{where} holds an integer beyond the range of a double (about 1.8e308)")
+
+
+def parse_toml(text: str, where: str, error: type[ModelgenError] = ParameterError) -> dict:
+    """`text` as TOML, refused by `error` naming `where` when it is not valid TOML, nests too deep,
+    or holds a number a double cannot hold (1e-400 would silently become 0)."""
     try:
-        with open(path, "rb") as handle:
-            return tomllib.load(handle)
+        data = tomllib.loads(text, parse_float=_float)
     except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"{what} {path} is not valid TOML: {exc}") from None
+        raise error(f"{where} is not valid TOML: {exc}") from None
+    except _RefusedNumber as exc:
+        raise error(f"{where}: {exc}") from None
+    except RecursionError:
+        raise error(f"{where} nests tables or arrays more than {MAX_TOML_DEPTH} deep") from None
+    except ValueError as exc:  # an integer of more digits than Python converts
+        raise error(f"{where} holds a number that cannot be read: {str(exc).split(':')[0]}") from None
+    _check_shape(data, where, error)
+    return data
+
+
+def read_toml(path: str | os.PathLike, what: str, error: type[ModelgenError] = ParameterError) -> dict:
+    """The TOML file `path` as a dict; a missing, unreadable, oversized, non-UTF-8 or malformed
+    file is refused by name (`what` says what it is, e.g. 'parameter file')."""
+    return parse_toml(read_text(path, what), f"{what} {path}", error)

@@ -11,6 +11,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+# Harmonics of one input a model file or parameter set may give: the face gear's TCA series use 24;
+# tabulating a series costs its harmonics at every RK4 step of a mesh period, and a step count
+# per period grows with the highest harmonic (simulate.steps_per_period), so more is refused.
+MAX_HARMONICS = 200
+
 
 @dataclass(frozen=True)
 class FourierSeries:

@@ -29,6 +29,7 @@ EMITTER_VERSION = "1"
 # what the generated files came from. Globs relative to the package, every match hashed.
 GENERATOR_SOURCES = (
     "spec.py",
+    "texts.py",
     "parameter_sets.py",
     "value_rules.py",
     "fourier.py",

@@ -16,6 +16,7 @@ from sympy.printing.c import C99CodePrinter
 
 from modelgen.derive import DerivedModel
 from modelgen.resources import templates_dir
+from modelgen.texts import c_comment
 
 
 @dataclass(frozen=True)
@@ -204,14 +205,18 @@ def _lanes(body: dict) -> dict:
 
 
 def environment() -> jinja2.Environment:
-    """The templates' environment: an unknown variable is an error, not an empty string."""
-    return jinja2.Environment(
+    """The templates' environment: an unknown variable is an error, not an empty string; every
+    text of the model (title, source, descriptions, units) is printed through `| comment`
+    (modelgen.texts.c_comment), which keeps it inert inside a C comment."""
+    env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates_dir())),
         undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True,
         trim_blocks=True,
         lstrip_blocks=True,
     )
+    env.filters["comment"] = c_comment
+    return env
 
 
 # the templates the C source is rendered from (model.c.j2 includes the others) and the header's

@@ -80,8 +80,17 @@ def parse_expression(
         raise ExpressionError(f"{where}: an expression must be a string, not {type(text).__name__}")
     if len(text) > MAX_LENGTH:
         raise ExpressionError(f"{where}: the expression has {len(text)} characters, more than {MAX_LENGTH}")
+    text = text.strip()
+    foreign = next(
+        (i for i, ch in enumerate(text) if not (ch.isascii() and (ch.isprintable() or ch == " "))), None
+    )
+    if foreign is not None:  # Python would fold fullwidth or other compatibility letters into ASCII names
+        raise ExpressionError(
+            f"{where}: the character U+{ord(text[foreign]):04X} at column {foreign + 1} is refused "
+            "(expressions are printable ASCII: names, numbers, + - * / ** and parentheses)"
+        )
     try:
-        tree = ast.parse(text.strip(), mode="eval")
+        tree = ast.parse(text, mode="eval")
     except SyntaxError as exc:
         raise ExpressionError(f"{where}: not an expression ({exc.msg}, column {exc.offset})") from None
     except (RecursionError, MemoryError):  # Python's own parser gives up on deep nesting (a long chain of -)
@@ -153,6 +162,9 @@ def parse_expression(
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 refuse(node, f"only numbers are allowed as constants, not {node.value!r}")
             value = constant(node, lambda: node.value)
+            written = ast.get_source_segment(text, node) or ""
+            if value == 0 and any(ch in "123456789" for ch in written.lower().split("e")[0]):
+                refuse(node, f"the number {written} is below the smallest double and would become 0")
             return (sp.Integer(node.value) if isinstance(node.value, int) else sp.Float(node.value)), value
         if isinstance(node, ast.Name):
             if node.id.startswith("_"):
@@ -167,23 +179,11 @@ def parse_expression(
                 return value, v
             return -value, (None if v is None else -v)
         if isinstance(node, ast.BinOp):
-            (left, a), (right, b) = build(node.left, depth + 1), build(node.right, depth + 1)
-            both = a is not None and b is not None
-            if isinstance(node.op, ast.Pow) and b is not None and abs(b) > MAX_EXPONENT:
-                refuse(node, f"the exponent {right} is larger than {MAX_EXPONENT}")
-            operations = {
-                ast.Add: (lambda: a + b, lambda: left + right),
-                ast.Sub: (lambda: a - b, lambda: left - right),
-                ast.Mult: (lambda: product(node, a, b, False), lambda: left * right),
-                ast.Div: (lambda: product(node, a, b, True), lambda: left / right),
-                ast.Pow: (lambda: power(node, a, b), lambda: left**right),
-            }
-            if type(node.op) not in operations:
-                refuse(node, f"the operator {type(node.op).__name__} is not allowed (only + - * / **)")
-            floating, exact = operations[type(node.op)]
-            v = constant(node, floating) if both else None  # refused before sympy computes it exactly
-            result = exact()
-            return result, (None if v is None else constant(node, lambda: v, result))
+            chain = _chain(node)  # a + b - c ... (or a * b / c ...) is one level, built left to right
+            built = build(chain[0], depth + 1)
+            for link in chain[1:]:
+                built = combine(link, built, build(link.right, depth + 1))
+            return built
         if isinstance(node, ast.Call):
             if not isinstance(node.func, ast.Name):
                 refuse(node, "only plain function names may be called")
@@ -214,9 +214,47 @@ def parse_expression(
         }
         refuse(node, f"{what.get(type(node), type(node).__name__)} is not allowed in an expression")
 
+    def combine(node: ast.BinOp, left_built, right_built) -> tuple[sp.Expr, float | None]:
+        """node.op of its operands, each built as (expression, value if constant, else None)."""
+        (left, a), (right, b) = left_built, right_built
+        both = a is not None and b is not None
+        if isinstance(node.op, ast.Pow) and b is not None and abs(b) > MAX_EXPONENT:
+            refuse(node, f"the exponent {right} is larger than {MAX_EXPONENT}")
+        operations = {
+            ast.Add: (lambda: a + b, lambda: left + right),
+            ast.Sub: (lambda: a - b, lambda: left - right),
+            ast.Mult: (lambda: product(node, a, b, False), lambda: left * right),
+            ast.Div: (lambda: product(node, a, b, True), lambda: left / right),
+            ast.Pow: (lambda: power(node, a, b), lambda: left**right),
+        }
+        if type(node.op) not in operations:
+            refuse(node, f"the operator {type(node.op).__name__} is not allowed (only + - * / **)")
+        floating, exact = operations[type(node.op)]
+        v = constant(node, floating) if both else None  # refused before sympy computes it exactly
+        result = exact()
+        return result, (None if v is None else constant(node, lambda: v, result))
+
     expression, _ = build(tree, 0)
     _check_result(expression, where)
     return expression
+
+
+_FAMILIES = ((ast.Add, ast.Sub), (ast.Mult, ast.Div))
+
+
+def _chain(node: ast.BinOp) -> list[ast.AST]:
+    """[first operand, link, link, ...]: the left-nested run of + and - (or of * and /) that ends
+    at `node`, each link a BinOp whose .right is the next operand; a lone BinOp is [left, node]."""
+    family = next((f for f in _FAMILIES if isinstance(node.op, f)), (type(node.op),))
+    links = [node]
+    while (
+        isinstance(links[-1].left, ast.BinOp)
+        and isinstance(links[-1].left.op, family)
+        and family in _FAMILIES
+    ):
+        links.append(links[-1].left)
+    links.reverse()
+    return [links[0].left, *links]
 
 
 def _check_result(expression: sp.Expr, where: str) -> None:

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import math
 import re
-import tomllib
 from pathlib import Path
 from typing import Any
 
@@ -26,11 +25,14 @@ import sympy as sp
 
 from modelgen import parameter_sets
 from modelgen.errors import ModelFileError, ParameterError
+from modelgen.fileio import read_toml
+from modelgen.fourier import MAX_HARMONICS
 from modelgen.modelfile.expressions import ExpressionError, parse_expression
 from modelgen.modelfile.names import MESH_COORDINATE, derived_names, refusal
 from modelgen.modelfile.wellposed import check_well_posed
 from modelgen.value_rules import SIGNS
 from modelgen.spec import Backlash, Coordinate, Drive, InputSeries, ModelSpec, Quantity
+from modelgen.texts import MAX_TEXT, MAX_UNIT, text_problem
 
 SECTIONS = {
     "model": {"name", "title", "source"},
@@ -62,11 +64,38 @@ SECTIONS = {
         "cases",
     },
 }
+# The texts of a model file: they reach the generated C's comments, the derivation and the site
+TEXTS = {
+    "model": ("title", "source"),
+    "mesh": ("coordinate_description", "coordinate_unit"),
+    "drive": ("speed", "speed_unit", "speed_description", "load_unit"),
+}
+ENTRY_TEXTS = ("description", "unit")
+MAX_MODEL_NAME = 64  # characters: the name prefixes file names and C identifiers
 ENTRY_KEYS = {
     "coordinates": {"description", "unit", "sign"},
     "parameters": {"description", "unit", "sign", "default", "range"},
     "inputs": {"description", "unit", "sign", "mean", "cos", "sin"},
 }
+
+
+def _check_texts(data: dict, path: Path) -> None:
+    """Every text of the file obeys modelgen.texts.text_problem's rule (one line of printable
+    characters, no comment delimiter, trigraph or backslash), refused naming section and key."""
+    found = [
+        (section, key, data[section][key])
+        for section, keys in TEXTS.items()
+        for key in keys
+        if isinstance(data.get(section), dict) and key in data[section]
+    ]
+    for section in ENTRY_KEYS:
+        for name, entry in (data.get(section) or {}).items() if isinstance(data.get(section), dict) else ():
+            if isinstance(entry, dict):
+                found += [(f"{section}.{name}", key, entry[key]) for key in ENTRY_TEXTS if key in entry]
+    for where, key, value in found:
+        why = text_problem(value, MAX_UNIT if key.endswith("unit") else MAX_TEXT)
+        if why is not None:
+            raise ModelFileError(f"model file {path}: [{where}] {key} is refused: {why}")
 
 
 def _table(data: dict, section: str, path: Path) -> dict:
@@ -105,12 +134,7 @@ def _entries(data: dict, section: str, path: Path, *, sign_default: str | None) 
 def load_model_file(path: str | Path) -> ModelSpec:
     """Read and check a model file; nothing in it is executed."""
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise ModelFileError(f"model file {path} does not exist") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ModelFileError(f"model file {path} is not valid TOML: {exc}") from None
+    data = read_toml(path, "model file", ModelFileError)
     for section, content in data.items():
         if section not in SECTIONS:
             raise ModelFileError(
@@ -123,11 +147,17 @@ def load_model_file(path: str | Path) -> ModelSpec:
                 f"model file {path}: key '{extra}' in [{section}] is unknown; known: {', '.join(sorted(allowed))}"
             )
     model = _table(data, "model", path)
-    if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", str(model.get("name", ""))):
+    if not (isinstance(model.get("name"), str) and re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", model["name"])):
         raise ModelFileError(
             f"model file {path}: [model] name must be an identifier (it prefixes the C functions: "
             "ASCII letters, digits and _, starting with a letter)"
         )
+    if len(model["name"]) > MAX_MODEL_NAME:
+        raise ModelFileError(
+            f"model file {path}: [model] name has {len(model['name'])} characters, more than "
+            f"{MAX_MODEL_NAME} (it names the generated files and C functions)"
+        )
+    _check_texts(data, path)
     t = sp.Symbol("t", real=True)
     names: dict[str, Any] = {}
     coordinates = []
@@ -352,6 +382,10 @@ def _series(entry: dict, where: str, parameters: set[str], drive: Drive) -> Inpu
     for key in ("cos", "sin"):
         if not isinstance(entry.get(key, []), list):
             raise ModelFileError(f"{where}: {key} must be a list of coefficients")
+        if len(entry.get(key, [])) > MAX_HARMONICS:
+            raise ModelFileError(
+                f"{where}: {key} has {len(entry[key])} harmonics, more than the limit of {MAX_HARMONICS}"
+            )
     if "mean" not in entry:
         raise ModelFileError(f"{where}: a series needs its mean")
     return InputSeries(

@@ -41,6 +41,7 @@ GENERATOR_NAMES = frozenset({"X", "u", "p", "c", "dX", "J", "M", "K", "C", "out"
 _CSE = re.compile(r"cse\d+")  # sympy's numbered common subexpressions (modelgen.emit.c_code)
 _IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 
+CONSTANTS = {"pi": "3.14159... (pi)"}  # names with a fixed meaning in the model file's number expressions
 MESH_COORDINATE = "delta"  # the derivation's symbol for the mesh coordinate; the reduced state's default name
 TIME = "t"
 
@@ -59,6 +60,8 @@ def refusal(name: str) -> str | None:
         return f"the generated C uses '{name}' for its own variables ({', '.join(sorted(GENERATOR_NAMES))}, cse0, cse1, ...)"
     if name == TIME:
         return "'t' is the time of the derivation"
+    if name in CONSTANTS:
+        return f"'{name}' is the constant {CONSTANTS[name]} in [drive] frequency_per_speed"
     if name in (MESH_COORDINATE, MESH_COORDINATE + "_dot"):
         return (
             f"'{name}' is the derivation's mesh coordinate ({MESH_COORDINATE}, {MESH_COORDINATE}_dot; "

@@ -18,6 +18,7 @@ from typing import Any
 from modelgen import gearing
 from modelgen.errors import ParameterError
 from modelgen.fileio import read_toml
+from modelgen.fourier import MAX_HARMONICS
 from modelgen.parameter_sets import ModelParameters
 from modelgen.value_rules import (
     NONNEGATIVE,
@@ -30,6 +31,10 @@ from modelgen.value_rules import (
 )
 
 REFERENCE_FILE = Path(__file__).with_name("reference.toml")
+HARMONICS = Rule(
+    f"must be an integer in [0, {MAX_HARMONICS}] (harmonics of an input)",
+    lambda v: NONNEGATIVE_INTEGER.test(v) and v <= MAX_HARMONICS,
+)
 
 SHAFT = Rule(
     "must be a table with steps = [{length, diameter}, ...] (each > 0) and L_l, L_r > 0",
@@ -100,8 +105,8 @@ KEYS: dict[str, tuple[Rule, str, str]] = {
     "k_0": (STIFFNESS, "N/m", "mean mesh stiffness (eq 40)"),
     "k_tp": (STIFFNESS, "N/m", "single-tooth mesh stiffness (derived: k_0 / ICR, eq 40)"),
     "contact_ratio": (POSITIVE, "1", "Tregold contact ratio ICR (derived: eqs 37-39)"),
-    "mesh_stiffness_harmonics": (NONNEGATIVE_INTEGER, "1", "N in eqs 13 and 40"),
-    "arm_harmonics": (NONNEGATIVE_INTEGER, "1", "N in eq 36"),
+    "mesh_stiffness_harmonics": (HARMONICS, "1", "N in eqs 13 and 40"),
+    "arm_harmonics": (HARMONICS, "1", "N in eq 36"),
     "arm_harmonic_amplitudes": (AMPLITUDES, "m", "r_mv1..r_mvN of eq 36 (sine terms)"),
     "arm_harmonic_cos_amplitudes": (AMPLITUDES, "m", "cosine terms eq 36 omits (the phase of a fitted arm)"),
     "mesh_damping_ratio": (NONNEGATIVE, "1", "zeta in c_m = 2 zeta sqrt(k_0 m_e)"),
