@@ -37,7 +37,7 @@ from modelgen.lanes import batch_size, chain_lanes, lane_width, variant_vectors
 from modelgen.errors import Interrupted, ParameterError
 from modelgen.value_rules import check_integer
 from modelgen.fileio import check_output_file
-from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
 from modelgen.runtime import Model
 from modelgen.simulate import (
     DIVERGENCE_BOUND,
@@ -122,6 +122,7 @@ def _check(
     )
     # what the Dataset will hold, and the longest run (the lowest speed takes the most steps)
     chains = 2 if direction == "both" else 1
+    check_items(chains * speeds.size, f"a sweep of {chains} x {count_text(speeds.size)} speeds", limits)
     check_array(
         chains * speeds.size * int(record_periods) * (len(model.state_names) + 1),
         8,
@@ -281,7 +282,7 @@ def sweep(
                 done = partial.load(chains, speeds)
                 if progress and done:
                     progress(len(done))
-            results = run_chains(speeds, X0, chains, done, settings, executor, partial, progress)
+            results = run_chains(speeds, X0, chains, done, settings, executor, partial, progress, limits)
     except KeyboardInterrupt:
         total = len(speeds) * len(chains)
         if partial is None:
@@ -299,7 +300,9 @@ def sweep(
     return dataset
 
 
-def _variant_chain(model: Model, speeds, load, starts, vectors, transient, record, bound, locate_impacts):
+def _variant_chain(
+    model: Model, speeds, load, starts, vectors, transient, record, bound, locate_impacts, limits
+):
     """Worker side: one chain's speeds (in order) for these variants' parameter vectors, as lanes."""
     return chain_lanes(
         model,
@@ -311,6 +314,7 @@ def _variant_chain(model: Model, speeds, load, starts, vectors, transient, recor
         record_periods=record,
         bound=bound,
         locate_impacts=locate_impacts,
+        limits=limits,
     )
 
 
@@ -383,6 +387,11 @@ def sweep_variants(
         None,
         limits,
     )
+    check_items(
+        len(models) * len(speeds) * (2 if direction == "both" else 1),
+        f"{count_text(len(models))} variants' sweeps of {count_text(len(speeds))} speeds",
+        limits,
+    )
     vectors = variant_vectors(model, models, float(torque))
     width = lane_width(model)
     settings = _settings(
@@ -402,6 +411,7 @@ def sweep_variants(
             int(record_periods),
             float(bound),
             bool(locate_impacts),
+            limits,
         )
         for name, g in tasks
     ]
@@ -459,6 +469,7 @@ def sweep_states(
     method: str | None = None,
     bound: float = DIVERGENCE_BOUND,
     locate_impacts: bool = False,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> list[RunResult]:
     """One speed from many initial states, run like the speeds of an independent sweep (in lanes).
 
@@ -468,7 +479,7 @@ def sweep_states(
         As for `run`.
     initial_states : sequence of array
         The states to start from, in `model.state_names` order.
-    workers, scheduler :
+    workers, scheduler, limits :
         As for `sweep`.
 
     Returns
@@ -486,6 +497,8 @@ def sweep_states(
     """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     method, locate_impacts = resolve_method(model, method, locate_impacts)
+    if hasattr(initial_states, "__len__"):  # the states are checked one by one in Python
+        check_items(len(initial_states), f"{count_text(len(initial_states))} initial states", limits)
     states = [
         check_run(
             model, rpm, torque, transient_periods, record_periods, x, method, locate_impacts=locate_impacts
@@ -494,6 +507,7 @@ def sweep_states(
     ]
     if not states:
         raise ParameterError("initial_states must hold at least one state")
+    check_size(model, steps_per_period(model, float(rpm)), transient_periods, record_periods, 0, limits)
     args = (
         float(torque),
         int(transient_periods),
@@ -502,6 +516,7 @@ def sweep_states(
         float(bound),
         0,
         bool(locate_impacts),
+        limits,
     )
     results: dict[int, RunResult] = {}
     tasks = [Task("independent", i, float(rpm), tuple(x)) for i, x in enumerate(states)]
@@ -516,6 +531,7 @@ def sweep_states(
                 int(record_periods),
                 float(bound),
                 bool(locate_impacts),
+                limits,
             )
             chunk = batch_size(len(tasks), width, workers)
             in_flight = {
