@@ -21,9 +21,9 @@ from modelgen.analysis.motion import Motion, classify_motion, periodic_motion
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import ParameterError
 from modelgen.lanes import batch_size, lane_width, run_lanes
-from modelgen.limits import DEFAULT_LIMITS, Limits, check_array
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
 from modelgen.runtime import Model
-from modelgen.simulate import DIVERGENCE_BOUND, check_run
+from modelgen.simulate import DIVERGENCE_BOUND, check_run, check_size, steps_per_period
 from modelgen.sweeps.execute import Executor
 
 MAX_PERIOD = 16  # periods sought per run (longer ones count as non-periodic)
@@ -31,10 +31,15 @@ POINTS = 16  # Poincaré points kept per attractor in the Dataset
 
 
 def grid_states(
-    model: Model, grid: Mapping[str, tuple[float, float, int]], base=None
+    model: Model,
+    grid: Mapping[str, tuple[float, float, int]],
+    base=None,
+    *,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> tuple[dict, np.ndarray]:
     """The axes ({state name: values}) and the initial states (one per grid point, the first axis
-    slowest) of a grid over one or two state coordinates, the other states at `base` (zeros)."""
+    slowest) of a grid over one or two state coordinates, the other states at `base` (zeros); each
+    axis and the grid checked against `limits` before it is built."""
     names = list(model.state_names)
     if not 1 <= len(grid) <= 2:
         raise ParameterError(f"grid has {len(grid)} axes: give one or two state coordinates")
@@ -52,8 +57,11 @@ def grid_states(
             raise ParameterError(f"grid axis {name!r}: low {low!r} must be below high {high!r}, both finite")
         if not isinstance(count, (int, np.integer)) or isinstance(count, bool) or count < 2:
             raise ParameterError(f"grid axis {name!r}: count {count!r} must be an integer >= 2")
+        check_array(count, 8, f"grid axis {name!r} of {count_text(count)} points", limits)
         axes[name] = np.linspace(low, high, int(count))
     start = np.zeros(len(names)) if base is None else np.asarray(base, dtype=float)
+    runs = int(np.prod([len(v) for v in axes.values()], dtype=object))
+    check_array(runs * (len(names) + len(axes)), 8, f"a grid of {count_text(runs)} initial states", limits)
     mesh = np.meshgrid(*axes.values(), indexing="ij")
     states = np.repeat(start[None, :], mesh[0].size, axis=0)
     for name, values in zip(axes, mesh):
@@ -61,7 +69,7 @@ def grid_states(
     return axes, states
 
 
-def _reduce(model: Model, speed, load, states, transient, record, bound, coordinate):
+def _reduce(model: Model, speed, load, states, transient, record, bound, coordinate, limits=DEFAULT_LIMITS):
     """Worker side: run the states in lanes, keep of each what grouping needs."""
     out = []
     for r in run_lanes(
@@ -72,6 +80,7 @@ def _reduce(model: Model, speed, load, states, transient, record, bound, coordin
         transient_periods=transient,
         record_periods=record,
         bound=bound,
+        limits=limits,
     ):
         impact = impact_of(r)
         if r.diverged:
@@ -84,6 +93,35 @@ def _reduce(model: Model, speed, load, states, transient, record, bound, coordin
             stats = np.stack([r.poincare.mean(axis=0), r.poincare.std(axis=0)])
             out.append(("other", None, stats, r.delta[0], r.poincare[:, coordinate], impact))
     return out
+
+
+def _grid_runs(grid) -> int:
+    """The grid points a grid asks for, from its counts alone (0 where a count is not an integer:
+    grid_states refuses it), so that the work is known before anything is built."""
+    try:
+        counts = [spec[2] for spec in grid.values()]
+    except (AttributeError, TypeError, IndexError, KeyError):
+        return 0
+    ok = all(isinstance(c, (int, np.integer)) and not isinstance(c, (bool, np.bool_)) for c in counts)
+    return int(np.prod([max(int(c), 0) for c in counts], dtype=object)) if ok and counts else 0
+
+
+def _check_work(
+    model: Model, speed, load, runs: int, transient_periods, record_periods, limits: Limits
+) -> None:
+    """Refuse a basin map whose runs (each its own run, reduced and grouped in Python), whose memory
+    (per run: its state, its reduced points, a deflection sequence, labels) or whose longest run
+    exceed `limits`, before any grid is built or any worker starts."""
+    check_run(model, speed, load, transient_periods, record_periods, None, "rk4")
+    n = len(model.state_names)
+    check_items(runs, f"a basin map of {count_text(runs)} runs", limits)
+    check_array(
+        runs * ((MAX_PERIOD + 4) * n + int(record_periods) + 50),
+        8,
+        f"a basin map of {count_text(runs)} runs (its states, reduced runs and labels)",
+        limits,
+    )
+    check_size(model, steps_per_period(model, speed), transient_periods, record_periods, 0, limits)
 
 
 def _matches(kind, period, signature, rep, scale, tol) -> bool:
@@ -158,7 +196,8 @@ def basins(
     if (grid is None) == (initial_states is None):
         raise ParameterError("basins needs a grid or initial_states (one of them)")
     if grid is not None:
-        axes, states = grid_states(model, grid, base)
+        _check_work(model, speed, load, _grid_runs(grid), transient_periods, record_periods, limits)
+        axes, states = grid_states(model, grid, base, limits=limits)
     else:
         axes, states = {}, np.asarray(initial_states, dtype=float)
         if states.ndim != 2 or states.shape[1] != len(model.state_names) or not len(states):
@@ -167,16 +206,11 @@ def basins(
             )
     # a bad speed, load or period count is refused before any worker starts
     check_run(model, speed, load, transient_periods, record_periods, states[0], "rk4")
-    check_array(
-        len(states) * (MAX_PERIOD + 2) * len(model.state_names),
-        8,
-        f"a basin map of {len(states)} runs",
-        limits,
-    )
+    _check_work(model, speed, load, len(states), transient_periods, record_periods, limits)
     coordinate = list(model.state_names).index(model.generated.mesh_coordinate)
     chunk = batch_size(len(states), lane_width(model), workers)
     fixed = (float(speed), float(load))
-    run_args = (int(transient_periods), int(record_periods), float(bound), coordinate)
+    run_args = (int(transient_periods), int(record_periods), float(bound), coordinate, limits)
     parts = [slice(k, min(k + chunk, len(states))) for k in range(0, len(states), chunk)]
     with Executor(model, workers, None) as executor:
         done = executor.gather(_reduce, [(*fixed, states[part], *run_args) for part in parts])
