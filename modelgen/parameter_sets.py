@@ -208,7 +208,8 @@ def shown(value: object) -> str:
     """A value as a refusal shows it: None, or its type and a short repr ("a list [1, 2]")."""
     if value is None:
         return "None"
-    return f"a {type(value).__name__} {one_line(reprlib.repr(value), 80)}"
+    kind = type(value).__name__
+    return f"{'an' if kind[:1] in 'aeiou' else 'a'} {kind} {one_line(reprlib.repr(value), 80)}"
 
 
 def real_number(value: object) -> float | None:
@@ -232,7 +233,9 @@ class CheckedParameterSet(ParameterSet):
         self.plugin = plugin
         self.name = name
         self._owner = f"parameter set '{name}'"
-        self.cases = tuple(self._sequence("cases", self._attribute("cases"), self._is_case, "an int or str"))
+        self.cases = tuple(
+            self._sequence("cases", self._attribute("cases"), self._is_case, "an int or a str")
+        )
         self.default_case = self._attribute("default_case")
         if self.cases and (not self._is_case(self.default_case) or self.default_case not in self.cases):
             raise ParameterError(
@@ -286,7 +289,7 @@ class CheckedParameterSet(ParameterSet):
     def _sequence(self, what: str, value: object, test, item: str) -> list:
         """`value` as a list if it is a tuple or list whose every item passes `test`."""
         if not isinstance(value, (tuple, list)):
-            raise ParameterError(f"{self._owner} {what} is {shown(value)}, expected a tuple of {item}")
+            raise ParameterError(f"{self._owner} {what} is {shown(value)}, expected a tuple (each {item})")
         for v in value:
             if not test(v):
                 raise ParameterError(f"{self._owner} {what} holds {shown(v)}, expected {item}")
