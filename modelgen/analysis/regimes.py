@@ -21,7 +21,8 @@ from modelgen.analysis.motion import classify_motion
 from modelgen.errors import ParameterError
 from modelgen.lanes import chain_lanes, lane_width
 from modelgen.runtime import Model
-from modelgen.simulate import DIVERGENCE_BOUND, check_run
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
+from modelgen.simulate import DIVERGENCE_BOUND, check_run, check_size, steps_per_period
 from modelgen.sweeps.execute import Executor
 
 DIRECTIONS = ("up", "down")
@@ -35,7 +36,9 @@ def _reduced(r) -> tuple[str, int, str, float]:
     return motion.kind, motion.period or 0, impact_of(r), r.delta[0]
 
 
-def _chains(model: Model, speeds, loads, transient, record, bound, start, locate_impacts=False):
+def _chains(
+    model: Model, speeds, loads, transient, record, bound, start, locate_impacts=False, limits=DEFAULT_LIMITS
+):
     """Worker side: the chains of these loads over the speeds (in order), reduced run by run."""
     rows = chain_lanes(
         model,
@@ -47,9 +50,24 @@ def _chains(model: Model, speeds, loads, transient, record, bound, start, locate
         bound=bound,
         locate_impacts=locate_impacts,
         reduce=_reduced,
+        limits=limits,
     )
     kind, period, impact, rms = (np.array([[run[f] for run in row] for row in rows]) for f in range(4))
     return kind.astype(object), period.astype(np.int32), impact.astype(object), rms.astype(float)
+
+
+def _check_work(model: Model, speeds, loads, transient_periods, record_periods, limits: Limits) -> None:
+    """Refuse a chart whose cells (each a run, reduced in Python), whose tables (per cell: two
+    object and two string entries, a period and an rms), whose lanes' Poincaré points or whose
+    slowest run exceed `limits`, before anything is allocated or any worker starts."""
+    check_run(model, float(speeds[0]), float(loads[0]), transient_periods, record_periods, None, "rk4")
+    cells = len(loads) * len(speeds)
+    what = f"a regime chart of {count_text(len(loads))} loads x {count_text(len(speeds))} speeds"
+    check_items(cells, what, limits)
+    check_array(cells, 400, f"{what} (its motion, period, impact and rms per cell)", limits)
+    n = len(model.state_names)
+    check_array(len(loads) * (int(record_periods) + 2) * n, 8, f"{what} (its lanes' Poincaré points)", limits)
+    check_size(model, steps_per_period(model, float(speeds[0])), transient_periods, record_periods, 0, limits)
 
 
 def regime_chart(
@@ -64,13 +82,14 @@ def regime_chart(
     workers: int | None = None,
     bound: float = DIVERGENCE_BOUND,
     locate_impacts: bool = False,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> xr.Dataset:
     """Motion class, impact class and rms of the mesh deflection over (load, speed).
 
     Parameters
     ----------
-    model, transient_periods, record_periods, bound :
-        As for `run`.
+    model, transient_periods, record_periods, bound, limits :
+        As for `run` (the limits reach every run, in whichever worker it runs).
     speeds : sequence of float
         The speeds (distinct; each chain runs them ascending for 'up', descending for 'down').
     loads : sequence of float
@@ -106,6 +125,7 @@ def regime_chart(
         raise ParameterError("a regime chart needs at least one speed and one load")
     if len(np.unique(speeds)) != len(speeds):
         raise ParameterError("speeds are refused: they must be distinct")
+    _check_work(model, speeds, loads, transient_periods, record_periods, limits)
     start = (
         np.zeros(len(model.state_names)) if initial_state is None else np.asarray(initial_state, dtype=float)
     )
@@ -139,6 +159,7 @@ def regime_chart(
             float(bound),
             start,
             bool(locate_impacts),
+            limits,
         )
         for g in groups
     ]
