@@ -60,8 +60,8 @@ def lane_width(model: Model) -> int:
     return model.backend.lane_kernel()[0] if isinstance(model.backend, CBackend) else 1
 
 
-def _speed_note(model: Model) -> str:
-    """The drive's speed, as the refusal of a bad speed names it."""
+def speed_note(model: Model) -> str:
+    """The drive's speed, as the refusal of a bad speed names it (`value_rules.check_speeds`)."""
     d = model.drive
     return f"{d['speed']}: {d['speed_description']}, {d['speed_unit']}"
 
@@ -152,7 +152,7 @@ def run_lanes(
     >>> bool((together[1].poincare == alone.poincare).all())  # bit for bit
     True
     """
-    speeds = check_speeds("speeds", speeds, _speed_note(model))
+    speeds = check_speeds("speeds", speeds, speed_note(model))
     count = len(speeds)
     check_items(count, f"{count_text(count)} runs", limits)  # each is checked in Python below
     loads = _broadcast(loads, count, "loads")
@@ -386,7 +386,7 @@ def chain_lanes(
     >>> rows  # the lighter load loses contact
     [[4, 4, 4], [0, 0, 0]]
     """
-    speeds = check_speeds("speeds", speeds, _speed_note(model))
+    speeds = check_speeds("speeds", speeds, speed_note(model))
     states = check_states("initial_states", initial_states, model.state_names, None, "chain")
     loads = _broadcast(loads, len(states), "loads", "chain")
     check_bound(bound)

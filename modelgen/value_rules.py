@@ -98,7 +98,7 @@ def check_integer(name: str, value: Any, minimum: int, note: str = "") -> int:
 TOLERANCE_FLOOR = 1e-14  # a relative tolerance below this is round-off: no two points would ever match
 
 
-def _is_number(value: Any) -> bool:
+def is_number(value: Any) -> bool:
     """A real number (numpy's too), not a bool, a string or a complex number."""
     return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
 
@@ -114,7 +114,7 @@ def _shown(value: Any) -> str:
 def check_positive(name: str, value: Any, note: str = "") -> float:
     """Refuse `value` of argument `name` unless it is a finite real number > 0 (numpy's too; not a
     bool or a string); `note` is added to the rule, e.g. its unit."""
-    if not (_is_number(value) and math.isfinite(value) and value > 0):
+    if not (is_number(value) and math.isfinite(value) and value > 0):
         raise ParameterError(
             f"{name} = {_shown(value)} is refused: it must be a finite number > 0"
             + (f" {note}" if note else "")
@@ -125,7 +125,7 @@ def check_positive(name: str, value: Any, note: str = "") -> float:
 def check_tolerance(name: str, value: Any) -> float:
     """Refuse a relative tolerance outside [TOLERANCE_FLOOR, 1): at 0, NaN or below round-off no two
     points match (every run its own attractor), at 1 or more every two do."""
-    if not (_is_number(value) and math.isfinite(value) and TOLERANCE_FLOOR <= value < 1):
+    if not (is_number(value) and math.isfinite(value) and TOLERANCE_FLOOR <= value < 1):
         raise ParameterError(
             f"{name} = {_shown(value)} is refused: a relative tolerance must be a finite number in "
             f"[{TOLERANCE_FLOOR:g}, 1) (below it is round-off, so no two points would match; from 1 on all would)"
@@ -157,7 +157,7 @@ def real_array(name: str, value: Any, expected: str) -> np.ndarray:
     except (TypeError, ValueError, OverflowError, Warning):
         raise refused from None
     if array.dtype.kind == "O":
-        if not all(_is_number(v) for v in array.reshape(-1)):
+        if not all(is_number(v) for v in array.reshape(-1)):
             raise refused
     elif array.dtype.kind not in "iuf":  # bool, complex, strings, bytes, dates
         raise refused
@@ -213,9 +213,7 @@ def check_speeds(name: str, value: Any, note: str = "") -> np.ndarray:
             "not a string"
         )
     speeds = (
-        real_array(name, value, f"a sequence of finite numbers > 0{suffix}")
-        if not _is_number(value)
-        else None
+        real_array(name, value, f"a sequence of finite numbers > 0{suffix}") if not is_number(value) else None
     )
     if speeds is None:
         speeds = np.array([float(value)])

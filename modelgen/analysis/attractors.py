@@ -11,6 +11,7 @@ from modelgen.drive_names import drive_aliases
 from modelgen.analysis.motion import Motion, classify_motion
 from modelgen.runtime import Model
 from modelgen.sweeps import sweep_states
+from modelgen.value_rules import check_integer, check_tolerance
 
 
 @dataclass(frozen=True)
@@ -87,6 +88,9 @@ def coexisting_attractors(
     [0.5, 0.5]
     """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
+    # checked before the runs (sweep_states checks the rest): a motion class needs two points
+    check_tolerance("tol", tol)
+    check_integer("record_periods", record_periods, 2, "(a motion class needs two Poincaré points)")
     results = sweep_states(
         model,
         rpm,
@@ -117,7 +121,7 @@ def coexisting_attractors(
             motions[g[0]],
             results[g[0]].poincare,
             results[g[0]].delta[0],
-            len(g) / len(initial_states),
+            len(g) / len(results),
             tuple(g),
         )
         for g in groups

@@ -14,9 +14,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from modelgen.drive_names import drive_aliases
-from modelgen.lanes import lane_width, run_lanes
+from modelgen.errors import ModelgenError, ParameterError
+from modelgen.lanes import lane_width, run_lanes, speed_note
 from modelgen.runtime import Model
 from modelgen.simulate import run, steps_per_period
+from modelgen.value_rules import (
+    check_integer,
+    check_positive,
+    check_speeds,
+    check_states,
+    is_number,
+    real_array,
+)
 
 
 def lyapunov_exponent(
@@ -70,7 +79,16 @@ def lyapunov_exponent(
     >>> round(exponent, 1)
     0.9
     """
-    x = np.array(x0, dtype=float)
+    if not (callable(rhs) and callable(jacobian)):
+        raise ParameterError("rhs and jacobian are refused: both must be functions of (t, x)")
+    x = real_array("x0", x0, "a state: a flat sequence of finite real numbers")
+    if x.ndim != 1 or not x.size:
+        raise ParameterError(f"x0 has shape {x.shape}: it must be a flat sequence of finite real numbers")
+    dt = check_positive("dt", dt, "(the RK4 step)")
+    check_integer("steps", steps, 1, "(steps averaged over)")
+    check_integer("transient_steps", transient_steps, 0)
+    if not (is_number(t0) and math.isfinite(t0)):
+        raise ParameterError(f"t0 = {t0!r} is refused: it must be a finite number")
     n = len(x)
     t = t0
 
@@ -96,6 +114,43 @@ def lyapunov_exponent(
             total += math.log(norm)
         y[n:] /= norm
     return total / (steps * dt)
+
+
+SEPARATION_FLOOR = 1e-12  # a smaller scaled separation is lost in the round-off of the states
+
+
+def _check_options(periods, separation, seed) -> None:
+    """Refuse a period count, separation or seed the estimate cannot use, before any run."""
+    check_integer("periods", periods, 1, "(mesh periods averaged over)")
+    check_positive("separation", separation, "(scaled by the state's amplitude)")
+    if not SEPARATION_FLOOR <= separation < 1:
+        raise ParameterError(
+            f"separation = {separation!r} is refused: it must be in [{SEPARATION_FLOOR:g}, 1) of the state's "
+            "amplitude (below it the distance is round-off; from 1 on it is no small perturbation)"
+        )
+    check_integer("seed", seed, 0)
+
+
+def _final(result, period: int) -> np.ndarray:
+    """A run's final state; a run that diverged has no exponent: said, instead of a NaN or a number
+    measured beyond the bound (`period` 0: the transient)."""
+    if result.diverged:
+        where = f"in mesh period {period} of the estimate" if period else "in the transient"
+        raise ModelgenError(
+            f"lyapunov at speed {result.speed:g}: a trajectory diverged {where} ({result.reason})"
+        )
+    return result.final_state
+
+
+def _distance(a, b, scale, speed, period: int) -> float:
+    """The scaled distance of the two trajectories; refused when it is no longer a distance."""
+    d = float(np.linalg.norm((b - a) / scale))
+    if not math.isfinite(d) or d == 0.0:
+        raise ModelgenError(
+            f"lyapunov at speed {speed:g}: the two trajectories' distance became {d!r} in mesh period "
+            f"{period} (a larger separation measures it)"
+        )
+    return d
 
 
 @dataclass(frozen=True)
@@ -146,6 +201,7 @@ def lyapunov(
     True
     """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
+    _check_options(periods, separation, seed)
     base = run(
         model,
         rpm,
@@ -159,13 +215,13 @@ def lyapunov(
     scale[scale == 0] = 1.0
     rng = np.random.default_rng(seed)
     direction = rng.normal(size=len(scale))
-    a = base.final_state
+    a = _final(base, 0)
     b = a + separation * scale * direction / np.linalg.norm(direction)
     total = 0.0
-    for _ in range(periods):
-        a = run(model, rpm, torque, transient_periods=0, record_periods=1, initial_state=a).final_state
-        b = run(model, rpm, torque, transient_periods=0, record_periods=1, initial_state=b).final_state
-        d = np.linalg.norm((b - a) / scale)
+    for period in range(1, periods + 1):
+        a = _final(run(model, rpm, torque, transient_periods=0, record_periods=1, initial_state=a), period)
+        b = _final(run(model, rpm, torque, transient_periods=0, record_periods=1, initial_state=b), period)
+        d = _distance(a, b, scale, rpm, period)
         total += math.log(d / separation)
         b = a + (b - a) * (separation / d)
     per_period = total / periods
@@ -210,10 +266,13 @@ def lyapunov_speeds(
     >>> many[1] == lyapunov(spur, 1.3, 0.1, transient_periods=50, periods=20)
     True
     """
-    speeds = [float(s) for s in np.asarray(speeds, dtype=float).reshape(-1)]
+    speeds = [float(s) for s in check_speeds("speeds", speeds, speed_note(model))]
+    _check_options(periods, separation, seed)
     n = len(model.state_names)
     starts_at = (
-        np.zeros((len(speeds), n)) if initial_states is None else np.asarray(initial_states, dtype=float)
+        np.zeros((len(speeds), n))
+        if initial_states is None
+        else check_states("initial_states", initial_states, model.state_names, len(speeds))
     )
     width = max(2, lane_width(model) // 2 * 2)
     groups: dict[int, list[int]] = {}
@@ -238,13 +297,13 @@ def lyapunov_speeds(
                 scale = np.max(np.abs(base.series[:, :n]), axis=0)
                 scale[scale == 0] = 1.0
                 direction = np.random.default_rng(seed).normal(size=n)
-                a = base.final_state
+                a = _final(base, 0)
                 starts += [a, a + separation * scale * direction / np.linalg.norm(direction)]
                 scales.append(scale)
             states = np.array(starts)
             totals = np.zeros(len(chunk))
             lane_speeds = [speeds[k] for k in chunk for _ in (0, 1)]
-            for _ in range(periods):
+            for period in range(1, periods + 1):
                 ends = run_lanes(
                     model,
                     lane_speeds,
@@ -254,10 +313,10 @@ def lyapunov_speeds(
                     initial_states=states,
                     steps=steps,
                 )
-                states = np.array([r.final_state for r in ends])
+                states = np.array([_final(r, period) for r in ends])
                 for j in range(len(chunk)):
                     a, b = states[2 * j], states[2 * j + 1]
-                    d = np.linalg.norm((b - a) / scales[j])
+                    d = _distance(a, b, scales[j], speeds[chunk[j]], period)
                     totals[j] += math.log(d / separation)
                     states[2 * j + 1] = a + (b - a) * (separation / d)
             for j, k in enumerate(chunk):

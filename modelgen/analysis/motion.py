@@ -39,12 +39,14 @@ chaotic         two tests agree, each valid for a scalar series as well as a ful
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.spatial import cKDTree
 
 from modelgen.errors import ModelgenError
+from modelgen.value_rules import check_integer, check_positive, check_tolerance, is_number
 
 MAX_EMBEDDING = 6  # delays tried by the false-nearest-neighbour test
 FALSE_NEIGHBOURS = 0.05  # fraction below which an embedding is taken as unfolded
@@ -85,8 +87,15 @@ def _normalise(samples: np.ndarray) -> np.ndarray:
 def _as_sequence(samples) -> np.ndarray:
     """(points, coordinates) floats, or ModelgenError if `samples` is no sequence of points."""
     try:
-        raw = np.asarray(samples, dtype=float)
-    except (TypeError, ValueError) as error:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # complex points: numpy's ComplexWarning is refused too
+            given = np.asarray(samples)
+            if given.dtype.kind not in "iufO" or (
+                given.dtype.kind == "O" and not all(is_number(v) for v in given.reshape(-1))
+            ):
+                raise TypeError(f"its values are of type {given.dtype}, not all real numbers")
+            raw = given.astype(float)
+    except (TypeError, ValueError, Warning) as error:
         raise ModelgenError(
             f"classify_motion needs a numeric sequence of Poincaré points ({error})"
         ) from None
@@ -100,6 +109,13 @@ def _as_sequence(samples) -> np.ndarray:
             f"classify_motion needs at least two Poincaré points with a coordinate, got shape {raw.shape}"
         )
     return raw.reshape(len(raw), -1)
+
+
+def _check_options(tol, max_period) -> None:
+    """Refuse a tolerance at which no two points (or all) match, and a period bound that is no count."""
+    check_tolerance("tol", tol)
+    if max_period is not None:
+        check_integer("max_period", max_period, 1, "(or None: half the sequence)")
 
 
 def _size(raw: np.ndarray) -> np.ndarray:
@@ -366,6 +382,7 @@ def _regular_or_chaotic(raw: np.ndarray, max_period: int, chaos_rate: float, dis
 def periodic_motion(samples, *, tol: float = 1e-6, max_period: int | None = None) -> Motion | None:
     """The cheap part of `classify_motion`: 'diverged' or 'period-n' (n up to max_period), else None
     (the sequence needs the full classification). Basin maps call it on every run."""
+    _check_options(tol, max_period)
     raw = _as_sequence(samples)
     bad = np.nonzero(~np.all(np.isfinite(raw), axis=1))[0]
     if len(bad):
@@ -419,6 +436,8 @@ def classify_motion(
     >>> motion.kind, motion.period
     ('period-n', 2)
     """
+    _check_options(tol, max_period)
+    check_positive("chaos_rate", chaos_rate, "(divergence per iteration)")
     raw = _as_sequence(samples)
     max_period = max(1, len(raw) // 2) if max_period is None else max_period
     found = periodic_motion(raw, tol=tol, max_period=max_period)

@@ -24,7 +24,6 @@ dataset  the Dataset, its attributes, NetCDF
 from __future__ import annotations
 
 import logging
-import math
 import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -35,7 +34,7 @@ import xarray as xr
 from modelgen.drive_names import drive_aliases
 from modelgen.lanes import batch_size, chain_lanes, lane_width, variant_vectors
 from modelgen.errors import Interrupted, ParameterError
-from modelgen.value_rules import check_integer
+from modelgen.value_rules import check_bound, check_integer, check_speeds, check_states, check_workers
 from modelgen.fileio import check_output_file
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
 from modelgen.runtime import Model
@@ -84,27 +83,17 @@ def _check(
     store=None,
     limits: Limits = DEFAULT_LIMITS,
 ):
-    speeds = np.asarray(rpm, dtype=float).reshape(-1) if not isinstance(rpm, str) else None
-    if speeds is None or speeds.size == 0:
-        raise ParameterError(
-            f"speed must be a non-empty sequence of speeds ({model.drive['speed_description']}, "
-            f"{model.drive['speed_unit']})"
-        )
-    if not np.all(np.isfinite(speeds)) or np.any(speeds <= 0):
-        raise ParameterError(
-            f"speed {model.drive['speed']} = {float(speeds[~(np.isfinite(speeds) & (speeds > 0))][0])!r} "
-            "is refused: every speed must be a finite number > 0"
-        )
+    speeds = check_speeds(
+        f"speed {model.drive['speed']}",
+        rpm,
+        f"{model.drive['speed_description']}, {model.drive['speed_unit']}",
+    )
     if len(np.unique(speeds)) != len(speeds):
         raise ParameterError(f"speed {model.drive['speed']} is refused: the speeds must be distinct")
     if direction not in DIRECTIONS:
         raise ParameterError(f"direction {direction!r} is unknown: choose one of {', '.join(DIRECTIONS)}")
-    if not (
-        isinstance(bound, (int, float)) and not isinstance(bound, bool) and bound > 0 and math.isfinite(bound)
-    ):
-        raise ParameterError(f"bound = {bound!r} is refused: it must be a finite number > 0 (m, m/s)")
-    if workers is not None:
-        check_integer("workers", workers, 1, "(or None for all cores)")
+    check_bound(bound)
+    check_workers(workers)
     if scheduler is not None:
         scheduler_address(scheduler)
     if store is not None:
@@ -503,10 +492,10 @@ def sweep_states(
         check_run(
             model, rpm, torque, transient_periods, record_periods, x, method, locate_impacts=locate_impacts
         )
-        for x in initial_states
+        for x in check_states("initial_states", initial_states, model.state_names, None, "run")
     ]
-    if not states:
-        raise ParameterError("initial_states must hold at least one state")
+    check_bound(bound)
+    check_workers(workers)
     check_size(model, steps_per_period(model, float(rpm)), transient_periods, record_periods, 0, limits)
     args = (
         float(torque),
