@@ -25,6 +25,14 @@ from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, co
 from modelgen.runtime import Model
 from modelgen.simulate import DIVERGENCE_BOUND, check_run, check_size, steps_per_period
 from modelgen.sweeps.execute import Executor
+from modelgen.value_rules import (
+    check_bound,
+    check_integer,
+    check_state,
+    check_states,
+    check_tolerance,
+    check_workers,
+)
 
 MAX_PERIOD = 16  # periods sought per run (longer ones count as non-periodic)
 POINTS = 16  # Poincaré points kept per attractor in the Dataset
@@ -41,6 +49,8 @@ def grid_states(
     slowest) of a grid over one or two state coordinates, the other states at `base` (zeros); each
     axis and the grid checked against `limits` before it is built."""
     names = list(model.state_names)
+    if not isinstance(grid, Mapping):
+        raise ParameterError(f"grid = {grid!r} is refused: give {{state name: (low, high, count)}}")
     if not 1 <= len(grid) <= 2:
         raise ParameterError(f"grid has {len(grid)} axes: give one or two state coordinates")
     axes = {}
@@ -50,16 +60,21 @@ def grid_states(
                 f"grid axis {name!r} is not a state of {model.name}: its states are {', '.join(names)}"
             )
         try:
-            low, high, count = float(spec[0]), float(spec[1]), spec[2]
-        except (TypeError, ValueError, IndexError):
-            raise ParameterError(f"grid axis {name!r}: give (low, high, count)") from None
+            low, high, count = spec
+            if isinstance(low, (str, bytes)) or isinstance(high, (str, bytes)):
+                raise TypeError("a string is no bound")
+            low, high = float(low), float(high)
+        except (TypeError, ValueError):
+            raise ParameterError(
+                f"grid axis {name!r} = {spec!r} is refused: give (low, high, count), two numbers and an integer"
+            ) from None
         if not (np.isfinite(low) and np.isfinite(high) and low < high):
             raise ParameterError(f"grid axis {name!r}: low {low!r} must be below high {high!r}, both finite")
         if not isinstance(count, (int, np.integer)) or isinstance(count, bool) or count < 2:
             raise ParameterError(f"grid axis {name!r}: count {count!r} must be an integer >= 2")
         check_array(count, 8, f"grid axis {name!r} of {count_text(count)} points", limits)
         axes[name] = np.linspace(low, high, int(count))
-    start = np.zeros(len(names)) if base is None else np.asarray(base, dtype=float)
+    start = np.zeros(len(names)) if base is None else check_state("base", base, names)
     runs = int(np.prod([len(v) for v in axes.values()], dtype=object))
     check_array(runs * (len(names) + len(axes)), 8, f"a grid of {count_text(runs)} initial states", limits)
     mesh = np.meshgrid(*axes.values(), indexing="ij")
@@ -193,17 +208,21 @@ def basins(
     >>> ds["basin"].shape, sorted(ds["kind"].values.tolist()), float(ds["share"].sum())
     ((6, 6), ['period-n', 'period-n'], 1.0)
     """
+    # every argument is checked before any grid is built or any worker starts
+    check_integer("record_periods", record_periods, 2, "(a motion class needs two Poincaré points)")
+    check_run(model, speed, load, transient_periods, record_periods, None, "rk4")
+    check_tolerance("tol", tol)
+    check_workers(workers)
+    check_bound(bound)
     if (grid is None) == (initial_states is None):
         raise ParameterError("basins needs a grid or initial_states (one of them)")
+    if grid is None and base is not None:
+        raise ParameterError("base is refused with initial_states: it is the state a grid varies from")
     if grid is not None:
         _check_work(model, speed, load, _grid_runs(grid), transient_periods, record_periods, limits)
         axes, states = grid_states(model, grid, base, limits=limits)
     else:
-        axes, states = {}, np.asarray(initial_states, dtype=float)
-        if states.ndim != 2 or states.shape[1] != len(model.state_names) or not len(states):
-            raise ParameterError(
-                f"initial_states must be (runs, {len(model.state_names)}): got {states.shape}"
-            )
+        axes, states = {}, check_states("initial_states", initial_states, model.state_names, None, "run")
     # a bad speed, load or period count is refused before any worker starts
     check_run(model, speed, load, transient_periods, record_periods, states[0], "rk4")
     _check_work(model, speed, load, len(states), transient_periods, record_periods, limits)

@@ -19,11 +19,19 @@ import xarray as xr
 from modelgen.analysis.impacts import impact_of
 from modelgen.analysis.motion import classify_motion
 from modelgen.errors import ParameterError
-from modelgen.lanes import chain_lanes, lane_width
+from modelgen.lanes import chain_lanes, lane_width, speed_note
 from modelgen.runtime import Model
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
 from modelgen.simulate import DIVERGENCE_BOUND, check_run, check_size, steps_per_period
 from modelgen.sweeps.execute import Executor
+from modelgen.value_rules import (
+    check_bound,
+    check_integer,
+    check_speeds,
+    check_state,
+    check_workers,
+    real_array,
+)
 
 DIRECTIONS = ("up", "down")
 
@@ -119,15 +127,24 @@ def regime_chart(
     """
     if direction not in DIRECTIONS:
         raise ParameterError(f"direction {direction!r} is refused: a regime chart runs chains 'up' or 'down'")
-    speeds = np.sort(np.asarray(speeds, dtype=float).reshape(-1))
-    loads = np.asarray(loads, dtype=float).reshape(-1)
-    if speeds.size < 1 or loads.size < 1:
-        raise ParameterError("a regime chart needs at least one speed and one load")
+    # every argument is checked before any worker starts (a motion class needs two Poincaré points)
+    check_integer("record_periods", record_periods, 2, "(a motion class needs two Poincaré points)")
+    check_workers(workers)
+    check_bound(bound)
+    speeds = np.sort(check_speeds("speeds", speeds, speed_note(model)))
+    loads = real_array("loads", loads, "a finite number or a flat sequence of them")
+    if loads.ndim > 1 or loads.size < 1:
+        raise ParameterError(f"loads has shape {loads.shape}: a regime chart needs a flat sequence of loads")
+    loads = loads.reshape(-1)
     if len(np.unique(speeds)) != len(speeds):
         raise ParameterError("speeds are refused: they must be distinct")
     _check_work(model, speeds, loads, transient_periods, record_periods, limits)
+    if len(np.unique(loads)) != len(loads):
+        raise ParameterError("loads are refused: they must be distinct (each is a row of the chart)")
     start = (
-        np.zeros(len(model.state_names)) if initial_state is None else np.asarray(initial_state, dtype=float)
+        np.zeros(len(model.state_names))
+        if initial_state is None
+        else check_state("initial_state", initial_state, model.state_names)
     )
     for q in loads:
         check_run(
