@@ -21,7 +21,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -38,11 +38,12 @@ from modelgen.analysis.bifurcations import (
     windows_at,
 )
 from modelgen.analysis.dynamic_factor import dynamic_factor_map
-from modelgen.errors import ParameterError
+from modelgen.errors import ModelgenError, ParameterError
 from modelgen.fileio import write_atomic
 from modelgen.runtime import load_model
 from modelgen.lanes import lane_key
 from modelgen.sweeps import sweep, sweep_variants
+from modelgen.value_rules import check_integer, check_workers, is_number
 
 # Plausible ranges (gear-dynamics literature: mesh damping ratios of 1-10 %, backlash of tens of
 # micrometres for a module of 2.5 mm, transmission-error excitation of 5-50 % of the load; a
@@ -132,6 +133,49 @@ def screen(choice: dict, *, points: int = 51) -> float:
     )
 
 
+SWEEP_OPTIONS = ("speeds", "transient", "record", "lanes")  # what calibrate passes on to score_many
+
+
+def _check_sweeps(speeds, transient, record, workers, lanes: bool = True) -> None:
+    """Refuse the diagnostic sweeps' settings before any sweep (a motion class needs two points)."""
+    check_integer("speeds", speeds, 2, "(speeds of each diagnostic sweep)")
+    check_integer("transient", transient, 0, "(transient mesh periods)")
+    check_integer("record", record, 2, "(recorded mesh periods: a motion class needs two)")
+    check_workers(workers)
+    if not isinstance(lanes, (bool, np.bool_)):
+        raise ParameterError(f"lanes = {lanes!r} is refused: it must be True or False")
+
+
+def _check_space(space, backlash) -> None:
+    """Refuse a search space or backlash list that is not what the search reads, and every value a
+    candidate model would refuse (each lever's values tried on the reference), before any screening."""
+    if not isinstance(space, Mapping) or set(space) != set(SCREEN_SPACE):
+        given = sorted(space) if isinstance(space, Mapping) else space
+        raise ParameterError(
+            f"space = {given!r} is refused: it must map each lever ({', '.join(SCREEN_SPACE)}) to its values"
+        )
+    levers = {**{name: space[name] for name in space}, "half_backlash": backlash}
+    for name, values in levers.items():
+        what = "backlash" if name == "half_backlash" else f"space[{name!r}]"
+        if (
+            isinstance(values, (str, bytes, Mapping))
+            or not isinstance(values, (Sequence, np.ndarray))
+            or not len(values)
+        ):
+            raise ParameterError(f"{what} = {values!r} is refused: it must be a non-empty sequence of values")
+    reference = load_model().params
+    for name, values in levers.items():
+        what = "backlash" if name == "half_backlash" else f"space[{name!r}]"
+        for value in values:
+            if name != "case" and not (is_number(value) and math.isfinite(value)):
+                raise ParameterError(f"{what} value {value!r} is refused: it must be a finite number")
+            choice = dict(REFERENCE, **{name: value})
+            try:
+                load_model(case=choice["case"], overrides=_overrides(reference, choice))
+            except ModelgenError as error:
+                raise ParameterError(f"{what} value {value!r} is refused: {error}") from None
+
+
 def _graded(found, paper) -> float:
     if matched(found, paper, SPEED_TOL):
         return 1.0
@@ -176,6 +220,7 @@ def score_many(
     Rayleigh and mesh damping: the same inputs) run their up and down sweeps side by side, a lane per
     choice (`sweep_variants`), which gives each the numbers of its own sweep bit for bit;
     lanes=False sweeps them one by one."""
+    _check_sweeps(speeds, transient, record, workers, lanes)
     reference = load_model().params
     screened = [math.nan] * len(choices) if screened is None else list(screened)
     overrides = [_overrides(reference, c) for c in choices]
@@ -269,10 +314,26 @@ def calibrate(
     default, `confirm_transient` periods), since a coarse grid can merge or miss windows. Confirmed
     candidates first, best first (ties: the smallest change from the reference)."""
     space = SCREEN_SPACE if space is None else space
-    if top < 1:
-        raise ParameterError(f"top = {top!r} is refused: at least one screened combination must be swept")
-    if confirm < 0:
-        raise ParameterError(f"confirm = {confirm!r} is refused: it must be >= 0")
+    # every argument is checked before the screening (minutes) starts
+    check_integer("top", top, 1, "(screened combinations swept)")
+    check_integer("confirm", confirm, 0, "(candidates confirmed on the fine grid)")
+    check_integer("confirm_speeds", confirm_speeds, 2)
+    check_integer("confirm_transient", confirm_transient, 0)
+    if not callable(log):
+        raise ParameterError(f"log = {log!r} is refused: it must be a function of a message")
+    unknown = sorted(set(options) - set(SWEEP_OPTIONS))
+    if unknown:
+        raise ParameterError(
+            f"calibrate does not know {', '.join(unknown)}: its sweep options are {', '.join(SWEEP_OPTIONS)}"
+        )
+    _check_sweeps(
+        options.get("speeds", 51),
+        options.get("transient", 1000),
+        options.get("record", 100),
+        workers,
+        options.get("lanes", True),
+    )
+    _check_space(space, backlash)
     combos = combinations(space)
     log(f"screening {len(combos)} combinations by their dynamic-factor maps")
     screened = sorted(((screen(c), c) for c in combos), key=lambda sc: -sc[0])

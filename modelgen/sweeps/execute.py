@@ -26,6 +26,7 @@ from modelgen.limits import DEFAULT_LIMITS, Limits
 from modelgen.runtime import Model
 from modelgen.lanes import run_lanes
 from modelgen.simulate import RunResult, run, steps_per_period
+from modelgen.value_rules import check_workers
 
 
 @dataclass(frozen=True)
@@ -235,7 +236,8 @@ class Executor:
     """Local processes, a Dask cluster, or (one worker) this process: submit and wait."""
 
     def __init__(self, model: Model, workers: int | None, scheduler: str | None):
-        self.model, self.workers, self.scheduler = model, workers, scheduler
+        # the entry points check it first; here too, so that no pool starts with a bad count
+        self.model, self.workers, self.scheduler = model, check_workers(workers), scheduler
         self._pool = self._client = None
 
     def __enter__(self):
