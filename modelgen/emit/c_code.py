@@ -205,18 +205,14 @@ def _lanes(body: dict) -> dict:
 
 
 def environment() -> jinja2.Environment:
-    """The templates' environment: an unknown variable is an error, not an empty string; every
-    text of the model (title, source, descriptions, units) is printed through `| comment`
-    (modelgen.texts.c_comment), which keeps it inert inside a C comment."""
-    env = jinja2.Environment(
+    """The templates' environment: an unknown variable is an error, not an empty string."""
+    return jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates_dir())),
         undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True,
         trim_blocks=True,
         lstrip_blocks=True,
     )
-    env.filters["comment"] = c_comment
-    return env
 
 
 # the templates the C source is rendered from (model.c.j2 includes the others) and the header's
@@ -226,15 +222,17 @@ HEADER_TEMPLATE = "model.h.j2"
 
 def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest: str, interfaces) -> dict:
     """Every variable of the C templates: the printed functions, the model's names and sizes, and
-    the recorded interfaces (`kernels`, by name) whose prototypes head the kernels' definitions."""
+    the recorded interfaces (`kernels`, by name) whose prototypes head the kernels' definitions.
+
+    Every text of the model (title, source, descriptions, units: a model file's prose) enters the
+    context through `c_comment` here, so no template can print one that ends its comment."""
     names: dict[str, tuple[str, int, str]] = {}
-    states = [(n, d, u) for n, d, u in model.state_descriptions]
-    for i, (n, d, u) in enumerate(states):
-        names[n] = ("X", i, f"{d} [{u}]")
-    for i, q in enumerate(model.inputs):
-        names[q.name] = ("u", i, f"{q.description} [{q.unit}]")
-    for i, q in enumerate(model.parameters):
-        names[q.name] = ("p", i, f"{q.description} [{q.unit}]")
+    states = [(n, c_comment(d), c_comment(u)) for n, d, u in model.state_descriptions]
+    inputs = [(q.name, c_comment(q.description), c_comment(q.unit)) for q in model.inputs]
+    parameters = [(q.name, c_comment(q.description), c_comment(q.unit)) for q in model.parameters]
+    for array, rows in (("X", states), ("u", inputs), ("p", parameters)):
+        for i, (n, d, u) in enumerate(rows):
+            names[n] = (array, i, f"{d} [{u}]")
     printer = ModelCPrinter()
     hoisted = [fn for fn in functions if fn.hoisted]
     constants, matrices = hoist_parameter_constants(
@@ -257,20 +255,15 @@ def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest
     lane_functions = [_lanes(fast[n]) for n in LANE_FUNCTIONS + tuple(f"rhs_{side}" for side in sides)]
     return dict(
         name=spec.name,
-        title=spec.title,
-        source=spec.source,
+        title=c_comment(spec.title),
+        source=c_comment(spec.source),
         digest=digest,
         sympy_version=sp.__version__,
-        reduction=model.reduced.reason,
-        states=[{"index": i, "name": n, "description": d, "unit": u} for i, (n, d, u) in enumerate(states)],
-        inputs=[
-            {"index": i, "name": q.name, "description": q.description, "unit": q.unit}
-            for i, q in enumerate(model.inputs)
-        ],
-        parameters=[
-            {"index": i, "name": q.name, "description": q.description, "unit": q.unit}
-            for i, q in enumerate(model.parameters)
-        ],
+        reduction=c_comment(model.reduced.reason),
+        **{
+            key: [{"index": i, "name": n, "description": d, "unit": u} for i, (n, d, u) in enumerate(rows)]
+            for key, rows in (("states", states), ("inputs", inputs), ("parameters", parameters))
+        },
         constants=_body(constants_fn, names, printer),
         n_constants=len(constants),
         functions=[
@@ -296,7 +289,7 @@ def header_context(model: DerivedModel, digest: str, interfaces) -> dict:
     spec = model.spec
     return dict(
         name=spec.name,
-        title=spec.title,
+        title=c_comment(spec.title),
         digest=digest,
         sympy_version=sp.__version__,
         guard=f"MODELGEN_{spec.name.upper()}_H",
