@@ -674,3 +674,50 @@ def test_a_model_file_without_a_parameter_set_is_checked_the_same_way():
     check_input_signs(
         "model 'spur'", {"k": FourierSeries(1.0, (0.5,)), "e": FourierSeries(0.0, (5.0,))}, signs
     )
+
+
+@pytest.mark.parametrize(
+    "line, pattern",
+    [
+        (
+            "speed_range_rpm = [9000.0, 100.0]",
+            r"speed_range_rpm = \[9000.0, 100.0\] in \[operation\] of .* low < high",
+        ),
+        (
+            "speed_range_rpm = [0.0, 100.0]",
+            r"speed_range_rpm = \[0.0, 100.0\] in \[operation\] .* finite numbers > 0",
+        ),
+        (
+            "speed_range_rpm = ['a', 100.0]",
+            r"speed_range_rpm = \['a', 100.0\] in \[operation\] of .* is refused",
+        ),
+        ("speed_range_rpm = [100.0]", r"speed_range_rpm = \[100.0\] in \[operation\] of .* \[low, high\]"),
+        ("speed_range_rpm = 5", r"speed_range_rpm = 5 in \[operation\] of .* \[low, high\]"),
+        (
+            "pinion_torques = 600",
+            r"pinion_torques = 600 in \[operation\] of .* a list of finite numbers \(N m\)",
+        ),
+        (
+            "pinion_torques = [true]",
+            r"pinion_torques = \[True\] in \[operation\] of .* a list of finite numbers",
+        ),
+        (
+            "natural_frequencies_hz = [967.0, -3]",
+            r"natural_frequencies_hz = \[967.0, -3\] in \[expected\] .* > 0",
+        ),
+    ],
+)
+def test_the_face_gears_operation_and_expected_tables_are_checked_by_key(tmp_path, capsys, line, pattern):
+    from modelgen.models.facegear.parameter_file import REFERENCE_FILE
+
+    key = line.split(" =")[0]
+    text = "\n".join(
+        line if row.startswith(f"{key} =") else row for row in REFERENCE_FILE.read_text().splitlines()
+    )
+    assert line in text
+    (tmp_path / "bad.toml").write_text(text)
+    with pytest.raises(ParameterError, match=pattern):
+        modelgen.load_model(tmp_path / "bad.toml")
+    assert main(["modes", "--params", str(tmp_path / "bad.toml")]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and key in err and "Traceback" not in err

@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from modelgen.errors import ParameterError
 from modelgen.models.facegear import inputs as case_inputs
 from modelgen.models.facegear.paper import CLAIMED_SPEEDS
 from modelgen.models.facegear.parameter_file import load_parameters, symbol_values
@@ -24,6 +25,7 @@ from modelgen.parameter_sets import (
     ParameterSet,
     Reference,
 )
+from modelgen.value_rules import POSITIVE, REAL, Rule
 
 NOTES = DerivationNotes(
     equation_numbers={
@@ -78,6 +80,26 @@ NOTES = DerivationNotes(
 )
 
 
+def _check_list(
+    params: ModelParameters,
+    table: str,
+    key: str,
+    value: Any,
+    rule: Rule,
+    what: str,
+    length: int | None = None,
+) -> None:
+    """Refuse an [expected] or [operation] entry of the parameter file that is not a list of numbers
+    obeying `rule` (of `length` items), naming the key and the file: what reference and
+    operating_range read from it (`what` says what it must be)."""
+    if not (
+        isinstance(value, (list, tuple))
+        and (length is None or len(value) == length)
+        and all(rule.test(v) for v in value)
+    ):
+        raise ParameterError(f"{key} = {value!r} in [{table}] of {params.path} is refused: it must be {what}")
+
+
 class FaceGearParameterSet(ParameterSet):
     """The seed paper's face-gear drive: its parameter file, cases 1, 2, 3 and 'unmodified'."""
 
@@ -118,6 +140,9 @@ class FaceGearParameterSet(ParameterSet):
         table = params.tables.get("expected", {}).get("natural_frequencies_hz")
         if not table:
             return None
+        _check_list(
+            params, "expected", "natural_frequencies_hz", table, POSITIVE, "a list of finite numbers > 0 (Hz)"
+        )
         return Reference(
             "Table 3",
             tuple(float(f) for f in table),
@@ -129,6 +154,23 @@ class FaceGearParameterSet(ParameterSet):
     def operating_range(self, params: ModelParameters) -> OperatingRange:
         operation = params.tables.get("operation", {})
         speeds = operation.get("speed_range_rpm")
+        if speeds is not None:
+            _check_list(
+                params,
+                "operation",
+                "speed_range_rpm",
+                speeds,
+                POSITIVE,
+                "[low, high], finite numbers > 0 (rpm)",
+                2,
+            )
+            if not speeds[0] < speeds[1]:
+                raise ParameterError(
+                    f"speed_range_rpm = {speeds!r} in [operation] of {params.path} is refused: it must be "
+                    "[low, high] with low < high (rpm)"
+                )
+        torques = operation.get("pinion_torques", [])
+        _check_list(params, "operation", "pinion_torques", torques, REAL, "a list of finite numbers (N m)")
         return OperatingRange(
             None if speeds is None else (float(speeds[0]), float(speeds[1])),
             tuple(float(t) for t in operation.get("pinion_torques", ())),
