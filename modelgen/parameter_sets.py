@@ -199,8 +199,12 @@ class ParameterSet:
 
 
 def one_line(text: object, limit: int = 300) -> str:
-    """`text` on one line (a plugin's message may hold newlines) and at most `limit` characters."""
-    flat = " ".join(str(text).split())
+    """`text` on one line (a plugin's message may hold newlines) and at most `limit` characters; an
+    object whose str() itself raises is named by its type."""
+    try:
+        flat = " ".join(str(text).split())
+    except Exception:
+        flat = f"(a {type(text).__name__} that cannot be shown)"
     return flat if len(flat) <= limit else flat[: limit - 3] + "..."
 
 
@@ -209,7 +213,11 @@ def shown(value: object) -> str:
     if value is None:
         return "None"
     kind = type(value).__name__
-    return f"{'an' if kind[:1] in 'aeiou' else 'a'} {kind} {one_line(reprlib.repr(value), 80)}"
+    try:
+        text = reprlib.repr(value)
+    except Exception:  # a plugin's object whose repr raises
+        text = "(that cannot be shown)"
+    return f"{'an' if kind[:1] in 'aeiou' else 'a'} {kind} {one_line(text, 80)}"
 
 
 def real_number(value: object) -> float | None:

@@ -222,6 +222,13 @@ def mischief(folder):
     hostile_set.MISCHIEF.clear()
 
 
+class BrokenMessage(Exception):
+    """An exception whose message cannot even be printed."""
+
+    def __str__(self) -> str:
+        raise RuntimeError("no message")
+
+
 def raising(exc: BaseException):
     def trick(_proper):
         raise exc
@@ -277,6 +284,7 @@ def test_the_well_behaved_plugin_loads_and_its_numbers_are_right(mischief, folde
         (KeyError("mass_kg"), "KeyError: 'mass_kg'"),
         (RecursionError("maximum recursion depth exceeded"), "RecursionError: maximum recursion"),
         (ParameterError("two\nlines"), "ParameterError: two lines"),
+        (BrokenMessage(), "BrokenMessage: (a BrokenMessage that cannot be shown)"),
     ],
 )
 def test_a_plugin_that_raises_is_one_line_naming_the_set_and_the_method(mischief, folder, method, exc, shown):
