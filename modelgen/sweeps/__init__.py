@@ -46,9 +46,9 @@ from modelgen.simulate import (
     resolve_method,
     steps_per_period,
 )
-from modelgen.sweeps.dataset import FIGURES, build_dataset, write_netcdf
+from modelgen.sweeps.dataset import FIGURES, build_dataset
 from modelgen.sweeps.execute import Executor, Task, chain_orders, run_chains, scheduler_address
-from modelgen.sweeps.store import PartialStore, load_finished, sweep_fingerprint
+from modelgen.sweeps.store import PartialStore, load_finished, sweep_fingerprint, write_finished
 
 DIRECTIONS = ("independent", "up", "down", "both")
 _fingerprint = sweep_fingerprint  # the name tests/test_located.py imports
@@ -259,7 +259,9 @@ def sweep(
     fingerprint = sweep_fingerprint(model, speeds, X0, settings)
     store_path = Path(store) if store is not None else None
     if store_path is not None and store_path.exists():
-        return load_finished(store_path, fingerprint)
+        finished = load_finished(store_path, fingerprint)
+        if finished is not None:  # None: its bytes are damaged, so it is computed again (it warned)
+            return finished
     chains = chain_orders(direction, len(speeds))
     done: dict[tuple[str, int], RunResult] = {}
     partial = PartialStore(store_path, fingerprint) if store_path is not None else None
@@ -282,10 +284,14 @@ def sweep(
             f"sweep interrupted: {partial.saved} of {total} speeds are saved in {partial.root}; "
             f"run the same sweep again with the same store {store_path} to resume from them"
         ) from None
-    dataset = build_dataset(model, speeds, X0, chains, results, settings, fingerprint)
-    if store_path is not None:
-        write_netcdf(dataset, store_path)
-        partial.remove()
+    else:
+        dataset = build_dataset(model, speeds, X0, chains, results, settings, fingerprint)
+        if store_path is not None:
+            write_finished(dataset, store_path)
+            partial.remove()
+    finally:
+        if partial is not None:
+            partial.unlock()  # however the sweep ends (the store's lock: one writer at a time)
     return dataset
 
 

@@ -2,16 +2,31 @@
 
 Each speed file starts with a line holding its sha256 and carries the store's fingerprint (everything
 the numbers depend on), so a resumed sweep verifies every file it uses: a damaged one is computed again
-with a warning naming it; one from another sweep is refused by name; a stray file is left alone.
+with a warning naming it; one from another sweep is refused by name; a stray file is left alone. The
+whole folder is checked before any speed runs: a folder planted where a speed file goes is refused then.
+
+One sweep at a time writes a store: PATH.partial/lock is locked (fcntl.lockf, non-blocking) while it
+runs, and a second sweep on the same store is refused in one line. The lock is the process's own (a
+POSIX lock: forked workers do not share it) and the system drops it when the process dies, so a killed
+sweep's store is free at once and resumes.
+
+The finished NetCDF carries its own checksum: the attribute `file_sha256`, the sha256 of the file's
+bytes with that attribute's 64 hex digits written as zeros (so the file, copied anywhere, verifies
+itself). A finished store whose bytes differ (or without it) is damaged: the sweep is computed again
+with a StoreWarning naming it, as a damaged speed file is.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import errno
+import fcntl
 import hashlib
 import io
 import json
+import os
 import re
+import threading
 import warnings
 from pathlib import Path
 
@@ -19,7 +34,7 @@ import numpy as np
 import xarray as xr
 
 from modelgen.errors import PathError, StoreError, StoreWarning
-from modelgen.fileio import write_atomic
+from modelgen.fileio import check_output_folder, write_atomic
 from modelgen.runtime import Model
 from modelgen.simulate import (
     MIN_STEPS_PER_MESH_PERIOD,
@@ -71,36 +86,109 @@ class _Damaged(Exception):
     """A speed file that cannot be used (internal: its speed is computed again)."""
 
 
+_LOCK = "lock"
+# the stores this process writes: a POSIX lock does not exclude its own process (two threads)
+_held: set[str] = set()
+_held_guard = threading.Lock()
+
+
 class PartialStore:
     """PATH.partial/: a fingerprint and one file per finished speed, each checksummed and stamped."""
 
     def __init__(self, store: Path, fingerprint: str):
+        self.store = store
         self.root = store.with_name(store.name + ".partial")
         self.fingerprint = fingerprint
         self.saved = 0  # speeds held, loaded or saved
         self.strays: set[str] = set()  # names of files that are not the sweep's: never removed
+        self._lock: int | None = None  # the descriptor holding PATH.partial/lock
+        self._found = _signature(store)  # the finished store seen (a damaged one) before the lock
 
-    def load(self, chains: dict[str, list[int]], speeds: np.ndarray) -> dict[tuple[str, int], RunResult]:
-        stamp = self.root / "fingerprint"
+    def lock(self) -> None:
+        """Take the store's lock, or refuse in one line if another sweep holds it. Made anew if a
+        sweep that finished meanwhile removed the file (or its folder) between our open and lock."""
         if self.root.exists() and not self.root.is_dir():
             raise PathError(f"{self.root} is a file, where the sweep keeps its finished speeds: move it away")
-        if not self.root.exists() or not stamp.exists():
-            self.root.mkdir(parents=True, exist_ok=True)
+        key = os.path.abspath(self.root)
+        with _held_guard:
+            if key in _held:
+                raise self._busy("this process")
+            while True:
+                path = self.root / _LOCK
+                try:
+                    self.root.mkdir(parents=True, exist_ok=True)
+                    fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o666)
+                except OSError as exc:
+                    raise PathError(f"store {self.store} cannot be locked ({path}): {_reason(exc)}") from None
+                try:
+                    fcntl.lockf(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                except OSError as exc:
+                    os.close(fd)
+                    if exc.errno in (errno.EACCES, errno.EAGAIN):
+                        raise self._busy(_holder(path)) from None
+                    raise PathError(f"store {self.store} cannot be locked ({path}): {_reason(exc)}") from None
+                try:
+                    same = os.path.samestat(os.fstat(fd), os.stat(path))
+                except OSError:
+                    same = False
+                if same:
+                    break
+                os.close(fd)
+            os.ftruncate(fd, 0)
+            os.write(fd, f"{os.getpid()}\n".encode())
+            self._lock = fd
+            _held.add(key)
+
+    def _busy(self, holder: str) -> StoreError:
+        return StoreError(
+            f"store {self.store} is refused: another sweep ({holder}) is writing it; "
+            "wait for it to finish (then this sweep reads its result) or choose another store path"
+        )
+
+    def unlock(self) -> None:
+        """Let go of the store's lock (also done by the system when the process dies)."""
+        if self._lock is not None:
+            with _held_guard:
+                os.close(self._lock)
+                self._lock = None
+                _held.discard(os.path.abspath(self.root))
+
+    def load(self, chains: dict[str, list[int]], speeds: np.ndarray) -> dict[tuple[str, int], RunResult]:
+        """Lock the store and check the whole folder before any work: the speeds already finished
+        (verified), a refusal for a foreign or unusable file, a warning for a damaged or stray one."""
+        self.lock()
+        if _signature(self.store) not in (None, self._found):  # finished by a sweep that held the lock
+            self.remove()
+            raise StoreError(
+                f"store {self.store} was finished by another sweep while this one started: "
+                "run this sweep again to read it"
+            )
+        stamp = self.root / "fingerprint"
+        if stamp.exists() and not stamp.is_file():
+            raise StoreError(f"{stamp} is not a file, where the store keeps its fingerprint: move it away")
+        if not stamp.exists():
             write_atomic(stamp, self.fingerprint)
-        elif not stamp.is_file() or stamp.read_bytes() != self.fingerprint.encode():
+        elif stamp.read_bytes() != self.fingerprint.encode():
             raise StoreError(
                 f"{self.root} holds part of a different sweep (its arguments differ): "
                 "use another store path, or delete that folder to start afresh"
             )
+        check_output_folder(self.root, "store folder")  # a read-only folder: refused now, not after a speed
         done = {}
         for path in sorted(self.root.iterdir()):
-            if path.name == "fingerprint":
+            if path.name in ("fingerprint", _LOCK):
                 continue
             if path.name.startswith(".") and path.name.endswith(".tmp"):  # a write cut short by a kill
                 path.unlink(missing_ok=True)
                 continue
             match = _SPEED_FILE.fullmatch(path.name)
-            if not (match and path.is_file() and match[1] in chains and int(match[2]) < len(speeds)):
+            ours = bool(match and match[1] in chains and int(match[2]) < len(speeds))
+            if ours and path.is_dir() and not path.is_symlink():  # the sweep could not write its speed there
+                raise StoreError(
+                    f"{path} is a folder, where the sweep keeps the file of its speed "
+                    f"{float(speeds[int(match[2])]):g}: move it away, or delete {self.root} to start afresh"
+                )
+            if not (ours and path.is_file()):
                 warnings.warn(
                     f"modelgen: {path} is not a speed file of this sweep: it is ignored and left in place",
                     StoreWarning,
@@ -202,21 +290,78 @@ class PartialStore:
         self.saved += 1
 
     def remove(self) -> None:
-        """Remove what the sweep wrote; a stray file (and so the folder) stays."""
+        """Remove what the sweep wrote; a stray file (and so the folder) stays. The lock file goes
+        last, still held, so that no other sweep finds the folder half removed."""
         for path in self.root.iterdir():
-            if path.name in self.strays:
+            if path.name in self.strays or path.name == _LOCK:
                 continue
             if path.name == "fingerprint" or _SPEED_FILE.fullmatch(path.name) or path.name.endswith(".tmp"):
                 path.unlink(missing_ok=True)
+        (self.root / _LOCK).unlink(missing_ok=True)
         try:
             self.root.rmdir()
         except OSError:
             pass
 
 
-def load_finished(path: Path, fingerprint: str) -> xr.Dataset:
+def _signature(path: Path) -> tuple[int, int, int, int] | None:
+    """What tells one file at `path` from the next (None: nothing there)."""
     try:
-        dataset = xr.load_dataset(path, engine="scipy")
+        found = os.stat(path)
+    except OSError:
+        return None
+    return found.st_dev, found.st_ino, found.st_size, found.st_mtime_ns
+
+
+def _holder(lock: Path) -> str:
+    """Who holds the lock, as its file says ("process 1234"), for the refusal."""
+    try:
+        pid = lock.read_text().strip()
+    except OSError:
+        pid = ""
+    return f"process {pid}" if pid.isdigit() else "another process"
+
+
+def _reason(exc: OSError) -> str:
+    return (exc.strerror or str(exc)).lower()
+
+
+_CHECKSUM = "file_sha256"
+_UNSET = b"0" * 64
+
+
+def write_finished(dataset: xr.Dataset, path: Path) -> None:
+    """Write the finished sweep to `path` (NetCDF, whole or not at all), its checksum inside it; the
+    dataset gets the checksum attribute too, so that it equals what reading the store gives."""
+    dataset.attrs[_CHECKSUM] = _UNSET.decode()
+    data = bytes(dataset.to_netcdf(None, engine="scipy"))
+    if data.count(_UNSET) != 1:  # cannot happen with float data; never write a checksum that lies
+        raise StoreError(f"store {path} cannot be stamped with its checksum: its data hold the placeholder")
+    dataset.attrs[_CHECKSUM] = hashlib.sha256(data).hexdigest()
+    data = data.replace(_UNSET, dataset.attrs[_CHECKSUM].encode())
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomic(path, data)
+
+
+def _finished_damage(raw: bytes, stamp) -> str | None:
+    """Why the bytes of a finished store do not match the checksum they carry, or None."""
+    if not (isinstance(stamp, str) and re.fullmatch(r"[0-9a-f]{64}", stamp)):
+        return "it carries no checksum: cut short, damaged, or written before modelgen kept one"
+    if raw.count(stamp.encode()) != 1:
+        return "its checksum appears more than once"
+    if hashlib.sha256(raw.replace(stamp.encode(), _UNSET)).hexdigest() != stamp:
+        return "its sha256 differs from the one it was written with"
+    return None
+
+
+def load_finished(path: Path, fingerprint: str) -> xr.Dataset | None:
+    """The finished sweep in `path`, verified; None (after a StoreWarning) if its bytes are damaged,
+    so that it is computed again. One of another sweep, or no sweep at all, is refused."""
+    if not path.is_file():
+        raise StoreError(f"store {path} exists but is not a regular file: use another path, or move it away")
+    try:
+        raw = path.read_bytes()
+        dataset = xr.load_dataset(io.BytesIO(raw), engine="scipy")
     except Exception as exc:  # noqa: BLE001 (any unreadable file is the same problem for the user)
         raise StoreError(
             f"store {path} exists but is not a modelgen sweep ({str(exc).splitlines()[0] if str(exc) else type(exc).__name__}): "
@@ -226,4 +371,12 @@ def load_finished(path: Path, fingerprint: str) -> xr.Dataset:
         raise StoreError(
             f"store {path} holds a different sweep (its arguments differ): use another path or delete it"
         )
+    damage = _finished_damage(raw, dataset.attrs.get(_CHECKSUM))
+    if damage is not None:
+        warnings.warn(
+            f"modelgen: store {path} is damaged ({damage}): the sweep is computed again",
+            StoreWarning,
+            stacklevel=3,
+        )
+        return None
     return dataset
