@@ -281,3 +281,41 @@ def test_class3_through_the_cli(tmp_path):
     ]
     for i, (edits, words) in enumerate(cases):
         _cli_refuses(_spur(tmp_path, *edits, name=f"m{i}.toml"), tmp_path, *words)
+
+
+# ---- issue 20, files: what Python would fold, round or mistake -------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("edits", "words"),
+    [
+        ([('name = "spur"', f'name = "{"s" * 300}"')], ["[model] name has 300 characters, more than 64"]),
+        ([(POTENTIAL, 'potential = "0*\uff58"')], ["[energy] potential", "U+FF58", "printable ASCII"]),
+        (
+            [(POTENTIAL, 'potential = "1e-400*x**2"')],
+            ["[energy] potential", "1e-400", "below the smallest double"],
+        ),
+        ([_parameter("pi")], ["name 'pi'", "constant"]),
+        (
+            [("cos = [1.0]", "cos = [" + ", ".join(["0.0"] * 201) + "]")],
+            ["[inputs.e]", "201 harmonics", "200"],
+        ),
+    ],
+)
+def test_files_python_would_fold_or_round_are_refused(tmp_path, edits, words):
+    path = _spur(tmp_path, *edits)
+    with pytest.raises(ModelFileError) as info:
+        load_model_file(path)
+    for word in words:
+        assert word in str(info.value), (word, str(info.value))
+    _cli_refuses(path, tmp_path, *words)
+
+
+def test_a_flat_sum_is_one_level_deep_not_one_per_term(tmp_path):
+    # 38 terms: a left-nested chain of 37 additions, which used to count as "nested deeper than 40"
+    path = _spur(tmp_path, (POTENTIAL, 'potential = "' + " + ".join(["x**2/76"] * 38) + '"'))
+    spec = load_model_file(path)
+    assert str(spec.support_potential) == "x(t)**2/2"
+    deep = _spur(tmp_path, (POTENTIAL, 'potential = "' + "(" * 25 + "x" + "+1)*2" * 25 + '"'), name="deep.toml")
+    with pytest.raises(ExpressionError, match="nested deeper than 40"):
+        load_model_file(deep)
