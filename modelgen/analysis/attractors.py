@@ -11,7 +11,7 @@ from modelgen.drive_names import drive_aliases
 from modelgen.analysis.motion import Motion, classify_motion
 from modelgen.runtime import Model
 from modelgen.sweeps import sweep_states
-from modelgen.value_rules import check_integer, check_tolerance
+from modelgen.value_rules import check_integer, check_tolerance, check_workers
 
 
 @dataclass(frozen=True)
@@ -91,6 +91,7 @@ def coexisting_attractors(
     # checked before the runs (sweep_states checks the rest): a motion class needs two points
     check_tolerance("tol", tol)
     check_integer("record_periods", record_periods, 2, "(a motion class needs two Poincaré points)")
+    check_workers(workers)
     results = sweep_states(
         model,
         rpm,
