@@ -28,7 +28,21 @@ def _case(text: str) -> object:
     return int(text) if text.isdigit() else text
 
 
-def speeds_from_text(text: str, option: str = "--rpm") -> np.ndarray:
+class _Said(argparse.Action):
+    """Stores the value and the option string the user typed (--speed or --rpm), so that an error
+    names the option as it was given."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, self.dest, values)
+        setattr(namespace, f"said_{self.dest}", option_string)
+
+
+def _said(args: argparse.Namespace, dest: str) -> str:
+    """The option string the user gave for `dest` (its first name if none was given)."""
+    return getattr(args, f"said_{dest}", None) or {"rpm": "--speed", "torque": "--load"}[dest]
+
+
+def speeds_from_text(text: str, option: str = "--speed") -> np.ndarray:
     """'start:stop:count' (inclusive, like numpy.linspace) or a comma-separated list of numbers."""
     try:
         if ":" in text:
@@ -131,7 +145,10 @@ def _modes(args: argparse.Namespace) -> int:
             err = "" if row["relative_error"] is None else f"{100 * row['relative_error']:+9.3f}%"
             ref = f"  {ref:>12}  {err:>10}"
         share = row["mesh_participation"]
-        share = "rigid" if share is None else f"{100 * (share if abs(share) > 1e-12 else 0.0):10.2f}%"
+        if share is None:  # a rigid-body mode has no strain; otherwise the share could not be measured
+            share = "rigid" if row["frequency_hz"] == 0 else "n/a"
+        else:
+            share = f"{100 * (share if abs(share) > 1e-12 else 0.0):10.2f}%"
         zeta = "" if row["damping_ratio"] is None else f"{100 * row['damping_ratio']:7.3f}%"
         print(f"{row['mode']:>4}  {value}{ref}  {share:>11}  {zeta:>8}")
     if table:
@@ -141,7 +158,7 @@ def _modes(args: argparse.Namespace) -> int:
     return 0
 
 
-def _speed_range(text: str) -> tuple[float, float]:
+def _speed_range(text: str, option: str = "--speed") -> tuple[float, float]:
     parts = text.split(":")
     try:
         if len(parts) != 2:
@@ -151,7 +168,7 @@ def _speed_range(text: str) -> tuple[float, float]:
             raise ValueError
     except ValueError:
         raise ParameterError(
-            f"--rpm {text!r} is refused: give low:high with 0 < low < high (e.g. 5500:7500)"
+            f"{option} {text!r} is refused: give low:high with 0 < low < high (e.g. 5500:7500)"
         ) from None
     return lo, hi
 
@@ -166,7 +183,7 @@ def _campbell(args: argparse.Namespace) -> int:
     drive, operating = model.drive, model.operating_range
     found = modes(model)
     if args.rpm:
-        lo, hi = _speed_range(args.rpm)
+        lo, hi = _speed_range(args.rpm, _said(args, "rpm"))
     elif operating.speeds is not None:  # the parameter file's operating range
         lo, hi = operating.speeds
     else:  # up to 1.5 times the speed at which the mesh frequency meets the highest mode
@@ -272,7 +289,7 @@ def _sweep(args: argparse.Namespace) -> int:
     from modelgen.runtime import load_model
     from modelgen.sweeps import scheduler_address, sweep
 
-    speeds = speeds_from_text(args.rpm)
+    speeds = speeds_from_text(args.rpm, _said(args, "rpm"))
     if args.scheduler is not None:
         scheduler_address(args.scheduler)
     model = load_model(args.params, model=args.model, case=args.case)
@@ -472,7 +489,7 @@ def _continue(args: argparse.Namespace) -> int:
     from modelgen.plots import continuation_map
     from modelgen.runtime import load_model
 
-    lo, hi = _speed_range(args.rpm)
+    lo, hi = _speed_range(args.rpm, _said(args, "rpm"))
     check_speed_tol(args.speed_tol, lo, hi)
     model = load_model(args.params, model=args.model, case=args.case)
     out = Path(args.out)
@@ -558,7 +575,7 @@ def _chart(args: argparse.Namespace) -> int:
     from modelgen.runtime import load_model
 
     model = load_model(args.params, model=args.model, case=args.case)
-    speeds = speeds_from_text(args.rpm)
+    speeds = speeds_from_text(args.rpm, _said(args, "rpm"))
     variation = speeds_from_text(args.variation, "--variation")
     if np.any(variation < 0) or not np.all(np.isfinite(variation)):
         raise ParameterError(
@@ -658,8 +675,8 @@ def _regimes(args: argparse.Namespace) -> int:
     from modelgen.plots import regime_map
     from modelgen.runtime import load_model
 
-    speeds = speeds_from_text(args.rpm)
-    loads = speeds_from_text(args.torque, "--load")
+    speeds = speeds_from_text(args.rpm, _said(args, "rpm"))
+    loads = speeds_from_text(args.torque, _said(args, "torque"))
     model = load_model(args.params, model=args.model, case=args.case)
     ds = regime_chart(
         model,
@@ -819,6 +836,7 @@ def _parser() -> argparse.ArgumentParser:
         "--speed",
         "--rpm",
         dest="rpm",
+        action=_Said,
         metavar="SPEED",
         help="speed range low:high (default: the parameter file's operating range, 100:10000 rpm for the "
         "face gear; else up to 1.5x "
@@ -828,6 +846,7 @@ def _parser() -> argparse.ArgumentParser:
         "--load",
         "--torque",
         dest="torque",
+        action=_Said,
         metavar="LOAD",
         type=float,
         help="load of the dynamic-factor map (default: the parameter file's heaviest, 600 N m for the face gear; "
@@ -845,6 +864,7 @@ def _parser() -> argparse.ArgumentParser:
             "--load",
             "--torque",
             dest="torque",
+            action=_Said,
             metavar="LOAD",
             type=float,
             required=True,
@@ -863,6 +883,7 @@ def _parser() -> argparse.ArgumentParser:
         "--speed",
         "--rpm",
         dest="rpm",
+        action=_Said,
         metavar="SPEED",
         required=True,
         help="speeds, start:stop:count (e.g. 100:10000:991) or a,b,c, of the "
@@ -887,6 +908,7 @@ def _parser() -> argparse.ArgumentParser:
         "--speed",
         "--rpm",
         dest="rpm",
+        action=_Said,
         metavar="SPEED",
         type=float,
         required=True,
@@ -921,6 +943,7 @@ def _parser() -> argparse.ArgumentParser:
         "--load",
         "--torque",
         dest="torque",
+        action=_Said,
         metavar="LOAD",
         type=float,
         required=True,
@@ -930,6 +953,7 @@ def _parser() -> argparse.ArgumentParser:
         "--speed",
         "--rpm",
         dest="rpm",
+        action=_Said,
         metavar="SPEED",
         required=True,
         help="speed range low:high (e.g. 5500:7500)",
@@ -960,6 +984,7 @@ def _parser() -> argparse.ArgumentParser:
         "--speed",
         "--rpm",
         dest="rpm",
+        action=_Said,
         metavar="SPEED",
         required=True,
         help="speeds, start:stop:count or a,b,c",
@@ -983,6 +1008,7 @@ def _parser() -> argparse.ArgumentParser:
         "--speed",
         "--rpm",
         dest="rpm",
+        action=_Said,
         metavar="SPEED",
         type=float,
         required=True,
@@ -992,6 +1018,7 @@ def _parser() -> argparse.ArgumentParser:
         "--load",
         "--torque",
         dest="torque",
+        action=_Said,
         metavar="LOAD",
         type=float,
         required=True,
@@ -1017,6 +1044,7 @@ def _parser() -> argparse.ArgumentParser:
         "--speed",
         "--rpm",
         dest="rpm",
+        action=_Said,
         metavar="SPEEDS",
         required=True,
         help="speeds, start:stop:count or a,b,c (the model's drive.speed)",
@@ -1025,6 +1053,7 @@ def _parser() -> argparse.ArgumentParser:
         "--load",
         "--torque",
         dest="torque",
+        action=_Said,
         metavar="LOADS",
         required=True,
         help="loads, start:stop:count or a,b,c (the model's drive.load)",

@@ -126,6 +126,7 @@ class GeneratedModel:
     kernels: Mapping[str, KernelInterface]  # the other exported C functions: run_rk4, flow, rhs_batch, ...
     c_header: str
     mesh_unit: str = "m"
+    mesh_stiffness: str | None = None  # the input that is the mesh spring's stiffness
     state_units: tuple[str, ...] = ()
     declared: tuple[DeclaredParameter, ...] = ()
     input_series: Mapping[str, Any] = field(
@@ -183,6 +184,7 @@ class GeneratedModel:
             inputs=tuple(s["name"] for s in info["inputs"]),
             parameters=tuple(s["name"] for s in info["parameters"]),
             mesh_coordinate=info["mesh_coordinate"],
+            mesh_stiffness=info.get("mesh_stiffness"),
             c_source=info["c_source"],
             functions=functions,
             kernels=kernels,

@@ -1,6 +1,7 @@
 """The `modelgen` command: modes beside Table 3, JSON, and errors as one line with an exit code."""
 
 import json
+from pathlib import Path
 import subprocess
 import sys
 
@@ -435,3 +436,40 @@ def test_verbose_logs_what_a_command_does(tmp_path, caplog):
     text = caplog.text
     assert "model spur: values from its model file" in text and "lanes per kernel call" in text
     assert "sweep took" in text
+
+
+# ---- issue 20, messages -------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("option", ["--speed", "--rpm"])
+def test_an_error_names_the_speed_option_as_it_was_typed(capsys, option, tmp_path):
+    for argv in (
+        ["campbell", option, "0:10", "--out", str(tmp_path)],
+        ["sweep", option, "1:2:x", "--torque", "600", "--out", str(tmp_path / "s.nc")],
+    ):
+        assert main(argv) == 2
+        err = capsys.readouterr().err.strip()
+        assert err.startswith(f"modelgen: error: {option} '"), err
+        assert ({"--speed", "--rpm"} - {option}).pop() not in err, err
+    assert main(["regimes", option, "100:200:3", "--load", "1:2:y", "--out", str(tmp_path)]) == 2
+    assert "--load '1:2:y' is refused" in capsys.readouterr().err
+
+
+def test_a_model_without_a_dead_zone_reports_its_mesh_strain(tmp_path, capsys):
+    spur = Path(__file__).resolve().parent.parent / "modelgen" / "models" / "spur" / "model.toml"
+    text = spur.read_text().replace('nonlinearity = "backlash"', 'nonlinearity = "none"', 1)
+    text = text.replace('name = "spur"', 'name = "spurlinear"', 1)
+    text = "\n".join(line for line in text.splitlines() if not line.startswith("half_backlash"))
+    (tmp_path / "model.toml").write_text(text)
+    assert main(["regenerate", "--model", str(tmp_path / "model.toml"), "--out", str(tmp_path / "gen")]) == 0
+    capsys.readouterr()
+    assert main(["modes", "--model", str(tmp_path / "gen" / "spurlinear")]) == 0
+    out = capsys.readouterr().out
+    assert "rigid" not in out and "100.00%" in out, out  # the one mode is all mesh spring
+
+
+def test_a_crawling_speed_range_of_the_campbell_diagram_is_refused_by_its_steps(capsys, tmp_path):
+    assert main(["campbell", "--rpm", "1e-300:1e-299", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "RK4 steps" in err and "\n" not in err and "Traceback" not in err
+    assert len(err) < 400  # counts are printed in short form, not with hundreds of digits

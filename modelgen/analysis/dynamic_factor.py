@@ -201,6 +201,10 @@ def dynamic_factor_map(
     elastic = sign * delta_static - B
     factor = np.full((len(sources), len(speeds)), np.nan)
     radius = np.full((len(sources), len(speeds)), np.nan)
+    slowest = steps_per_period(model, float(np.min(speeds)))  # the most steps: refused before any table
+    check_steps(
+        slowest, f"one mesh period of a dynamic-factor map at its lowest speed {np.min(speeds):.4g}", limits
+    )
     rule = np.array([steps_per_period(model, float(s)) for s in speeds])
     buckets = 2 ** np.ceil(np.log2(rule)).astype(int)
     n = len(model.state_names)

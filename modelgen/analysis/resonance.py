@@ -105,7 +105,12 @@ def modes(model: Model) -> tuple[Mode, ...]:
     if B > 0:
         A_gap = np.atleast_2d(model.backend("jacobian", np.zeros(2 * n), u, p))
         mesh = -(A_contact - A_gap)[n:, :n]  # M^-1 K_mesh: the mesh spring's part
-    else:  # no gap to take the mesh spring away in: the share is not measurable this way
+    elif model.generated.mesh_stiffness in model.generated.inputs:  # no gap: take the mesh stiffness away
+        u_free = np.array(u, dtype=float)
+        u_free[model.generated.inputs.index(model.generated.mesh_stiffness)] = 0.0
+        A_free, _ = contact_system(model, u_free, p)
+        mesh = -(A_contact - A_free)[n:, :n]  # M^-1 K_mesh: linear in the mesh stiffness
+    else:  # a model generated before the manifest named its mesh stiffness
         mesh = np.full_like(stiffness, np.nan)
     lam, left, right = scipy.linalg.eig(stiffness, left=True, right=True)
     order = np.argsort(lam.real)

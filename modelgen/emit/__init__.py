@@ -192,6 +192,7 @@ def manifest(
             for q in model.parameters
         ],
         "mesh_coordinate": spec.mesh_coordinate_name,
+        "mesh_stiffness": spec.mesh_stiffness.func.__name__,  # the input that is the mesh spring's stiffness
         "drive": dataclasses.asdict(spec.drive),
         "c_source": f"{spec.name}.c",
         "c_header": f"{spec.name}.h",
