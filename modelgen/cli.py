@@ -802,8 +802,15 @@ def parser() -> argparse.ArgumentParser:
     return _defaults_in_help(_parser())
 
 
+class _OneLineParser(argparse.ArgumentParser):
+    """argparse, whose refusals are one line like every other error (`--help` shows the usage)."""
+
+    def error(self, message: str):
+        self.exit(2, f"modelgen: error: {self.prog}: {message} (see --help)\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    top = argparse.ArgumentParser(prog="modelgen", description=__doc__)
+    top = _OneLineParser(prog="modelgen", description=__doc__)
     top.add_argument(
         "-v", "--verbose", action="store_true", help="log what each stage does and how long it takes"
     )

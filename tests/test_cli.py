@@ -473,3 +473,22 @@ def test_a_crawling_speed_range_of_the_campbell_diagram_is_refused_by_its_steps(
     err = capsys.readouterr().err.strip()
     assert "RK4 steps" in err and "\n" not in err and "Traceback" not in err
     assert len(err) < 400  # counts are printed in short form, not with hundreds of digits
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["sweep", "--workers", "2.5", "--torque", "600"], ["--workers", "invalid int value: '2.5'"]),
+        (["basins", "--speed", "1"], ["required: --load/--torque, --grid"]),
+        (["frobnicate"], ["invalid choice: 'frobnicate'"]),
+        ([], ["required: command"]),
+    ],
+)
+def test_argparses_own_refusals_are_one_line_too(capsys, argv, words):
+    with pytest.raises(SystemExit) as exit_:
+        main(argv)
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("modelgen: error:") and "\n" not in err, err
+    for word in words:
+        assert word in err, (word, err)
