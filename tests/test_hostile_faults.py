@@ -30,6 +30,8 @@ from modelgen.sweeps import sweep
 ROOT = Path(__file__).resolve().parent.parent
 SOURCE = (generated_dir() / "facegear" / "facegear.c").read_text()
 HEADERS = {"facegear.h": (generated_dir() / "facegear" / "facegear.h").read_text()}  # the source includes it
+SMALL = (generated_dir() / "spur" / "spur.c").read_text()  # the quickest to compile
+SMALL_HEADERS = {"spur.h": (generated_dir() / "spur" / "spur.h").read_text()}
 SPEEDS = np.linspace(6000.0, 7500.0, 6)
 RUN = dict(transient_periods=10, record_periods=3, workers=1, lanes=False)  # speed by speed: a file each
 
@@ -207,19 +209,24 @@ def test_a_full_disk_under_the_cache_is_one_build_error_and_models_run_through_c
     where, tmp_path, monkeypatch
 ):
     monkeypatch.setenv("MODELGEN_CACHE_DIR", str(tmp_path))
+    name, source, headers = (
+        ("spur", SMALL, SMALL_HEADERS) if where == "checksum" else ("facegear", SOURCE, HEADERS)
+    )
     if where == "source":  # the C source cannot be written
         monkeypatch.setattr(Path, "write_text", _no_space)
         words = f"building facegear in the compile cache {tmp_path} failed: no space left on device"
     elif where == "checksum":  # the compiler could write, the checksum beside the library cannot
         monkeypatch.setattr(os, "fsync", _no_space)
-        words = f"building facegear in the compile cache {tmp_path} failed: {tmp_path}"
+        words = f"building spur in the compile cache {tmp_path} failed: {tmp_path}"
     else:  # built, but no private copy to load can be made
-        build.build(SOURCE, "facegear", HEADERS)
+        build.build(source, name, headers)
         monkeypatch.setattr(build.tempfile, "mkstemp", _no_space)
         words = "no private copy could be made (no space left on device)"
     with pytest.raises(BuildError, match="no space left on device") as caught:
-        build.load(build.build(SOURCE, "facegear", HEADERS))
+        build.load(build.build(source, name, headers))
     assert words in str(caught.value) and "\n" not in str(caught.value)
+    if where == "checksum":
+        return  # a BuildError as the others: the fallback is shown by them (without a second compile)
     monkeypatch.setattr(runtime, "_warned_no_compiler", False)
     with warnings.catch_warnings(record=True) as said:
         warnings.simplefilter("always")
@@ -252,14 +259,14 @@ def test_a_cache_folder_behind_a_bad_symbolic_link_is_refused_in_one_line(
 @pytest.mark.parametrize("name", ["library", "checksum"])
 def test_a_symbolic_link_loop_planted_in_the_cache_is_replaced_by_a_good_build(name, tmp_path, monkeypatch):
     monkeypatch.setenv("MODELGEN_CACHE_DIR", str(tmp_path))
-    library = build.library_path(SOURCE, "facegear", HEADERS)
+    library = build.library_path(SMALL, "spur", SMALL_HEADERS)
     planted = library if name == "library" else library.with_name(library.name + ".sha256")
     if name == "checksum":
-        build.build(SOURCE, "facegear", HEADERS)
+        build.build(SMALL, "spur", SMALL_HEADERS)
         planted.unlink()
     planted.symlink_to(planted)  # a link to itself
-    assert build.build(SOURCE, "facegear", HEADERS) == library
-    assert build.load(library).facegear_rhs and not planted.is_symlink()
+    assert build.build(SMALL, "spur", SMALL_HEADERS) == library
+    assert build.load(library).spur_rhs and not planted.is_symlink()
 
 
 # ---- 3. compilers that lie, hang, or cannot be split ------------------------------------------
@@ -283,6 +290,15 @@ def _fake_compiler(folder: Path, body: str) -> Path:
         ("blank", "it names no compiler"),
         ("never-returns", "did not finish in 0.5 s and was stopped (modelgen.build.COMPILE_TIMEOUT"),
         ("version-never-returns", "did not finish in 0.5 s and was stopped (modelgen.build.VERSION_TIMEOUT"),
+    ],
+    ids=[
+        "no-output",
+        "empty-output",
+        "no-library",
+        "unterminated-quote",
+        "blank",
+        "never-returns",
+        "version-never-returns",
     ],
 )
 def test_a_compiler_that_lies_hangs_or_cannot_be_split_is_a_build_error_and_casadi_takes_over(
@@ -422,3 +438,10 @@ def test_a_folder_planted_where_a_speed_file_goes_is_refused_before_any_work(
     ) == [name for name in before if name not in ("lock", "fingerprint")]
     code = main([*CLI_SWEEP, "--out", str(store)])
     _one_line_error(capsys, code, f"{planted} is a folder", "move it away")
+
+
+def test_a_folder_planted_where_the_fingerprint_goes_is_refused_by_name(model, tmp_path):
+    store = tmp_path / "s.nc"
+    (tmp_path / "s.nc.partial" / "fingerprint").mkdir(parents=True)
+    with pytest.raises(StoreError, match="fingerprint is not a file, where the store keeps its fingerprint"):
+        sweep(model, SPEEDS, 600.0, store=store, **RUN)
