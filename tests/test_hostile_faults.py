@@ -445,3 +445,18 @@ def test_a_folder_planted_where_the_fingerprint_goes_is_refused_by_name(model, t
     (tmp_path / "s.nc.partial" / "fingerprint").mkdir(parents=True)
     with pytest.raises(StoreError, match="fingerprint is not a file, where the store keeps its fingerprint"):
         sweep(model, SPEEDS, 600.0, store=store, **RUN)
+
+
+def test_a_store_finished_by_another_sweep_while_this_one_started_is_said_not_overwritten(model, tmp_path):
+    from modelgen.sweeps.store import PartialStore
+
+    store = tmp_path / "s.nc"
+    late = PartialStore(store, "f" * 64)  # it found no store; then another sweep finished it
+    sweep(model, SPEEDS, 600.0, store=store, **RUN)
+    finished = store.read_bytes()
+    with pytest.raises(
+        StoreError, match=f"store {store} was finished by another sweep .*run this sweep again"
+    ):
+        late.load({"independent": list(range(len(SPEEDS)))}, SPEEDS)
+    late.unlock()
+    assert store.read_bytes() == finished and not (tmp_path / "s.nc.partial").exists()
