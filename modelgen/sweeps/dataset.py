@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from modelgen.fileio import write_atomic
 from modelgen.runtime import Model
 from modelgen.simulate import RunResult
 from modelgen.sweeps.store import step_rule
@@ -172,8 +170,3 @@ def _attributes(model: Model, X0, settings, fingerprint) -> dict:
         )
         attrs[f"source_{key}"] = model.params.sources.get(key, "")
     return attrs
-
-
-def write_netcdf(dataset: xr.Dataset, path: Path) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomic(path, dataset.to_netcdf(None, engine="scipy"))
