@@ -17,7 +17,8 @@ from modelgen.drive_names import drive_aliases
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.lanes import lane_width, run_lanes, speed_note
 from modelgen.runtime import Model
-from modelgen.simulate import run, steps_per_period
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_items, check_steps, count_text
+from modelgen.simulate import check_run, check_size, run, steps_per_period
 from modelgen.value_rules import (
     check_integer,
     check_positive,
@@ -29,7 +30,15 @@ from modelgen.value_rules import (
 
 
 def lyapunov_exponent(
-    rhs: Callable, jacobian: Callable, x0, *, dt: float, steps: int, transient_steps: int = 0, t0: float = 0.0
+    rhs: Callable,
+    jacobian: Callable,
+    x0,
+    *,
+    dt: float,
+    steps: int,
+    transient_steps: int = 0,
+    t0: float = 0.0,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> float:
     """Largest exponent (1/time unit of rhs) of x' = rhs(t, x), J = jacobian(t, x).
 
@@ -53,6 +62,8 @@ def lyapunov_exponent(
         Steps run first and not counted (the state and v settle).
     t0 : float
         The time the integration starts at.
+    limits : Limits
+        Each step is a Python loop's item (`modelgen.limits`: max_items).
 
     Returns
     -------
@@ -89,6 +100,9 @@ def lyapunov_exponent(
     check_integer("transient_steps", transient_steps, 0)
     if not (is_number(t0) and math.isfinite(t0)):
         raise ParameterError(f"t0 = {t0!r} is refused: it must be a finite number")
+    if isinstance(steps, (int, np.integer)) and isinstance(transient_steps, (int, np.integer)):
+        total_steps = int(transient_steps) + int(steps)
+        check_items(total_steps, f"lyapunov_exponent's {count_text(total_steps)} RK4 steps", limits)
     n = len(x)
     t = t0
 
@@ -153,6 +167,29 @@ def _distance(a, b, scale, speed, period: int) -> float:
     return d
 
 
+def _check_work(model: Model, speeds, load, transient_periods, periods, limits: Limits) -> None:
+    """Refuse an estimate whose runs (two a period per speed, each started from Python) or whose
+    steps at its slowest speed (the transient, then two trajectories over `periods`) exceed
+    `limits`, before the first run."""
+    if not (isinstance(periods, (int, np.integer)) and periods > 0 and len(speeds)):
+        return  # refused by name with the other options
+    slowest = min(speeds)
+    check_run(model, slowest, load, transient_periods, 1, None, "rk4")
+    slowest = float(slowest)
+    runs = len(speeds) * (2 * int(periods) + 1)
+    check_items(
+        runs, f"lyapunov over {count_text(periods)} periods at {count_text(len(speeds))} speeds", limits
+    )
+    steps = steps_per_period(model, slowest)
+    check_size(model, steps, transient_periods, 1, 1, limits)  # the reference run keeps a series
+    check_steps(
+        steps * (int(transient_periods) + 1 + 2 * int(periods)),
+        f"lyapunov at speed {slowest:g}: a transient of {count_text(transient_periods)} mesh periods and two "
+        f"trajectories over {count_text(periods)} of {count_text(steps)} steps",
+        limits,
+    )
+
+
 @dataclass(frozen=True)
 class GearLyapunov:
     per_second: float
@@ -171,14 +208,15 @@ def lyapunov(
     initial_state=None,
     separation: float = 1e-8,
     seed: int = 0,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> GearLyapunov:
     """Two-trajectory estimate at one speed, renormalised every mesh period; distances are measured
     with each state scaled by its amplitude over a period of the reference trajectory.
 
     Parameters
     ----------
-    model, speed, load, transient_periods, initial_state :
-        As for `run`.
+    model, speed, load, transient_periods, initial_state, limits :
+        As for `run` (the limits bound the whole estimate: its transient and both trajectories).
     periods : int
         Mesh periods over which the separation's growth is averaged.
     separation : float
@@ -202,6 +240,7 @@ def lyapunov(
     """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     _check_options(periods, separation, seed)
+    _check_work(model, [rpm], torque, transient_periods, periods, limits)
     base = run(
         model,
         rpm,
@@ -210,6 +249,7 @@ def lyapunov(
         record_periods=1,
         initial_state=initial_state,
         series_stride=1,
+        limits=limits,
     )
     scale = np.max(np.abs(base.series[:, : len(model.state_names)]), axis=0)
     scale[scale == 0] = 1.0
@@ -238,6 +278,7 @@ def lyapunov_speeds(
     initial_states=None,
     separation: float = 1e-8,
     seed: int = 0,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> list[GearLyapunov]:
     """`lyapunov` at several speeds, the reference and the perturbed trajectory of each a pair of
     lanes (`modelgen.lanes`): speeds with the same steps per mesh period share kernel calls, W/2
@@ -245,7 +286,7 @@ def lyapunov_speeds(
 
     Parameters
     ----------
-    model, load, transient_periods, periods, separation, seed :
+    model, load, transient_periods, periods, separation, seed, limits :
         As for `lyapunov`.
     speeds : sequence of float
         The speeds.
@@ -274,6 +315,7 @@ def lyapunov_speeds(
         if initial_states is None
         else check_states("initial_states", initial_states, model.state_names, len(speeds))
     )
+    _check_work(model, speeds, load, transient_periods, periods, limits)
     width = max(2, lane_width(model) // 2 * 2)
     groups: dict[int, list[int]] = {}
     for k, s in enumerate(speeds):
@@ -293,6 +335,7 @@ def lyapunov_speeds(
                     initial_state=starts_at[k],
                     series_stride=1,
                     steps=steps,
+                    limits=limits,
                 )
                 scale = np.max(np.abs(base.series[:, :n]), axis=0)
                 scale[scale == 0] = 1.0
@@ -312,6 +355,7 @@ def lyapunov_speeds(
                     record_periods=1,
                     initial_states=states,
                     steps=steps,
+                    limits=limits,
                 )
                 states = np.array([_final(r, period) for r in ends])
                 for j in range(len(chunk)):
