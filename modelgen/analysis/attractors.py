@@ -9,6 +9,7 @@ import numpy as np
 
 from modelgen.drive_names import drive_aliases
 from modelgen.analysis.motion import Motion, classify_motion
+from modelgen.limits import DEFAULT_LIMITS, Limits
 from modelgen.runtime import Model
 from modelgen.sweeps import sweep_states
 from modelgen.value_rules import check_integer, check_tolerance, check_workers
@@ -57,14 +58,15 @@ def coexisting_attractors(
     tol: float = 1e-3,
     workers: int | None = None,
     locate_impacts: bool = False,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> list[Attractor]:
     """Distinct attractors reached from `initial_states` (a grid or random set), most shared first;
     locate_impacts: runs split their steps at the crossings of +-B (accurate through impacts).
 
     Parameters
     ----------
-    model, speed, load, transient_periods, record_periods, locate_impacts :
-        As for `run`.
+    model, speed, load, transient_periods, record_periods, locate_impacts, limits :
+        As for `run` (the limits reach every run, in whichever worker it runs).
     initial_states : sequence of arrays
         The states to start from (a grid, a random set, the final states of an up and a down sweep).
     tol : float
@@ -101,6 +103,7 @@ def coexisting_attractors(
         record_periods=record_periods,
         workers=workers,
         locate_impacts=locate_impacts,
+        limits=limits,
     )
     finished = [(i, r) for i, r in enumerate(results) if not r.diverged]
     if not finished:
