@@ -18,6 +18,7 @@ import numpy as np
 import scipy.linalg
 
 from modelgen.errors import ModelgenError
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_items, count_text
 from modelgen.runtime import Model
 
 
@@ -159,7 +160,11 @@ def parametric_inputs(model: Model) -> np.ndarray:
 
 
 def campbell_crossings(
-    model: Model, speed_range: tuple[float, float], *, found: tuple[Mode, ...] | None = None
+    model: Model,
+    speed_range: tuple[float, float],
+    *,
+    found: tuple[Mode, ...] | None = None,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> tuple[Crossing, ...]:
     """Every crossing of a mesh order n = 1 .. H (H the highest harmonic of any time-varying input)
     with a natural frequency (direct), twice one (principal parametric) or a sum of two
@@ -176,6 +181,8 @@ def campbell_crossings(
         In the model's speed unit.
     found : tuple of Mode, optional
         `modes(model)`, if computed already.
+    limits : Limits
+        The orders x modes (and pairs of modes) it loops over (`modelgen.limits`: max_items).
 
     Returns
     -------
@@ -195,6 +202,14 @@ def campbell_crossings(
     model.mesh_frequency(lo), model.mesh_frequency(hi)  # refuses bad speeds
     found = modes(model) if found is None else found
     live = [m for m in found if m.frequency > 0]
+    # orders x (direct and parametric per mode, combination per pair), and the inputs' amplitudes
+    series = model.input_series()
+    H = max((s.harmonics for s in series if not s.is_constant), default=0)
+    check_items(
+        H * (2 * len(live) + len(live) * (len(live) - 1) // 2 + len(series)),
+        f"a Campbell diagram of {count_text(H)} mesh orders and {count_text(len(live))} modes",
+        limits,
+    )
     amp = _harmonic_amplitudes(model)
     H = amp.shape[1]
     forcing = amp.max(axis=0) if H else np.zeros(0)
