@@ -23,6 +23,7 @@ from modelgen.analysis.shooting import PeriodicOrbit, shoot, state_scale
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.value_rules import check_integer
 from modelgen.flow import flow
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, check_steps, count_text
 from modelgen.runtime import Model
 from modelgen.simulate import run, steps_per_period
 from modelgen.sweeps import sweep
@@ -70,7 +71,16 @@ class _Point:
 
 
 class _Problem:
-    def __init__(self, model: Model, torque: float, period: int, steps: int, xs: np.ndarray, ss: float):
+    def __init__(
+        self,
+        model: Model,
+        torque: float,
+        period: int,
+        steps: int,
+        xs: np.ndarray,
+        ss: float,
+        limits: Limits = DEFAULT_LIMITS,
+    ):
         self.model, self.torque, self.period, self.steps, self.xs, self.ss = (
             model,
             torque,
@@ -79,6 +89,7 @@ class _Problem:
             xs,
             ss,
         )
+        self.limits = limits
 
     def unscale(self, y: np.ndarray) -> tuple[np.ndarray, float]:
         return y[:-1] * self.xs, float(y[-1] * self.ss)
@@ -88,10 +99,11 @@ class _Problem:
         X, s = self.unscale(y)
         if not s > 0:
             raise ModelgenError(f"continuation reached a speed {s:g} <= 0")
-        F = flow(self.model, s, self.torque, X, periods=self.period, steps=self.steps)
+        at = dict(periods=self.period, steps=self.steps, limits=self.limits)
+        F = flow(self.model, s, self.torque, X, **at)
         ds = 1e-6 * s
-        plus = flow(self.model, s + ds, self.torque, X, periods=self.period, steps=self.steps).state
-        minus = flow(self.model, s - ds, self.torque, X, periods=self.period, steps=self.steps).state
+        plus = flow(self.model, s + ds, self.torque, X, **at).state
+        minus = flow(self.model, s - ds, self.torque, X, **at).state
         G = (F.state - X) / self.xs
         n = len(X)
         J = np.empty((n, n + 1))
@@ -155,6 +167,22 @@ def check_speed_tol(speed_tol, lo: float, hi: float) -> float:
     return float(speed_tol)
 
 
+def _check_branch(n: int, period: int, steps: int, max_points: int, limits: Limits) -> None:
+    """Refuse a branch whose points (each corrected in Python), whose points' memory (state,
+    tangent, monodromy, multipliers) or whose flows (at least three of `period` mesh periods per
+    point) exceed `limits`."""
+    what = f"a branch of up to {count_text(max_points)} orbits"
+    check_items(max_points, what, limits)
+    check_array(
+        max_points * (n * n + 4 * n + 2), 8, f"{what} (their states, tangents and monodromies)", limits
+    )
+    check_steps(
+        3 * period * steps * max_points,
+        f"{what} (at least 3 flows of {count_text(period)} mesh periods of {count_text(steps)} steps each)",
+        limits,
+    )
+
+
 @drive_aliases
 def continue_orbit(
     model: Model,
@@ -169,6 +197,7 @@ def continue_orbit(
     speed_tol: float | None = None,
     direction: int = 1,
     steps: int | None = None,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> Branch:
     """Continue `start` (from `shoot`) in speed across `rpm_range`, through folds, locating each
     bifurcation (fold, period doubling, Neimark-Sacker, branch point, corner).
@@ -187,6 +216,9 @@ def continue_orbit(
         to decrease it; RK4 steps per period.
     speed_tol : float, optional
         Bifurcations are located to this (default 1e-4 of the range).
+    limits : Limits
+        The points, their memory and the steps of every flow (`modelgen.limits`), checked before
+        the first orbit is corrected.
 
     Returns
     -------
@@ -219,12 +251,13 @@ def continue_orbit(
         )
     check_integer("max_points", max_points, 2)
     steps = steps or max(start.steps, steps_per_period(model, lo))
+    _check_branch(len(start.state), int(start.period), int(steps), max_points, limits)
     orbit = (
         start
         if steps == start.steps
         else shoot(model, start.rpm, start.torque, start.state, period=start.period, steps=steps)
     )
-    problem = _Problem(model, start.torque, start.period, steps, orbit_scale(model, orbit), hi - lo)
+    problem = _Problem(model, start.torque, start.period, steps, orbit_scale(model, orbit), hi - lo, limits)
     y = np.concatenate([orbit.state / problem.xs, [orbit.rpm / problem.ss]])
     _, J, M = problem.evaluate(y)
     t = problem.tangent(J, None) * direction
@@ -305,7 +338,13 @@ def _retraces(points: list, y: np.ndarray, tol: float = 1e-4) -> bool:
 def _halved(problem: _Problem, X: np.ndarray, speed: float) -> bool:
     """Whether a period-2n orbit has become the period-n one (its two section points met)."""
     half = flow(
-        problem.model, speed, problem.torque, X, periods=problem.period // 2, steps=problem.steps
+        problem.model,
+        speed,
+        problem.torque,
+        X,
+        periods=problem.period // 2,
+        steps=problem.steps,
+        limits=problem.limits,
     ).state
     return bool(np.max(np.abs(half - X) / problem.xs) < 1e-5)
 
@@ -442,6 +481,7 @@ def trace(
     max_points: int = 2000,
     workers: int | None = None,
     progress=None,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> Traced:
     """Sweep the range up and down, and continue the periodic orbits found across it.
 
@@ -463,8 +503,8 @@ def trace(
         Bifurcations are located to this (default 1e-4 of the range).
     max_points : int
         At most this many orbits per branch (`continue_orbit`).
-    workers, progress :
-        As for `sweep`.
+    workers, progress, limits :
+        As for `sweep` (the limits hold for the sweep and every branch).
 
     Returns
     -------
@@ -488,6 +528,8 @@ def trace(
         raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")
     check_integer("sweep_points", sweep_points, 2)
     check_speed_tol(speed_tol, lo, hi)
+    check_items(2 * sweep_points, f"up and down sweeps of {count_text(sweep_points)} speeds", limits)
+    check_array(sweep_points, 8, f"{count_text(sweep_points)} sweep speeds", limits)
     speeds = np.linspace(lo, hi, sweep_points)
     ds = sweep(
         model,
@@ -498,6 +540,7 @@ def trace(
         record_periods=record_periods,
         workers=workers,
         progress=progress,
+        limits=limits,
     )
     branches: list[Branch] = []
     for direction, index in (("up", 0), ("down", -1)):
@@ -517,6 +560,7 @@ def trace(
                 direction=1 if direction == "up" else -1,
                 speed_tol=speed_tol,
                 max_points=max_points,
+                limits=limits,
             )
         )
     for branch in list(branches):
@@ -538,6 +582,7 @@ def trace(
                     speed_tol=speed_tol,
                     max_points=max_points,
                     steps=branch.steps,
+                    limits=limits,
                 )
                 branches.append(part)
     return Traced(ds, tuple(branches))
