@@ -23,7 +23,7 @@ import numpy as np
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import ParameterError
 from modelgen.value_rules import check_bound, check_integer, check_state
-from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps, count_text
 from modelgen.runtime import CasadiBackend, CBackend, Model
 
 # Chosen by the step-halving study in benchmarks/convergence.py (see the README): RK4 steps per
@@ -234,15 +234,26 @@ def check_size(
 ) -> None:
     """Refuse a run whose steps or arrays exceed `limits`, before anything is allocated."""
     n = len(model.state_names)
-    what = f"a run of {transient_periods} + {record_periods} mesh periods of {steps} steps"
+    what = (
+        f"a run of {count_text(transient_periods)} + {count_text(record_periods)} mesh periods of "
+        f"{count_text(steps)} steps"
+    )
     check_steps(steps * (int(transient_periods) + int(record_periods)), what, limits)
     check_array(2 * steps * max(len(model.generated.inputs), 1), 8, f"{what} (its input table)", limits)
+    # the table evaluates every harmonic term of every input at its 2 * steps phases
+    terms = sum(len(s.cos) + len(s.sin) for s in model.input_series())
+    check_steps(
+        2 * steps * max(terms, 1),
+        f"tabulating the inputs of {what} ({count_text(terms)} harmonic terms at {count_text(2 * steps)} phases)",
+        limits,
+        unit="input evaluations",
+    )
     check_array(record_periods * n, 8, f"{what} (its Poincaré points)", limits)
     if stride:
         check_array(
             record_periods * steps / stride * (n + 2),
             8,
-            f"{what} (its series, every {stride}-th sample)",
+            f"{what} (its series, every {count_text(stride)}-th sample)",
             limits,
         )
 

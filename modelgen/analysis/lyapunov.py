@@ -259,8 +259,14 @@ def lyapunov(
     b = a + separation * scale * direction / np.linalg.norm(direction)
     total = 0.0
     for period in range(1, periods + 1):
-        a = _final(run(model, rpm, torque, transient_periods=0, record_periods=1, initial_state=a), period)
-        b = _final(run(model, rpm, torque, transient_periods=0, record_periods=1, initial_state=b), period)
+        a = _final(
+            run(model, rpm, torque, transient_periods=0, record_periods=1, initial_state=a, limits=limits),
+            period,
+        )
+        b = _final(
+            run(model, rpm, torque, transient_periods=0, record_periods=1, initial_state=b, limits=limits),
+            period,
+        )
         d = _distance(a, b, scale, rpm, period)
         total += math.log(d / separation)
         b = a + (b - a) * (separation / d)
