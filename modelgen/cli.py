@@ -15,7 +15,7 @@ import numpy as np
 
 from modelgen.errors import Interrupted, ModelgenError, ParameterError, PathError
 from modelgen.fileio import check_input_file, check_output_file, check_output_folder, write_atomic
-from modelgen.limits import check_array
+from modelgen.limits import check_array, check_items, count_text
 from modelgen.resources import DEFAULT_MODEL, generated_dir
 
 MODEL_HELP = (
@@ -198,6 +198,7 @@ def _campbell(args: argparse.Namespace) -> int:
     if torque is not None:
         if args.points < 2:
             raise ParameterError(f"--points {args.points} is refused: it must be at least 2")
+        check_items(args.points, f"--points {count_text(args.points)} (speeds of the dynamic-factor map)")
         df = dynamic_factor_map(model, np.linspace(lo, hi, args.points), float(torque))
     marks = tuple((m.speed, f"{m.speed:g}") for m in model.marked_speeds)
     out = Path(args.out)

@@ -222,6 +222,11 @@ def test_the_cli_refuses_huge_basins_regimes_and_continuation_in_one_line(tmp_pa
         "1e+09 speeds",
         "max_items",
     )
+    _one_line(
+        _cli("campbell", "--points", "100000000", "--out", str(tmp_path / "camp")),
+        "--points 1e+08",
+        "max_items",
+    )
 
 
 def test_an_input_table_of_many_harmonics_is_estimated_by_its_terms(spur, monkeypatch):

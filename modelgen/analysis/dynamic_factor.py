@@ -26,7 +26,7 @@ from modelgen.analysis.floquet import linear_rk4_period
 from modelgen.drive_names import drive_aliases
 from modelgen.analysis.resonance import contact_state, contact_system, half_backlash
 from modelgen.errors import ModelgenError, ParameterError
-from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, check_steps, count_text
 from modelgen.runtime import Model
 from modelgen.simulate import steps_per_period
 
@@ -173,6 +173,7 @@ def dynamic_factor_map(
     speeds = np.sort(np.asarray(rpm, dtype=float).reshape(-1))
     if speeds.size == 0:
         raise ParameterError("rpm must be a non-empty sequence of speeds")
+    check_items(speeds.size, f"a dynamic-factor map of {count_text(speeds.size)} speeds", limits)
     for s in speeds:
         model.mesh_frequency(float(s))  # refuses a bad speed
     p = model.parameter_vector(torque)
