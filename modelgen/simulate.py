@@ -128,7 +128,6 @@ def stage_table(model: Model, steps: int) -> np.ndarray:
 
 
 @lru_cache(maxsize=64)
-@lru_cache(maxsize=64)
 def input_coefficients(model: Model) -> tuple[np.ndarray, int]:
     """Per input [mean, cos_1 .. cos_H, sin_1 .. sin_H] (read-only), H the most harmonics of any
     input: what the generated code evaluates the inputs from between table points (once per model,
