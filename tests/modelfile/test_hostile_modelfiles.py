@@ -316,6 +316,8 @@ def test_a_flat_sum_is_one_level_deep_not_one_per_term(tmp_path):
     path = _spur(tmp_path, (POTENTIAL, 'potential = "' + " + ".join(["x**2/76"] * 38) + '"'))
     spec = load_model_file(path)
     assert str(spec.support_potential) == "x(t)**2/2"
-    deep = _spur(tmp_path, (POTENTIAL, 'potential = "' + "(" * 25 + "x" + "+1)*2" * 25 + '"'), name="deep.toml")
+    deep = _spur(
+        tmp_path, (POTENTIAL, 'potential = "' + "(" * 25 + "x" + "+1)*2" * 25 + '"'), name="deep.toml"
+    )
     with pytest.raises(ExpressionError, match="nested deeper than 40"):
         load_model_file(deep)
