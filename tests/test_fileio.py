@@ -16,6 +16,7 @@ import pytest
 from modelgen.errors import ModelFileError, ParameterError, PathError
 from modelgen.fileio import MAX_INPUT_BYTES, MAX_TOML_DEPTH, parse_toml, read_text, read_toml
 from modelgen.modelfile.loader import load_model_file
+from tests.refusals import one_line
 
 SPUR = Path(__file__).resolve().parent.parent / "modelgen" / "models" / "spur" / "model.toml"
 MEMORY = 1 << 30  # bytes of address space for a CLI probe: reading /dev/zero whole would exceed it
@@ -28,10 +29,7 @@ def _cli(*args: str) -> str:
         f"import sys; from modelgen.cli import main; sys.exit(main({list(args)!r}))"
     )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
-    err = result.stderr.strip()
-    assert result.returncode == 2, err[-2000:]
-    assert "Traceback" not in err and err.count("\n") == 0, err
-    return err
+    return one_line(result.returncode, result.stderr)
 
 
 @pytest.fixture

@@ -23,6 +23,7 @@ from modelgen.errors import ModelgenError, ParameterError
 from modelgen.lanes import chain_lanes, run_lanes, variant_vectors
 from modelgen.simulate import run
 from modelgen.sweeps import sweep, sweep_states
+from tests.refusals import captured
 
 GRID = {"delta": (-1.0, 1.0, 2)}
 ZEROS = np.zeros((2, 2))
@@ -59,13 +60,7 @@ def _refused(call, *words: str, error=ParameterError) -> str:
 
 
 def _cli_refused(capsys, *argv: str, words=()) -> str:
-    code = main(list(argv))
-    err = capsys.readouterr().err.strip()
-    assert code == 2, err
-    assert "Traceback" not in err and err.count("\n") == 0, err
-    for word in words:
-        assert word in err, (word, err)
-    return err
+    return captured(capsys, main(list(argv)), *words)
 
 
 def test_a_tolerance_at_which_no_points_or_all_match_is_refused(spur, no_work):

@@ -26,6 +26,7 @@ from modelgen.cli import main
 from modelgen.errors import BuildError, PathError, StoreError, StoreWarning
 from modelgen.resources import generated_dir
 from modelgen.sweeps import sweep
+from tests.refusals import captured
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCE = (generated_dir() / "facegear" / "facegear.c").read_text()
@@ -36,13 +37,7 @@ SPEEDS = np.linspace(6000.0, 7500.0, 6)
 RUN = dict(transient_periods=10, record_periods=3, workers=1, lanes=False)  # speed by speed: a file each
 
 
-def _one_line_error(capsys, code: int, *words: str) -> str:
-    err = capsys.readouterr().err.strip()
-    assert code == 2, err
-    assert "Traceback" not in err and err.count("\n") == 0, err
-    for word in words:
-        assert word in err, (word, err)
-    return err
+_one_line_error = captured  # (capsys, code, *words)
 
 
 def _flip_a_byte(path: Path) -> None:

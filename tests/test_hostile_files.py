@@ -24,17 +24,12 @@ from modelgen.cli import main
 from modelgen.errors import BuildError, Interrupted, StoreError, StoreWarning
 from modelgen.resources import generated_dir
 from modelgen.sweeps import sweep
+from tests.refusals import captured
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def _one_line_error(capsys, code: int, *words: str) -> str:
-    err = capsys.readouterr().err.strip()
-    assert code == 2, err
-    assert "Traceback" not in err and err.count("\n") == 0, err
-    for word in words:
-        assert word in err, (word, err)
-    return err
+_one_line_error = captured  # (capsys, code, *words)
 
 
 @pytest.fixture

@@ -19,6 +19,7 @@ from modelgen.analysis.shooting import shoot
 from modelgen.errors import GeneratedFilesError, ParameterError, PathError, ResourceLimitError
 from modelgen.limits import Limits
 from modelgen.simulate import run
+from tests.refusals import one_line
 
 MEMORY_LIMIT = 4 * 1024**3  # bytes of address space for a probe: a regression fails, the machine does not
 
@@ -41,12 +42,7 @@ def _cli(*args: str, env: dict | None = None, memory: int | None = MEMORY_LIMIT,
 
 
 def _refused(result, *words: str) -> str:
-    assert result.returncode == 2, result.stderr[-2000:]
-    err = result.stderr.strip()
-    assert "Traceback" not in err and err.count("\n") == 0, err
-    for word in words:
-        assert word in err, (word, err)
-    return err
+    return one_line(result.returncode, result.stderr, *words)
 
 
 # ---- class 1: resource exhaustion ------------------------------------------------------------

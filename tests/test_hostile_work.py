@@ -25,6 +25,7 @@ from modelgen.errors import ParameterError, ResourceLimitError
 from modelgen.fourier import FourierSeries
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, check_steps, count_text
 from modelgen.sweeps import sweep_states
+from tests.refusals import one_line
 
 MEMORY_LIMIT = 4 * 1024**3  # bytes of address space for a probe: a regression fails, the machine does not
 LONG_NUMBER = re.compile(r"\d{12,}")
@@ -52,11 +53,7 @@ def _cli(*args: str) -> subprocess.CompletedProcess:
 
 
 def _one_line(result: subprocess.CompletedProcess, *words: str) -> str:
-    assert result.returncode == 2, result.stderr[-2000:]
-    err = result.stderr.strip()
-    assert "Traceback" not in err and err.count("\n") == 0, err
-    for word in words:
-        assert word in err, (word, err)
+    err = one_line(result.returncode, result.stderr, *words)
     assert not LONG_NUMBER.search(err), err
     return err
 
