@@ -820,7 +820,9 @@ def _parser() -> argparse.ArgumentParser:
         "regenerate", help="rewrite generated/ (derivation docs, C, CasADi) deterministically"
     )
     regen.add_argument("--check", action="store_true", help="write nothing; exit 1 naming the stale files")
-    regen.add_argument("--out", help=f"output folder (default: {generated_dir()})")
+    regen.add_argument(
+        "--out", help="output folder (default: generated/ of this checkout or of the installed package)"
+    )
     regen.add_argument(
         "--model",
         action="append",
