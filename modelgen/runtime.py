@@ -677,6 +677,19 @@ class Model:
             self._highest = float(self.natural_frequencies()[-1])
         return self._highest
 
+    def __repr__(self) -> str:
+        """Short: '<Model spur, 2 states (delta, delta_dot), the model file's defaults, backend c>'."""
+        names = self.state_names
+        shown = ", ".join(names) if len(names) <= 4 else f"{', '.join(names[:3])}, ..., {names[-1]}"
+        case = "" if self.case is None else f", case {self.case!r}"
+        source = Path(self.params.path).name if self.params.path else "defaults"
+        values = (
+            f"parameter set {self.parameter_set.name} ({source})"
+            if self.parameter_set.name
+            else f"the model file's {source}"
+        )
+        return f"<Model {self.name}{case}, {len(names)} states ({shown}), {values}, backend {self.backend.name}>"
+
     def __reduce__(self):
         """Rebuild in another process (workers, Dask) from the parameter values and the case."""
         return (_rebuild, (self._recipe,))

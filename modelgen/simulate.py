@@ -16,6 +16,7 @@ import math
 import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import NamedTuple
 
 import casadi
 import numpy as np
@@ -36,9 +37,31 @@ DIVERGENCE_BOUND = 1e3  # |X_i| beyond this (m or m/s) is no gear vibration: a b
 METHODS = ("rk4", "cvodes")
 
 
+class Statistics(NamedTuple):
+    """rms, mean, max and min of a recorded quantity (a tuple: `rms, mean, mx, mn = r.delta` works)."""
+
+    rms: float
+    mean: float
+    max: float
+    min: float
+
+    def short(self) -> str:
+        """'rms 1.081, mean 1.073, max 1.273, min 0.8974': 4 significant digits."""
+        return ", ".join(f"{k} {v:.4g}" for k, v in zip(self._fields, self))
+
+
+def _statistics(values) -> Statistics:
+    return Statistics(*(float(v) for v in values))
+
+
+def _shape(value) -> str:
+    return str(tuple(np.shape(value)))
+
+
 @dataclass(frozen=True)
 class RunResult:
-    """What one run at one speed gives (SI units; force in N)."""
+    """What one run at one speed gives (SI units; force in N). `delta` and `force` are `Statistics`
+    (rms, mean, max, min: named, and tuples as before)."""
 
     speed: float  # the model's speed (model.drive)
     load: float  # the model's load
@@ -46,8 +69,8 @@ class RunResult:
     steps_per_period: int
     poincare: np.ndarray  # (record_periods, n_states): state at the end of each recorded period
     final_state: np.ndarray
-    delta: tuple[float, float, float, float]  # rms, mean, max, min of the mesh deflection
-    force: tuple[float, float, float, float]  # rms, mean, max, min of k_m f(delta) + c_m delta_dot
+    delta: Statistics  # rms, mean, max, min of the mesh deflection
+    force: Statistics  # rms, mean, max, min of k_m f(delta) + c_m delta_dot
     separation_periods: int  # recorded periods with a sample in |delta| <= B
     backside_periods: int  # recorded periods with a sample in delta < -B
     diverged: bool = False
@@ -56,6 +79,31 @@ class RunResult:
     series_dt: float = 0.0
     locate_impacts: bool = False  # steps were split at the crossings of +-B
     split_steps: int = 0  # crossings of +-B located in the recorded periods (locate_impacts only)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "delta", _statistics(self.delta))
+        object.__setattr__(self, "force", _statistics(self.force))
+
+    def __repr__(self) -> str:
+        """Short: the run's settings and figures, the arrays by their shapes."""
+        how = f"{self.method} {self.steps_per_period} steps/period" + (
+            " located" if self.locate_impacts else ""
+        )
+        figures = (
+            f"reason={self.reason[:80]!r}"
+            if self.diverged
+            else (
+                f"delta=({self.delta.short()}), force=({self.force.short()}), "
+                f"separation_periods={self.separation_periods}, backside_periods={self.backside_periods}"
+            )
+        )
+        arrays = f"poincare {_shape(self.poincare)}" + (
+            "" if self.series is None else f", series {_shape(self.series)}"
+        )
+        return (
+            f"RunResult(speed={self.speed:g}, load={self.load:g}, {how}, {figures}, "
+            f"diverged={self.diverged}, {arrays})"
+        )
 
     @property
     def rpm(self):
@@ -193,9 +241,9 @@ def _diverged(rpm, torque, method, steps, poincare, final, reason, locate_impact
     )
 
 
-def _figures(total: np.ndarray, count: int) -> tuple[float, float, float, float]:
+def _figures(total: np.ndarray, count: int) -> Statistics:
     s, ss, mx, mn = total
-    return (math.sqrt(max(ss / count, 0.0)), s / count, mx, mn)
+    return _statistics((math.sqrt(max(ss / count, 0.0)), s / count, mx, mn))
 
 
 _warned_fallback = False

@@ -189,3 +189,22 @@ def test_jacobian_matches_finite_differences_away_from_the_backlash_corners(refe
             reference_model.rhs(1e-4, X + e, 3000, 600.0) - reference_model.rhs(1e-4, X - e, 3000, 600.0)
         ) / (2 * h)
         assert np.allclose(J[:, j], fd, rtol=1e-6, atol=1e-6 * np.max(np.abs(J)))
+
+
+def test_a_model_has_a_short_informative_repr():
+    face = modelgen.load_model(case="unmodified")
+    text = repr(face)
+    assert len(text) < 300, text
+    for part in (
+        "facegear",
+        "case 'unmodified'",
+        "10 states",
+        "delta_dot",
+        "parameter set facegear",
+        "backend c",
+    ):
+        assert part in text, text
+    spur = modelgen.load_model(model="spur")
+    assert repr(spur) == (
+        f"<Model spur, 2 states (delta, delta_dot), the model file's defaults, backend {spur.backend.name}>"
+    )

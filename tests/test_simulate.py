@@ -135,3 +135,29 @@ def test_step_count_follows_the_frequencies(unmodified):
     assert steps_per_period(constant, 100.0) == math.ceil(32 * f_top / constant.mesh_frequency(100.0))
     assert steps_per_period(constant, 10000.0) == 160  # 32 per natural period at 3167 Hz mesh frequency
     assert steps_per_period(unmodified, 10000.0) == 800  # 160 per period of the 5th stiffness harmonic
+
+
+def test_a_run_result_has_a_short_repr_and_named_figures():
+    spur = modelgen.load_model(model="spur")
+    r = run(spur, 0.9, 0.1, record_periods=8, series_stride=1)
+    text = repr(r)
+    assert len(text) < 300, text
+    for part in (
+        "speed=0.9",
+        "load=0.1",
+        "rk4",
+        f"{r.steps_per_period} steps/period",
+        "delta=(rms ",
+        "force=(",
+    ):
+        assert part in text
+    assert "separation_periods=8" in text and "diverged=False" in text
+    assert "poincare (8, 2)" in text and f"series {r.series.shape}" in text  # shapes, not contents
+    # named, and a tuple in the order it always had: rms, mean, max, min
+    rms, mean, mx, mn = r.delta
+    assert (r.delta.rms, r.delta.mean, r.delta.max, r.delta.min) == (rms, mean, mx, mn) == tuple(r.delta)
+    assert r.delta[0] == r.delta.rms and r.delta[3] == r.delta.min and len(r.delta) == 4
+    assert r.force.max == r.force[2] and r.force._fields == ("rms", "mean", "max", "min")
+    assert r.delta.max >= r.delta.mean >= r.delta.min
+    diverged = run(spur, 0.9, 0.1, bound=1e-3)
+    assert diverged.diverged and "diverged=True" in repr(diverged) and len(repr(diverged)) < 300
