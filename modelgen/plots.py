@@ -933,7 +933,7 @@ def regime_map(ds: xr.Dataset, path: Path) -> Path:
         label = np.where(kind == name, k, label)  # the last four are the motion classes' own names
     colours = ["#d9e6f2", "#6a9fd4", "#f2d16b", "#7fbf7f", "#c0392b", "#444444"]
     fig, ax = plt.subplots(figsize=(8, 4.8), layout="constrained")
-    speeds, loads = ds["speed"].values, ds["load"].values
+    speeds, loads = ds["speed"].values, ds["load_value"].values
     ax.pcolormesh(
         speeds,
         loads,

@@ -201,7 +201,7 @@ def test_a_model_has_a_short_informative_repr():
         "10 states",
         "delta_dot",
         "parameter set facegear",
-        "backend c",
+        f"backend {face.backend.name}",
     ):
         assert part in text, text
     spur = modelgen.load_model(model="spur")

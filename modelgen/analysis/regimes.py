@@ -34,6 +34,8 @@ from modelgen.value_rules import (
 )
 
 DIRECTIONS = ("up", "down")
+# the chart's load dimension: not "load", which `Dataset.load` (a method) shadows as an attribute
+LOAD = "load_value"
 
 
 def _reduced(r) -> tuple[str, int, str, float]:
@@ -115,7 +117,9 @@ def regime_chart(
     -------
     Dataset
         `motion` ('period-n', 'transient', 'quasi-periodic', 'chaotic', 'diverged'), `period`,
-        `impact` and `delta_rms` over (load, speed), speeds ascending.
+        `impact` and `delta_rms` over (load_value, speed), speeds ascending. The load coordinate is
+        `load_value` (`ds.load_value` or `ds["load_value"]`; its attributes name the model's load):
+        `ds.load` is xarray's method, and `ds["load"]` raises KeyError.
 
     Examples
     --------
@@ -124,6 +128,8 @@ def regime_chart(
     >>> ds = modelgen.regime_chart(spur, [0.5, 0.9, 1.3], [0.05, 0.1], record_periods=16, workers=1)
     >>> ds["motion"].shape, ds["impact"].values[0].tolist()  # the lighter load separates at resonance
     ((2, 3), ['no impact', 'single-sided impact', 'no impact'])
+    >>> ds["motion"].dims, ds.load_value.values.tolist()
+    (('load_value', 'speed'), [0.05, 0.1])
     """
     if direction not in DIRECTIONS:
         raise ParameterError(f"direction {direction!r} is refused: a regime chart runs chains 'up' or 'down'")
@@ -189,15 +195,15 @@ def regime_chart(
     drive = model.drive
     ds = xr.Dataset(
         {
-            "motion": (("load", "speed"), kind.astype(str)),
-            "period": (("load", "speed"), period),
-            "impact": (("load", "speed"), impact.astype(str)),
-            "delta_rms": (("load", "speed"), rms),
+            "motion": ((LOAD, "speed"), kind.astype(str)),
+            "period": ((LOAD, "speed"), period),
+            "impact": ((LOAD, "speed"), impact.astype(str)),
+            "delta_rms": ((LOAD, "speed"), rms),
         },
-        coords={"load": loads, "speed": speeds},
+        coords={LOAD: loads, "speed": speeds},
     )
     ds["speed"].attrs.update(long_name=drive["speed_description"], units=drive["speed_unit"])
-    ds["load"].attrs.update(long_name=f"load {drive['load']}", units=drive["load_unit"])
+    ds[LOAD].attrs.update(long_name=f"load {drive['load']}", units=drive["load_unit"])
     ds["delta_rms"].attrs.update(
         long_name=f"rms of the mesh deflection {model.generated.mesh_coordinate}",
         units=model.generated.mesh_unit,

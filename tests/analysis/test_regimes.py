@@ -23,7 +23,7 @@ def spur():
 @pytest.mark.parametrize("direction", ["up", "down"])
 def test_each_loads_chain_is_its_sweep(spur, direction):
     chart = modelgen.regime_chart(spur, SPEEDS, LOADS, direction=direction, workers=2, **RUN)
-    assert chart["motion"].dims == ("load", "speed") and chart.attrs["direction"] == direction
+    assert chart["motion"].dims == ("load_value", "speed") and chart.attrs["direction"] == direction
     for i, q in enumerate(LOADS):
         swept = modelgen.sweep(spur, SPEEDS, q, direction=direction, workers=1, **RUN)
         assert np.array_equal(chart["delta_rms"].values[i], swept["delta_rms"].values)
@@ -68,3 +68,14 @@ def test_the_command_writes_the_chart_and_refuses_what_it_cannot_do(spur, tmp_pa
         modelgen.regime_chart(spur, [1.0, 1.0], LOADS)
     with pytest.raises(ParameterError, match="parameter 'F_m' = 500.0 is refused"):
         modelgen.regime_chart(spur, SPEEDS, [0.1, 500.0])
+
+
+def test_the_load_coordinate_is_an_attribute_not_shadowed_by_dataset_load(spur):
+    chart = modelgen.regime_chart(spur, [0.6, 0.9], LOADS, workers=1, **RUN)
+    assert chart.load_value.values.tolist() == LOADS  # an attribute: xarray's Dataset.load is a method
+    assert chart["load_value"].attrs["units"] == spur.drive["load_unit"]
+    assert "F_m" in chart.load_value.attrs["long_name"]
+    assert callable(chart.load)  # the method, as xarray has it
+    with pytest.raises(KeyError):  # the old name fails loudly, never gives something else
+        chart["load"]
+    assert chart.sel(load_value=0.06)["motion"].shape == (2,)
