@@ -2,11 +2,23 @@
 lane kernel to its steady state, labelled by the attractor it reaches, with that attractor's motion
 class and impact class; the distinct attractors are the Dataset's `attractor` coordinate.
 
+A label is given only to a run that has settled. Each worker tests every run's recorded Poincaré
+points (`motion.unsettled`): periodic throughout the record with its minimal period, or with no
+difference |x[k+n] - x[k]| still falling, it has settled; a run whose differences at some period
+settle only inside the record, or are still falling, has not. Such a run is continued from its
+final state, its transient doubled each time (300, 600, 1200, ... periods before the record) up to
+`max_transient_periods` (default 2000, or the transient if longer: the face gear needs about 1000
+above 6000 rpm); still unsettled there, it is labelled -2, "not settled", and belongs to no
+attractor. The Dataset's `transient` says how long each run ran before its record.
+
 Each worker reduces its runs at once (their Poincaré points never travel): a periodic run to its
-n points, any other to the mean and spread of its points and its deflection sequence. Runs are then
-grouped as `coexisting_attractors` groups them: periodic ones by their points (within `tol` of the
-state's size), the others by their statistics; each non-periodic group is classified (quasi-periodic,
-chaotic, transient) from its first member's deflection sequence.
+n points, any other to the mean and spread of its points and its deflection sequence. A periodic
+run's period is then the minimal one within `tol` (its n points repeat with a divisor of n to
+`tol` of the state's size: one attractor, the grouping's resolution). Runs are grouped as
+`coexisting_attractors` groups them: periodic ones by their points (within `tol` of the state's
+size), the others by their statistics; each non-periodic group is classified (quasi-periodic,
+chaotic) from its first member's deflection sequence, and a group that classification finds still
+converging ('transient') is not settled either. Motions are named by `motion.motion_name`.
 """
 
 from __future__ import annotations
@@ -17,7 +29,7 @@ import numpy as np
 import xarray as xr
 
 from modelgen.analysis.impacts import impact_of
-from modelgen.analysis.motion import Motion, classify_motion, periodic_motion
+from modelgen.analysis.motion import Motion, classify_motion, motion_name, periodic_motion, unsettled
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import ParameterError
 from modelgen.lanes import batch_size, lane_width, run_lanes
@@ -36,6 +48,8 @@ from modelgen.value_rules import (
 
 MAX_PERIOD = 16  # periods sought per run (longer ones count as non-periodic)
 POINTS = 16  # Poincaré points kept per attractor in the Dataset
+LONGEST_TRANSIENT = 2000  # periods: the default cap on a run continued while it has not settled
+NOT_SETTLED = -2  # the label of a run still unsettled at the cap (-1: diverged)
 
 
 def grid_states(
@@ -84,30 +98,54 @@ def grid_states(
     return axes, states
 
 
-def _reduce(model: Model, speed, load, states, transient, record, bound, coordinate, limits=DEFAULT_LIMITS):
-    """Worker side: run the states in lanes, keep of each what grouping needs."""
-    out = []
-    for r in run_lanes(
-        model,
-        [speed] * len(states),
-        load,
-        initial_states=states,
-        transient_periods=transient,
-        record_periods=record,
-        bound=bound,
-        limits=limits,
-    ):
-        impact = impact_of(r)
-        if r.diverged:
-            out.append(("diverged", None, None, None, None, impact))
-            continue
-        motion = periodic_motion(r.poincare, max_period=MAX_PERIOD)
-        if motion is not None and motion.kind == "period-n":
-            out.append(("period-n", motion.period, r.poincare[-motion.period :], r.delta[0], None, impact))
-        else:
-            stats = np.stack([r.poincare.mean(axis=0), r.poincare.std(axis=0)])
-            out.append(("other", None, stats, r.delta[0], r.poincare[:, coordinate], impact))
-    return out
+def _verdict(r, coordinate) -> tuple:
+    """(kind, period, signature, rms, sequence, impact) of one run: 'diverged', 'period-n' (its
+    last n points), 'not settled', or 'other' (the mean and spread of its points, its sequence)."""
+    impact = impact_of(r)
+    if r.diverged:
+        return ("diverged", None, None, None, None, impact)
+    motion = periodic_motion(r.poincare, max_period=MAX_PERIOD)
+    if motion is not None and motion.kind == "period-n":
+        return ("period-n", motion.period, r.poincare[-motion.period :], r.delta[0], None, impact)
+    if unsettled(r.poincare, max_period=MAX_PERIOD) is not None:
+        return ("not settled", None, None, r.delta[0], None, impact)
+    stats = np.stack([r.poincare.mean(axis=0), r.poincare.std(axis=0)])
+    return ("other", None, stats, r.delta[0], r.poincare[:, coordinate], impact)
+
+
+def next_transient(done: int, record: int, longest: int) -> int | None:
+    """The transient of a run's next attempt (periods before its record): double the last, at
+    least one record on, at most `longest`; None once no attempt fits."""
+    after = min(max(2 * done, done + record), longest)
+    return after if after >= done + record else None
+
+
+def _reduce(
+    model: Model, speed, load, states, transient, record, bound, coordinate, longest, limits=DEFAULT_LIMITS
+):
+    """Worker side: run the states in lanes, continue those not settled (up to `longest` periods
+    before the record), keep of each what grouping needs and the transient it had."""
+    out: list = [None] * len(states)
+    todo, starts, done, extra = np.arange(len(states)), np.asarray(states), int(transient), int(transient)
+    while True:
+        runs = run_lanes(
+            model,
+            [speed] * len(todo),
+            load,
+            initial_states=starts,
+            transient_periods=extra,
+            record_periods=record,
+            bound=bound,
+            limits=limits,
+        )
+        for i, r in zip(todo, runs):
+            out[i] = (*_verdict(r, coordinate), done)
+        again = [k for k, i in enumerate(todo) if out[i][0] == "not settled"]
+        after = next_transient(done, record, longest)
+        if not again or after is None:
+            return out
+        starts = np.array([runs[k].final_state for k in again])
+        todo, extra, done = todo[again], after - done - record, after
 
 
 def _grid_runs(grid) -> int:
@@ -122,12 +160,14 @@ def _grid_runs(grid) -> int:
 
 
 def _check_work(
-    model: Model, speed, load, runs: int, transient_periods, record_periods, limits: Limits
+    model: Model, speed, load, runs: int, transient_periods, record_periods, limits: Limits, longest=None
 ) -> None:
     """Refuse a basin map whose runs (each its own run, reduced and grouped in Python), whose memory
     (per run: its state, its reduced points, a deflection sequence, labels) or whose longest run
-    exceed `limits`, before any grid is built or any worker starts."""
+    (continued to `longest` periods before its record) exceed `limits`, before any grid is built
+    or any worker starts."""
     check_run(model, speed, load, transient_periods, record_periods, None, "rk4")
+    transient_periods = max(int(transient_periods), int(longest or 0))
     n = len(model.state_names)
     check_items(runs, f"a basin map of {count_text(runs)} runs", limits)
     check_array(
@@ -171,6 +211,7 @@ def basins(
     tol: float = 1e-3,
     workers: int | None = None,
     bound: float = DIVERGENCE_BOUND,
+    max_transient_periods: int | None = None,
     limits: Limits = DEFAULT_LIMITS,
 ) -> xr.Dataset:
     """The attractor each initial state reaches at one speed, and the distinct attractors.
@@ -187,17 +228,23 @@ def basins(
     initial_states : array, optional
         (runs, states) instead of a grid.
     tol : float
-        Periodic attractors whose points lie within this (relative to the state's size) are one.
+        Periodic attractors whose points lie within this (relative to the state's size) are one,
+        and a period is the minimal one to this.
     workers : int, optional
         Local processes (default all cores).
+    max_transient_periods : int, optional
+        The longest transient a run not yet settled is continued to (default 2000, or
+        `transient_periods` if longer); one still unsettled there is labelled "not settled".
 
     Returns
     -------
     Dataset
         `basin` (the attractor each initial state reaches: over the grid's axes, or `run`; -1
-        where the run diverged), `motion` and `impact` per initial state; per attractor (coordinate
-        `attractor`): `kind`, `period`, `share` (its basin's share), `delta_rms`, `points` (up to
-        16 Poincaré points); the initial states as `initial_state`.
+        where the run diverged, -2 where it had not settled), `motion` (its name, as
+        `motion.motion_name`), `impact` and `transient` (the periods run before its record) per
+        initial state; per attractor (coordinate `attractor`): `kind` (the motion's name),
+        `period`, `share` (its basin's share), `delta_rms`, `points` (up to 16 Poincaré points);
+        the initial states as `initial_state`, the states' units as `state_unit`.
 
     Examples
     --------
@@ -206,7 +253,7 @@ def basins(
     >>> ds = modelgen.basins(spur, 0.85, 0.1, grid={"delta": (-2.0, 3.0, 6), "delta_dot": (-1.5, 1.5, 6)},
     ...                      record_periods=16, workers=1)
     >>> ds["basin"].shape, sorted(ds["kind"].values.tolist()), float(ds["share"].sum())
-    ((6, 6), ['period-n', 'period-n'], 1.0)
+    ((6, 6), ['period-1', 'period-1'], 1.0)
     """
     # every argument is checked before any grid is built or any worker starts
     check_integer("record_periods", record_periods, 2, "(a motion class needs two Poincaré points)")
@@ -214,38 +261,63 @@ def basins(
     check_tolerance("tol", tol)
     check_workers(workers)
     check_bound(bound)
+    longest = LONGEST_TRANSIENT if max_transient_periods is None else max_transient_periods
+    longest = max(
+        check_integer("max_transient_periods", longest, 0, "(periods before the record)"),
+        int(transient_periods),
+    )  # transient_periods: checked by check_run above
     if (grid is None) == (initial_states is None):
         raise ParameterError("basins needs a grid or initial_states (one of them)")
     if grid is None and base is not None:
         raise ParameterError("base is refused with initial_states: it is the state a grid varies from")
     if grid is not None:
-        _check_work(model, speed, load, _grid_runs(grid), transient_periods, record_periods, limits)
+        _check_work(model, speed, load, _grid_runs(grid), transient_periods, record_periods, limits, longest)
         axes, states = grid_states(model, grid, base, limits=limits)
     else:
         axes, states = {}, check_states("initial_states", initial_states, model.state_names, None, "run")
     # a bad speed, load or period count is refused before any worker starts
     check_run(model, speed, load, transient_periods, record_periods, states[0], "rk4")
-    _check_work(model, speed, load, len(states), transient_periods, record_periods, limits)
+    _check_work(model, speed, load, len(states), transient_periods, record_periods, limits, longest)
     coordinate = list(model.state_names).index(model.generated.mesh_coordinate)
     chunk = batch_size(len(states), lane_width(model), workers)
     fixed = (float(speed), float(load))
-    run_args = (int(transient_periods), int(record_periods), float(bound), coordinate, limits)
+    run_args = (int(transient_periods), int(record_periods), float(bound), coordinate, int(longest), limits)
     parts = [slice(k, min(k + chunk, len(states))) for k in range(0, len(states), chunk)]
     with Executor(model, workers, None) as executor:
         done = executor.gather(_reduce, [(*fixed, states[part], *run_args) for part in parts])
     reduced = [run for runs in done for run in runs]  # the parts are consecutive, in order
-    return _dataset(model, speed, load, axes, states, reduced, tol, transient_periods, record_periods)
+    return _dataset(
+        model, speed, load, axes, states, reduced, tol, transient_periods, record_periods, longest
+    )
 
 
-def _dataset(model, speed, load, axes, states, reduced, tol, transient, record) -> xr.Dataset:
+def minimal_period(points: np.ndarray, scale: np.ndarray, tol: float) -> int:
+    """The smallest divisor d of len(points) with each point within `tol` (relative to `scale`, as
+    attractors are told apart) of the one d further on: the period at the grouping's resolution."""
+    n = len(points)
+    for d in range(1, n):
+        if n % d == 0:
+            gap = np.linalg.norm((np.roll(points, -d, axis=0) - points) / scale, axis=1)
+            if gap.max() < tol:
+                return d
+    return n
+
+
+def _dataset(model, speed, load, axes, states, reduced, tol, transient, record, longest) -> xr.Dataset:
     finished = [r for r in reduced if r[0] == "period-n"]
     scale = np.max([np.max(np.abs(r[2]), axis=0) for r in finished], axis=0) if finished else None
     if scale is not None:
         scale[scale == 0] = 1.0
+    for k, r in enumerate(reduced):  # each periodic run at its minimal period within tol
+        if r[0] == "period-n" and (d := minimal_period(r[2], scale, tol)) < r[1]:
+            reduced[k] = (r[0], d, r[2][-d:], *r[3:])
     representatives: list[tuple] = []
     labels = np.full(len(reduced), -1)
-    for k, (kind, period, signature, rms, sequence, _impact) in enumerate(reduced):
+    for k, (kind, period, signature, rms, sequence, _impact, _transient) in enumerate(reduced):
         if kind == "diverged":
+            continue
+        if kind == "not settled":
+            labels[k] = NOT_SETTLED
             continue
         for a, rep in enumerate(representatives):
             if _matches(kind, period, signature, rep, scale, tol):
@@ -254,13 +326,20 @@ def _dataset(model, speed, load, axes, states, reduced, tol, transient, record) 
         else:
             labels[k] = len(representatives)
             representatives.append((kind, period, signature, rms, sequence))
-    motions: list[Motion] = []
-    for kind, period, signature, rms, sequence in representatives:
-        motions.append(
-            classify_motion(sequence)
-            if kind == "other"
-            else Motion("period-n", period, None, period, "its points repeat")
-        )
+    motions: list[Motion] = [
+        classify_motion(sequence)
+        if kind == "other"
+        else Motion("period-n", period, None, period, "its points repeat")
+        for kind, period, signature, rms, sequence in representatives
+    ]
+    # a group its classification finds still converging has not settled either: no attractor
+    kept = [a for a, m in enumerate(motions) if m.kind != "transient"]
+    renumber = np.full(len(representatives) + 2, NOT_SETTLED)
+    renumber[np.array(kept, dtype=int)] = np.arange(len(kept))
+    renumber[-1] = -1  # renumber[-1]: diverged stays -1; renumber[-2]: not settled stays -2
+    labels = renumber[labels]
+    representatives = [representatives[a] for a in kept]
+    motions = [motions[a] for a in kept]
     count = len(representatives)
     n = len(model.state_names)
     points = np.full((count, POINTS, n), np.nan)
@@ -269,15 +348,20 @@ def _dataset(model, speed, load, axes, states, reduced, tol, transient, record) 
             points[a, : min(rep[1], POINTS)] = rep[2][:POINTS]
     share = np.array([np.mean(labels == a) for a in range(count)])
     impacts = np.array([r[5] for r in reduced])
-    motion_of_run = np.array(["diverged" if lab < 0 else motions[lab].kind for lab in labels])
+    names = [motion_name(m) for m in motions]
+    motion_of_run = np.array(
+        ["diverged" if lab == -1 else "not settled" if lab == NOT_SETTLED else names[lab] for lab in labels]
+    )
+    transients = np.array([r[6] for r in reduced], dtype=np.int32)
     shape = tuple(len(v) for v in axes.values()) or (len(reduced),)
     dims = tuple(axes) or ("run",)
     data = {
         "basin": (dims, labels.reshape(shape)),
         "motion": (dims, motion_of_run.reshape(shape)),
         "impact": (dims, impacts.reshape(shape)),
+        "transient": (dims, transients.reshape(shape)),
         "initial_state": ((*dims, "state"), states.reshape(*shape, n)),
-        "kind": ("attractor", np.array([m.kind for m in motions], dtype=str)),
+        "kind": ("attractor", np.array(names, dtype=str)),
         "period": ("attractor", np.array([m.period or 0 for m in motions], dtype=np.int32)),
         "share": ("attractor", share),
         "delta_rms": ("attractor", np.array([rep[3] for rep in representatives], dtype=float)),
@@ -287,10 +371,21 @@ def _dataset(model, speed, load, axes, states, reduced, tol, transient, record) 
         **axes,
         "attractor": np.arange(count),
         "state": list(model.state_names),
+        "state_unit": ("state", list(model.generated.state_units)),
         "point": np.arange(POINTS),
     }
     ds = xr.Dataset(data, coords=coords)
-    ds["basin"].attrs["long_name"] = "the attractor each initial state reaches (-1: diverged)"
+    for name in axes:
+        ds[name].attrs["units"] = model.generated.state_units[list(model.state_names).index(name)]
+    ds["basin"].attrs["long_name"] = (
+        "the attractor each initial state reaches (-1: diverged, -2: not settled at the longest transient)"
+    )
+    ds["motion"].attrs["long_name"] = (
+        "the motion each initial state reaches (modelgen.analysis.motion.motion_name)"
+    )
+    ds["transient"].attrs.update(
+        long_name="mesh periods run before the recorded ones (continued while not settled)", units="periods"
+    )
     ds["period"].attrs["long_name"] = "period in mesh periods (0: not periodic)"
     ds["points"].attrs["long_name"] = (
         "Poincare points of each attractor (periodic ones; NaN beyond its period)"
@@ -306,6 +401,7 @@ def _dataset(model, speed, load, axes, states, reduced, tol, transient, record) 
         load_parameter=model.drive["load"],
         load_unit=model.drive["load_unit"],
         transient_periods=int(transient),
+        max_transient_periods=int(longest),
         record_periods=int(record),
         tol=float(tol),
         lanes=lane_width(model),

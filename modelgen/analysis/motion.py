@@ -5,7 +5,11 @@ The rules, in this order (x_k the k-th point, differences taken per coordinate r
 coordinate's largest magnitude, so that very different scales count alike):
 
 diverged        a value is not finite (a run that blew up); the evidence names the iteration.
-period-n        |x_{k+n} - x_k| <= tol for every k, the smallest such n.
+period-n        |x_{k+n} - x_k| <= tol for every k, the smallest such n, and minimal: if the
+                differences at a shorter period m are within tol over a tail of the record (at
+                least max(2m, 4, n) pairs), the record is a transient onto period m (below), not
+                period n. (A record whose first pairs at m = 1 are just over tol while those at
+                n = 2 all pass is converging onto period 1, not period 2.)
 transient       for the smallest n, d_k = |x_{k+n} - x_k| is still converging: either it is within
                 tol only from some iteration on (settled inside the record: at least 2n, and 4,
                 pairs at the end), or its envelope (the maxima of 4..12 blocks, so that an
@@ -35,6 +39,11 @@ chaotic         two tests agree, each valid for a scalar series as well as a ful
                   points; with fewer, the divergence test decides alone.
                 When the two disagree the motion is called quasi-periodic and the evidence says so:
                 chaos is claimed only on both. Confirm chaos with `modelgen.analysis.lyapunov`.
+
+Users read the names of `motion_name`, one vocabulary everywhere: 'period-1', 'period-2', ... (the
+charts' 'period-n (n > 1)' are the periods above 1), 'transient', 'quasi-periodic', 'chaotic',
+'diverged', and 'not settled' for a basin-map run still unsettled at its longest transient
+(`unsettled` is the test). The internal kind stays 'period-n' with its period.
 """
 
 from __future__ import annotations
@@ -402,7 +411,113 @@ def periodic_motion(samples, *, tol: float = 1e-6, max_period: int | None = None
         if np.max(np.abs(raw[n : n + head] - raw[:head]) / size) > tol:
             continue  # the first pairs already differ: spare the rest
         if np.max(np.abs(raw[n:] - raw[:-n]) / size) <= tol:
+            if _settles_shorter(raw, size, tol, n):
+                return None  # a transient onto a shorter period: classify_motion says which
             return Motion("period-n", n, None, n, f"x[k+{n}] = x[k] to {tol:g} for all {len(raw) - n} pairs")
+    return None
+
+
+def _settles_shorter(raw: np.ndarray, size: np.ndarray, tol: float, n: int) -> bool:
+    """Whether a record that repeats with period n settles, inside the record, onto a shorter
+    period m: |x[k+m] - x[k]| <= tol over a tail of at least max(2m, 4, n) pairs (a whole period n,
+    so that points which merely coincide now and then within the orbit do not count). Then n is not
+    the minimal period: the record is a transient onto period m (its first pairs were over tol)."""
+    for m in range(1, n):
+        d = np.max(np.abs(raw[m:] - raw[:-m]) / size, axis=1)
+        over = np.nonzero(d > tol)[0]
+        tail = len(d) - (int(over[-1]) + 1 if len(over) else 0)
+        if tail >= max(2 * m, 4, n):
+            return True
+    return False
+
+
+NAMES = ("transient", "quasi-periodic", "chaotic", "diverged", "not settled")  # besides "period-<n>"
+
+
+def motion_name(motion: Motion | str, period: int | None = None) -> str:
+    """The motion as a user reads it: 'period-1', 'period-2', ..., or the class's own name.
+
+    One vocabulary for every table, chart, Dataset and printout: a periodic motion is named by its
+    period ('period-1'; 'period-n' with n > 1, as the regime chart's legend groups them, is then
+    'period-2', 'period-3', ...), never by the internal kind 'period-n'. The other names are
+    'transient' (still converging at the end of the record), 'quasi-periodic', 'chaotic',
+    'diverged' and 'not settled' (a basin-map run that had not settled at its longest transient).
+
+    Parameters
+    ----------
+    motion : Motion or str
+        A Motion, or a kind ('period-n' needs `period`) or a name already ('period-3', 'chaotic').
+    period : int, optional
+        The period of a 'period-n' kind (a Motion carries its own).
+
+    Returns
+    -------
+    str
+        'period-<n>' for a periodic motion, else the class's name.
+
+    Examples
+    --------
+    >>> from modelgen.analysis import classify_motion
+    >>> from modelgen.analysis.motion import motion_name
+    >>> motion_name(classify_motion([1.0] * 8)), motion_name(classify_motion([1.0, 2.0] * 8))
+    ('period-1', 'period-2')
+    >>> motion_name("period-n", 3), motion_name("chaotic"), motion_name("period-3")
+    ('period-3', 'chaotic', 'period-3')
+    """
+    if isinstance(motion, Motion):
+        motion, period = motion.kind, motion.period
+    kind = str(motion)
+    if kind == "period-n":
+        if period is None or int(period) < 1:
+            raise ModelgenError(f"motion_name: a 'period-n' motion needs its period (>= 1), not {period!r}")
+        return f"period-{int(period)}"
+    if kind in NAMES or (kind.startswith("period-") and kind[7:].isdigit() and int(kind[7:]) >= 1):
+        return kind
+    raise ModelgenError(
+        f"motion_name: {kind!r} is no motion class: give 'period-n' with a period, 'period-<n>' or one of "
+        + ", ".join(NAMES)
+    )
+
+
+UNSETTLED_FALL = np.log(2.0)  # the differences' envelope falling by this (in log) over a record
+
+
+def unsettled(samples, *, tol: float = 1e-6, max_period: int | None = None) -> tuple[int, str] | None:
+    """(n, evidence) if a record has not settled: for the smallest n, |x[k+n] - x[k]| is within
+    tol only from some iteration on (it settled inside the record) or is still falling (its log
+    envelope on a line, R^2 >= 0.9, falling by 2 or more, not ever faster); None if it settled
+    (periodic throughout, or no difference falling). A weaker test than classify_motion's
+    'transient' (which must also extrapolate when): its question is only whether to run on."""
+    raw = _as_sequence(samples)
+    if periodic_motion(raw, tol=tol, max_period=max_period) is not None:
+        return None
+    size = _size(raw)
+    longest = len(raw) // 3 if max_period is None else min(max_period, len(raw) // 3)
+    for n in range(1, longest + 1):
+        d = np.max(np.abs(raw[n:] - raw[:-n]) / size, axis=1)
+        over = np.nonzero(d > tol)[0]
+        if len(over) == 0:
+            continue  # periodic here too (periodic_motion looked no further than max_period)
+        if len(d) - int(over[-1]) - 1 >= max(2 * n, 4):
+            return (
+                n,
+                f"|x[k+{n}] - x[k]| <= {tol:g} only from iteration {int(over[-1]) + 1} on (of {len(raw)})",
+            )
+        quarter = max(1, len(d) // 4)
+        if 2 * np.max(d[-quarter:]) >= np.max(d[:quarter]):
+            continue  # not falling by 2: spare the fit
+        decay = _geometric_decay(d)
+        if (
+            decay is not None
+            and decay.rate > 0
+            and decay.fit >= TRANSIENT_FIT
+            and decay.drop >= UNSETTLED_FALL
+            and not decay.accelerating
+        ):
+            return n, (
+                f"|x[k+{n}] - x[k]| falls from {decay.at(0):.2g} to {decay.at(len(d) - 1):.2g} over the "
+                f"record (R^2 {decay.fit:.2f}): still converging"
+            )
     return None
 
 

@@ -27,7 +27,7 @@ def basins(spur):
 
 def test_every_label_is_the_attractor_its_own_run_reaches(spur, basins):
     assert basins["basin"].dims == ("delta", "delta_dot") and basins["basin"].shape == (7, 5)
-    assert basins.sizes["attractor"] == 2 and list(basins["kind"].values) == ["period-n", "period-n"]
+    assert basins.sizes["attractor"] == 2 and list(basins["kind"].values) == ["period-1", "period-1"]
     assert float(basins["share"].sum()) == pytest.approx(1.0) and (basins["basin"].values >= 0).all()
     points = basins["points"].values[:, 0]  # period 1: one point each
     assert np.linalg.norm(points[0] - points[1]) > 0.1  # two distinct attractors
