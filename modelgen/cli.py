@@ -17,6 +17,7 @@ from modelgen.errors import Interrupted, ModelgenError, ParameterError, PathErro
 from modelgen.fileio import check_input_file, check_output_file, check_output_folder, write_atomic
 from modelgen.limits import check_array, check_items, count_text
 from modelgen.resources import DEFAULT_MODEL, generated_dir
+from modelgen.units import length_scale, quantities, quantity, setting, span, unit_text
 
 MODEL_HELP = (
     "a shipped model (facegear, facegear8, spur) or the folder of a generated model "
@@ -233,7 +234,7 @@ def _campbell(args: argparse.Namespace) -> int:
         )
     case = "" if model.case is None else f", case {model.case}"
     print(
-        f"Campbell diagram of {model.name}{case}, {drive['speed']} {lo:g}..{hi:g} {unit}: {len(crossings)} crossings "
+        f"Campbell diagram of {model.name}{case}, {span(drive['speed'], lo, hi, unit)}: {len(crossings)} crossings "
         f"(mesh orders 1..{orders})"
     )
     weightless = [c for c in crossings if c.weight <= 1e-12]
@@ -298,7 +299,7 @@ def _sweep(args: argparse.Namespace) -> int:
     with tqdm(
         total=total,
         unit="speed",
-        desc=f"sweep {model.drive['load']} = {args.torque:g}",
+        desc=f"sweep {setting(model.drive['load'], args.torque, model.drive['load_unit'])}",
         smoothing=0.1,
         disable=None,
     ) as bar:  # None: no bar where stderr is no terminal (a log, a pipe)
@@ -370,11 +371,10 @@ def _simulate(args: argparse.Namespace) -> int:
     speed_tag = "rpm" if drive["speed_unit"] == "rpm" else drive["speed"]
     load_tag = drive["load_unit"].replace(" ", "") if drive["load_unit"] != "1" else drive["load"]
     stem = f"simulate-{args.rpm:g}{speed_tag}-{args.torque:g}{load_tag}{case}"
-    speed_unit = "" if drive["speed_unit"] == "1" else f" {drive['speed_unit']}"
-    load_unit = "" if drive["load_unit"] == "1" else f" {drive['load_unit']}"
     title = (
-        f"{model.name}{'' if model.case is None else f', case {model.case}'}: {drive['speed']} = {args.rpm:g}{speed_unit}, "
-        f"{drive['load']} = {args.torque:g}{load_unit} ({result.method}, {result.steps_per_period} steps per mesh period)"
+        f"{model.name}{'' if model.case is None else f', case {model.case}'}: "
+        f"{setting(drive['speed'], args.rpm, drive['speed_unit'])}, {setting(drive['load'], args.torque, drive['load_unit'])} "
+        f"({result.method}, {result.steps_per_period} steps per mesh period)"
     )
     png = run_panels(
         result,
@@ -397,12 +397,13 @@ def _simulate(args: argparse.Namespace) -> int:
     )
     if args.csv:
         write_atomic(out / f"{stem}.csv", table + "\n")
-    rms, mean, mx, mn = result.delta
-    scale, unit = (1e6, "um") if model.generated.mesh_unit == "m" else (1.0, model.generated.mesh_unit)
+    d = result.delta
+    scale = length_scale(model.generated.mesh_unit, d)
+    shown = lambda v: quantity(v, model.generated.mesh_unit, ".4g", scale=scale)  # noqa: E731
     print(
-        f"{drive['speed']} {args.rpm:g} {drive['speed_unit']}, {drive['load']} {args.torque:g} {drive['load_unit']}"
+        f"{setting(drive['speed'], args.rpm, drive['speed_unit'])}, {setting(drive['load'], args.torque, drive['load_unit'])}"
         f"{'' if model.case is None else f', case {model.case}'}: {model.generated.mesh_coordinate} rms "
-        f"{rms * scale:.4g} {unit}, mean {mean * scale:.4g} {unit}, range [{mn * scale:.4g}, {mx * scale:.4g}] {unit}; "
+        f"{shown(d.rms)}, mean {shown(d.mean)}, range {shown(d.min)} .. {shown(d.max)}; "
         f"separation in {result.separation_periods} and back-side contact in {result.backside_periods} of {args.record} periods"
     )
     print(f"panels -> {png}" + (f"\ntime series -> {out / (stem + '.csv')}" if args.csv else ""))
@@ -442,7 +443,7 @@ def _tca(args: argparse.Namespace) -> int:
     )
     lo, hi = result.active
     print(f"active cycle: pinion rotation {np.degrees(lo):.3f} .. {np.degrees(hi):.3f} deg")
-    print(f"{'phi_1 (deg)':>11} {'TE (urad)':>10} {'r_m (mm)':>9} {'z_2 (mm)':>9}  edge")
+    print(f"{'phi_1 (deg)':>11} {'TE (µrad)':>10} {'r_m (mm)':>9} {'z_2 (mm)':>9}  edge")
     active = result.in_active()
     for p, keep in list(zip(result.points, active))[:: max(1, len(result.points) // 25)]:
         if keep:
@@ -555,12 +556,12 @@ def _continue(args: argparse.Namespace) -> int:
         f"{len(traced.branches)} branch(es), {sum(len(b.rpm) for b in traced.branches)} orbits; "
         f"{len(events)} bifurcation(s):"
     )
-    unit = "" if drive["speed_unit"] == "1" else f" {drive['speed_unit']}"
     for kind, speed, d in marks:
-        print(f"  {kind:16s} at {drive['speed']} = {speed:.6g}{unit}")
+        print(f"  {kind:16s} at {setting(drive['speed'], speed, drive['speed_unit'], '.6g')}")
     for i, b in enumerate(traced.branches):
         print(
-            f"  branch {i}: period-{b.period}, {b.rpm.min():.6g}..{b.rpm.max():.6g}, {int(b.stable.sum())} of "
+            f"  branch {i}: period-{b.period}, {span(drive['speed'], b.rpm.min(), b.rpm.max(), drive['speed_unit'], '.6g')}, "
+            f"{int(b.stable.sum())} of "
             f"{len(b.rpm)} orbits stable; {b.stopped}"
         )
     print(
@@ -570,19 +571,51 @@ def _continue(args: argparse.Namespace) -> int:
     return 0
 
 
-def _chart(args: argparse.Namespace) -> int:
-    from modelgen.analysis.floquet import parametric_chart
-    from modelgen.plots import stability_chart
+def _varies(model, name: str) -> bool:
+    """Whether the model's input `name` varies in the mesh phase (True for an unknown name: the chart
+    itself refuses that, naming the inputs)."""
+    names = model.generated.inputs
+    return name not in names or not model.input_series()[names.index(name)].is_constant
+
+
+def _chart_model(args: argparse.Namespace):
+    """The model the chart scales, the input and a note: the case given, or (none given) the default
+    case if its input varies, else the first of the parameter set's cases in which it does."""
     from modelgen.runtime import load_model
 
     model = load_model(args.params, model=args.model, case=args.case)
+    stiffness = args.input or model.generated.mesh_stiffness or "k_m"
+    if args.case is not None or _varies(model, stiffness):
+        return model, stiffness, ""
+    for case in model.parameter_set.cases:
+        try:
+            other = load_model(args.params, model=args.model, case=case)
+        except ParameterError:  # a case the model file does not allow
+            continue
+        if _varies(other, stiffness):
+            note = f" (its default case {model.case!r} holds {stiffness} constant; give --case to choose)"
+            return other, stiffness, note
+    return model, stiffness, ""  # no case varies it: the chart refuses, naming the input
+
+
+def _chart(args: argparse.Namespace) -> int:
+    from modelgen.analysis.floquet import parametric_chart
+    from modelgen.plots import stability_chart
+
     speeds = speeds_from_text(args.rpm, _said(args, "rpm"))
     variation = speeds_from_text(args.variation, "--variation")
     if np.any(variation < 0) or not np.all(np.isfinite(variation)):
         raise ParameterError(
             f"--variation {args.variation!r} is refused: the factors must be finite and >= 0"
         )
-    chart = parametric_chart(model, speeds, variation, stiffness_input=args.input)
+    model, stiffness, note = _chart_model(args)
+    drive = model.drive
+    chart = parametric_chart(model, speeds, variation, stiffness_input=stiffness)
+    print(
+        f"parametric chart of {model.name}{'' if model.case is None else f', case {model.case}'}{note}: "
+        f"{stiffness}'s variation scaled by {variation.min():g}..{variation.max():g} ({len(variation)} factors), "
+        f"{span(drive['speed'], speeds.min(), speeds.max(), drive['speed_unit'])}"
+    )
     out = Path(args.out)
     lines = ["variation," + ",".join(f"{s:.10g}" for s in speeds)]
     lines += [f"{e:.10g}," + ",".join(f"{r:.10g}" for r in row) for e, row in zip(variation, chart.radius)]
@@ -599,7 +632,8 @@ def _chart(args: argparse.Namespace) -> int:
             spans = [
                 f"{speeds[r[0]]:g}" if len(r) == 1 else f"{speeds[r[0]]:g}-{speeds[r[-1]]:g}" for r in runs
             ]
-            print(f"  variation {e:g}: unstable at {'; '.join(spans)}")
+            unit = unit_text(drive["speed_unit"])
+            print(f"  variation {e:g}: unstable at {'; '.join(spans)}{f' {unit}' if unit else ''}")
     print(f"chart -> {png}\nradii -> {out / 'stability-chart.csv'}")
     return 0
 
@@ -647,11 +681,9 @@ def _basins(args: argparse.Namespace) -> int:
     png = basin_map(ds, out / "basins.png") if len(grid) == 2 else None
     drive = model.drive
     diverged = float((ds["basin"].values < 0).mean())
-    speed_unit = "" if drive["speed_unit"] == "1" else f" {drive['speed_unit']}"
-    load_unit = "" if drive["load_unit"] == "1" else f" {drive['load_unit']}"
     print(
-        f"basins of {model.name}{'' if model.case is None else f', case {model.case}'} at {drive['speed']} = "
-        f"{args.rpm:g}{speed_unit}, {drive['load']} = {args.torque:g}{load_unit}: "
+        f"basins of {model.name}{'' if model.case is None else f', case {model.case}'} at "
+        f"{setting(drive['speed'], args.rpm, drive['speed_unit'])}, {setting(drive['load'], args.torque, drive['load_unit'])}: "
         f"{ds.sizes['attractor']} attractor(s) from {ds['basin'].size} initial states "
         f"({ds.attrs['lanes']} lanes per kernel call)"
         + (f"; {100 * diverged:.1f} % diverged" if diverged else "")
@@ -660,11 +692,12 @@ def _basins(args: argparse.Namespace) -> int:
     k = list(model.state_names).index(coordinate)
     for a in range(ds.sizes["attractor"]):
         points = ds["points"].values[a, :, k]
-        shown = ", ".join(f"{v:.5g}" for v in points[np.isfinite(points)][:4])
+        shown = quantities(points[np.isfinite(points)][:4], model.generated.mesh_unit, ".5g")
+        rms = quantity(float(ds["delta_rms"].values[a]), model.generated.mesh_unit, ".5g")
         period = int(ds["period"].values[a])
         print(
             f"  attractor {a}: {ds['kind'].values[a]}{f' (period {period})' if period else ''}, basin "
-            f"{100 * float(ds['share'].values[a]):.1f} %, rms {coordinate} {float(ds['delta_rms'].values[a]):.5g}"
+            f"{100 * float(ds['share'].values[a]):.1f} %, rms {coordinate} {rms}"
             + (f"; Poincare {coordinate}: {shown}" if shown else "")
         )
     print(f"basins -> {out / 'basins.nc'}" + (f"\nmap -> {png}" if png else ""))
@@ -700,8 +733,12 @@ def _regimes(args: argparse.Namespace) -> int:
     )
     for q, row in zip(loads, ds["impact"].values):
         first = np.nonzero(row != "no impact")[0]
-        where = f"impacts from {speeds[first[0]]:g}" if len(first) else "no impact"
-        print(f"  {model.drive['load']} = {q:g}: {where}")
+        where = (
+            f"impacts from {quantity(speeds[first[0]], model.drive['speed_unit'])}"
+            if len(first)
+            else "no impact"
+        )
+        print(f"  {setting(model.drive['load'], q, model.drive['load_unit'])}: {where}")
     print(f"chart -> {out / 'regimes.nc'}\nmap -> {png}")
     return 0
 
@@ -989,7 +1026,11 @@ def _parser() -> argparse.ArgumentParser:
     chart = sub.add_parser(
         "chart", help="parametric-instability chart of the linear time-varying model (Floquet)"
     )
-    _model_options(chart, case_help="face gear: unmodified or 3 (a varying mesh stiffness), 1, 2")
+    _model_options(
+        chart,
+        case_help="the parameter set's case (default: the first whose mesh stiffness varies, the face "
+        "gear's 3; its 1 and 2 hold it constant)",
+    )
     chart.add_argument(
         "--speed",
         "--rpm",
@@ -1005,7 +1046,9 @@ def _parser() -> argparse.ArgumentParser:
         help="factors on the mesh stiffness's variation, start:stop:count (default 0:3:31)",
     )
     chart.add_argument(
-        "--input", default="k_m", help="the mesh-stiffness input whose variation is scaled (default k_m)"
+        "--input",
+        help="the mesh-stiffness input whose variation is scaled (default: the model's mesh stiffness, "
+        "the face gear's k_m)",
     )
     chart.add_argument("--out", default="results/chart", help="output folder (default results/chart)")
     chart.set_defaults(run=_chart, paths={"params": "file", "out": "folder"})
