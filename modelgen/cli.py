@@ -25,6 +25,44 @@ MODEL_HELP = (
 )
 
 
+def version_text() -> str:
+    """'modelgen 0.1.0; generated/ written with sympy 1.14.0 (facegear, spur)': the package's version and
+    sympy's that wrote the shipped generated models (their model.json), without importing sympy."""
+    from importlib import metadata
+
+    from modelgen.version import __version__
+
+    written: dict[str, list[str]] = {}
+    for info in sorted(generated_dir().glob("*/model.json")):
+        try:
+            found = str(json.loads(info.read_text()).get("sympy_version") or "an unrecorded version")
+        except (OSError, ValueError):
+            found = "an unreadable model.json"
+        written.setdefault(found, []).append(info.parent.name)
+    if not written:
+        return f"modelgen {__version__}; no generated model in {generated_dir()}"
+    parts = [f"sympy {found} ({', '.join(names)})" for found, names in written.items()]
+    text = f"modelgen {__version__}; generated/ written with {' and '.join(parts)}"
+    try:
+        installed = metadata.version("sympy")
+    except metadata.PackageNotFoundError:
+        installed = None
+    if installed is not None and set(written) != {installed}:
+        text += f"; sympy {installed} is installed"
+    return text
+
+
+class _Version(argparse.Action):
+    """--version: `version_text()`, then exit 0."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, help=None):
+        super().__init__(option_strings, dest, nargs=0, default=default, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(version_text())
+        parser.exit()
+
+
 def _case(text: str) -> object:
     return int(text) if text.isdigit() else text
 
@@ -849,6 +887,11 @@ class _OneLineParser(argparse.ArgumentParser):
 
 def _parser() -> argparse.ArgumentParser:
     top = _OneLineParser(prog="modelgen", description=__doc__)
+    top.add_argument(
+        "--version",
+        action=_Version,
+        help="print the package's version and the sympy version that wrote generated/, and exit",
+    )
     top.add_argument(
         "-v", "--verbose", action="store_true", help="log what each stage does and how long it takes"
     )

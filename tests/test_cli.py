@@ -492,3 +492,30 @@ def test_argparses_own_refusals_are_one_line_too(capsys, argv, words):
     assert err.startswith("modelgen: error:") and "\n" not in err, err
     for word in words:
         assert word in err, (word, err)
+
+
+def test_version_names_the_package_and_the_sympy_that_wrote_generated(capsys):
+    import sympy
+
+    import modelgen
+    from modelgen.resources import generated_dir
+
+    with pytest.raises(SystemExit) as exit_:
+        main(["--version"])
+    assert exit_.value.code == 0
+    out = capsys.readouterr().out.strip()
+    recorded = json.loads((generated_dir() / "facegear" / "model.json").read_text())["sympy_version"]
+    assert out.startswith(f"modelgen {modelgen.__version__}; generated/ written with sympy {recorded} (")
+    assert "facegear" in out and "spur" in out and "\n" not in out
+    assert (f"sympy {sympy.__version__} is installed" in out) == (sympy.__version__ != recorded)
+
+
+def test_chart_without_a_case_draws_the_first_case_whose_stiffness_varies(tmp_path, capsys):
+    argv = ["chart", "--rpm", "5900,6000,6100", "--variation", "0,1,2", "--out", str(tmp_path)]
+    assert main(argv) == 0  # the default case 1 holds k_m constant: it used to fail always
+    out = capsys.readouterr().out
+    assert out.startswith("parametric chart of facegear, case 3 (its default case 1 holds k_m constant")
+    assert "variation 2: unstable at" in out
+    assert (tmp_path / "stability-chart.png").read_bytes()[:4] == b"\x89PNG"
+    assert main(["chart", "--case", "1", *argv[1:]]) == 2  # a case given is the case drawn
+    assert "input 'k_m' of model 'facegear' is constant" in capsys.readouterr().err
