@@ -4,8 +4,9 @@ an up (or down) chain of speeds, each speed starting from the previous one's fin
 L / W sweeps. Every chain equals `sweep(model, speeds, load, direction=...)` bit for bit (the same
 steps per speed: lanes of one call share a speed).
 
-Each run is reduced where it ran: its motion class (`classify_motion` of its Poincaré points:
-period-n, transient, quasi-periodic, chaotic), its impact class and the rms of the mesh deflection.
+Each run is reduced where it ran: its motion class (`classify_motion` of its Poincaré points, named
+by `motion_name`: period-1, period-2, ..., transient, quasi-periodic, chaotic), its impact class and
+the rms of the mesh deflection.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import numpy as np
 import xarray as xr
 
 from modelgen.analysis.impacts import impact_of
-from modelgen.analysis.motion import classify_motion
+from modelgen.analysis.motion import classify_motion, motion_name
 from modelgen.errors import ParameterError
 from modelgen.lanes import chain_lanes, lane_width, speed_note
 from modelgen.runtime import Model
@@ -43,7 +44,7 @@ def _reduced(r) -> tuple[str, int, str, float]:
     if r.diverged:
         return "diverged", 0, impact_of(r), np.nan
     motion = classify_motion(r.poincare)
-    return motion.kind, motion.period or 0, impact_of(r), r.delta[0]
+    return motion_name(motion), motion.period or 0, impact_of(r), r.delta[0]
 
 
 def _chains(
@@ -116,7 +117,8 @@ def regime_chart(
     Returns
     -------
     Dataset
-        `motion` ('period-n', 'transient', 'quasi-periodic', 'chaotic', 'diverged'), `period`,
+        `motion` ('period-1', 'period-2', ..., 'transient', 'quasi-periodic', 'chaotic', 'diverged':
+        `motion.motion_name`), `period`,
         `impact` and `delta_rms` over (load_value, speed), speeds ascending. The load coordinate is
         `load_value` (`ds.load_value` or `ds["load_value"]`; its attributes name the model's load):
         `ds.load` is xarray's method, and `ds["load"]` raises KeyError.
@@ -208,7 +210,7 @@ def regime_chart(
         long_name=f"rms of the mesh deflection {model.generated.mesh_coordinate}",
         units=model.generated.mesh_unit,
     )
-    ds["period"].attrs["long_name"] = "period of a period-n motion (0: not periodic)"
+    ds["period"].attrs["long_name"] = "period of a periodic motion, in mesh periods (0: not periodic)"
     ds.attrs.update(
         title=f"modelgen regime chart of {model.generated.title}",
         model=model.name,
