@@ -1,4 +1,5 @@
-"""The dynamic factor: how far the linear steady state unloads the mesh, against speed, by source.
+"""The dynamic factor: how far the linear steady state unloads the mesh, against speed, by source,
+and the rating dynamic factor (max dynamic / static mesh force) beside it.
 
 While the teeth stay in contact the model is linear and periodic, X' = A(t) X + b(t), so its
 steady state is the periodic solution X(0) = (I - Phi)^-1 g of one period's monodromy Phi and
@@ -6,7 +7,10 @@ particular solution g. The dynamic factor at a speed is
 
     DF = (delta_static - min_t delta(t)) / (delta_static - B),
 
-the largest dynamic unloading of the mesh over its static elastic deflection. The teeth separate
+the largest dynamic unloading of the mesh over its static elastic deflection: an unloading
+(separation) ratio, not the dynamic factor of gear rating. That one (ISO 6336-1 K_v, AGMA, NASA's
+DANST) is the largest dynamic mesh force over the static one, `rating` here (and `rating_factor`
+of a sweep, which goes on past separation). The teeth separate
 when DF reaches 1, whatever the backlash B, and touch the back flank when DF reaches
 1 + 2 B / (delta_static - B): B only decides what follows the separation. Each time-varying input
 is taken alone (the others at their means) and all together, so each band of impacts of a sweep
@@ -35,7 +39,12 @@ ALL = "all"
 
 @dataclass(frozen=True)
 class DynamicFactorMap:
-    """DF and the linear system's spectral radius over (source, speed)."""
+    """The linear steady state's unloading ratio, rating dynamic factor and spectral radius over
+    (source, speed).
+
+    `factor` (alias `unloading`) is the unloading (separation) ratio
+    (delta_static - min delta) / (delta_static - B): 1 where the teeth separate. `rating` is the
+    dynamic factor of gear rating (ISO 6336-1 K_v, AGMA): max dynamic mesh force / static force."""
 
     speeds: np.ndarray
     sources: tuple[str, ...]  # "all", then each time-varying input alone
@@ -43,6 +52,15 @@ class DynamicFactorMap:
     radius: np.ndarray  # (sources, speeds): spectral radius of the linear monodromy; >= 1 unstable
     static_deflection: float  # delta at rest under the mean load (m, or the model's unit)
     half_backlash: float
+    # the rating dynamic factor (ISO 6336-1 K_v, AGMA): largest dynamic mesh force of the steady
+    # state over the static mesh force, (sources, speeds); None for a map built without it
+    rating: np.ndarray | None = None
+    static_force: float = math.nan  # mesh force at rest under the mean load (N, or the model's unit)
+
+    @property
+    def unloading(self) -> np.ndarray:
+        """`factor` by what it is: the unloading (separation) ratio of the mesh, 1 where the teeth separate."""
+        return self.factor
 
     @property
     def separation_level(self) -> float:
@@ -97,18 +115,50 @@ def _deflection_rows(model: Model, U: np.ndarray, p: np.ndarray) -> tuple[np.nda
     return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
 
 
-def _periodic_unloading(
+def _force_rows(
+    model: Model, U: np.ndarray, p: np.ndarray, X_contact: np.ndarray, c: np.ndarray, d: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(f, G) with mesh force F = f + G X in contact at each row of U: k f(delta) + c delta_dot is
+    affine in the state there, so a difference per coordinate (each kept in contact) gives it
+    exactly; only the coordinates it depends on (found at a few rows) are differenced at every row.
+    (c, d): the deflection's coefficients at each row (`_deflection_rows`)."""
+    n = len(model.state_names)
+    B = half_backlash(model, p)
+
+    def force(X, u):
+        return float(np.ravel(model.backend("mesh_force", X, u, p))[0])
+
+    def steps(r):
+        room = 0.25 * abs(float(c[r] @ X_contact + d[r]) - B) or 1.0  # how far delta may move, in contact
+        return np.where(c[r] != 0, room / np.where(c[r] != 0, np.abs(c[r]), 1.0), 1.0)
+
+    used = np.zeros(n, dtype=bool)
+    for r in range(0, len(U), max(1, len(U) // 4)):
+        u, h = U[r], steps(r)
+        F0 = force(X_contact, u)
+        used |= np.array([force(X_contact + h[i] * e, u) != F0 for i, e in enumerate(np.eye(n))])
+    offsets, slopes = np.zeros(len(U)), np.zeros((len(U), n))
+    for r, u in enumerate(U):
+        h, F0 = steps(r), force(X_contact, u)
+        for i in np.nonzero(used)[0]:
+            X = X_contact.copy()
+            X[i] += h[i]
+            slopes[r, i] = (force(X, u) - F0) / h[i]
+        offsets[r] = F0 - slopes[r] @ X_contact
+    return offsets, slopes
+
+
+def _periodic_steady_state(
     model: Model,
     U: np.ndarray,
     p: np.ndarray,
     omega: np.ndarray,
     steps: int,
     X_contact: np.ndarray,
-    sign: float,
-) -> tuple[np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """For a batch of speeds (mesh angular frequencies omega) sharing the inputs U at the 2 steps
-    half-step phases: the spectral radius of the linear system's monodromy, and sign * the least
-    mesh deflection of its periodic solution over the period (at the step starts)."""
+    half-step phases: the spectral radius of the linear system's monodromy, and the mesh deflection
+    and mesh force of its periodic solution at the step starts, (speeds, steps) each."""
     n = len(model.state_names)
     table = np.zeros((len(U), n + 1, n + 1))  # the affine system as a linear one in (X, 1)
     for r, u in enumerate(U):
@@ -119,15 +169,17 @@ def _periodic_unloading(
     radius = np.max(np.abs(np.linalg.eigvals(Phi)), axis=-1)
     X0 = np.linalg.solve(np.eye(n)[None] - Phi, g[..., None])[..., 0]  # the periodic solution's start
     c, d = _deflection_rows(model, U[::2], p)
-    lowest = np.full(len(omega), np.inf)
+    f, G = _force_rows(model, U[::2], p, X_contact, c, d)
+    delta = np.zeros((len(omega), steps))
+    force = np.zeros((len(omega), steps))
 
-    def unloading(j, Yv):
-        np.minimum(lowest, sign * (np.einsum("i,si->s", c[j], Yv[:, :n, 0]) + d[j]), out=lowest)
+    def record(j, Yv):
+        X = Yv[:, :n, 0]
+        delta[:, j] = np.einsum("i,si->s", c[j], X) + d[j]
+        force[:, j] = np.einsum("i,si->s", G[j], X) + f[j]
 
-    _batch_rk4(
-        table, omega, steps, np.concatenate([X0, np.ones((len(omega), 1))], axis=1)[..., None], unloading
-    )
-    return radius, lowest
+    _batch_rk4(table, omega, steps, np.concatenate([X0, np.ones((len(omega), 1))], axis=1)[..., None], record)
+    return radius, delta, force
 
 
 @drive_aliases
@@ -157,8 +209,10 @@ def dynamic_factor_map(
     Returns
     -------
     DynamicFactorMap
-        `factor` and `radius` over (source, speed); DF = 1 is where the teeth first separate
-        (`separation_level`), `backside_level` where the back side first touches.
+        `factor` (the unloading ratio, alias `unloading`), `rating` (the rating dynamic factor,
+        max dynamic / static mesh force) and `radius` over (source, speed); `factor` = 1 is where
+        the teeth first separate (`separation_level`), `backside_level` where the back side
+        first touches.
 
     Examples
     --------
@@ -168,12 +222,129 @@ def dynamic_factor_map(
     >>> df = dynamic_factor_map(spur, [0.5, 1.0], 0.1)
     >>> df.sources, [round(float(f), 3) for f in df.factor[0]]  # at resonance the teeth separate
     (('all', 'e'), [0.266, 2.0])
+    >>> [round(float(f), 3) for f in df.rating[0]]  # largest mesh force over the static one
+    [1.266, 3.01]
     """
     rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
+    setup = _setup(model, rpm, torque, sources, limits, "a dynamic-factor map")
+    shape = (len(setup.sources), len(setup.speeds))
+    factor, radius, rating = np.full(shape, np.nan), np.full(shape, np.nan), np.full(shape, np.nan)
+    for k, where, rho, delta, force in _solutions(model, setup):
+        radius[k, where] = rho
+        factor[k, where] = (
+            setup.sign * setup.delta_static - np.min(setup.sign * delta, axis=1)
+        ) / setup.elastic
+        rating[k, where] = np.max(setup.sign * force, axis=1) / (setup.sign * setup.force_static)
+    return DynamicFactorMap(
+        setup.speeds,
+        setup.sources,
+        factor,
+        radius,
+        setup.delta_static,
+        setup.half_backlash,
+        rating,
+        setup.force_static,
+    )
+
+
+@dataclass(frozen=True)
+class _Setup:
+    speeds: np.ndarray
+    sources: tuple[str, ...]
+    p: np.ndarray
+    mean: np.ndarray
+    X_contact: np.ndarray
+    delta_static: float
+    force_static: float
+    half_backlash: float
+    sign: float
+    elastic: float  # sign * delta_static - B
+    buckets: np.ndarray  # RK4 steps per period of each speed
+
+
+def _static(model: Model, torque: float) -> tuple[np.ndarray, float, float]:
+    """(a state in contact, the static mesh deflection, the static mesh force) under the mean load."""
+    p = model.parameter_vector(torque)
+    B = half_backlash(model, p)
+    mean = model.mean_input_vector()
+    X_contact = contact_state(model, mean, p, depth=3.0)
+    A0, b0 = contact_system(model, mean, p, X_contact)
+    X_static = np.linalg.lstsq(A0, -b0, rcond=None)[0]  # a rigid-body mode (if any) leaves delta alone
+    c0, d0 = model.mesh_deflection_coefficients(mean, p)
+    delta_static = float(c0 @ X_static + d0)
+    if abs(delta_static) - B <= 1e-9 * max(B, abs(delta_static)):
+        raise ModelgenError(
+            f"at {model.drive['load']} = {torque:g} the static mesh deflection {delta_static:.4g} lies in the "
+            f"backlash (|delta| <= B = {B:.4g}): the teeth are not loaded, so there is no dynamic factor"
+        )
+    return X_contact, delta_static, float(np.ravel(model.backend("mesh_force", X_static, mean, p))[0])
+
+
+@drive_aliases
+def static_mesh_force(model: Model, load: float) -> float:
+    """The mesh force at rest under the mean load: the denominator of the rating dynamic factor.
+
+    Parameters
+    ----------
+    model, load :
+        As for `run`.
+
+    Returns
+    -------
+    float
+        k f(delta_static) at the inputs' means (N, or the model's unit).
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.dynamic_factor import static_mesh_force
+    >>> round(static_mesh_force(modelgen.load_model(model="spur"), 0.1), 6)
+    0.1
+    """
+    torque = load  # the body's name for it (modelgen.drive_names)
+    return _static(model, torque)[2]
+
+
+def rating_factor(ds, model: Model):
+    """The rating dynamic factor of a sweep (ISO 6336-1 K_v, AGMA): its largest dynamic mesh force
+    over the static mesh force at its load; unlike the unloading ratio it goes on past separation
+    (impacts raise the force).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A sweep (`modelgen.sweep`): its `force_max` and its `load` attribute.
+    model : Model
+        The model it swept.
+
+    Returns
+    -------
+    xarray.DataArray
+        force_max / static mesh force, over the sweep's dimensions.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.dynamic_factor import rating_factor
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.sweep(spur, [0.5], 0.1, transient_periods=300, record_periods=4, workers=1)
+    >>> round(float(rating_factor(ds, spur)[0]), 2)
+    1.27
+    """
+    out = ds["force_max"] / static_mesh_force(model, float(ds.attrs["load"]))
+    out.attrs = {
+        "long_name": "rating dynamic factor: largest dynamic mesh force / static mesh force",
+        "units": "1",
+    }
+    return out.rename("rating_factor")
+
+
+def _setup(model: Model, rpm, torque: float, sources, limits: Limits, what: str) -> _Setup:
+    """The checked speeds and sources, the static deflection and force, and the step buckets."""
     speeds = np.sort(np.asarray(rpm, dtype=float).reshape(-1))
     if speeds.size == 0:
         raise ParameterError("rpm must be a non-empty sequence of speeds")
-    check_items(speeds.size, f"a dynamic-factor map of {count_text(speeds.size)} speeds", limits)
+    check_items(speeds.size, f"{what} of {count_text(speeds.size)} speeds", limits)
     for s in speeds:
         model.mesh_frequency(float(s))  # refuses a bad speed
     p = model.parameter_vector(torque)
@@ -188,49 +359,122 @@ def dynamic_factor_map(
             )
     B = half_backlash(model, p)
     mean = model.mean_input_vector()
-    X_contact = contact_state(model, mean, p, depth=3.0)
-    A0, b0 = contact_system(model, mean, p, X_contact)
-    X_static = np.linalg.lstsq(A0, -b0, rcond=None)[0]  # a rigid-body mode (if any) leaves delta alone
-    c0, d0 = model.mesh_deflection_coefficients(mean, p)
-    delta_static = float(c0 @ X_static + d0)
-    if abs(delta_static) - B <= 1e-9 * max(B, abs(delta_static)):
-        raise ModelgenError(
-            f"at {model.drive['load']} = {torque:g} the static mesh deflection {delta_static:.4g} lies in the "
-            f"backlash (|delta| <= B = {B:.4g}): the teeth are not loaded, so there is no dynamic factor"
-        )
+    X_contact, delta_static, force_static = _static(model, torque)
     sign = 1.0 if delta_static > 0 else -1.0
-    elastic = sign * delta_static - B
-    factor = np.full((len(sources), len(speeds)), np.nan)
-    radius = np.full((len(sources), len(speeds)), np.nan)
     slowest = steps_per_period(model, float(np.min(speeds)))  # the most steps: refused before any table
-    check_steps(
-        slowest, f"one mesh period of a dynamic-factor map at its lowest speed {np.min(speeds):.4g}", limits
-    )
+    check_steps(slowest, f"one mesh period of {what} at its lowest speed {np.min(speeds):.4g}", limits)
     rule = np.array([steps_per_period(model, float(s)) for s in speeds])
     buckets = 2 ** np.ceil(np.log2(rule)).astype(int)
     n = len(model.state_names)
     check_array(
         2 * int(buckets.max()) * (n + 1) ** 2,
         8,
-        f"a dynamic-factor map at {int(buckets.max())} steps per period (from its lowest speed)",
+        f"{what} at {int(buckets.max())} steps per period (from its lowest speed)",
         limits,
     )
-    check_steps(
-        int(np.sum(buckets)) * 2 * len(sources) * (n + 1),
-        "a dynamic-factor map (its batched RK4 steps)",
-        limits,
+    check_steps(int(np.sum(buckets)) * 2 * len(sources) * (n + 1), f"{what} (its batched RK4 steps)", limits)
+    return _Setup(
+        speeds,
+        sources,
+        p,
+        mean,
+        X_contact,
+        delta_static,
+        force_static,
+        B,
+        sign,
+        sign * delta_static - B,
+        buckets,
     )
-    omega_all = 2.0 * math.pi * np.array([model.mesh_frequency(float(s)) for s in speeds])
-    for steps in np.unique(buckets):
-        where = np.nonzero(buckets == steps)[0]
+
+
+def _solutions(model: Model, setup: _Setup):
+    """(source index, speed indices, spectral radius, delta, force) of the periodic solution in
+    contact, per source and bucket of speeds sharing a step count; delta and force at the steps."""
+    names = model.generated.inputs
+    omega_all = 2.0 * math.pi * np.array([model.mesh_frequency(float(s)) for s in setup.speeds])
+    for steps in np.unique(setup.buckets):
+        where = np.nonzero(setup.buckets == steps)[0]
         theta = np.pi * np.arange(2 * steps) / steps
         U_all = model.inputs_at_phase(theta)
-        omega = omega_all[where]
-        for k, source in enumerate(sources):
-            U = U_all.copy() if source == ALL else np.repeat(mean[None, :], len(theta), axis=0)
+        for k, source in enumerate(setup.sources):
+            U = U_all.copy() if source == ALL else np.repeat(setup.mean[None, :], len(theta), axis=0)
             if source != ALL:
                 i = names.index(source)
                 U[:, i] = U_all[:, i]
-            radius[k, where], lowest = _periodic_unloading(model, U, p, omega, int(steps), X_contact, sign)
-            factor[k, where] = (sign * delta_static - lowest) / elastic
-    return DynamicFactorMap(speeds, sources, factor, radius, delta_static, B)
+            rho, delta, force = _periodic_steady_state(
+                model, U, setup.p, omega_all[where], int(steps), setup.X_contact
+            )
+            yield k, where, rho, delta, force
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """The linear periodic solution in mesh contact at one speed, over one mesh period."""
+
+    speed: float
+    phase: np.ndarray  # mesh phase of each sample, radians, 0 .. 2 pi (excluded)
+    deflection: np.ndarray  # mesh deflection delta at each phase (m, or the model's unit)
+    force: np.ndarray  # dynamic mesh force k f(delta) + c delta_dot at each phase
+    static_deflection: float
+    static_force: float
+    radius: float  # spectral radius of its monodromy: >= 1, no such steady state is approached
+
+    def harmonics(self, orders: int = 12) -> np.ndarray:
+        """Amplitudes of mesh orders 1 .. `orders` of the deflection (its Fourier series)."""
+        spectrum = np.fft.rfft(self.deflection) / len(self.deflection)
+        out = np.zeros(orders)
+        top = min(orders, len(spectrum) - 1)
+        out[:top] = 2.0 * np.abs(spectrum[1 : top + 1])
+        return out
+
+
+@drive_aliases
+def steady_state(
+    model: Model, speed, load: float, *, source: str = ALL, limits: Limits = DEFAULT_LIMITS
+) -> tuple[SteadyState, ...]:
+    """The linear steady state in contact (the dynamic factor's solution) at each speed, sampled
+    at the RK4 step starts: what the response is made of while the teeth stay in contact.
+
+    Parameters
+    ----------
+    model, load :
+        As for `run`.
+    speed : float or sequence of float
+        The speeds, in the model's unit (sorted ascending in the result).
+    source : str
+        "all" (default), or one time-varying input alone (the others at their means).
+    limits : Limits
+        The memory it may take (`modelgen.limits`).
+
+    Returns
+    -------
+    tuple of SteadyState
+        One per speed: deflection and mesh force over one mesh period, their static values, the
+        monodromy's spectral radius; `harmonics(orders)` gives the deflection's mesh harmonics.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.dynamic_factor import steady_state
+    >>> spur = modelgen.load_model(model="spur")  # e = cos(theta): order 1 only
+    >>> (state,) = steady_state(spur, 0.5, 0.1)
+    >>> [round(float(a), 4) for a in state.harmonics(3)], round(state.static_force, 6)
+    ([0.0266, 0.0, 0.0], 0.1)
+    """
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
+    setup = _setup(model, rpm, torque, (source,), limits, "a steady state")
+    out: list = [None] * len(setup.speeds)
+    for _, where, rho, delta, force in _solutions(model, setup):
+        steps = delta.shape[1]
+        for row, j in enumerate(where):
+            out[j] = SteadyState(
+                float(setup.speeds[j]),
+                2.0 * np.pi * np.arange(steps) / steps,
+                delta[row].copy(),
+                force[row].copy(),
+                setup.delta_static,
+                setup.force_static,
+                float(rho[row]),
+            )
+    return tuple(out)

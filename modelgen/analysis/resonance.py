@@ -20,6 +20,7 @@ import scipy.linalg
 from modelgen.errors import ModelgenError
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_items, count_text
 from modelgen.runtime import Model
+from modelgen.value_rules import check_integer
 
 
 @dataclass(frozen=True)
@@ -143,6 +144,96 @@ def _harmonic_amplitudes(model: Model) -> np.ndarray:
     return out
 
 
+CONTENT_FLOOR = 1e-3  # mesh orders whose quasi-static content falls below this carry no response
+
+
+def _reference_load(model: Model) -> float:
+    """The heaviest load the parameter file names, else the model file's default load, else 1."""
+    loads = model.operating_range.loads
+    if loads:
+        return float(max(loads))
+    declared = next((d for d in model.generated.declared if d.name == model.drive["load"]), None)
+    return 1.0 if declared is None or declared.default is None else float(declared.default)
+
+
+def quasi_static_content(model: Model, orders: int = 64, load: float | None = None) -> np.ndarray:
+    """Amplitudes of mesh orders 1 .. `orders` of the quasi-static mesh deflection (the static
+    equilibrium in contact at each mesh phase), relative to its elastic mean (delta - B): what all
+    the inputs together bring to the mesh, products included (a stiffness with 5 harmonics gives
+    1/k with all of them), as the speed goes to 0.
+
+    Parameters
+    ----------
+    model : Model
+        From `load_model`.
+    orders : int
+        How many mesh orders.
+    load : float, optional
+        The load it is taken at (default: the heaviest the parameter file names, else the model
+        file's default); under a load that scales the whole forcing it does not matter.
+
+    Returns
+    -------
+    ndarray
+        Relative amplitude of each order 1 .. `orders`.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.resonance import quasi_static_content
+    >>> [round(float(a), 3) for a in quasi_static_content(modelgen.load_model(case=1), 3)]  # eta 1 + 0.2 sin
+    [0.2, 0.0, 0.0]
+    """
+    u0 = model.mean_input_vector()
+    p = model.parameter_vector(_reference_load(model) if load is None else load)
+    count = 4 * max(orders, 16)
+    theta = 2.0 * np.pi * np.arange(count) / count
+    B = half_backlash(model, p)
+    X_contact = contact_state(model, u0, p, depth=3.0)
+    delta = np.zeros(count)
+    for k, u in enumerate(model.inputs_at_phase(theta)):
+        A, b = contact_system(model, u, p, X_contact)
+        X = np.linalg.lstsq(A, -b, rcond=None)[0]  # a rigid-body mode (if any) leaves delta alone
+        c, d = model.mesh_deflection_coefficients(u, p)
+        delta[k] = c @ X + d
+    spectrum = np.fft.rfft(delta) / count
+    elastic = abs(spectrum[0].real) - B
+    if elastic <= 0:
+        raise ModelgenError(f"model '{model.name}': the static mesh deflection lies in the backlash")
+    return 2.0 * np.abs(spectrum[1 : orders + 1]) / elastic
+
+
+def campbell_orders(model: Model, floor: float = CONTENT_FLOOR) -> int:
+    """The highest mesh order that carries response: the inputs' highest harmonic, or the highest
+    order whose quasi-static content (`quasi_static_content`) reaches `floor`, whichever is higher.
+
+    Parameters
+    ----------
+    model : Model
+        From `load_model`.
+    floor : float
+        The relative amplitude below which an order is taken to carry nothing.
+
+    Returns
+    -------
+    int
+        The count of mesh orders a Campbell diagram needs (0: no time-varying input).
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.resonance import campbell_orders
+    >>> campbell_orders(modelgen.load_model(case="unmodified")), campbell_orders(modelgen.load_model(case=1))
+    (12, 1)
+    """
+    H = max((s.harmonics for s in model.input_series() if not s.is_constant), default=0)
+    if H == 0:
+        return 0
+    content = quasi_static_content(model)
+    carrying = np.nonzero(content >= floor)[0]
+    return max(H, int(carrying[-1]) + 1 if carrying.size else 0)
+
+
 def parametric_inputs(model: Model) -> np.ndarray:
     """Which inputs change the linear system's matrix (and so can excite it parametrically), as
     opposed to inputs that only force it (a load fluctuation)."""
@@ -164,14 +255,17 @@ def campbell_crossings(
     speed_range: tuple[float, float],
     *,
     found: tuple[Mode, ...] | None = None,
+    orders: int | None = None,
     limits: Limits = DEFAULT_LIMITS,
 ) -> tuple[Crossing, ...]:
-    """Every crossing of a mesh order n = 1 .. H (H the highest harmonic of any time-varying input)
-    with a natural frequency (direct), twice one (principal parametric) or a sum of two
-    (combination), at speeds in `speed_range`, sorted by speed. The weight of a direct crossing is
-    the mode's mesh participation times the largest relative amplitude of harmonic n of any input;
-    of a parametric or combination one, the participation(s) times that of the inputs that change
-    the system's matrix (parametric_inputs). Zero-weight crossings are kept (the table says so).
+    """Every crossing of a mesh order n = 1 .. `orders` (default `campbell_orders`: every order
+    that carries response, beyond the inputs' own harmonics where their products reach it) with a
+    natural frequency (direct), twice one (principal parametric) or a sum of two (combination), at
+    speeds in `speed_range`, sorted by speed. The weight of a direct crossing is the mode's mesh
+    participation times the larger of the largest relative amplitude of harmonic n of any input
+    and the quasi-static mesh deflection's (`quasi_static_content`); of a parametric or combination
+    one, the participation(s) times that of the inputs that change the system's matrix
+    (parametric_inputs). Zero-weight crossings are kept (the table says so).
 
     Parameters
     ----------
@@ -181,6 +275,8 @@ def campbell_crossings(
         In the model's speed unit.
     found : tuple of Mode, optional
         `modes(model)`, if computed already.
+    orders : int, optional
+        The highest mesh order (default: `campbell_orders(model)`).
     limits : Limits
         The orders x modes (and pairs of modes) it loops over (`modelgen.limits`: max_items).
 
@@ -204,15 +300,17 @@ def campbell_crossings(
     live = [m for m in found if m.frequency > 0]
     # orders x (direct and parametric per mode, combination per pair), and the inputs' amplitudes
     series = model.input_series()
-    H = max((s.harmonics for s in series if not s.is_constant), default=0)
+    H = campbell_orders(model) if orders is None else check_integer("orders", orders, 0)
     check_items(
         H * (2 * len(live) + len(live) * (len(live) - 1) // 2 + len(series)),
         f"a Campbell diagram of {count_text(H)} mesh orders and {count_text(len(live))} modes",
         limits,
     )
     amp = _harmonic_amplitudes(model)
-    H = amp.shape[1]
-    forcing = amp.max(axis=0) if H else np.zeros(0)
+    amp = np.pad(amp, ((0, 0), (0, max(H - amp.shape[1], 0))))[:, :H]
+    forcing = amp.max(axis=0) if H and len(amp) else np.zeros(H)
+    if H:
+        forcing = np.maximum(forcing, quasi_static_content(model, H))
     param = parametric_inputs(model)
     parametric = amp[param].max(axis=0) if H and param.any() else np.zeros(H)
     per_speed = model.frequency_per_speed
@@ -241,3 +339,101 @@ def campbell_crossings(
                     math.sqrt(share[i.number] * share[j.number]) * parametric[n - 1],
                 )
     return tuple(sorted(out, key=lambda c: (c.speed, c.order)))
+
+
+NEAR_MODE = 0.10  # a harmonic within 10 % of a natural frequency meets that mode
+
+
+@dataclass(frozen=True)
+class ResponseSource:
+    """Which resonance a response at one speed comes from, read off the response itself: the
+    largest mesh harmonic of the in-contact steady state that meets a mode (n f_m within
+    `NEAR_MODE` of f_i), beside the amplitudes of all harmonics."""
+
+    speed: float
+    amplitudes: np.ndarray  # of mesh orders 1 .. len, of the mesh deflection (m, or the model's unit)
+    order: int | None  # n of the source harmonic; None: no harmonic meets a mode
+    mode: int | None  # the mode it meets
+    mode_frequency: float  # f_i (nan if none)
+    detuning: float  # n f_m / f_i - 1 at `speed` (nan if none)
+    crossing_speed: float  # the speed of the Campbell crossing n f_m = f_i (nan if none)
+
+    def ranked(self) -> list[tuple[int, float]]:
+        """(order, amplitude) of every harmonic, largest first."""
+        return sorted(((n + 1, float(a)) for n, a in enumerate(self.amplitudes)), key=lambda t: -t[1])
+
+
+def response_source(
+    model: Model,
+    speed: float,
+    load: float,
+    *,
+    found: tuple[Mode, ...] | None = None,
+    orders: int | None = None,
+    near: float = NEAR_MODE,
+) -> ResponseSource:
+    """The resonance a phenomenon at `speed` comes from, attributed from the response: the mesh
+    harmonics of the linear steady state in contact (the dynamic factor's solution,
+    `dynamic_factor.steady_state`) there, and, of those whose frequency n f_m lies within `near`
+    of a natural frequency of a mode with mesh strain, the largest. A crossing near in speed is no
+    evidence: the harmonic must carry the response.
+
+    Parameters
+    ----------
+    model, load :
+        As for `run`.
+    speed : float
+        The phenomenon's speed, in the model's unit.
+    found : tuple of Mode, optional
+        `modes(model)`, if computed already.
+    orders : int, optional
+        Mesh orders measured (default: `campbell_orders(model)`, at least 10).
+    near : float
+        Relative detuning |n f_m / f_i - 1| within which a harmonic meets mode i.
+
+    Returns
+    -------
+    ResponseSource
+        The harmonic amplitudes and the source order, mode, detuning and crossing speed.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.resonance import response_source
+    >>> spur = modelgen.load_model(model="spur")  # one mode, at Omega = 1
+    >>> source = response_source(spur, 0.95, 0.1, orders=3)
+    >>> source.order, source.mode, round(source.detuning, 3), round(source.crossing_speed, 6)
+    (1, 1, -0.05, 1.0)
+    """
+    from modelgen.analysis.dynamic_factor import steady_state  # it builds on this module
+
+    found = modes(model) if found is None else found
+    count = max(campbell_orders(model), 10) if orders is None else check_integer("orders", orders, 1)
+    (state,) = steady_state(model, float(speed), load)
+    amplitudes = state.harmonics(count)
+    f_m = model.mesh_frequency(float(speed))
+    live = [
+        m
+        for m in found
+        if m.frequency > 0 and not math.isnan(m.mesh_participation) and m.mesh_participation > 1e-9
+    ]
+    best = None
+    for n in np.argsort(-amplitudes) + 1:
+        if not live or amplitudes[n - 1] <= 0:
+            break
+        m = min(live, key=lambda m: abs(n * f_m / m.frequency - 1.0))
+        if abs(n * f_m / m.frequency - 1.0) <= near:
+            best = (int(n), m)
+            break
+    if best is None:
+        return ResponseSource(float(speed), amplitudes, None, None, math.nan, math.nan, math.nan)
+    n, m = best
+    return ResponseSource(
+        float(speed),
+        amplitudes,
+        n,
+        m.number,
+        m.frequency,
+        n * f_m / m.frequency - 1.0,
+        m.frequency / (n * model.frequency_per_speed),
+    )

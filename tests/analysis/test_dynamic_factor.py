@@ -79,3 +79,37 @@ def test_bad_requests_are_refused():
         dynamic_factor_map(model, [-1.0], 600.0)
     with pytest.raises(ModelgenError, match="backlash"):
         dynamic_factor_map(model, [3000.0], 0.0)
+
+
+def test_rating_dynamic_factor_is_the_largest_mesh_force_over_the_static_one():
+    """Below separation the sweep's largest mesh force over the static one is the map's `rating`;
+    the static force is k_0 (delta_static - B) and the unloading ratio is kept as `factor`."""
+    from modelgen.analysis.dynamic_factor import rating_factor, static_mesh_force
+
+    model = modelgen.load_model(case="unmodified", backend="c")
+    speeds = np.array([4000.0, 6000.0])
+    df = dynamic_factor_map(model, speeds, 600.0)
+    assert df.static_force == pytest.approx(
+        model.params["k_0"] * (df.static_deflection - df.half_backlash), rel=1e-9
+    )
+    assert static_mesh_force(model, 600.0) == pytest.approx(df.static_force, rel=1e-12)
+    assert df.unloading is df.factor and df.rating.shape == df.factor.shape
+    ds = sweep(model, speeds, 600.0, transient_periods=800, record_periods=10, workers=1)
+    assert np.allclose(rating_factor(ds, model).values, df.rating[0], rtol=5e-4)
+    # the rating factor exceeds 1 by the force's fluctuation: at least eta's 20 %
+    assert np.all(df.rating[0] > 1.2)
+
+
+def test_steady_state_is_the_maps_solution_and_carries_the_stiffness_products():
+    from modelgen.analysis.dynamic_factor import steady_state
+
+    model = modelgen.load_model(case="unmodified", backend="c")
+    df = dynamic_factor_map(model, [5300.0], 600.0)
+    (state,) = steady_state(model, 5300.0, 600.0)
+    unloading = (state.static_deflection - state.deflection.min()) / (
+        state.static_deflection - df.half_backlash
+    )
+    assert unloading == pytest.approx(df.factor[0, 0], rel=1e-12)
+    assert state.force.max() / state.static_force == pytest.approx(df.rating[0, 0], rel=1e-12)
+    h = state.harmonics(12)
+    assert h[5] > 10 * h[3]  # order 6 (near f_5), not 4, carries the response at 5300 rpm

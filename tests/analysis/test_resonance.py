@@ -6,7 +6,15 @@ import numpy as np
 import pytest
 
 import modelgen
-from modelgen.analysis.resonance import campbell_crossings, contact_system, modes, parametric_inputs
+from modelgen.analysis.resonance import (
+    campbell_crossings,
+    campbell_orders,
+    contact_system,
+    modes,
+    parametric_inputs,
+    quasi_static_content,
+    response_source,
+)
 
 
 @pytest.fixture(scope="module")
@@ -79,9 +87,10 @@ def test_campbell_crossings_are_where_the_mesh_order_meets_the_resonance(unmodif
             "combination": sum(f[i] for i in c.modes),
         }[c.kind]
         assert c.frequency == pytest.approx(expected, rel=1e-12)
-    # the primary resonance of mode 1 (967 Hz) at 60 f_1 / N_p rpm, and all five stiffness orders
+    # the primary resonance of mode 1 (967 Hz) at 60 f_1 / N_p rpm, and every order that carries
+    # response: the five stiffness harmonics and their products, to 12 (quasi-static content >= 1e-3)
     direct_1 = [c for c in crossings if c.kind == "direct" and c.modes == (1,)]
-    assert sorted(c.order for c in direct_1) == [1, 2, 3, 4, 5]
+    assert sorted(c.order for c in direct_1) == list(range(1, 13))
     assert next(c for c in direct_1 if c.order == 1).speed == pytest.approx(60 * f[1] / 19, rel=1e-12)
     # speeds ascending; every crossing in range; weightless ones are those of modes without mesh strain
     assert all(a.speed <= b.speed for a, b in zip(crossings, crossings[1:]))
@@ -97,3 +106,34 @@ def test_a_constant_stiffness_drive_has_no_parametric_weight_beyond_its_inputs()
     assert {c.order for c in crossings} == {1}
     assert all(c.weight == 0 for c in crossings if c.kind != "direct")
     assert any(c.weight > 0 for c in crossings if c.kind == "direct")
+
+
+def test_the_campbell_table_reaches_six_mesh_orders_on_mode_5(unmodified):
+    """6 f_m = f_5 at 5485.6 rpm: beyond the stiffness's 5 harmonics, carried by their products."""
+    crossings = campbell_crossings(unmodified, (100, 10000))
+    (six,) = [c for c in crossings if c.kind == "direct" and c.order == 6 and c.modes == (5,)]
+    assert six.speed == pytest.approx(5485.6, abs=0.05) and six.weight > 1e-3
+    assert campbell_orders(unmodified) >= 10 and max(c.order for c in crossings) >= 10
+
+
+def test_quasi_static_content_is_one_over_the_stiffness():
+    """Case 1: the static deflection follows eta alone; the unmodified drive's 1/k_m has orders
+    beyond the five of k_m, falling below 1e-3 by order 13."""
+    assert quasi_static_content(modelgen.load_model(case=1, backend="c"), 3) == pytest.approx(
+        [0.2, 0, 0], abs=1e-9
+    )
+    content = quasi_static_content(modelgen.load_model(case="unmodified", backend="c"), 20)
+    assert content[5] > 0.03 and np.all(content[12:] < 1e-3)
+
+
+def test_a_resonance_is_attributed_from_the_response_not_the_nearest_crossing(unmodified):
+    """At 5300 rpm (the jump window) the 6th harmonic of delta carries 33 um, the 4th 2.4 um
+    (order 4 of mode 3 is the crossing nearest in speed, at 5134 rpm): the source is 6 f_m = f_5."""
+    source = response_source(unmodified, 5300.0, 600.0)
+    assert (source.order, source.mode) == (6, 5)
+    assert source.amplitudes[5] == pytest.approx(33e-6, rel=0.03)
+    assert source.amplitudes[3] == pytest.approx(2.4e-6, rel=0.05)
+    assert source.crossing_speed == pytest.approx(5485.6, abs=0.05)
+    # near 6585 rpm the 3rd harmonic (3 f_m = f_3 at 6845 rpm) dominates the 5th
+    near = response_source(unmodified, 6585.0, 600.0)
+    assert (near.order, near.mode) == (3, 3) and near.amplitudes[2] > 1.8 * near.amplitudes[4]
