@@ -22,6 +22,7 @@ import modelgen  # noqa: E402
 
 project = "modelgen"
 author = "the modelgen developers"
+copyright = f"{author}, MIT licence"  # the footer's line (empty without it)
 release = modelgen.__version__
 extensions = [
     "myst_parser",
@@ -42,6 +43,9 @@ numpydoc_show_class_members = False
 numpydoc_validation_checks = {"PR01"}  # every parameter documented
 autodoc_typehints = "none"
 nitpicky = False
+# no typographic quotes or dashes: "--out" must stay two hyphens (docutils' smartquotes would make the
+# CLI reference's "--model FILE --out DIR" en-dashes, which a shell does not accept when pasted)
+smartquotes = False
 suppress_warnings = ["myst.header"]  # the included derivations start at their own heading levels
 
 sphinx_gallery_conf = {
