@@ -699,6 +699,7 @@ def grid_from_text(text: str) -> dict[str, tuple[float, float, int]]:
 
 def _basins(args: argparse.Namespace) -> int:
     from modelgen.analysis.basins import basins
+    from modelgen.analysis.motion import motion_name
     from modelgen.fileio import write_atomic as write
     from modelgen.plots import basin_map
     from modelgen.runtime import load_model
@@ -718,7 +719,9 @@ def _basins(args: argparse.Namespace) -> int:
     write(out / "basins.nc", ds.to_netcdf(None, engine="scipy"))
     png = basin_map(ds, out / "basins.png") if len(grid) == 2 else None
     drive = model.drive
-    diverged = float((ds["basin"].values < 0).mean())
+    diverged = float((ds["basin"].values == -1).mean())
+    unsettled = int((ds["basin"].values == -2).sum())
+    continued = int((ds["transient"].values > ds.attrs["transient_periods"]).sum())
     print(
         f"basins of {model.name}{'' if model.case is None else f', case {model.case}'} at "
         f"{setting(drive['speed'], args.rpm, drive['speed_unit'])}, {setting(drive['load'], args.torque, drive['load_unit'])}: "
@@ -726,6 +729,11 @@ def _basins(args: argparse.Namespace) -> int:
         f"({ds.attrs['lanes']} lanes per kernel call)"
         + (f"; {100 * diverged:.1f} % diverged" if diverged else "")
     )
+    if continued:
+        print(
+            f"  {continued} run(s) not settled after {ds.attrs['transient_periods']} periods, continued up to "
+            f"{ds.attrs['max_transient_periods']}: {unsettled} still not settled (basin -2, no attractor)"
+        )
     coordinate = model.generated.mesh_coordinate
     k = list(model.state_names).index(coordinate)
     for a in range(ds.sizes["attractor"]):
@@ -734,7 +742,7 @@ def _basins(args: argparse.Namespace) -> int:
         rms = quantity(float(ds["delta_rms"].values[a]), model.generated.mesh_unit, ".5g")
         period = int(ds["period"].values[a])
         print(
-            f"  attractor {a}: {ds['kind'].values[a]}{f' (period {period})' if period else ''}, basin "
+            f"  attractor {a}: {motion_name(str(ds['kind'].values[a]), period or None)}, basin "
             f"{100 * float(ds['share'].values[a]):.1f} %, rms {coordinate} {rms}"
             + (f"; Poincare {coordinate}: {shown}" if shown else "")
         )

@@ -7,6 +7,7 @@ import xarray as xr
 
 import modelgen
 from modelgen.analysis import motion_classes
+from modelgen.analysis.motion import motion_name
 from modelgen.cli import main
 from modelgen.errors import ParameterError
 
@@ -27,7 +28,7 @@ def test_each_loads_chain_is_its_sweep(spur, direction):
     for i, q in enumerate(LOADS):
         swept = modelgen.sweep(spur, SPEEDS, q, direction=direction, workers=1, **RUN)
         assert np.array_equal(chart["delta_rms"].values[i], swept["delta_rms"].values)
-        assert [m.kind for m in motion_classes(swept)] == list(chart["motion"].values[i])
+        assert [motion_name(m) for m in motion_classes(swept)] == list(chart["motion"].values[i])
         impacts = np.where(
             swept["backside_periods"].values > 0,
             "double-sided impact",
