@@ -31,6 +31,7 @@ from modelgen.analysis.bifurcations import (  # noqa: E402
 )
 from modelgen.analysis.dynamic_factor import DynamicFactorMap, dynamic_factor_map  # noqa: E402
 from modelgen.analysis.lyapunov import lyapunov_speeds  # noqa: E402
+from modelgen.analysis.motion import motion_name  # noqa: E402
 from modelgen.analysis.resonance import Crossing, campbell_crossings, modes  # noqa: E402
 from modelgen.analysis.shooting import shoot  # noqa: E402
 from modelgen.calibration import CALIBRATION_FILE, PAPER_CHAOS, PAPER_DOUBLINGS, PAPER_JUMP, SPEED_TOL  # noqa: E402
@@ -479,8 +480,7 @@ def _coexisting(model, searches, per_speed, label, path):
                 initial_state=start,
                 series_stride=1,
             )
-            period = "" if attractor.motion.period is None else f" {attractor.motion.period}"
-            label = f"{attractor.motion.kind}{period} ({100 * attractor.share:.0f} %)"
+            label = f"{motion_name(attractor.motion)} ({100 * attractor.share:.0f} %)"
             axes[0, col].plot(r.series[:, 4] * 1e6, r.series[:, 9], lw=0.6, label=label)
             axes[0, col].plot(r.poincare[:, 4] * 1e6, r.poincare[:, 9], "o", mfc="none", ms=5)
             orders, amp = spectrum(r.series[:, 4], r.series_dt, per_speed * rpm)
@@ -573,7 +573,7 @@ def _calibration_section() -> list[str]:
 def _describe_classes(classes) -> str:
     kinds = {}
     for m in classes:
-        key = f"period-{m.period}" if m.kind == "period-n" else m.kind
+        key = motion_name(m)
         kinds[key] = kinds.get(key, 0) + 1
     return ", ".join(f"{k}: {v}" for k, v in sorted(kinds.items(), key=lambda kv: -kv[1]))
 
@@ -830,10 +830,7 @@ def _jump_claim(f: ZoomFindings) -> Claim:
 
 def _coexisting_claim(f: ZoomFindings) -> Claim:
     def kinds(found):
-        return ", ".join(
-            f"{a.motion.kind}{'' if a.motion.period is None else ' ' + str(a.motion.period)} ({100 * a.share:.0f} %)"
-            for a in found
-        )
+        return ", ".join(f"{motion_name(a.motion)} ({100 * a.share:.0f} %)" for a in found)
 
     def periods(found):
         return sorted(a.motion.period or 0 for a in found[:2])
