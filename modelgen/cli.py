@@ -334,6 +334,7 @@ def _sweep(args: argparse.Namespace) -> int:
         scheduler_address(args.scheduler)
     model = load_model(args.params, model=args.model, case=args.case)
     total = len(speeds) * (2 if args.direction == "both" else 1)
+    existed = Path(args.out).is_file()  # a finished store: read if it is this sweep's (nothing computed)
     with tqdm(
         total=total,
         unit="speed",
@@ -371,7 +372,14 @@ def _sweep(args: argparse.Namespace) -> int:
     diverged = int(ds["diverged"].values.sum())
     lanes = int(ds.attrs["lanes"])
     how = f"{lanes} lanes per kernel call" if lanes > 1 else "speed by speed"
-    print(f"{total} speeds done ({how}) -> {args.out}" + (f" ({diverged} diverged)" if diverged else ""))
+    if existed and not saved:  # no speed finished nor loaded from a partial store: it was complete
+        print(
+            f"modelgen: store {args.out} is already complete (the same sweep): read, nothing computed",
+            file=sys.stderr,
+        )
+        print(f"{total} speeds read from {args.out}" + (f" ({diverged} diverged)" if diverged else ""))
+    else:
+        print(f"{total} speeds done ({how}) -> {args.out}" + (f" ({diverged} diverged)" if diverged else ""))
     if args.plot:
         try:
             png = bifurcation_map(ds, Path(args.plot))

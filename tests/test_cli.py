@@ -519,3 +519,25 @@ def test_chart_without_a_case_draws_the_first_case_whose_stiffness_varies(tmp_pa
     assert (tmp_path / "stability-chart.png").read_bytes()[:4] == b"\x89PNG"
     assert main(["chart", "--case", "1", *argv[1:]]) == 2  # a case given is the case drawn
     assert "input 'k_m' of model 'facegear' is constant" in capsys.readouterr().err
+
+
+def test_sweep_says_a_store_is_already_complete_and_names_the_argument_that_differs(tmp_path, capsys):
+    out = tmp_path / "s.nc"
+    argv = ["sweep", "--model", "spur", "--speed", "0.8,0.9", "--load", "0.1", "--transient", "20"]
+    argv += ["--record", "4", "--workers", "1", "--out", str(out)]
+    assert main(argv) == 0
+    first = capsys.readouterr()
+    assert "2 speeds done" in first.out and "already complete" not in first.err
+    assert main(argv) == 0
+    again = capsys.readouterr()
+    assert (
+        again.err.strip()
+        == f"modelgen: store {out} is already complete (the same sweep): read, nothing computed"
+    )
+    assert again.out.startswith(f"2 speeds read from {out}")
+    assert main([*argv[:-4], "--record", "8", *argv[-4:]]) == 2
+    err = capsys.readouterr().err
+    assert (
+        "holds a different sweep: its record_periods (4 in the store, 8 now) differs" in err
+        and err.count("\n") == 1
+    )

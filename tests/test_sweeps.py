@@ -280,3 +280,47 @@ def test_variants_sweep_side_by_side_and_each_equals_its_own_sweep():
     assert not np.array_equal(together[0]["delta_rms"].values, together[1]["delta_rms"].values)
     with pytest.raises(modelgen.errors.ParameterError, match="direction 'independent' is refused"):
         modelgen.sweep_variants(spur, speeds, 0.1, direction="independent")
+
+
+def test_a_complete_store_is_said_so_and_a_refusal_names_what_differs(tmp_path, caplog):
+    import logging
+
+    from modelgen.errors import Interrupted, StoreError
+
+    spur = modelgen.load_model(model="spur")
+    run = dict(transient_periods=50, record_periods=4, workers=1)
+    path, speeds = tmp_path / "s.nc", [0.8, 0.9, 1.3]
+    first = sweep(spur, speeds, 0.1, store=path, **run)
+    with caplog.at_level(logging.INFO, logger="modelgen.sweeps"):
+        again = sweep(spur, speeds, 0.1, store=path, **run)
+    xr.testing.assert_identical(again, first)
+    assert f"store {path} is already complete" in caplog.text
+    with pytest.raises(
+        StoreError, match=r"its record_periods \(4 in the store, 8 now\) differs; use another"
+    ):
+        sweep(spur, speeds, 0.1, store=path, **{**run, "record_periods": 8})
+    with pytest.raises(
+        StoreError, match=r"its speed \(.* in the store, .* now\); load \(0.1 in the store, 0.2"
+    ):
+        sweep(spur, [0.8, 0.9, 1.2], 0.2, store=path, **run)
+    damped = modelgen.load_model(model="spur", overrides={"zeta": 0.07})
+    with pytest.raises(StoreError, match=r"its parameter zeta \(0.05 in the store, 0.07 now\) differs"):
+        sweep(damped, speeds, 0.1, store=path, **run)
+    # a partial store (an interrupted sweep) names them too: its fingerprint file holds what it hashes
+    partial, many = tmp_path / "p.nc", np.linspace(0.5, 1.5, 12)
+
+    def stop(count):
+        raise KeyboardInterrupt
+
+    with pytest.raises(Interrupted):
+        sweep(spur, many, 0.1, store=partial, progress=stop, **run)
+    with pytest.raises(
+        StoreError, match=r"holds part of a different sweep: its transient_periods \(50 in the store, 9"
+    ):
+        sweep(spur, many, 0.1, store=partial, **{**run, "transient_periods": 99})
+    with pytest.raises(
+        StoreError, match=r"its speed \(12 values 0.5..1.5 in the store, 13 values 0.5..1.5 now\)"
+    ):
+        sweep(spur, np.linspace(0.5, 1.5, 13), 0.1, store=partial, **run)
+    resumed = sweep(spur, many, 0.1, store=partial, **run)  # the same arguments resume
+    assert resumed.sizes["speed"] == 12 and sorted(p.name for p in tmp_path.iterdir()) == ["p.nc", "s.nc"]

@@ -48,7 +48,13 @@ from modelgen.simulate import (
 )
 from modelgen.sweeps.dataset import FIGURES, build_dataset
 from modelgen.sweeps.execute import Executor, Task, chain_orders, run_chains, scheduler_address
-from modelgen.sweeps.store import PartialStore, load_finished, sweep_fingerprint, write_finished
+from modelgen.sweeps.store import (
+    PartialStore,
+    load_finished,
+    sweep_arguments,
+    sweep_fingerprint,
+    write_finished,
+)
 
 DIRECTIONS = ("independent", "up", "down", "both")
 _fingerprint = sweep_fingerprint  # the name tests/test_located.py imports
@@ -186,7 +192,9 @@ def sweep(
         Local processes (None: all cores); they die with the sweep.
     store : path, optional
         A NetCDF file to save to; each finished speed is kept at once under PATH.partial/, so a
-        killed sweep started again with the same arguments resumes (bit for bit).
+        killed sweep started again with the same arguments resumes (bit for bit). A store already
+        complete is read, not computed again (logged: "already complete"); one of other arguments is
+        refused, naming the arguments that differ.
     scheduler : str, optional
         "tcp://host:port" of a Dask scheduler to run the speeds on instead.
     lanes : bool, optional
@@ -257,14 +265,18 @@ def sweep(
         f"{workers or os.cpu_count()} local workers" if scheduler is None else f"Dask scheduler {scheduler}",
     )
     fingerprint = sweep_fingerprint(model, speeds, X0, settings)
+    arguments = sweep_arguments(model, speeds, X0, settings) if store is not None else None
     store_path = Path(store) if store is not None else None
     if store_path is not None and store_path.exists():
-        finished = load_finished(store_path, fingerprint)
+        finished = load_finished(store_path, fingerprint, arguments)
         if finished is not None:  # None: its bytes are damaged, so it is computed again (it warned)
+            logging.getLogger(__name__).info(
+                "sweep: store %s is already complete (the same sweep): read, nothing computed", store_path
+            )
             return finished
     chains = chain_orders(direction, len(speeds))
     done: dict[tuple[str, int], RunResult] = {}
-    partial = PartialStore(store_path, fingerprint) if store_path is not None else None
+    partial = PartialStore(store_path, fingerprint, arguments) if store_path is not None else None
     try:
         with Executor(
             model, workers, scheduler

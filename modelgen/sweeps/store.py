@@ -5,6 +5,10 @@ the numbers depend on), so a resumed sweep verifies every file it uses: a damage
 with a warning naming it; one from another sweep is refused by name; a stray file is left alone. The
 whole folder is checked before any speed runs: a folder planted where a speed file goes is refused then.
 
+A store of other arguments is refused naming the arguments that differ and both values: the partial
+folder's fingerprint file holds, after the fingerprint's line, the entries it hashes (`sweep_arguments`);
+a finished store's attributes tell most of them (`finished_arguments`).
+
 One sweep at a time writes a store: PATH.partial/lock is locked (fcntl.lockf, non-blocking) while it
 runs, and a second sweep on the same store is refused in one line. The lock is the process's own (a
 POSIX lock: forked workers do not share it) and the system drops it when the process dies, so a killed
@@ -47,10 +51,15 @@ from modelgen.sweeps.execute import Task
 FORMAT = 1  # of the partial files and the fingerprint
 
 
-def sweep_fingerprint(model: Model, speeds: np.ndarray, X0: np.ndarray, settings: dict) -> str:
-    """Everything the numbers depend on; a store is resumed only under the same fingerprint."""
+def sweep_arguments(model: Model, speeds: np.ndarray, X0: np.ndarray, settings: dict) -> dict:
+    """Everything the numbers depend on, as plain JSON values: what the fingerprint hashes, kept in a
+    partial store's fingerprint file after the hash, so that a refused resume names what differs."""
+    return json.loads(_arguments_text(model, speeds, X0, settings))
+
+
+def _arguments_text(model: Model, speeds: np.ndarray, X0: np.ndarray, settings: dict) -> str:
     values = {k: (list(v) if isinstance(v, tuple) else v) for k, v in model.params.values.items()}
-    text = json.dumps(
+    return json.dumps(
         {
             "format": FORMAT,
             "model": model.generated.input_hash,
@@ -67,7 +76,94 @@ def sweep_fingerprint(model: Model, speeds: np.ndarray, X0: np.ndarray, settings
         sort_keys=True,
         default=str,
     )
-    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def sweep_fingerprint(model: Model, speeds: np.ndarray, X0: np.ndarray, settings: dict) -> str:
+    """Everything the numbers depend on; a store is resumed only under the same fingerprint."""
+    return hashlib.sha256(_arguments_text(model, speeds, X0, settings).encode()).hexdigest()
+
+
+# the fingerprint's entries as a user knows them (the others by their own names: record_periods, ...)
+_ARGUMENT_NAMES = {
+    "rpm": "speed",
+    "torque": "load",
+    "model": "model (the input hash of its generated files)",
+    "p": "parameter vector of the generated code (the model's own values)",
+    "inputs": "inputs (their series)",
+    "steps": "step rule",
+    "format": "store format",
+    "series": "series",
+}
+_IMPLIED = ("p", "inputs")  # follow from the parameters, the load and the case: named only alone
+
+
+def _shown(value) -> str:
+    if isinstance(value, list) and len(value) > 4 and all(isinstance(v, (int, float)) for v in value):
+        return f"{len(value)} values {min(value):g}..{max(value):g}"
+    text = "none" if value is None else (repr(value) if isinstance(value, str) else str(value))
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def differing_arguments(stored: dict, current: dict, complete: bool = True) -> list[str]:
+    """The arguments in which two sweeps differ, each with both values: 'record_periods (4 in the store,
+    8 now)'. `complete`: `stored` holds every entry (else only those it has are compared)."""
+    keys = sorted(set(stored) | set(current)) if complete else sorted(k for k in stored if k in current)
+    found, implied = [], []
+    for key in keys:
+        there, here = stored.get(key), current.get(key)
+        if there == here:
+            continue
+        if key == "parameters" and isinstance(there, dict) and isinstance(here, dict):
+            for name in sorted(set(there) | set(here)):
+                if there.get(name) != here.get(name):
+                    found.append(
+                        f"parameter {name} ({_shown(there.get(name))} in the store, {_shown(here.get(name))} now)"
+                    )
+            continue
+        what = f"{_ARGUMENT_NAMES.get(key, key)} ({_shown(there)} in the store, {_shown(here)} now)"
+        (implied if key in _IMPLIED else found).append(what)
+    return found or implied
+
+
+def _differs(what: str, differences: list[str]) -> str:
+    if not differences:
+        return f"{what} (its arguments differ)"
+    return f"{what}: its {'; '.join(differences)} differ{'s' if len(differences) == 1 else ''}"
+
+
+def _plain(value):
+    """A NetCDF attribute as the JSON value the fingerprint held."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return value.item() if isinstance(value, np.generic) else value
+
+
+def finished_arguments(dataset: xr.Dataset) -> dict:
+    """What a finished store's attributes say of the fingerprint's entries (not every entry: the
+    parameter vector, the inputs and the series are not among them)."""
+    attrs = {k: _plain(v) for k, v in dataset.attrs.items()}
+    found = {
+        "rpm": dataset["speed"].values.tolist() if "speed" in dataset.coords else None,
+        "model": attrs.get("model_input_hash"),
+        "case": attrs.get("case"),
+        "torque": attrs.get("load"),
+        "bound": attrs.get("divergence_bound"),
+        "initial_state": np.atleast_1d(attrs["initial_state"]).tolist() if "initial_state" in attrs else None,
+        **{k: attrs.get(k) for k in ("transient_periods", "record_periods", "direction", "method")},
+        **{k: attrs.get(k) for k in ("samples_per_period", "lanes")},
+    }
+    if "locate_impacts" in attrs:
+        found["locate_impacts"] = bool(attrs["locate_impacts"])
+    parameters = {}
+    for key, value in attrs.items():
+        if key.startswith("param_"):
+            try:
+                parameters[key[6:]] = json.loads(value) if isinstance(value, str) else value
+            except ValueError:
+                parameters[key[6:]] = value
+    if parameters:
+        found["parameters"] = parameters
+    return {k: v for k, v in found.items() if v is not None}
 
 
 def step_rule() -> dict:
@@ -95,10 +191,11 @@ _held_guard = threading.Lock()
 class PartialStore:
     """PATH.partial/: a fingerprint and one file per finished speed, each checksummed and stamped."""
 
-    def __init__(self, store: Path, fingerprint: str):
+    def __init__(self, store: Path, fingerprint: str, arguments: dict | None = None):
         self.store = store
         self.root = store.with_name(store.name + ".partial")
         self.fingerprint = fingerprint
+        self.arguments = arguments  # the fingerprint's entries (`sweep_arguments`), kept after it
         self.saved = 0  # speeds held, loaded or saved
         self.strays: set[str] = set()  # names of files that are not the sweep's: never removed
         self._lock: int | None = None  # the descriptor holding PATH.partial/lock
@@ -166,13 +263,16 @@ class PartialStore:
         stamp = self.root / "fingerprint"
         if stamp.exists() and not stamp.is_file():
             raise StoreError(f"{stamp} is not a file, where the store keeps its fingerprint: move it away")
-        if not stamp.exists():
-            write_atomic(stamp, self.fingerprint)
-        elif stamp.read_bytes() != self.fingerprint.encode():
-            raise StoreError(
-                f"{self.root} holds part of a different sweep (its arguments differ): "
-                "use another store path, or delete that folder to start afresh"
-            )
+        if not stamp.exists():  # the fingerprint, then (for a refusal's words) what it hashes
+            record = "" if self.arguments is None else "\n" + json.dumps(self.arguments, sort_keys=True)
+            write_atomic(stamp, self.fingerprint + record)
+        else:
+            held, _, record = stamp.read_bytes().partition(b"\n")
+            if held != self.fingerprint.encode():
+                raise StoreError(
+                    _differs(f"{self.root} holds part of a different sweep", self._differences(record))
+                    + "; use another store path, or delete that folder to start afresh"
+                )
         check_output_folder(self.root, "store folder")  # a read-only folder: refused now, not after a speed
         done = {}
         for path in sorted(self.root.iterdir()):
@@ -222,6 +322,16 @@ class PartialStore:
             done[key] = result
         self.saved = len(done)
         return done
+
+    def _differences(self, record: bytes) -> list[str]:
+        """What differs from the sweep whose part the folder holds (nothing known: none recorded)."""
+        if self.arguments is None:
+            return []
+        try:
+            stored = json.loads(record)
+        except ValueError:  # a store written before the fingerprint file held its entries, or damaged
+            return []
+        return differing_arguments(stored, self.arguments) if isinstance(stored, dict) else []
 
     @staticmethod
     def _read(path: Path, key: tuple[str, int], speeds: np.ndarray) -> tuple[RunResult, str]:
@@ -354,9 +464,10 @@ def _finished_damage(raw: bytes, stamp) -> str | None:
     return None
 
 
-def load_finished(path: Path, fingerprint: str) -> xr.Dataset | None:
+def load_finished(path: Path, fingerprint: str, arguments: dict | None = None) -> xr.Dataset | None:
     """The finished sweep in `path`, verified; None (after a StoreWarning) if its bytes are damaged,
-    so that it is computed again. One of another sweep, or no sweep at all, is refused."""
+    so that it is computed again. One of another sweep, or no sweep at all, is refused (naming the
+    arguments that differ from `arguments`, the fingerprint's entries, where its attributes tell)."""
     if not path.is_file():
         raise StoreError(f"store {path} exists but is not a regular file: use another path, or move it away")
     try:
@@ -368,8 +479,11 @@ def load_finished(path: Path, fingerprint: str) -> xr.Dataset | None:
             "use another path, or delete it to compute the sweep again"
         ) from None
     if dataset.attrs.get("fingerprint") != fingerprint:
+        differences = (
+            [] if arguments is None else differing_arguments(finished_arguments(dataset), arguments, False)
+        )
         raise StoreError(
-            f"store {path} holds a different sweep (its arguments differ): use another path or delete it"
+            _differs(f"store {path} holds a different sweep", differences) + "; use another path or delete it"
         )
     damage = _finished_damage(raw, dataset.attrs.get(_CHECKSUM))
     if damage is not None:
