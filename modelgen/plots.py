@@ -862,6 +862,7 @@ def _basin_figure(ds: xr.Dataset):
     """basin_map's figure and axes: the axes span the grid's cells (each initial state's cell),
     whatever the markers; Poincaré points outside the grid are drawn at its edge, hollow."""
     from modelgen.analysis.motion import motion_name
+    from modelgen.units import setting
 
     axes = [d for d in ds["basin"].dims]
     if len(axes) != 2:
@@ -925,13 +926,14 @@ def _basin_figure(ds: xr.Dataset):
     ax.set_ylim(*limits[1])
     ax.set_xlabel(f"{x} at t = 0 ({_state_unit(ds, x)})")
     ax.set_ylabel(f"{y} at t = 0 ({_state_unit(ds, y)})")
-    unit = "" if ds.attrs.get("speed_unit") == "1" else f" {ds.attrs.get('speed_unit')}"
-    load_unit = "" if ds.attrs.get("load_unit") == "1" else f" {ds.attrs.get('load_unit')}"
     case = ds.attrs.get("case", "None")
+    speed = setting(
+        str(ds.attrs.get("speed_parameter")), ds.attrs.get("speed"), str(ds.attrs.get("speed_unit"))
+    )
+    load = setting(str(ds.attrs.get("load_parameter")), ds.attrs.get("load"), str(ds.attrs.get("load_unit")))
     ax.set_title(
-        f"basins of attraction, {ds.attrs.get('model')} {ds.attrs.get('speed_parameter')} = "
-        f"{ds.attrs.get('speed'):g}{unit}, {ds.attrs.get('load_parameter')} = {ds.attrs.get('load'):g}"
-        f"{load_unit}" + ("" if case == "None" else f", case {case}"),
+        f"basins of attraction, {ds.attrs.get('model')} at {speed}, {load}"
+        + ("" if case == "None" else f", case {case}"),
         fontsize=9,
     )
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), framealpha=0.85)
