@@ -214,7 +214,7 @@ def _speed_range(text: str, option: str = "--speed") -> tuple[float, float]:
 
 def _campbell(args: argparse.Namespace) -> int:
     from modelgen.analysis.dynamic_factor import dynamic_factor_map
-    from modelgen.analysis.resonance import campbell_crossings, modes
+    from modelgen.analysis.resonance import campbell_crossings, modes, response_source
     from modelgen.plots import campbell_diagram
     from modelgen.runtime import load_model
 
@@ -261,10 +261,14 @@ def _campbell(args: argparse.Namespace) -> int:
     ]
     write_atomic(out / "crossings.csv", "\n".join(lines) + "\n")
     if df is not None:
-        head = ",".join(f"DF_{s},radius_{s}" for s in df.sources)
+        # DF: the unloading ratio; rating: max dynamic / static mesh force (ISO 6336-1 K_v)
+        head = ",".join(f"DF_{s},radius_{s},rating_{s}" for s in df.sources)
         rows = [
             f"{s:.8g},"
-            + ",".join(f"{df.factor[k, j]:.6g},{df.radius[k, j]:.8g}" for k in range(len(df.sources)))
+            + ",".join(
+                f"{df.factor[k, j]:.6g},{df.radius[k, j]:.8g},{df.rating[k, j]:.6g}"
+                for k in range(len(df.sources))
+            )
             for j, s in enumerate(df.speeds)
         ]
         write_atomic(
@@ -288,21 +292,28 @@ def _campbell(args: argparse.Namespace) -> int:
             f"(and {len(weightless)} crossings of weight 0, in crossings.csv: modes without mesh strain, or no parametric input)"
         )
     if model.marked_speeds:
-        print("the speeds its source names (marked):")
+        print(
+            "the speeds its source names (marked), with the resonance the in-contact response there meets"
+            if df is not None
+            else "the speeds its source names (marked):"
+        )
         for mark in model.marked_speeds:
-            near = min(
-                crossings,
-                key=lambda c: abs(c.speed - mark.speed) if c.weight > 1e-12 else np.inf,
-                default=None,
-            )
-            hint = (
-                ""
-                if near is None
-                else (
-                    f"; nearest weighted crossing {near.speed:.0f} ({near.kind}, order {near.order}, "
-                    f"mode {' + '.join(map(str, near.modes))}, {100 * (near.speed / mark.speed - 1):+.1f} %)"
+            hint = ""
+            # the resonance from the response (its largest harmonic near a mode), not the nearest crossing
+            if df is not None:
+                source = response_source(model, mark.speed, float(torque), found=found)
+                ranked = source.ranked()[:3]
+                scale = length_scale(model.generated.mesh_unit, [a for _, a in ranked])
+                top = ", ".join(
+                    f"order {n} {quantity(a, model.generated.mesh_unit, '.3g', scale=scale)}"
+                    for n, a in ranked
                 )
-            )
+                hint = f"; largest harmonics of the response in contact: {top}; " + (
+                    "none within 10 % of a mode"
+                    if source.order is None
+                    else f"order {source.order} meets mode {source.mode} "
+                    f"({source.order} f_m = f{source.mode} at {source.crossing_speed:.0f} {unit})"
+                )
             print(f"  {mark.speed:6.0f} {unit} {mark.where}: {mark.what}{hint}")
     if df is not None:
         for level, what in (
@@ -312,7 +323,7 @@ def _campbell(args: argparse.Namespace) -> int:
             for k, source in enumerate(df.sources):
                 speeds = df.reaching(level, source)
                 print(
-                    f"DF of {source if source != 'all' else 'all inputs'} reaches {level:.3g} ({what}) at: "
+                    f"unloading ratio DF of {source if source != 'all' else 'all inputs'} reaches {level:.3g} ({what}) at: "
                     + (", ".join(f"{s:.5g}" for s in speeds) or "no speed in the range")
                 )
     print(

@@ -133,17 +133,25 @@ def bifurcation_map(ds: xr.Dataset, path: Path, state: str | None = None) -> Pat
     return save_figure(fig, path)
 
 
+# colours of the dynamic-factor panel's sources: none is a level's (red, purple), the marks' (grey) or
+# the unstable ticks' (black)
+SOURCE_COLOURS = ("tab:blue", "tab:green", "tab:brown", "tab:cyan", "tab:olive", "tab:pink")
+MARK_COLOUR = "0.45"
+
+
 def _dynamic_factor_panel(bx, df, *, log: bool) -> None:
-    """DF by source against speed, its separation and back-side levels, unstable speeds ticked."""
+    """The unloading ratio DF by source against speed with its separation and back-side levels,
+    unstable speeds ticked, and the rating dynamic factor (max / static mesh force) of all inputs."""
     floor = 1e-3
+    others = iter(SOURCE_COLOURS * (1 + len(df.sources) // len(SOURCE_COLOURS)))
     for k, source in enumerate(df.sources):
         values = np.maximum(df.factor[k], floor) if log else df.factor[k]
         bx.plot(
             df.speeds,
             values,
             lw=1.6 if source == "all" else 0.9,
-            color="k" if source == "all" else None,
-            label="all inputs" if source == "all" else f"{source} alone",
+            color="k" if source == "all" else next(others),
+            label="unloading ratio, all inputs" if source == "all" else f"{source} alone",
         )
         unstable = df.radius[k] >= 1.0
         if unstable.any():
@@ -151,9 +159,18 @@ def _dynamic_factor_panel(bx, df, *, log: bool) -> None:
                 df.speeds[unstable],
                 np.full(unstable.sum(), 1.5 * floor if log else 0.0),
                 "|",
-                color="tab:orange",
+                color="k",
                 label="linear system unstable" if k == 0 else None,
             )
+    if getattr(df, "rating", None) is not None:
+        bx.plot(
+            df.speeds,
+            df.rating[0],
+            "--",
+            color="k",
+            lw=1.0,
+            label="rating dynamic factor F_max / F_static (K_v), all inputs",
+        )
     bx.axhline(df.separation_level, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
     bx.axhline(
         df.backside_level,
@@ -164,30 +181,51 @@ def _dynamic_factor_panel(bx, df, *, log: bool) -> None:
     )
     if log:
         bx.set_yscale("log")
-        bx.set_ylim(floor, max(10.0, 1.5 * float(np.nanmax(df.factor))))
-    bx.set_ylabel("dynamic factor (linear, 1)")
+        top = max(float(np.nanmax(df.factor)), float(np.nanmax(df.rating)) if df.rating is not None else 0.0)
+        bx.set_ylim(floor, max(10.0, 1.5 * top))
+    bx.set_ylabel("unloading ratio DF, rating factor (1)")
     bx.legend(fontsize=7, ncol=3, loc="best")
 
 
-def _speed_marks(axes, marks, lo: float, hi: float) -> None:
-    """Vertical lines at the marked speeds on every axis, labelled on the first."""
+def _speed_marks(axes, marks, lo: float, hi: float, label: str = "marked speeds") -> None:
+    """Grey vertical lines at the marked speeds on every axis (one legend entry, `label`, on the
+    first), their labels along the first's top, staggered downwards where neighbours would overlap."""
+    inside = sorted((float(s), text) for s, text in marks if lo <= s <= hi)
     for a in axes:
-        for speed, _ in marks:
-            if lo <= speed <= hi:
-                a.axvline(speed, color="tab:orange", lw=0.7, alpha=0.6)
-        a.grid(alpha=0.3)
-    for speed, label in marks:
-        if lo <= speed <= hi:
-            axes[0].annotate(
-                label,
-                (speed, 1.0),
-                xycoords=("data", "axes fraction"),
-                rotation=90,
-                fontsize=6,
-                color="tab:orange",
-                va="top",
-                ha="right",
+        for k, (speed, _) in enumerate(inside):
+            a.axvline(
+                speed,
+                color=MARK_COLOUR,
+                lw=0.7,
+                ls="-.",
+                alpha=0.8,
+                label=label if k == 0 and a is axes[0] else None,
             )
+        a.grid(alpha=0.3)
+    if not inside:
+        return
+    first = axes[0]
+    width = first.get_window_extent().width or 1.0  # pixels
+    gap = 11.0 * first.figure.dpi / 72.0 / width * (hi - lo)  # a rotated 6-pt label is about 8 pt wide
+    last: list[float] = []  # the last label's speed on each row
+    for speed, text in inside:
+        row = next((r for r, s in enumerate(last) if speed - s >= gap), len(last))
+        if row == len(last):
+            last.append(speed)
+        last[row] = speed
+        first.annotate(
+            text,
+            (speed, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(0, -2 - 24 * row),
+            textcoords="offset points",
+            rotation=90,
+            fontsize=6,
+            color="0.25",
+            va="top",
+            ha="center",
+            bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.7),
+        )
 
 
 def map_with_dynamic_factor(
@@ -198,10 +236,12 @@ def map_with_dynamic_factor(
     state: str | None = None,
     marks: tuple[tuple[float, str], ...] = (),
 ) -> Path:
-    """A bifurcation map with, beneath it on the same speed axis, the dynamic factor by source.
+    """A bifurcation map with, beneath it on the same speed axis, the unloading ratio by source and
+    the rating dynamic factor.
 
-    The lower panel draws the dynamic factor's separation and back-side levels and ticks the speeds
-    where the linear system is unstable: each band of impacts beside the source that unloads the mesh.
+    The lower panel draws the unloading ratio's separation and back-side levels and ticks the speeds
+    where the linear system is unstable: each band of impacts beside the source that unloads the mesh;
+    the rating factor (max dynamic / static mesh force) is drawn dashed, to compare with a rating.
 
     Parameters
     ----------
@@ -240,14 +280,15 @@ def map_with_dynamic_factor(
     fig, (ax, bx) = plt.subplots(2, 1, figsize=(10, 7.5), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
     directions = _map(ax, ds, state)
     ax.set_ylabel(f"Poincaré {state or 'mesh deflection'} ({_mesh_scale(ds)[1]})")
-    ax.set_title(_title(ds, "Bifurcation map") + ", with the linear dynamic factor")
-    if len(directions) > 1:
+    ax.set_title(_title(ds, "Bifurcation map") + ", with the linear unloading ratio and rating factor")
+    lo, hi = float(ds["speed"].min()), float(ds["speed"].max())
+    bx.set_xlim(lo, hi)
+    fig.tight_layout()
+    _speed_marks((ax, bx), marks, lo, hi)
+    if len(directions) > 1 or marks:
         ax.legend(markerscale=6, loc="best", fontsize=8)
     _dynamic_factor_panel(bx, dynamic_factor, log=False)
     bx.set_xlabel(_speed_label(ds))
-    lo, hi = float(ds["speed"].min()), float(ds["speed"].max())
-    _speed_marks((ax, bx), marks, lo, hi)
-    bx.set_xlim(lo, hi)
     fig.tight_layout()
     return save_figure(fig, path)
 
@@ -682,8 +723,10 @@ def campbell_diagram(
     """The Campbell diagram: natural frequencies, mesh orders n f_m and their crossings.
 
     The natural frequencies' line width is by mesh participation, the crossings (direct,
-    parametric, combination) are sized by weight; below it, the dynamic factor by source with the
-    separation and back-side levels; `marks` (speed, label) drawn on both.
+    parametric, combination) are sized by weight, every mesh order a crossing has is drawn and
+    labelled; below it, the unloading ratio by source with the separation and back-side levels and
+    the rating dynamic factor; `marks` (speed, label) drawn grey on both, one legend entry, their
+    labels staggered where they would overlap.
 
     Parameters
     ----------
@@ -702,7 +745,8 @@ def campbell_diagram(
     path : path
         Where the PNG is written (its folder is created).
     orders : int
-        The mesh orders 1 .. `orders` drawn (the command line's: the highest crossing's order).
+        The mesh orders 1 .. `orders` drawn (the command line's: the highest crossing's order);
+        never fewer than the highest order among `crossings`.
     dynamic_factor : DynamicFactorMap, optional
         From `modelgen.analysis.dynamic_factor.dynamic_factor_map` over `speed_range`, drawn in
         a panel beneath; None (default): the diagram alone.
@@ -753,6 +797,7 @@ def campbell_diagram(
         max(max(c.frequency for c in crossings) if crossings else 0.0, max(m.frequency for m in found)) * 1.08
     )
     speeds = np.array([lo, hi])
+    orders = max(int(orders), max((c.order for c in crossings), default=0))
     for n in range(1, orders + 1):
         ax.plot(speeds, n * per_speed * speeds, "-", color="0.55", lw=0.8)
         end = min(hi, top / (n * per_speed))
@@ -797,13 +842,16 @@ def campbell_diagram(
             )
     ax.set_ylim(0, top)
     ax.set_ylabel(f"frequency ({freq_unit})")
-    ax.set_title("Campbell diagram: markers sized by mesh participation × input harmonic")
-    ax.legend(loc="upper left", fontsize=8, bbox_to_anchor=(0.0, 0.93))
-    if dynamic_factor is not None:
-        _dynamic_factor_panel(axes[1, 0], dynamic_factor, log=True)
-    _speed_marks(list(axes[:, 0]), marks, lo, hi)
+    ax.set_title(
+        f"Campbell diagram, mesh orders 1-{orders}: markers sized by mesh participation × harmonic content"
+    )
     axes[-1, 0].set_xlim(lo, hi)
     axes[-1, 0].set_xlabel(speed_label)
+    fig.tight_layout()
+    _speed_marks(list(axes[:, 0]), marks, lo, hi)
+    ax.legend(loc="upper left", fontsize=8, bbox_to_anchor=(0.0, 0.80))
+    if dynamic_factor is not None:
+        _dynamic_factor_panel(axes[1, 0], dynamic_factor, log=True)
     fig.tight_layout()
     return save_figure(fig, path)
 

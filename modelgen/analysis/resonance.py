@@ -342,17 +342,19 @@ def campbell_crossings(
 
 
 NEAR_MODE = 0.10  # a harmonic within 10 % of a natural frequency meets that mode
+DOMINANT = 0.25  # a source harmonic carries at least this share of the largest harmonic's amplitude
 
 
 @dataclass(frozen=True)
 class ResponseSource:
     """Which resonance a response at one speed comes from, read off the response itself: the
     largest mesh harmonic of the in-contact steady state that meets a mode (n f_m within
-    `NEAR_MODE` of f_i), beside the amplitudes of all harmonics."""
+    `NEAR_MODE` of f_i) and is dominant (at least `DOMINANT` of the largest), beside the amplitudes
+    of all harmonics."""
 
     speed: float
     amplitudes: np.ndarray  # of mesh orders 1 .. len, of the mesh deflection (m, or the model's unit)
-    order: int | None  # n of the source harmonic; None: no harmonic meets a mode
+    order: int | None  # n of the source harmonic; None: no dominant harmonic meets a mode
     mode: int | None  # the mode it meets
     mode_frequency: float  # f_i (nan if none)
     detuning: float  # n f_m / f_i - 1 at `speed` (nan if none)
@@ -371,12 +373,14 @@ def response_source(
     found: tuple[Mode, ...] | None = None,
     orders: int | None = None,
     near: float = NEAR_MODE,
+    dominant: float = DOMINANT,
 ) -> ResponseSource:
     """The resonance a phenomenon at `speed` comes from, attributed from the response: the mesh
     harmonics of the linear steady state in contact (the dynamic factor's solution,
-    `dynamic_factor.steady_state`) there, and, of those whose frequency n f_m lies within `near`
-    of a natural frequency of a mode with mesh strain, the largest. A crossing near in speed is no
-    evidence: the harmonic must carry the response.
+    `dynamic_factor.steady_state`) there, and, of the dominant ones (at least `dominant` of the
+    largest) whose frequency n f_m lies within `near` of a natural frequency of a mode with mesh
+    strain, the largest. A crossing near in speed is no evidence: the harmonic must carry the
+    response.
 
     Parameters
     ----------
@@ -390,6 +394,8 @@ def response_source(
         Mesh orders measured (default: `campbell_orders(model)`, at least 10).
     near : float
         Relative detuning |n f_m / f_i - 1| within which a harmonic meets mode i.
+    dominant : float
+        The share of the largest harmonic's amplitude a source harmonic must carry at least.
 
     Returns
     -------
@@ -419,7 +425,7 @@ def response_source(
     ]
     best = None
     for n in np.argsort(-amplitudes) + 1:
-        if not live or amplitudes[n - 1] <= 0:
+        if not live or amplitudes[n - 1] <= 0 or amplitudes[n - 1] < dominant * amplitudes.max():
             break
         m = min(live, key=lambda m: abs(n * f_m / m.frequency - 1.0))
         if abs(n * f_m / m.frequency - 1.0) <= near:
