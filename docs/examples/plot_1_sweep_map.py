@@ -18,7 +18,7 @@ ds = modelgen.sweep(spur, np.linspace(0.4, 1.6, 240), 0.1, transient_periods=300
 print(dict(ds.sizes), "lanes per kernel call:", ds.attrs["lanes"])
 
 section = ds["poincare"].sel(state="delta")
-fig, ax = plt.subplots(figsize=(7, 3.5))
+fig, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")
 for k in range(ds.sizes["period"]):
     ax.plot(ds["speed"], section.isel(period=k), ",k")
 ax.set_xlabel("excitation frequency Omega (1)")

@@ -18,7 +18,7 @@ ds = modelgen.sweep(
 for window in modelgen.jump_windows(ds):
     print(window)
 
-fig, ax = plt.subplots(figsize=(7, 3.5))
+fig, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")
 for direction, style in (("up", "-b"), ("down", "--r")):
     ax.plot(ds["speed"], ds["delta_rms"].sel(direction=direction), style, label=direction)
 ax.set_xlabel("excitation frequency Omega (1)")

@@ -24,7 +24,7 @@ for b in branch.bifurcations:
 
 speeds = branch.speed
 largest = np.max(np.abs(branch.multipliers), axis=1)
-fig, ax = plt.subplots(figsize=(7, 3.5))
+fig, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")
 ax.plot(speeds, largest, ".-")
 ax.axhline(1.0, color="k", lw=0.8)
 ax.set_xlabel("excitation frequency Omega (1)")

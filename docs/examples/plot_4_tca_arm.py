@@ -26,7 +26,7 @@ print(
 
 fit = fit_arm(result, params["contact_ratio"], params["arm_harmonics"])
 phi = np.array([p.phi_1 for p in result.points])
-fig, ax = plt.subplots(figsize=(7, 3.5))
+fig, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")
 ax.plot(np.degrees(phi[active]), result.arm[active], ".", label="TCA")
 ax.set_xlabel("pinion rotation (deg)")
 ax.set_ylabel("arm of meshing force r_m (mm)")

@@ -27,7 +27,7 @@ print(sorted(p.name for p in (folder / "generated" / "spur_tvms").iterdir()))
 
 model = modelgen.load_model(model=str(folder / "generated" / "spur_tvms"))
 ds = modelgen.sweep(model, np.linspace(0.3, 2.4, 211), 0.1, transient_periods=300, record_periods=16)
-fig, ax = plt.subplots(figsize=(7, 3.5))
+fig, ax = plt.subplots(figsize=(7, 3.5), layout="constrained")
 ax.plot(ds["speed"], ds["delta_rms"], label="k(theta) = 1 + 0.2 cos theta")
 ax.set_xlabel("excitation frequency Omega (1)")
 ax.set_ylabel("rms of delta (1)")
