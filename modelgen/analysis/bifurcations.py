@@ -56,8 +56,9 @@ def motion_classes(ds: xr.Dataset) -> list[Motion]:
     >>> from modelgen.analysis import motion_classes
     >>> spur = modelgen.load_model(model="spur")
     >>> ds = modelgen.sweep(spur, [0.5, 1.2], 0.1, record_periods=8, workers=1)
-    >>> [m.kind for m in motion_classes(ds)]
-    ['period-n', 'period-n']
+    >>> from modelgen.analysis.motion import motion_name
+    >>> [motion_name(m) for m in motion_classes(ds)]  # a Motion's kind is 'period-n', with its period
+    ['period-1', 'period-1']
     """
     return [classify_motion(ds["poincare"].isel(speed=k).values) for k in range(ds.sizes["speed"])]
 
@@ -85,8 +86,9 @@ def up_down_classes(ds: xr.Dataset) -> dict[str, list[Motion]]:
     >>> classes = up_down_classes(ds)
     >>> sorted(classes), len(classes["up"]), len(classes["down"])
     (['down', 'up'], 51, 51)
-    >>> {(m.kind, m.period) for m in classes["up"] + classes["down"]}  # both branches of the jump: P1
-    {('period-n', 1)}
+    >>> from modelgen.analysis.motion import motion_name
+    >>> {motion_name(m) for m in classes["up"] + classes["down"]}  # both branches of the jump
+    {'period-1'}
     """
     return {d: motion_classes(ds.sel(direction=d)) for d in DIRECTIONS}
 
