@@ -173,13 +173,12 @@ def _sum_lines(latex: str, after: str, room: float) -> list[str] | None:
 def _column_blocks(matrix: sp.MatrixBase, tex, room: float, after: str = "") -> list[str] | None:
     """A matrix as blocks of its columns, each within `room` em: the bracket opens on the first block
     and closes on the last. None if one column alone is wider."""
-    blocks: list[list[int]] = [[]]
-    for c in range(matrix.cols):
-        if blocks[-1] and latex_width(tex(matrix[:, [*blocks[-1], c]])) > room - 1.0:
-            blocks.append([c])
-        else:
-            blocks[-1].append(c)
-    if any(latex_width(tex(matrix[:, b])) > room - 1.0 for b in blocks):
+    for count in range(1, matrix.cols + 1):  # the fewest blocks of even size that fit
+        size = -(-matrix.cols // count)
+        blocks = [list(range(c, min(c + size, matrix.cols))) for c in range(0, matrix.cols, size)]
+        if all(latex_width(tex(matrix[:, b])) <= room - 1.0 for b in blocks):
+            break
+    else:
         return None
     lines = []
     for k, b in enumerate(blocks):

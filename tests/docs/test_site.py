@@ -187,3 +187,60 @@ def test_the_reproduction_report_shows_its_figures(site, browser):
     seen = _open(browser, site / "reproduction.html")
     assert seen["images"] >= 10 and not seen["broken_images"], seen["broken_images"]
     assert "reproduced" in seen["text"]
+
+
+# an en-dash or em-dash directly before an option-like word: smartquotes' rendering of "--out"
+DASHED_OPTION = re.compile(r"(?<![\w\u2013\u2014])[\u2013\u2014][a-z][a-z-]*")
+
+
+def _text(page: Path) -> str:
+    """A page's HTML without its scripts and styles."""
+    return re.sub(r"<(script|style)\b.*?</\1>", "", page.read_text(errors="replace"), flags=re.S)
+
+
+def test_the_cli_page_names_no_absolute_path_and_keeps_two_hyphens(site):
+    from modelgen.resources import generated_dir
+
+    text = _text(site / "cli.html")
+    assert str(ROOT) not in text and str(generated_dir()) not in text
+    assert "\u2013" not in text and "\u2014" not in text, DASHED_OPTION.findall(text)[:5]
+    assert "--model FILE --out DIR" in text.replace('<span class="pre">', "").replace("</span>", "")
+
+
+def test_no_page_renders_two_hyphens_as_a_dash(site):
+    dashed = {}
+    for page in site.rglob("*.html"):
+        found = DASHED_OPTION.findall(_text(page))
+        if found:
+            dashed[str(page.relative_to(site))] = found[:3]
+    assert not dashed, dashed
+
+
+def test_the_footer_names_the_copyright_holder(site):
+    footer = re.search(r'<div class="copyright">(.*?)</div>', (site / "index.html").read_text(), re.S)
+    assert footer and "the modelgen developers" in footer.group(1), footer
+
+
+# each display equation's rendered extent (its tag, if any, plus a 1 em gap included) against the
+# width MathJax gives it: the article's column
+_WIDTHS = """
+return [...document.querySelectorAll('mjx-container[display="true"]')].map(c => {
+  const extent = (root, skip) => { let lo = 1e9, hi = -1e9;
+    for (const e of root.querySelectorAll('*')) {
+      if (e.children.length || (skip && e.closest('mjx-labels'))) continue;
+      const r = e.getBoundingClientRect(); if (!r.width) continue;
+      lo = Math.min(lo, r.left); hi = Math.max(hi, r.right); }
+    return hi > lo ? hi - lo : 0; };
+  const labels = c.querySelector('mjx-labels'); const em = parseFloat(getComputedStyle(c).fontSize);
+  const tag = labels ? extent(labels, false) + em : 0;
+  return [extent(c, true) + tag, c.getBoundingClientRect().width, c.textContent.slice(0, 60)];
+});"""
+
+
+@pytest.mark.parametrize("model", ["facegear", "facegear8", "spur"])
+def test_every_display_equation_of_a_derivation_fits_the_column(site, browser, model):
+    _open(browser, site / "_generated" / "models" / f"{model}.html")  # waits for MathJax
+    widths = browser.execute_script(_WIDTHS)
+    assert len(widths) > 20
+    wide = [(round(w), round(column), text) for w, column, text in widths if w > column + 0.5]
+    assert not wide, f"{len(wide)} of {len(widths)} display equations are wider than the column: {wide[:5]}"
