@@ -32,7 +32,7 @@ from modelgen.analysis.bifurcations import (  # noqa: E402
 from modelgen.analysis.dynamic_factor import DynamicFactorMap, dynamic_factor_map  # noqa: E402
 from modelgen.analysis.lyapunov import lyapunov_speeds  # noqa: E402
 from modelgen.analysis.motion import motion_name  # noqa: E402
-from modelgen.analysis.resonance import Crossing, campbell_crossings, modes  # noqa: E402
+from modelgen.analysis.resonance import NEAR_MODE, Crossing, campbell_crossings, modes, response_source  # noqa: E402
 from modelgen.analysis.shooting import shoot  # noqa: E402
 from modelgen.calibration import CALIBRATION_FILE, PAPER_CHAOS, PAPER_DOUBLINGS, PAPER_JUMP, SPEED_TOL  # noqa: E402
 from modelgen.continuation import Branch, continue_orbit  # noqa: E402
@@ -48,6 +48,7 @@ from modelgen.sweeps import sweep  # noqa: E402
 ZOOM_RPM = (5000.0, 7500.0)  # the paper's 5500-7500 rpm, widened so that a shifted phenomenon is seen
 PAPER_ZOOM = (5500.0, 7500.0)
 ZOOM_CASES = (2, "unmodified")  # Sect. 3.3's text names case 2; Fig 15's caption, Fig 7 (unmodified)
+LOAD = 600.0  # N m: the heavy load of Sect. 3.3 (Figs 7, 13-15)
 
 
 @dataclass(frozen=True)
@@ -466,40 +467,56 @@ def _hysteresis(zoom, impacts, label, path):
     return save_figure(fig, path)
 
 
-def _coexisting(model, searches, per_speed, label, path):
+ATTRACTOR_COLOURS = ("tab:red", "tab:blue", "tab:green", "tab:purple")  # attractor i: one colour in both rows
+
+
+def _coexisting(model, searches, per_speed, case_label, path):
+    """Phase portraits (top) and spectra (bottom) of the first attractors found at each searched
+    speed; attractor i has one colour in both rows, its share of the starts in the legend."""
     fig, axes = plt.subplots(2, len(searches), figsize=(4.7 * len(searches), 7), squeeze=False)
     for col, (rpm, found) in enumerate(searches.items()):
-        for attractor in found[:2]:
-            start = attractor.poincare[-1]
+        starts = sum(len(a.members) for a in found)
+        for i, attractor in enumerate(found[:2]):
+            colour = ATTRACTOR_COLOURS[i]
             r = run(
                 model,
                 rpm,
-                600.0,
+                LOAD,
                 transient_periods=0,
                 record_periods=16,
-                initial_state=start,
+                initial_state=attractor.poincare[-1],
                 series_stride=1,
             )
-            label = f"{motion_name(attractor.motion)} ({100 * attractor.share:.0f} %)"
-            axes[0, col].plot(r.series[:, 4] * 1e6, r.series[:, 9], lw=0.6, label=label)
-            axes[0, col].plot(r.poincare[:, 4] * 1e6, r.poincare[:, 9], "o", mfc="none", ms=5)
+            name = f"{motion_name(attractor.motion)} ({len(attractor.members)} of {starts} starts)"
+            axes[0, col].plot(r.series[:, 4] * 1e6, r.series[:, 9], lw=0.6, color=colour, label=name)
+            axes[0, col].plot(r.poincare[:, 4] * 1e6, r.poincare[:, 9], "o", color=colour, mfc="none", ms=5)
             orders, amp = spectrum(r.series[:, 4], r.series_dt, per_speed * rpm)
-            axes[1, col].plot(orders, amp * 1e6, lw=0.8, label=label)
+            axes[1, col].plot(orders, amp * 1e6, lw=0.8, color=colour, label=name)
         axes[0, col].set_title(f"{rpm:g} rpm: {len(found)} attractor(s) found")
         axes[0, col].set_xlabel("δ (µm)")
         axes[0, col].set_ylabel("dδ/dt (m/s)")
         axes[0, col].legend(fontsize=7)
-        axes[1, col].set_xlim(0, 8)
+        axes[1, col].set_xlim(0, 12)
         axes[1, col].set_xlabel("mesh order")
         axes[1, col].set_ylabel("amplitude of δ (µm)")
     for ax in axes.ravel():
         ax.grid(alpha=0.3)
-    fig.suptitle(f"Coexisting solutions, {label}, 600 N m (Fig 14)")
+    fig.suptitle(f"Coexisting solutions, {case_label}, {LOAD:g} N m (Fig 14)")
     fig.tight_layout()
     return save_figure(fig, path)
 
 
 # ---- the report -------------------------------------------------------------------------------
+
+
+def _cases_text(data: dict) -> str:
+    """The cases the calibration searched, from its own record (its `case` lever and candidates)."""
+    cases = list(data["space"].get("case", []))
+    cases += [c["values"]["case"] for c in data["candidates"] if c["values"].get("case") not in cases]
+    names = ["the unmodified drive" if c == "unmodified" else f"case {c}" for c in dict.fromkeys(cases)]
+    if len(names) < 2:
+        return names[0] if names else "its cases"
+    return ", ".join(names[:-1]) + " and " + names[-1]
 
 
 def _calibration_section() -> list[str]:
@@ -524,7 +541,8 @@ def _calibration_section() -> list[str]:
     space = "; ".join(f"{k} in {v}" for k, v in data["space"].items())
     lines = [
         "\n## Calibration\n",
-        f"`modelgen calibrate` screened {data['screened']} combinations ({space}) by their dynamic-factor maps over "
+        f"`modelgen calibrate` searched {_cases_text(data)} and screened {data['screened']} combinations ({space}) "
+        "by their unloading-ratio (linear DF) maps over "
         f"5000-7500 rpm, then swept the best with half backlash in {data['backlash']} m, and the reference values on each "
         f"case, up and down with located impacts, and swept the best and the reference values again on a finer grid "
         f"(column speeds); each phenomenon scores 1 at the paper's speed (within {100 * data['speed_tolerance']:.0f} %), "
@@ -592,20 +610,31 @@ def _bands(rpm: np.ndarray, mask: np.ndarray) -> list[tuple[float, float]]:
 
 
 def _source_of(f: ZoomFindings, speed: float) -> str:
-    """The resonance a phenomenon at `speed` comes from: the nearest weighted Campbell crossing, and
-    the inputs whose dynamic factor alone reaches 1 there."""
-    weighted = [c for c in f.crossings if c.weight > 1e-9]
-    text = []
-    if weighted:
-        c = min(weighted, key=lambda c: abs(c.speed - speed))
-        text.append(
-            f"nearest resonance {c.kind} order {c.order} of mode {' + '.join(map(str, c.modes))} at {c.speed:.0f} rpm"
+    """The resonance a phenomenon at `speed` comes from, read off the response: the mesh harmonics
+    of the in-contact steady state there (`response_source`), the largest within NEAR_MODE of a
+    mode naming it, all harmonics printed beside the verdict; and the unloading ratio there with
+    the inputs that alone reach 1. (A crossing near in speed is no evidence.)"""
+    source = response_source(f.model, speed, LOAD, found=f.modes)
+    amplitudes = ", ".join(f"{a * 1e6:.1f}" for a in source.amplitudes)
+    if source.order is None:
+        text = f"no harmonic of the in-contact response at {speed:.0f} rpm lies within {100 * NEAR_MODE:.0f} % of a mode"
+    else:
+        n, m = source.order, source.mode
+        text = (
+            f"source, from the in-contact response at {speed:.0f} rpm: order {n} "
+            f"({source.amplitudes[n - 1] * 1e6:.1f} µm, the largest harmonic within {100 * NEAR_MODE:.0f} % of a mode) "
+            f"meets mode {m} ({source.mode_frequency:.0f} Hz; {n} f_m = f{m} at {source.crossing_speed:.1f} rpm, "
+            f"n f_m {100 * source.detuning:+.1f} % off f{m})"
         )
+    text += f"; harmonics 1-{len(source.amplitudes)} of δ there (µm): {amplitudes}"
     df = f.dynamic_factor
     j = int(np.argmin(np.abs(df.speeds - speed)))
     alone = [src for k, src in enumerate(df.sources) if src != "all" and df.factor[k, j] >= 1.0]
-    text.append(f"DF {df.factor[0, j]:.2f} there" + (f" ({', '.join(alone)} alone reach 1)" if alone else ""))
-    return "; ".join(text)
+    return (
+        text
+        + f"; unloading ratio {df.factor[0, j]:.2f} at {df.speeds[j]:.0f} rpm"
+        + (f" ({', '.join(alone)} alone reach 1)" if alone else "")
+    )
 
 
 def _mechanism(f: ZoomFindings) -> str:
@@ -619,10 +648,11 @@ def _mechanism(f: ZoomFindings) -> str:
             f"{src} {df.factor[i][inside].max():.3f}" for i, src in enumerate(df.sources) if src != "all"
         )
         return (
-            f"the dynamic factor stays below 1 over {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm (largest {peak:.3f} at {at:.0f} rpm; "
+            f"the unloading ratio (the linear DF) stays below 1 over {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm "
+            f"(largest {peak:.3f} at {at:.0f} rpm; "
             f"alone: {by}): the teeth never separate, so the response is that of a linear system, unique and period-1"
         )
-    return f"the teeth do separate (dynamic factor up to {peak:.2f} at {at:.0f} rpm), yet the phenomenon was not found"
+    return f"the teeth do separate (unloading ratio up to {peak:.2f} at {at:.0f} rpm), yet the phenomenon was not found"
 
 
 REPRODUCED, SHIFTED, NOT = "**reproduced**", "**reproduced in kind**", "**not reproduced**"
@@ -793,14 +823,25 @@ def _zoom_case(f: ZoomFindings) -> str:
     return f"{_label(f.case)} ({why})"
 
 
-def _jump_claim(f: ZoomFindings) -> Claim:
+def _branch_impacts(f: ZoomFindings, lo: float, hi: float) -> str:
+    """Each branch's impact classes in lo..hi rpm, with its least mesh deflection against -B."""
     rpm = f.zoom["speed"].values
-    up_impacts = f.impacts.sel(direction="up").values
+    inside = (rpm >= lo) & (rpm <= hi)
+    B = f.dynamic_factor.half_backlash
+    parts = []
+    for d in ("up", "down"):
+        kinds = sorted({str(v) for v in f.impacts.sel(direction=d).values[inside]})
+        lowest = float(np.min(f.zoom.sel(direction=d)["delta_min"].values[inside]))
+        parts.append(f"{d}: {', '.join(kinds)} (min δ {lowest * 1e6:.1f} µm against -B = {-B * 1e6:.0f} µm)")
+    return "; ".join(parts)
+
+
+def _jump_claim(f: ZoomFindings) -> Claim:
     text = (
         "; ".join(
             f"{w.start_rpm:.0f}-{w.end_rpm:.0f} rpm (up jumps after {w.jump_up_rpm:.0f}, down drops below "
-            f"{w.jump_down_rpm:.0f}; impacts there: "
-            f"{', '.join(sorted({str(v) for v in up_impacts[(rpm >= w.start_rpm) & (rpm <= w.end_rpm)]}))})"
+            f"{w.jump_down_rpm:.0f}; impacts by branch: {_branch_impacts(f, w.start_rpm, w.end_rpm)}; "
+            f"{_source_of(f, 0.5 * (w.start_rpm + w.end_rpm))})"
             for w in f.windows
         )
         or "no hysteresis window"
@@ -814,14 +855,13 @@ def _jump_claim(f: ZoomFindings) -> Claim:
             SHIFTED,
             f"{w.start_rpm:.0f}-{w.end_rpm:.0f} ({100 * (w.start_rpm / PAPER_JUMP[0] - 1):+.1f} %)",
         )
-        text += f"; the window nearest the paper's: {_source_of(f, w.start_rpm)}"
     else:
         verdict, found = NOT, "none"
         text += f"; {_mechanism(f)}"
     return Claim(
         "Jump window 5631-5701 rpm with single-sided impact (600 N m)",
         _zoom_case(f),
-        "up/down sweeps with located impacts, 5 rpm (quick: 62.5 rpm)",
+        "up/down sweeps with located impacts, 5 rpm (quick: 62.5 rpm); response harmonics in contact",
         found,
         f"hysteresis windows: {text}; {_branch_text(f.branch)}",
         verdict,
@@ -830,7 +870,8 @@ def _jump_claim(f: ZoomFindings) -> Claim:
 
 def _coexisting_claim(f: ZoomFindings) -> Claim:
     def kinds(found):
-        return ", ".join(f"{motion_name(a.motion)} ({100 * a.share:.0f} %)" for a in found)
+        starts = sum(len(a.members) for a in found)
+        return ", ".join(f"{motion_name(a.motion)} ({len(a.members)} of {starts} starts)" for a in found)
 
     def periods(found):
         return sorted(a.motion.period or 0 for a in found[:2])
@@ -872,40 +913,143 @@ def _coexisting_claim(f: ZoomFindings) -> Claim:
     )
 
 
+@dataclass(frozen=True)
+class PaperEvent:
+    """One of the paper's period-doubling events (Sect. 3.3.2): speed, periods before and after
+    (None: a doubling of any period), and the sweep direction it is described in."""
+
+    rpm: float
+    before: int | None
+    after: int | None
+    direction: str | None  # "up", "down" or None (not said)
+    words: str
+
+    def same_kind(self, before: int, after: int) -> bool:
+        if self.before is None:
+            return after == 2 * before
+        return (before, after) == (self.before, self.after)
+
+
+PAPER_DOUBLING_EVENTS = (
+    PaperEvent(5762.0, 1, 2, "up", "period-1 -> period-2 with increasing speed, then chaos"),
+    PaperEvent(6545.0, 1, 3, "down", "period-1 -> period-3 with decreasing speed, then chaos"),
+    PaperEvent(6947.0, None, None, None, "a period doubling, no chaos"),
+    PaperEvent(7068.0, None, None, None, "a period doubling, no chaos"),
+)
+assert tuple(e.rpm for e in PAPER_DOUBLING_EVENTS) == PAPER_DOUBLINGS
+
+
+@dataclass(frozen=True)
+class PeriodChange:
+    """Where a sweep (in its own direction) or the continuation goes from one period to another."""
+
+    rpm: float
+    before: int
+    after: int
+    where: str  # "up", "down" or "continuation"
+
+    @property
+    def text(self) -> str:
+        before, after = motion_name("period-n", self.before), motion_name("period-n", self.after)
+        return f"{self.rpm:.0f} rpm ({self.where}, {before} -> {after})"
+
+
+def period_changes(f: ZoomFindings) -> list[PeriodChange]:
+    """Every change of period between neighbouring speeds of each sweep, in the sweep's own
+    direction (the down sweep from high to low speed), and the continuation's doublings."""
+    rpm = f.zoom["speed"].values
+    out = []
+    for d, motions in f.classes.items():
+        order = range(len(rpm)) if d == "up" else range(len(rpm) - 1, -1, -1)
+        periods = [
+            (float(rpm[k]), motions[k].period if motions[k].kind == "period-n" else None) for k in order
+        ]
+        out += [
+            PeriodChange(s, p0, p, d) for (_, p0), (s, p) in zip(periods, periods[1:]) if p0 and p and p0 != p
+        ]
+    if isinstance(f.branch, Branch):
+        out += [
+            PeriodChange(e.rpm, 1, 2, "continuation")
+            for e in f.branch.bifurcations
+            if e.kind == "period-doubling"
+        ]
+    return sorted(out, key=lambda c: c.rpm)
+
+
+def grade_events(changes: list[PeriodChange]) -> list[tuple[PaperEvent, str, PeriodChange | None]]:
+    """Each paper event graded on its own, speed and kind: 'reproduced' (the same kind within
+    SPEED_TOL), 'in kind' (the same kind elsewhere; each model event is matched to one paper event,
+    nearest first, and one bubble seen by both sweeps counts once), 'other kind' (only a
+    different change of period at its speed) or 'absent'."""
+    distinct: list[PeriodChange] = []
+    for c in changes:  # one event per kind and speed band: both sweeps and the continuation see one doubling
+        if not any(
+            (d.before, d.after) == (c.before, c.after) and near(c.rpm, d.rpm, SPEED_TOL) for d in distinct
+        ):
+            distinct.append(c)
+    pairs = sorted(
+        (
+            (abs(c.rpm / e.rpm - 1.0), i, j)
+            for i, e in enumerate(PAPER_DOUBLING_EVENTS)
+            for j, c in enumerate(distinct)
+            if e.same_kind(c.before, c.after)
+        ),
+    )
+    matched: dict[int, PeriodChange] = {}
+    used: set[int] = set()
+    for _, i, j in pairs:
+        if i not in matched and j not in used:
+            matched[i], used = distinct[j], used | {j}
+    out = []
+    for i, e in enumerate(PAPER_DOUBLING_EVENTS):
+        c = matched.get(i)
+        if c is not None:
+            out.append((e, "reproduced" if near(c.rpm, e.rpm, SPEED_TOL) else "in kind", c))
+            continue
+        other = [c for c in changes if near(c.rpm, e.rpm, SPEED_TOL)]
+        out.append((e, "other kind", other[0]) if other else (e, "absent", None))
+    return out
+
+
 def _doubling_claim(f: ZoomFindings) -> Claim:
-    events = (
-        []
-        if not isinstance(f.branch, Branch)
-        else [e for e in f.branch.bifurcations if e.kind == "period-doubling"]
+    changes = period_changes(f)
+    graded = grade_events(changes)
+
+    def event_text(e: PaperEvent, grade: str, c: PeriodChange | None) -> str:
+        head = f"{e.rpm:.0f} rpm ({e.words}): "
+        if grade == "reproduced":
+            return head + f"reproduced, {c.text}"
+        if grade == "in kind":
+            return head + f"in kind only, nearest of that kind {c.text}, {100 * (c.rpm / e.rpm - 1):+.1f} %"
+        if grade == "other kind":
+            return head + f"not reproduced: at its speed only {c.text}, another kind"
+        return head + "not reproduced: no such change of period in the zoom range"
+
+    shown = "paper's events graded one by one: " + "; ".join(event_text(*g) for g in graded)
+    shown += "; changes of period in the sweeps and the continuation: " + (
+        ", ".join(c.text for c in changes) or "none"
     )
-    speeds = [r for r, _, _ in f.doublings] + [e.rpm for e in events]
-    at_paper = matched(speeds, PAPER_DOUBLINGS, SPEED_TOL)
-    shown = (
-        (", ".join(f"{r:.0f} rpm ({d}, {t})" for r, d, t in f.doublings) or "no doubling in the sweeps")
-        + "; continuation of the period-1 branch: "
-        + (
-            "not run"
-            if f.branch is None
-            else ", ".join(f"{e.rpm:.1f} rpm" for e in events) or "no multiplier through -1"
-        )
-    )
-    if at_paper:
+    if f.branch is None:
+        shown += " (continuation not run)"
+    grades = [g for _, g, _ in graded]
+    if all(g == "reproduced" for g in grades):
         verdict = REPRODUCED
-    elif speeds:
+    elif any(g in ("reproduced", "in kind") for g in grades):
         verdict = SHIFTED
-        first = min(speeds)
-        nearest = min(PAPER_DOUBLINGS, key=lambda p: abs(p - first))
-        shown += f"; the first is {100 * (first / nearest - 1):+.1f} % from the paper's {nearest:.0f}: {_source_of(f, first)}"
+        first = min(c.rpm for _, g, c in graded if g in ("reproduced", "in kind"))
+        shown += f"; at {first:.0f} rpm: {_source_of(f, first)}"
     else:
         verdict = NOT
-        shown += f"; {_mechanism(f)}"
-    found = (", ".join(f"{s:.0f}" for s in sorted(speeds)) or "none") + (
-        f" (at the paper's: {', '.join(f'{p:.0f}' for p in at_paper)})" if at_paper else ""
+        shown += f"; {_mechanism(f)}" if not changes else "; no change of period of the paper's kinds"
+    found = ", ".join(
+        f"{e.rpm:.0f}: {g}" + (f" ({c.rpm:.0f})" if c is not None and g != "absent" else "")
+        for e, g, c in graded
     )
     return Claim(
-        "Period doubling at 5762, 6545, 6947, 7068 rpm",
+        "Period doubling at 5762, 6545 (period-1 -> period-3), 6947, 7068 rpm",
         _zoom_case(f),
-        "up/down sweeps (P_n -> P_2n), continuation (multiplier -1)",
+        "up/down sweeps (changes of period in each sweep's direction), continuation (multiplier -1); "
+        "each event by speed and kind",
         found,
         shown,
         verdict,
@@ -971,7 +1115,8 @@ def _claims_table(rows: list[Claim]) -> list[str]:
 
 
 def _report(grids: Grids, rows: list[Claim], findings: dict, figures: dict, seconds: float) -> str:
-    """report.md: the claims table, then the dynamic factor, contradictions, README corrections, calibration, figures."""
+    """report.md: the claims table, then the unloading ratio and rating dynamic factor, contradictions,
+    calibration, figures."""
     quick = grids.full_rpm.size < 991
     lines = [
         "# The paper's Sect. 3 beside this model\n",
@@ -988,7 +1133,6 @@ def _report(grids: Grids, rows: list[Claim], findings: dict, figures: dict, seco
     lines += _claims_table(rows)
     lines += _dynamic_factor_section(findings)
     lines += _contradictions_section()
-    lines += _overturned_section(findings)
     lines += _calibration_section()
     lines.append("\n## Figures\n")
     for name, path in sorted(figures.items()):
@@ -999,12 +1143,21 @@ def _report(grids: Grids, rows: list[Claim], findings: dict, figures: dict, seco
 
 def _dynamic_factor_section(findings) -> list[str]:
     lines = [
-        "\n## What unloads the mesh: the dynamic factor beside the impacts\n",
-        "DF = (δ_static − min δ) / (δ_static − B) of the linear steady state in contact (`modelgen campbell`); the teeth "
-        "separate at DF = 1 whatever B, and reach the back flank at DF = 1 + 2B/(δ_static − B). Under eq 47 the mean and the "
-        "fluctuating load both scale with T_1, so DF, and the speeds where the teeth separate, do not depend on the load.\n",
-        "| case | DF reaches 1 at (rpm) | back-side level reached at (rpm) | bands with separation in the up sweep (rpm) |",
-        "|---|---|---|---|",
+        "\n## What unloads the mesh: the unloading ratio beside the impacts, and the rating dynamic factor\n",
+        "The unloading (separation) ratio DF = (δ_static − min δ) / (δ_static − B) of the linear steady state in contact "
+        "(`modelgen campbell`, `dynamic_factor_map(...).factor`) is what this project long called its dynamic factor; it "
+        "is not the dynamic factor of gear rating. The teeth separate at DF = 1 whatever B, and reach the back flank at "
+        "DF = 1 + 2B/(δ_static − B). Under eq 47 the mean and the fluctuating load both scale with T_1, so DF, and the "
+        "speeds where the teeth separate, do not depend on the load.\n",
+        "The rating dynamic factor (ISO 6336-1 K_v, AGMA; NASA's DANST) is the largest dynamic mesh force over the static "
+        "one, F_max / F_static: below from the same linear steady state (`.rating`) and from the up and down sweeps "
+        "(`rating_factor`: force_max / F_static, past separation too, where impacts raise the force), to compare with a "
+        "rating. The linear value holds while the teeth stay in contact (unloading ratio below 1); beyond, the sweeps' "
+        "value is what the drive does.\n",
+        "| case | unloading ratio reaches 1 at (rpm) | back-side level reached at (rpm) | bands with separation in the up "
+        "sweep (rpm) | rating factor F_max/F_static, linear steady state: largest (at rpm) | rating factor of the sweeps, "
+        f"{ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm: up / down, largest (at rpm) |",
+        "|---|---|---|---|---|---|",
     ]
     for case, f in findings.items():
         df = f.dynamic_factor
@@ -1019,7 +1172,30 @@ def _dynamic_factor_section(findings) -> list[str]:
         up = f.zoom.sel(direction="up")
         bands = _bands(up["speed"].values, up["separation_periods"].values > 0)
         shown = ", ".join(f"{a:.0f}-{b:.0f}" for a, b in bands) or "none"
-        lines.append(f"| {_label(case)} | {by_source} | {back} (level {df.backside_level:.2f}) | {shown} |")
+        inside = (df.speeds >= ZOOM_RPM[0]) & (df.speeds <= ZOOM_RPM[1])
+        k = int(np.nanargmax(np.where(inside, df.rating[0], -np.inf)))
+        linear = (
+            f"{df.rating[0, k]:.2f} ({df.speeds[k]:.0f}) in {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm; "
+            f"{np.nanmax(df.rating[0]):.2f} ({df.speeds[int(np.nanargmax(df.rating[0]))]:.0f}) over "
+            f"{df.speeds[0]:.0f}-{df.speeds[-1]:.0f} rpm; F_static {df.static_force / 1e3:.2f} kN"
+        )
+        rating = f.zoom["force_max"] / df.static_force
+        swept = " / ".join(
+            f"{float(rating.sel(direction=d).max()):.2f} ({float(rating.sel(direction=d).idxmax()):.0f})"
+            for d in ("up", "down")
+        )
+        lines.append(
+            f"| {_label(case)} | {by_source} | {back} (level {df.backside_level:.2f}) | {shown} | {linear} | {swept} |"
+        )
+    case2, unmod = findings.get(2), findings.get("unmodified")
+    if case2 is not None and unmod is not None:
+        inside = (case2.dynamic_factor.speeds >= ZOOM_RPM[0]) & (case2.dynamic_factor.speeds <= ZOOM_RPM[1])
+        lines.append(
+            f"\nIn case 2 the unloading ratio stays at or below {float(case2.dynamic_factor.factor[0][inside].max()):.2f} "
+            f"in {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm: the teeth never separate there, so none of Sect. 3.3's "
+            "phenomena (which need the separation) can occur; the unmodified drive's stiffness harmonics lift it past 1, "
+            "and its sweeps separate and impact (table above)."
+        )
     return lines
 
 
@@ -1029,29 +1205,12 @@ def _contradictions_section() -> list[str]:
         "- Sect. 3.1 says the heavily loaded (600 N m) drive is periodic above 6000 rpm; Fig 15, captioned an enlargement of "
         "Fig 7 (600 N m), shows period doubling and chaos at 6033-7068 rpm.",
         "- Sect. 3.3 says its jump, coexisting solutions and period doublings are for case 2 (time-varying arm, constant "
-        "stiffness); Fig 15's caption names Fig 7, the unmodified drive with the eq 40 time-varying stiffness. Each claim is "
-        "therefore tested on both above.",
+        "stiffness); Fig 15's caption names Fig 7, the unmodified drive. Each claim is therefore tested on both above.",
+        '- The paper defines "unmodified" by the arm alone: "the constant arm (unmodified face gear drive)" (Sect. 3.2, '
+        "where constant arm and constant stiffness are its case 1). That the unmodified drive of Figs 6-9 and 15 has the eq "
+        "40 time-varying stiffness is this project's inference (the stiffness of Sect. 2 is time-varying, and case 1 "
+        "is named separately), not the paper's statement.",
+        "- Sect. 3.3.2 counts its 6545 rpm event among the period doublings (Ω_2^PD), yet describes it as period-1 → "
+        "period-3 with decreasing speed: a change from period 1 to period 3 is not a period doubling. The doubling row "
+        "above grades it by the kind the paper describes.",
     ]
-
-
-def _overturned_section(findings) -> list[str]:
-    case2, unmod = findings[2], findings["unmodified"]
-    up = unmod.zoom.sel(direction="up")
-    separates = bool(np.any(up["separation_periods"].values > 0))
-    inside = (case2.dynamic_factor.speeds >= ZOOM_RPM[0]) & (case2.dynamic_factor.speeds <= ZOOM_RPM[1])
-    peak2 = float(case2.dynamic_factor.factor[0][inside].max())
-    lines = ["\n## Statements of the README this report overturns\n"]
-    if separates:
-        lines.append(
-            '- "With half backlash 50 µm and a static mesh deflection of 93 µm at 600 N m the teeth never separate, so the '
-            'response is linear": the teeth separate where the dynamic factor reaches 1, which B does not enter. In case 2 '
-            f"DF stays at or below {peak2:.2f} in {ZOOM_RPM[0]:.0f}-{ZOOM_RPM[1]:.0f} rpm (hence no Sect. 3.3 phenomenon "
-            "there); the unmodified drive's stiffness harmonics lift DF past 1 and its sweeps separate and impact (table above)."
-        )
-        lines.append(
-            '- "No combination [of the calibration] shows the jump, the single-sided impact, period doubling or chaos of '
-            'Sect. 3.3": the calibration searched case 2 only; with the eq 40 stiffness the reference values show them in kind.'
-        )
-    else:
-        lines.append("- none: the unmodified drive does not separate in the zoom range either.")
-    return lines
