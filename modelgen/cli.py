@@ -214,7 +214,7 @@ def _speed_range(text: str, option: str = "--speed") -> tuple[float, float]:
 
 def _campbell(args: argparse.Namespace) -> int:
     from modelgen.analysis.dynamic_factor import dynamic_factor_map
-    from modelgen.analysis.resonance import campbell_crossings, modes, response_source
+    from modelgen.analysis.resonance import campbell_crossings, modes, response_sources
     from modelgen.plots import campbell_diagram
     from modelgen.runtime import load_model
 
@@ -297,11 +297,15 @@ def _campbell(args: argparse.Namespace) -> int:
             if df is not None
             else "the speeds its source names (marked):"
         )
-        for mark in model.marked_speeds:
+        sources = (
+            response_sources(model, [m.speed for m in model.marked_speeds], float(torque), found=found)
+            if df is not None
+            else [None] * len(model.marked_speeds)
+        )
+        for mark, source in zip(model.marked_speeds, sources):
             hint = ""
             # the resonance from the response (its largest harmonic near a mode), not the nearest crossing
-            if df is not None:
-                source = response_source(model, mark.speed, float(torque), found=found)
+            if source is not None:
                 ranked = source.ranked()[:3]
                 scale = length_scale(model.generated.mesh_unit, [a for _, a in ranked])
                 top = ", ".join(

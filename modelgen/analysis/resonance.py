@@ -411,35 +411,79 @@ def response_source(
     >>> source.order, source.mode, round(source.detuning, 3), round(source.crossing_speed, 6)
     (1, 1, -0.05, 1.0)
     """
+    (out,) = response_sources(model, [speed], load, found=found, orders=orders, near=near, dominant=dominant)
+    return out
+
+
+def response_sources(
+    model: Model,
+    speeds,
+    load: float,
+    *,
+    found: tuple[Mode, ...] | None = None,
+    orders: int | None = None,
+    near: float = NEAR_MODE,
+    dominant: float = DOMINANT,
+) -> tuple[ResponseSource, ...]:
+    """`response_source` at several speeds at once (the steady states of speeds that share a step
+    count share one integration), in the order given.
+
+    Parameters
+    ----------
+    model, load, found, orders, near, dominant :
+        As for `response_source`.
+    speeds : sequence of float
+        The phenomena's speeds, in the model's unit.
+
+    Returns
+    -------
+    tuple of ResponseSource
+        One per speed, in the order of `speeds`.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.resonance import response_sources
+    >>> spur = modelgen.load_model(model="spur")
+    >>> [(s.speed, s.order) for s in response_sources(spur, [1.3, 0.95], 0.1, orders=3)]
+    [(1.3, None), (0.95, 1)]
+    """
     from modelgen.analysis.dynamic_factor import steady_state  # it builds on this module
 
     found = modes(model) if found is None else found
     count = max(campbell_orders(model), 10) if orders is None else check_integer("orders", orders, 1)
-    (state,) = steady_state(model, float(speed), load)
-    amplitudes = state.harmonics(count)
-    f_m = model.mesh_frequency(float(speed))
+    wanted = [float(s) for s in np.asarray(speeds, dtype=float).reshape(-1)]
+    states = {state.speed: state for state in steady_state(model, wanted, load)}
     live = [
         m
         for m in found
         if m.frequency > 0 and not math.isnan(m.mesh_participation) and m.mesh_participation > 1e-9
     ]
-    best = None
-    for n in np.argsort(-amplitudes) + 1:
-        if not live or amplitudes[n - 1] <= 0 or amplitudes[n - 1] < dominant * amplitudes.max():
-            break
-        m = min(live, key=lambda m: abs(n * f_m / m.frequency - 1.0))
-        if abs(n * f_m / m.frequency - 1.0) <= near:
-            best = (int(n), m)
-            break
-    if best is None:
-        return ResponseSource(float(speed), amplitudes, None, None, math.nan, math.nan, math.nan)
-    n, m = best
-    return ResponseSource(
-        float(speed),
-        amplitudes,
-        n,
-        m.number,
-        m.frequency,
-        n * f_m / m.frequency - 1.0,
-        m.frequency / (n * model.frequency_per_speed),
-    )
+    out = []
+    for speed in wanted:
+        amplitudes = states[speed].harmonics(count)
+        f_m = model.mesh_frequency(speed)
+        best = None
+        for n in np.argsort(-amplitudes) + 1:
+            if not live or amplitudes[n - 1] <= 0 or amplitudes[n - 1] < dominant * amplitudes.max():
+                break
+            m = min(live, key=lambda m: abs(n * f_m / m.frequency - 1.0))
+            if abs(n * f_m / m.frequency - 1.0) <= near:
+                best = (int(n), m)
+                break
+        if best is None:
+            out.append(ResponseSource(speed, amplitudes, None, None, math.nan, math.nan, math.nan))
+            continue
+        n, m = best
+        out.append(
+            ResponseSource(
+                speed,
+                amplitudes,
+                n,
+                m.number,
+                m.frequency,
+                n * f_m / m.frequency - 1.0,
+                m.frequency / (n * model.frequency_per_speed),
+            )
+        )
+    return tuple(out)
