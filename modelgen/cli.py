@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import logging
 import re
 import sys
+import threading
 import time
 import warnings
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import numpy as np
@@ -61,6 +64,45 @@ class _Version(argparse.Action):
     def __call__(self, parser, namespace, values, option_string=None):
         print(version_text())
         parser.exit()
+
+
+BAR_DELAY = 2.0  # seconds before a progress bar shows: a quick step shows none
+
+
+@contextlib.contextmanager
+def _busy(desc: str) -> Iterator:
+    """A progress bar on stderr for a step that reports no progress of its own: its description and
+    the time elapsed, refreshed twice a second, shown after 2 s. As tqdm decides (disable=None): never
+    where stderr is no terminal (a pipe, a log, the tests), so printed output stays clean."""
+    from tqdm import tqdm
+
+    bar = tqdm(desc=desc, bar_format="{desc} [{elapsed}]", disable=None, delay=BAR_DELAY, leave=False)
+    stop = threading.Event()
+
+    def tick() -> None:
+        while not stop.wait(0.5):
+            bar.update(0)  # redrawn (the elapsed time) once BAR_DELAY has passed, as tqdm's delay says
+
+    ticker = threading.Thread(target=tick, daemon=True)
+    if not bar.disable:
+        ticker.start()
+    try:
+        yield bar
+    finally:
+        stop.set()
+        if ticker.is_alive():
+            ticker.join()
+        bar.close()
+
+
+def _with_bar(desc: str, function: Callable) -> Callable:
+    """`function`, run under `_busy(desc)` (a call that reports no progress of its own)."""
+
+    def call(*args, **kwargs):
+        with _busy(desc):
+            return function(*args, **kwargs)
+
+    return call
 
 
 def _case(text: str) -> object:
@@ -238,7 +280,9 @@ def _campbell(args: argparse.Namespace) -> int:
         if args.points < 2:
             raise ParameterError(f"--points {args.points} is refused: it must be at least 2")
         check_items(args.points, f"--points {count_text(args.points)} (speeds of the dynamic-factor map)")
-        df = dynamic_factor_map(model, np.linspace(lo, hi, args.points), float(torque))
+        df = _with_bar(f"dynamic-factor map, {args.points} speeds", dynamic_factor_map)(
+            model, np.linspace(lo, hi, args.points), float(torque)
+        )
     marks = tuple((m.speed, f"{m.speed:g}") for m in model.marked_speeds)
     out = Path(args.out)
     orders = max((c.order for c in crossings), default=1)
@@ -484,7 +528,7 @@ def _tca(args: argparse.Namespace) -> int:
     params = find(GeneratedModel.read(DEFAULT_MODEL).drive["parameter_set"]).resolve(args.params, None)
     values = dict(params.values)
     if args.calibrate:
-        cal = calibrate_modification(values)
+        cal = _with_bar("calibrating the modification", calibrate_modification)(values)
         print(
             f"calibrated profile_modification_per_mm = {cal.modification:.4g} (arm {cal.arm_range[0]:.2f} .. "
             f"{cal.arm_range[1]:.2f} mm against the target {cal.target[0]} .. {cal.target[1]} mm, rms misfit {cal.misfit:.2f} mm)"
@@ -492,7 +536,7 @@ def _tca(args: argparse.Namespace) -> int:
         values["profile_modification_per_mm"] = cal.modification
     design = checked_design(values, modified=args.modified)
     limits = check_radial_limits(design)
-    result = tooth_contact_analysis(design)
+    result = _with_bar("tooth contact analysis", tooth_contact_analysis)(design)
     kind = "modified" if args.modified else "standard"
     print(
         f"{kind} drive: N_p = {design.teeth_pinion}, N_s = {design.teeth_shaper}, N_g = {design.teeth_face_gear}, "
@@ -659,8 +703,28 @@ def _chart_model(args: argparse.Namespace):
     return model, stiffness, ""  # no case varies it: the chart refuses, naming the input
 
 
+def _chart_by_factor(model, speeds: np.ndarray, variation: np.ndarray, stiffness: str):
+    """`parametric_chart`, one variation factor at a time (the rows are independent; every call with
+    the steps of the lowest speed, as one call takes), so that a bar counts the factors done."""
+    from tqdm import tqdm
+
+    from modelgen.analysis.floquet import StabilityChart, parametric_chart
+    from modelgen.simulate import steps_per_period
+
+    first = parametric_chart(model, speeds, variation[:1], stiffness_input=stiffness)  # refuses first
+    steps = steps_per_period(model, float(np.min(speeds)))
+    rows = [first.radius]
+    with tqdm(
+        total=len(variation), initial=1, unit="factor", desc="chart", disable=None, delay=BAR_DELAY
+    ) as bar:
+        for e in variation[1:]:
+            found = parametric_chart(model, speeds, [e], stiffness_input=stiffness, steps=steps)
+            rows.append(found.radius)
+            bar.update(1)
+    return StabilityChart(first.speeds, variation, np.concatenate(rows))
+
+
 def _chart(args: argparse.Namespace) -> int:
-    from modelgen.analysis.floquet import parametric_chart
     from modelgen.plots import stability_chart
 
     speeds = speeds_from_text(args.rpm, _said(args, "rpm"))
@@ -671,7 +735,7 @@ def _chart(args: argparse.Namespace) -> int:
         )
     model, stiffness, note = _chart_model(args)
     drive = model.drive
-    chart = parametric_chart(model, speeds, variation, stiffness_input=stiffness)
+    chart = _chart_by_factor(model, speeds, variation, stiffness)
     print(
         f"parametric chart of {model.name}{'' if model.case is None else f', case {model.case}'}{note}: "
         f"{stiffness}'s variation scaled by {variation.min():g}..{variation.max():g} ({len(variation)} factors), "
@@ -729,7 +793,7 @@ def _basins(args: argparse.Namespace) -> int:
 
     grid = grid_from_text(args.grid)
     model = load_model(args.params, model=args.model, case=args.case)
-    ds = basins(
+    ds = _with_bar("basins", basins)(
         model,
         args.rpm,
         args.torque,
@@ -781,7 +845,7 @@ def _regimes(args: argparse.Namespace) -> int:
     speeds = speeds_from_text(args.rpm, _said(args, "rpm"))
     loads = speeds_from_text(args.torque, _said(args, "torque"))
     model = load_model(args.params, model=args.model, case=args.case)
-    ds = regime_chart(
+    ds = _with_bar("regime chart", regime_chart)(
         model,
         speeds,
         loads,
@@ -815,7 +879,15 @@ def _regimes(args: argparse.Namespace) -> int:
 def _reproduce(args: argparse.Namespace) -> int:
     from modelgen.reproduce import reproduce
 
-    report = reproduce(Path(args.out), quick=args.quick, workers=args.workers)
+    with _busy("reproduce") as bar:
+
+        def log(message: str) -> None:
+            """A stage begins: its line printed (above the bar), its words on the bar."""
+            bar.write(message, file=sys.stdout)
+            bar.set_description_str(f"reproduce, stage {bar.n + 1}: {message[:50]}")
+            bar.update(1)
+
+        report = reproduce(Path(args.out), quick=args.quick, workers=args.workers, log=log)
     print(f"report -> {report}")
     return 0
 

@@ -541,3 +541,63 @@ def test_sweep_says_a_store_is_already_complete_and_names_the_argument_that_diff
         "holds a different sweep: its record_periods (4 in the store, 8 now) differs" in err
         and err.count("\n") == 1
     )
+
+
+CHART = ["chart", "--case", "unmodified", "--rpm", "5900,6000", "--variation", "0,1,2"]
+
+
+def test_progress_bars_leave_piped_output_clean(tmp_path):
+    import os
+
+    done = subprocess.run(
+        [sys.executable, "-m", "modelgen.cli", *CHART, "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])},
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stderr == ""  # stderr is no terminal: no bar
+    assert "\r" not in done.stdout and done.stdout.startswith(
+        "parametric chart of facegear, case unmodified:"
+    )
+
+
+def test_a_bar_on_a_terminal_stays_on_stderr(tmp_path, capsys, monkeypatch):
+    import io
+
+    import modelgen.cli as cli
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    terminal = Terminal()
+    monkeypatch.setattr(cli, "BAR_DELAY", 0.0)
+    monkeypatch.setattr(sys, "stderr", terminal)
+    assert main([*CHART, "--out", str(tmp_path)]) == 0
+    assert "chart: 100%" in terminal.getvalue() and "3/3" in terminal.getvalue()
+    out = capsys.readouterr().out
+    assert "\r" not in out and "chart ->" in out
+    with cli._busy("a step") as bar:  # the bar of a step without progress of its own
+        bar.update(0)
+    assert "a step [00:00]" in terminal.getvalue()
+
+
+def test_reproduce_prints_its_stages_and_a_bar_counts_them(tmp_path, capsys, monkeypatch):
+    import modelgen.reproduce
+
+    def fake(out, *, quick=False, workers=None, log=print):
+        for stage in ("sweeps 100..10000 rpm", "basins", "report"):
+            log(stage)
+        return Path(out) / "report.md"
+
+    monkeypatch.setattr(modelgen.reproduce, "reproduce", fake)
+    assert main(["reproduce", "--quick", "--out", str(tmp_path)]) == 0
+    printed = capsys.readouterr()
+    assert printed.out.splitlines() == [
+        "sweeps 100..10000 rpm",
+        "basins",
+        "report",
+        f"report -> {tmp_path / 'report.md'}",
+    ]
+    assert printed.err == ""
