@@ -688,7 +688,9 @@ class Model:
             if self.parameter_set.name
             else f"the model file's {source}"
         )
-        return f"<Model {self.name}{case}, {len(names)} states ({shown}), {values}, backend {self.backend.name}>"
+        return (
+            f"<Model {self.name}{case}, {len(names)} states ({shown}), {values}, backend {self.backend.name}>"
+        )
 
     def __reduce__(self):
         """Rebuild in another process (workers, Dask) from the parameter values and the case."""
