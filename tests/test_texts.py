@@ -139,7 +139,9 @@ def test_markdown_text_is_one_line_with_every_markup_character_escaped(text):
 @needs_cc
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(text=texts)
-def test_no_text_in_any_field_changes_the_code_the_compiler_sees_or_warns(text, spur_spec, plain_tokens, tmp_path):
+def test_no_text_in_any_field_changes_the_code_the_compiler_sees_or_warns(
+    text, spur_spec, plain_tokens, tmp_path
+):
     source = _sources(_with_texts(spur_spec, text), tmp_path / "hostile")
     assert _tokens(source) == plain_tokens
     warnings = [f for f in CFLAGS if f.startswith("-W") or f.startswith("-std")]
