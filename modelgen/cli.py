@@ -256,7 +256,8 @@ def _speed_range(text: str, option: str = "--speed") -> tuple[float, float]:
 
 def _campbell(args: argparse.Namespace) -> int:
     from modelgen.analysis.dynamic_factor import dynamic_factor_map
-    from modelgen.analysis.resonance import campbell_crossings, modes, response_sources
+    from modelgen.analysis.resonance import campbell_crossings, modes
+    from modelgen.analysis.sources import response_sources
     from modelgen.plots import campbell_diagram
     from modelgen.runtime import load_model
 
@@ -359,7 +360,9 @@ def _campbell(args: argparse.Namespace) -> int:
                 hint = f"; largest harmonics of the response in contact: {top}; " + (
                     "none within 10 % of a mode"
                     if source.order is None
-                    else f"order {source.order} meets mode {source.mode} "
+                    else f"order {source.order} "
+                    f"({quantity(source.amplitudes[source.order - 1], model.generated.mesh_unit, '.3g', scale=scale)}) "
+                    f"meets mode {source.mode} "
                     f"({source.order} f_m = f{source.mode} at {source.crossing_speed:.0f} {unit})"
                 )
             print(f"  {mark.speed:6.0f} {unit} {mark.where}: {mark.what}{hint}")
@@ -372,7 +375,11 @@ def _campbell(args: argparse.Namespace) -> int:
                 speeds = df.reaching(level, source)
                 print(
                     f"unloading ratio DF of {source if source != 'all' else 'all inputs'} reaches {level:.3g} ({what}) at: "
-                    + (", ".join(f"{s:.5g}" for s in speeds) or "no speed in the range")
+                    + (
+                        ", ".join(f"{s:.5g}" for s in speeds) + f" {unit}"
+                        if len(speeds)
+                        else "no speed in the range"
+                    )
                 )
     print(
         f"figure -> {png}\ncrossings -> {out / 'crossings.csv'}"

@@ -1024,7 +1024,7 @@ def regime_map(ds: xr.Dataset, path: Path) -> Path:
     Parameters
     ----------
     ds : xarray.Dataset
-        From `modelgen.regime_chart`: `motion`, `period` and `impact` over (load, speed).
+        From `modelgen.regime_chart`: `motion`, `period` and `impact` over (load_value, speed).
     path : path
         Where the PNG is written (its folder is created).
 
