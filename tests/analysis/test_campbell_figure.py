@@ -1,6 +1,7 @@
 """`modelgen campbell` on the unmodified drive: the table reaches 6 f_m = f5, the figure draws every
 order it lists, its marks neither overlap nor share a colour with a source."""
 
+import re
 import matplotlib
 
 matplotlib.use("Agg")
@@ -23,7 +24,7 @@ def test_campbell_lists_six_mesh_orders_meeting_mode_5_at_5485_6_rpm(tmp_path, c
     # the marked speeds are attributed from the response, not the nearest crossing
     assert "nearest weighted crossing" not in out
     assert "5631 rpm Fig 13: jump window opens (single-sided impact); largest harmonics" in out
-    assert "order 6 meets mode 5 (6 f_m = f5 at 5486 rpm)" in out
+    assert re.search(r"order 6 \([0-9.]+ µm\) meets mode 5 \(6 f_m = f5 at 5486 rpm\)", out), out
     head = (tmp_path / "dynamic-factor.csv").read_text().splitlines()[0]
     assert "DF_all" in head and "rating_all" in head
 
