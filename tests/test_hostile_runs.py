@@ -239,7 +239,14 @@ def test_chart_names_a_bogus_or_constant_input(tmp_path):
         "k_m, r_m, eta",
     )
     _refused(
-        _cli("chart", "--model", "spur", "--rpm", "0.5:1:3", "--out", str(tmp_path)), "'k_m'", "spur", "k, e"
+        _cli("chart", "--model", "spur", "--input", "k_m", "--rpm", "0.5:1:3", "--out", str(tmp_path)),
+        "'k_m'",
+        "spur",
+        "k, e",
+    )
+    # without --input the chart scales the model's mesh stiffness: the spur's is constant
+    _refused(
+        _cli("chart", "--model", "spur", "--rpm", "0.5:1:3", "--out", str(tmp_path)), "input 'k'", "constant"
     )
     _refused(
         _cli("chart", "--case", "1", "--rpm", "5000:6000:3", "--out", str(tmp_path)), "'k_m'", "constant"
