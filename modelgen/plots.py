@@ -801,24 +801,34 @@ def campbell_diagram(
     for n in range(1, orders + 1):
         ax.plot(speeds, n * per_speed * speeds, "-", color="0.55", lw=0.8)
         end = min(hi, top / (n * per_speed))
+        # an order leaving through the top is named above the frame, clear of the speed labels inside
+        at_top = end < hi
         ax.annotate(
             f"{n}×",
             (end, n * per_speed * end),
             fontsize=8,
             color="0.4",
-            xytext=(2, -8),
+            xytext=(0, 2) if at_top else (2, -8),
             textcoords="offset points",
+            ha="center" if at_top else "left",
+            va="bottom" if at_top else "baseline",
+            annotation_clip=False,
         )
+    label_gap = 0.035 * top  # two mode labels closer than this (about a line of 7-pt text) would overlap
+    left_last = -np.inf
     for m in found:
         share = 0.0 if np.isnan(m.mesh_participation) else max(m.mesh_participation, 0.0)
         ax.axhline(m.frequency, color="tab:blue", lw=0.6 + 3.0 * share, alpha=0.35 + 0.65 * share)
+        on_left = m.frequency - left_last >= label_gap  # else at the right end, clear of its neighbour
+        left_last = m.frequency if on_left else left_last
         ax.annotate(
             f"mode {m.number}: {m.frequency:.4g} {freq_unit}, mesh {100 * share:.1f} %, ζ {100 * m.damping_ratio:.2f} %",
-            (lo, m.frequency),
+            (lo if on_left else hi, m.frequency),
             fontsize=7,
             color="tab:blue",
-            xytext=(2, 2),
+            xytext=(2, 2) if on_left else (-2, 2),
             textcoords="offset points",
+            ha="left" if on_left else "right",
         )
     styles = {
         "direct": ("o", "tab:red"),
@@ -843,7 +853,8 @@ def campbell_diagram(
     ax.set_ylim(0, top)
     ax.set_ylabel(f"frequency ({freq_unit})")
     ax.set_title(
-        f"Campbell diagram, mesh orders 1-{orders}: markers sized by mesh participation × harmonic content"
+        f"Campbell diagram, mesh orders 1-{orders}: markers sized by mesh participation × harmonic content",
+        pad=14,  # the names of the orders that leave through the top stand above the frame
     )
     axes[-1, 0].set_xlim(lo, hi)
     axes[-1, 0].set_xlabel(speed_label)

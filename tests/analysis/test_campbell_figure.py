@@ -70,3 +70,18 @@ def test_speed_labels_do_not_overlap_and_marks_have_their_own_colour(drawn):
         line.get_color() for line in fig.axes[1].get_lines() if line.get_label().endswith(" alone")
     }
     assert mark_colours and source_colours and not mark_colours & source_colours
+
+
+def test_order_and_mode_labels_overlap_neither_each_other_nor_the_speed_labels(drawn):
+    fig, _, marks = drawn
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    shown = {text for _, text in marks}
+    texts = fig.axes[0].texts
+    speed_boxes = [t.get_window_extent(renderer) for t in texts if t.get_text() in shown]
+    order_boxes = [t.get_window_extent(renderer) for t in texts if t.get_text().endswith("×")]
+    mode_boxes = [t.get_window_extent(renderer) for t in texts if t.get_text().startswith("mode ")]
+    assert order_boxes and mode_boxes
+    for group in (order_boxes, mode_boxes):
+        assert not any(a.overlaps(b) for i, a in enumerate(group) for b in group[i + 1 :])
+    assert not any(a.overlaps(b) for a in order_boxes for b in speed_boxes)
