@@ -35,6 +35,7 @@ import numpy as np
 
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.fourier import MAX_HARMONICS, FourierSeries
+from modelgen.texts import equation_number_problem, note_problem
 
 GROUP = "modelgen.parameter_sets"
 
@@ -113,6 +114,19 @@ class DerivationNotes:
 
     equation_numbers: Mapping[str, str] = field(default_factory=dict)
     paragraphs: Mapping[str, str] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        """Notes reach the derivation page: each passes modelgen.texts' rules or is refused by step."""
+        for kind, entries, problem in (
+            ("equation number", self.equation_numbers, equation_number_problem),
+            ("paragraph", self.paragraphs, note_problem),
+        ):
+            if not isinstance(entries, Mapping):
+                raise ParameterError(f"derivation notes: {kind}s must be a mapping of step to text")
+            for step, text in entries.items():
+                why = problem(text)
+                if why is not None:
+                    raise ParameterError(f"derivation notes: the {kind} of step {step!r} is refused: {why}")
 
 
 class ParameterSet:

@@ -22,11 +22,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from modelgen.build import CFLAGS
-from modelgen.errors import ModelFileError
+from modelgen.errors import ModelFileError, ParameterError
 from modelgen.modelfile.loader import load_model_file
 from modelgen.regenerate import generate
 from modelgen.spec import ModelSpec
-from modelgen.texts import MAX_TEXT, MAX_UNIT, c_comment, markdown_text, text_problem
+from modelgen.parameter_sets import DerivationNotes
+from modelgen.texts import MAX_TEXT, MAX_UNIT, c_comment, markdown_text, note_problem, text_problem
 
 SPUR = Path(__file__).resolve().parent.parent / "modelgen" / "models" / "spur" / "model.toml"
 ATTACK = (
@@ -242,3 +243,48 @@ def test_the_derivation_prints_texts_as_literal_markdown(spur_spec):
     document = dict(generate(spec).files)["derivation.md"].decode()
     assert "<script>" not in document
     assert "\\<script\\>alert(1)\\</script\\> \\$x\\$ \\|" in document
+
+
+# ---- a parameter set's derivation notes: Markdown with math, checked rather than escaped --------
+
+
+@pytest.mark.parametrize(
+    "paragraph, words",
+    [
+        ("<script>alert(1)</script>", ["'<s'", "raw HTML"]),
+        ("see </div> here", ["'</'"]),
+        ("a <!-- comment -->", ["'<!'"]),
+        ("```{eval-rst} x", ["'```'"]),
+        (":::{note} x", ["':::'"]),
+        ("{eval-rst}`.. raw:: html`", ["role", "{eval-rst}`"]),
+        ("two\nlines", ["U+000A"]),
+        ("x" * 2001, ["2001 characters"]),
+        (3, ["must be a string"]),
+    ],
+)
+def test_a_note_that_could_reach_the_site_as_markup_is_refused(paragraph, words):
+    with pytest.raises(ParameterError) as info:
+        DerivationNotes(paragraphs={"state": paragraph})
+    message = str(info.value)
+    assert "step 'state'" in message and "\n" not in message
+    for word in words:
+        assert word in message, (word, message)
+
+
+@pytest.mark.parametrize("number", ["28}\\href{x}{y", "1\n2", "<b>1</b>", "", "9" * 41])
+def test_an_equation_number_is_plain(number):
+    with pytest.raises(ParameterError, match="equation number of step 'A'"):
+        DerivationNotes(equation_numbers={"A": number})
+
+
+def test_the_face_gears_notes_pass_and_math_and_code_spans_are_allowed():
+    from modelgen.models.facegear.parameter_set import NOTES
+
+    assert all(note_problem(p) is None for p in NOTES.paragraphs.values())
+    assert note_problem("the sign of $\\{\\mathbf B\\}$ in eq 28 (`facegear`, 1 < 2)") is None
+
+
+@given(texts)
+def test_a_note_accepted_holds_no_markup_that_starts_html_or_a_directive(text):
+    if note_problem(text) is None:
+        assert not re.search(r"<[A-Za-z/!?]|```|:::", text) and "\n" not in text
