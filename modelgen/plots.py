@@ -1,10 +1,11 @@
 """Figures: the bifurcation map of a sweep (the paper's Figs 6-7, 15) and the panels of one run
 (time series, phase portrait with Poincaré points, spectrum in mesh orders: Fig 14). Thin layer:
-arrays in, PNG out."""
+arrays in, PNG out. The tooth-contact figures (Fig 3: modelgen.plots_tooth_contact) and the
+basin and regime maps (modelgen.plots_state_grids) live in their own modules and are imported
+here, so `modelgen.plots.X` reaches every figure."""
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
 
 import matplotlib
@@ -15,18 +16,20 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
 from modelgen.analysis.spectra import spectrum  # noqa: E402
-from modelgen.fileio import write_atomic  # noqa: E402
+from modelgen.figure_tools import save_figure  # noqa: E402
+from modelgen.plots_state_grids import (  # noqa: E402, F401
+    REGIMES,
+    _basin_figure,
+    basin_map,
+    grid_extent,
+    regime_labels,
+    regime_map,
+)
+from modelgen.plots_tooth_contact import arm_of_meshing_force, contact_path, on_tooth  # noqa: E402, F401
 from modelgen.simulate import RunResult  # noqa: E402
 
+
 COLORS = {"up": "tab:red", "down": "tab:blue", "independent": "k"}
-
-
-def save_figure(fig, path: Path) -> Path:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=130)
-    plt.close(fig)
-    write_atomic(Path(path), buffer.getvalue())
-    return Path(path)
 
 
 def _mesh_scale(ds: xr.Dataset) -> tuple[float, str]:
@@ -559,155 +562,6 @@ def run_panels(
     return save_figure(fig, path)
 
 
-def on_tooth(radius: np.ndarray, height: np.ndarray, design) -> np.ndarray:
-    """Where points lie on the face-gear tooth's surface: within the face width and below the top land."""
-    return (
-        (radius >= design.inner_radius) & (radius <= design.outer_radius) & (height <= design.face_top + 1e-9)
-    )
-
-
-def _masked(values: np.ndarray, keep: np.ndarray) -> np.ndarray:
-    return np.where(keep, values, np.nan)  # a gap in the drawn line where the point leaves the tooth
-
-
-def contact_path(result, path: Path) -> Path:
-    """The paper's Fig 3a: contact points on the face-gear tooth (radius against height).
-
-    They are drawn only where they lie on the tooth (`on_tooth`), with the face width's ends and
-    the top land marked: contact lines for line contact (the standard drive), the path and its
-    active part for point contact (the modified drive).
-
-    Parameters
-    ----------
-    result : TCAResult
-        From `modelgen.geometry.tca.tooth_contact_analysis` of a design
-        (`modelgen.geometry.limits.checked_design`).
-    path : path
-        Where the PNG is written (its folder is created).
-
-    Returns
-    -------
-    Path
-        The written figure.
-
-    Examples
-    --------
-    >>> import matplotlib; matplotlib.use("Agg")
-    >>> import tempfile
-    >>> from pathlib import Path
-    >>> from modelgen.geometry.limits import checked_design
-    >>> from modelgen.geometry.tca import tooth_contact_analysis
-    >>> from modelgen.parameter_sets import find
-    >>> from modelgen.plots import contact_path
-    >>> values = dict(find("facegear").resolve(None, None).values)  # the face gear's parameter file
-    >>> result = tooth_contact_analysis(checked_design(values, modified=True))
-    >>> result.contact
-    'point'
-    >>> png = contact_path(result, Path(tempfile.mkdtemp()) / "fig3a-contact.png")
-    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
-    (True, '.png', True)
-    """
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    d = result.design
-    ax.axvspan(d.inner_radius, d.outer_radius, color="0.93", label="face width")
-    for r in (d.inner_radius, d.outer_radius):
-        ax.axvline(r, color="k", lw=0.8, ls=":")
-    active = result.in_active()
-    points = np.array([p.face_point for p in result.points])
-    radius = np.hypot(points[:, 0], points[:, 1])
-    if result.contact == "line":
-        for line in result.lines[:: max(1, len(result.lines) // 12)]:
-            r_line = np.hypot(line[:, 0], line[:, 1])
-            keep = on_tooth(r_line, line[:, 2], d)
-            ax.plot(_masked(r_line, keep), _masked(line[:, 2], keep), "r-", lw=1)
-        ax.plot([], [], "r-", label="contact lines (standard drive)")
-    else:
-        keep = on_tooth(radius, points[:, 2], d)
-        ax.plot(
-            _masked(radius, keep),
-            _masked(points[:, 2], keep),
-            "-",
-            color="0.6",
-            lw=1,
-            label="path (all pairs' range)",
-        )
-        ax.plot(
-            _masked(radius, keep & active),
-            _masked(points[:, 2], keep & active),
-            "b.-",
-            label="active contact (modified drive)",
-        )
-    ax.axhline(d.face_top, color="k", lw=0.8, ls="--", label="top land")
-    ax.plot([], [], ":", color="k", lw=0.8, label="ends of the face width")
-    ax.set_xlabel("face-gear radius (mm)")
-    ax.set_ylabel("height z_2 (mm)")
-    ax.set_title(f"Contact on the face-gear tooth ({result.contact} contact)")
-    ax.legend(loc="best", fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    return save_figure(fig, path)
-
-
-def arm_of_meshing_force(result, fit, path: Path) -> Path:
-    """The paper's Fig 3b: the arm against pinion rotation, and its fitted series over a cycle.
-
-    Parameters
-    ----------
-    result : TCAResult
-        From `modelgen.geometry.tca.tooth_contact_analysis`: the arm over the whole range and the
-        active pair's part (left panel).
-    fit : ArmFit or None
-        From `modelgen.geometry.arm.fit_arm` of the result (point contact): the arm over one mesh
-        cycle and its series (right panel, left empty for None).
-    path : path
-        Where the PNG is written (its folder is created).
-
-    Returns
-    -------
-    Path
-        The written figure.
-
-    Examples
-    --------
-    >>> import matplotlib; matplotlib.use("Agg")
-    >>> import tempfile
-    >>> from pathlib import Path
-    >>> from modelgen.geometry.arm import fit_arm
-    >>> from modelgen.geometry.limits import checked_design
-    >>> from modelgen.geometry.tca import tooth_contact_analysis
-    >>> from modelgen.parameter_sets import find
-    >>> from modelgen.plots import arm_of_meshing_force
-    >>> params = find("facegear").resolve(None, None)  # the face gear's parameter file
-    >>> result = tooth_contact_analysis(checked_design(dict(params.values), modified=True))
-    >>> fit = fit_arm(result, params["contact_ratio"], params["arm_harmonics"])
-    >>> png = arm_of_meshing_force(result, fit, Path(tempfile.mkdtemp()) / "fig3b-arm.png")
-    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
-    (True, '.png', True)
-    """
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2))
-    active = result.in_active()
-    axes[0].plot(np.degrees(result.phi_1), result.arm, "-", color="0.6", lw=1, label="TCA, whole range")
-    axes[0].plot(np.degrees(result.phi_1[active]), result.arm[active], "b-", lw=2, label="active pair")
-    axes[0].set_xlabel("pinion rotation (deg)")
-    axes[0].set_ylabel("arm r_m (mm)")
-    axes[0].legend(loc="best")
-    if fit is not None:
-        axes[1].plot(fit.theta / (2 * np.pi), fit.arm, "b-", lw=2, label="TCA, one mesh cycle")
-        axes[1].plot(
-            fit.theta / (2 * np.pi),
-            fit.series(fit.theta),
-            "k--",
-            label=f"{fit.series.harmonics}-term series (max err {100 * fit.max_error:.1f} %)",
-        )
-        axes[1].set_xlabel("mesh phase (periods)")
-        axes[1].set_ylabel("arm r_m (mm)")
-        axes[1].legend(loc="best")
-    for ax in axes:
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    return save_figure(fig, path)
-
-
 def campbell_diagram(
     found,
     crossings,
@@ -864,243 +718,4 @@ def campbell_diagram(
     if dynamic_factor is not None:
         _dynamic_factor_panel(axes[1, 0], dynamic_factor, log=True)
     fig.tight_layout()
-    return save_figure(fig, path)
-
-
-def basin_map(ds: xr.Dataset, path: Path) -> Path:
-    """Basins of attraction over a grid of two state coordinates, coloured by the attractor reached.
-
-    Each initial state is coloured by the attractor it reaches (white where it diverged), with the
-    periodic attractors' Poincaré points projected on the plane (the paper's Fig 14 coexisting
-    solutions, with their basins).
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        From `modelgen.basins` with a `grid` over two state coordinates.
-    path : path
-        Where the PNG is written (its folder is created).
-
-    Returns
-    -------
-    Path
-        The written figure.
-
-    Raises
-    ------
-    ValueError
-        If the basins are not over a grid of two state coordinates.
-
-    Examples
-    --------
-    >>> import matplotlib; matplotlib.use("Agg")
-    >>> import tempfile, modelgen
-    >>> from pathlib import Path
-    >>> from modelgen.plots import basin_map
-    >>> spur = modelgen.load_model(model="spur")  # in its jump window: in mesh, or losing contact
-    >>> ds = modelgen.basins(spur, 0.85, 0.1, grid={"delta": (-2.0, 3.0, 6), "delta_dot": (-1.5, 1.5, 6)},
-    ...                      record_periods=16, workers=1)
-    >>> png = basin_map(ds, Path(tempfile.mkdtemp()) / "basins.png")
-    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
-    (True, '.png', True)
-    """
-    fig, _ = _basin_figure(ds)
-    return save_figure(fig, path)
-
-
-def _state_unit(ds: xr.Dataset, name: str) -> str:
-    """The unit of state `name` as an axis label shows it ('nondimensional' for 1)."""
-    if "state_unit" in ds.coords:
-        unit = str(ds["state_unit"].values[list(ds["state"].values).index(name)])
-    else:  # a Dataset written before the states' units were stored: its axis's own attribute
-        unit = str(ds[name].attrs.get("units", "unit not recorded"))
-    return "nondimensional" if unit == "1" else unit
-
-
-def _basin_figure(ds: xr.Dataset):
-    """basin_map's figure and axes: the axes span the grid's cells (each initial state's cell),
-    whatever the markers; Poincaré points outside the grid are drawn at its edge, hollow."""
-    from modelgen.analysis.motion import motion_name
-    from modelgen.units import setting
-
-    axes = [d for d in ds["basin"].dims]
-    if len(axes) != 2:
-        raise ValueError("basin_map draws a grid over two state coordinates")
-    x, y = axes  # the grid's first axis across, its second up
-    count = ds.sizes["attractor"]
-    colours = plt.get_cmap("tab10")
-    fig, ax = plt.subplots(figsize=(9.5, 5.2), layout="constrained")
-    labels = ds["basin"].values.astype(float)
-    labels[labels < 0] = np.nan
-    cmap = matplotlib.colors.ListedColormap([colours(k % 10) for k in range(max(count, 1))])
-    ax.pcolormesh(
-        ds[x].values,
-        ds[y].values,
-        labels.T,
-        cmap=cmap,
-        vmin=-0.5,
-        vmax=max(count, 1) - 0.5,
-        shading="nearest",
-        rasterized=True,
-    )
-    unsettled = ds["basin"].values == -2
-    if unsettled.any():
-        ax.pcolormesh(
-            ds[x].values,
-            ds[y].values,
-            np.where(unsettled, 1.0, np.nan).T,
-            cmap=matplotlib.colors.ListedColormap(["#bbbbbb"]),
-            shading="nearest",
-            rasterized=True,
-        )
-    limits = [grid_extent(ds[x].values), grid_extent(ds[y].values)]
-    names = list(ds["state"].values)
-    outside = False
-    for a in range(count):
-        kind, period, share = (
-            str(ds["kind"].values[a]),
-            int(ds["period"].values[a]),
-            float(ds["share"].values[a]),
-        )
-        text = f"{motion_name(kind, period or None)}, {100 * share:.0f} % of the states"
-        points = ds["points"].values[a][:, [names.index(x), names.index(y)]]
-        points = points[np.all(np.isfinite(points), axis=1)]
-        inside = np.all(
-            [(points[:, k] >= lo) & (points[:, k] <= hi) for k, (lo, hi) in enumerate(limits)], axis=0
-        )
-        ax.plot(points[inside, 0], points[inside, 1], "x", color="black", ms=8, mew=2)
-        if not inside.all():
-            outside = True
-            edge = np.clip(points[~inside], [lo for lo, _ in limits], [hi for _, hi in limits])
-            ax.plot(edge[:, 0], edge[:, 1], "o", color="black", mfc="none", ms=8, mew=1.5, clip_on=False)
-        ax.plot([], [], "s", color=colours(a % 10), ms=10, label=f"attractor {a}: {text}")
-    if np.isnan(labels).any() and (ds["basin"].values == -1).any():
-        ax.plot([], [], "s", color="white", mec="grey", ms=10, label="diverged")
-    if unsettled.any():
-        ax.plot([], [], "s", color="#bbbbbb", ms=10, label="not settled at the longest transient")
-    ax.plot([], [], "x", color="black", label="its Poincare points")
-    if outside:
-        ax.plot([], [], "o", color="black", mfc="none", label="Poincare point outside the grid (at its edge)")
-    ax.set_xlim(*limits[0])
-    ax.set_ylim(*limits[1])
-    ax.set_xlabel(f"{x} at t = 0 ({_state_unit(ds, x)})")
-    ax.set_ylabel(f"{y} at t = 0 ({_state_unit(ds, y)})")
-    case = ds.attrs.get("case", "None")
-    speed = setting(
-        str(ds.attrs.get("speed_parameter")), ds.attrs.get("speed"), str(ds.attrs.get("speed_unit"))
-    )
-    load = setting(str(ds.attrs.get("load_parameter")), ds.attrs.get("load"), str(ds.attrs.get("load_unit")))
-    ax.set_title(
-        f"basins of attraction, {ds.attrs.get('model')} at {speed}, {load}"
-        + ("" if case == "None" else f", case {case}"),
-        fontsize=9,
-    )
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), framealpha=0.85)
-    return fig, ax
-
-
-def grid_extent(values: np.ndarray) -> tuple[float, float]:
-    """The span of a grid axis's cells (each value at the centre of its cell, as pcolormesh draws
-    them with shading='nearest')."""
-    values = np.asarray(values, dtype=float)
-    if len(values) < 2:
-        return float(values[0]) - 0.5, float(values[0]) + 0.5
-    return (
-        float(values[0] - (values[1] - values[0]) / 2),
-        float(values[-1] + (values[-1] - values[-2]) / 2),
-    )
-
-
-REGIMES = ("period-1", "period-n (n > 1)", "transient", "quasi-periodic", "chaotic", "diverged")
-
-
-def regime_labels(motion: np.ndarray, period: np.ndarray) -> np.ndarray:
-    """Each cell's index in REGIMES, from its motion name ('period-1', 'period-2', ...; the internal
-    'period-n' with its period in a chart written before the names, too)."""
-    from modelgen.analysis.motion import motion_name
-
-    names = np.array([motion_name(str(k), int(p)) for k, p in zip(np.ravel(motion), np.ravel(period))])
-    label = np.where(np.char.startswith(names, "period-"), np.where(names == "period-1", 0, 1), 0)
-    for k, name in enumerate(REGIMES[2:], start=2):
-        label = np.where(names == name, k, label)  # the last four are the motion classes' own names
-    return label.reshape(np.shape(motion))
-
-
-def regime_map(ds: xr.Dataset, path: Path) -> Path:
-    """The (speed, load) plane coloured by the motion class, with the impact boundaries drawn.
-
-    The boundaries are where the teeth first separate (single-sided impact) and where the back side
-    is hit (double-sided), drawn where the grid has more than one speed and load.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        From `modelgen.regime_chart`: `motion`, `period` and `impact` over (load_value, speed).
-    path : path
-        Where the PNG is written (its folder is created).
-
-    Returns
-    -------
-    Path
-        The written figure.
-
-    Examples
-    --------
-    >>> import matplotlib; matplotlib.use("Agg")
-    >>> import tempfile, modelgen
-    >>> from pathlib import Path
-    >>> from modelgen.plots import regime_map
-    >>> spur = modelgen.load_model(model="spur")
-    >>> ds = modelgen.regime_chart(spur, [0.5, 0.9, 1.3], [0.05, 0.1], record_periods=16, workers=1)
-    >>> png = regime_map(ds, Path(tempfile.mkdtemp()) / "regimes.png")
-    >>> png.exists(), png.suffix, png.stat().st_size > 10_000
-    (True, '.png', True)
-    """
-    label = regime_labels(ds["motion"].values, ds["period"].values)
-    colours = ["#d9e6f2", "#6a9fd4", "#f2d16b", "#7fbf7f", "#c0392b", "#444444"]
-    fig, ax = plt.subplots(figsize=(8, 4.8), layout="constrained")
-    speeds, loads = ds["speed"].values, ds["load_value"].values
-    ax.pcolormesh(
-        speeds,
-        loads,
-        label,
-        cmap=matplotlib.colors.ListedColormap(colours),
-        vmin=-0.5,
-        vmax=len(REGIMES) - 0.5,
-        shading="nearest",
-        rasterized=True,
-    )
-    impact = np.select(
-        [ds["impact"].values == "double-sided impact", ds["impact"].values == "single-sided impact"],
-        [2.0, 1.0],
-        0.0,
-    )
-    if len(speeds) > 1 and len(loads) > 1 and impact.min() < impact.max():
-        ax.contour(  # its legend entries are the two proxy lines below
-            speeds,
-            loads,
-            impact,
-            levels=[0.5, 1.5],
-            colors=["black", "black"],
-            linestyles=["--", "-"],
-            linewidths=1.2,
-        )
-    for k, name in enumerate(REGIMES):
-        if (label == k).any():
-            ax.plot([], [], "s", color=colours[k], ms=10, label=name)
-    ax.plot([], [], "--", color="black", label="edge of tooth separation (single-sided impact)")
-    ax.plot([], [], "-", color="black", label="edge of back-side contact (double-sided impact)")
-    unit = ds.attrs.get("speed_unit", "")
-    ax.set_xlabel(f"{ds['speed'].attrs.get('long_name', 'speed')}" + ("" if unit == "1" else f" ({unit})"))
-    load_unit = ds.attrs.get("load_unit", "")
-    ax.set_ylabel(
-        f"{ds.attrs.get('load_parameter', 'load')}" + ("" if load_unit == "1" else f" ({load_unit})")
-    )
-    case = ds.attrs.get("case", "None")
-    ax.set_title(
-        f"motion regimes, {ds.attrs.get('model')}, {ds.attrs.get('direction')} chains"
-        + ("" if case == "None" else f", case {case}"),
-        fontsize=9,
-    )
-    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
     return save_figure(fig, path)
