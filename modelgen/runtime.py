@@ -8,26 +8,19 @@ model file's declared defaults and series (`modelgen.declared_values.DeclaredVal
 
 from __future__ import annotations
 
-import ctypes
-import json
 import logging
 import math
-import re
 import warnings
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from types import MappingProxyType as frozen
 from typing import Any
 
-import casadi
 import numpy as np
 
-from modelgen import build
-from modelgen.errors import BuildError, GeneratedFilesError, ModelgenError, ParameterError
+from modelgen.errors import BuildError, ModelgenError, ParameterError
 from modelgen import parameter_sets
 from modelgen.declared_values import (
-    DeclaredParameter,
     DeclaredValues,
     check_input_signs,
     check_loads,
@@ -42,304 +35,19 @@ from modelgen.parameter_sets import (
     ParameterSet,
     Reference,
 )
-from modelgen.resources import DEFAULT_MODEL, generated_dir
+from modelgen.resources import DEFAULT_MODEL
+
+# the manifest reader and the backends live in their own modules; imported back (as themselves)
+# so that `from modelgen.runtime import CBackend, GeneratedModel, ...` keeps working
+from modelgen.backends import CasadiBackend as CasadiBackend
+from modelgen.backends import CBackend as CBackend
+from modelgen.backends import Kernel as Kernel
+from modelgen.manifest import GeneratedFunction as GeneratedFunction
+from modelgen.manifest import GeneratedModel as GeneratedModel
+from modelgen.manifest import KernelArgument as KernelArgument
+from modelgen.manifest import KernelInterface as KernelInterface
 
 log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class KernelArgument:
-    """One argument of a generated C function, as model.json records it (`modelgen.emit.interface`)."""
-
-    name: str
-    c_type: str
-    ctype: str  # the ctypes type it is passed as
-    dtype: str | None  # a pointer's element type (numpy name); None for a scalar
-    role: str  # "in" or "out"
-    length: (
-        tuple[int | str, ...] | None
-    )  # least elements: a product of integers and scalar arguments; None unchecked
-    optional: bool
-
-    @property
-    def pointer(self) -> bool:
-        return self.dtype is not None
-
-
-@dataclass(frozen=True)
-class KernelInterface:
-    """One exported generated C function: symbol, arguments, return type and return codes."""
-
-    name: str
-    c_symbol: str
-    restype: str | None
-    arguments: tuple[KernelArgument, ...]
-    return_codes: Mapping[int, str]
-
-    @staticmethod
-    def from_json(info: Mapping[str, Any]) -> "KernelInterface":
-        return KernelInterface(
-            info["name"],
-            info["c_symbol"],
-            info["restype"],
-            tuple(
-                KernelArgument(
-                    a["name"],
-                    a["c_type"],
-                    a["ctype"],
-                    a["dtype"],
-                    a["role"],
-                    None if a["length"] is None else tuple(a["length"]),
-                    a["optional"],
-                )
-                for a in info["arguments"]
-            ),
-            frozen({int(c["code"]): c["meaning"] for c in info["return_codes"]}),
-        )
-
-
-@dataclass(frozen=True)
-class GeneratedFunction:
-    name: str
-    c_symbol: str
-    arguments: tuple[str, ...]
-    output: str
-    shape: tuple[int, int]
-    casadi_file: str
-    interface: KernelInterface
-
-
-@dataclass(frozen=True)
-class GeneratedModel:
-    """What generated/NAME/model.json says: names and orders of the generated code."""
-
-    name: str
-    title: str
-    input_hash: str
-    root: Path
-    states: tuple[str, ...]
-    inputs: tuple[str, ...]
-    parameters: tuple[str, ...]
-    mesh_coordinate: str
-    c_source: str
-    functions: Mapping[str, GeneratedFunction]
-    kernels: Mapping[str, KernelInterface]  # the other exported C functions: run_rk4, flow, rhs_batch, ...
-    c_header: str
-    mesh_unit: str = "m"
-    mesh_stiffness: str | None = None  # the input that is the mesh spring's stiffness
-    state_units: tuple[str, ...] = ()
-    declared: tuple[DeclaredParameter, ...] = ()
-    input_series: Mapping[str, Any] = field(
-        default_factory=dict
-    )  # name -> {mean, cos, sin} of declared inputs
-    drive: Mapping[str, Any] = field(default_factory=dict)
-    input_signs: Mapping[str, str] = field(default_factory=dict)  # name -> sign, as the model file declares
-
-    @staticmethod
-    def read(name: str | Path, root: Path | None = None) -> "GeneratedModel":
-        """A shipped model by name (in generated/, or `root`), or any generated model by its folder
-        (what `modelgen regenerate --model FILE --out DIR` wrote: DIR/NAME, holding model.json)."""
-        if isinstance(name, Path) or (
-            isinstance(name, str) and ("/" in name or "\\" in name or name in (".", ".."))
-        ):
-            root = Path(name)
-            if not (root / "model.json").is_file():
-                raise GeneratedFilesError(
-                    f"model {str(name)!r} is refused: no model.json in that folder (a generated model's "
-                    "folder is what `modelgen regenerate --out DIR` writes as DIR/NAME)"
-                )
-        elif not isinstance(name, str) or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
-            raise GeneratedFilesError(
-                f"model name {name!r} is refused: a generated model's name is an identifier "
-                "(letters, digits, _), such as facegear, facegear8 or spur, or a path to a "
-                "generated model's folder"
-            )
-        else:
-            root = (root or generated_dir()) / name
-        try:
-            info = json.loads((root / "model.json").read_text())
-        except FileNotFoundError:
-            raise GeneratedFilesError(
-                f"no generated model '{name}' in {root.parent}: run `modelgen regenerate`"
-            ) from None
-        functions = {
-            f["name"]: GeneratedFunction(
-                f["name"],
-                f["c_symbol"],
-                tuple(f["arguments"]),
-                f["output"],
-                tuple(f["shape"]),
-                f["casadi"],
-                KernelInterface.from_json(f["interface"]),
-            )
-            for f in info["functions"]
-        }
-        kernels = frozen({k["name"]: KernelInterface.from_json(k) for k in info["kernels"]})
-        return GeneratedModel(
-            name=info["name"],
-            title=info["title"],
-            input_hash=info["input_hash"],
-            root=root,
-            states=tuple(s["name"] for s in info["states"]),
-            inputs=tuple(s["name"] for s in info["inputs"]),
-            parameters=tuple(s["name"] for s in info["parameters"]),
-            mesh_coordinate=info["mesh_coordinate"],
-            mesh_stiffness=info.get("mesh_stiffness"),
-            c_source=info["c_source"],
-            functions=functions,
-            kernels=kernels,
-            c_header=info["c_header"],
-            mesh_unit=next(
-                (st["unit"] for st in info["states"] if st["name"] == info["mesh_coordinate"]), "m"
-            ),
-            state_units=tuple(st["unit"] for st in info["states"]),
-            declared=tuple(
-                DeclaredParameter(
-                    q["name"],
-                    q["description"],
-                    q["unit"],
-                    q.get("sign", "real"),
-                    q.get("default"),
-                    None if q.get("range") is None else tuple(q["range"]),
-                )
-                for q in info["parameters"]
-            ),
-            input_series=frozen({q["name"]: q["series"] for q in info["inputs"] if q.get("series")}),
-            drive=frozen(info["drive"]),
-            input_signs=frozen({q["name"]: q.get("sign", "real") for q in info["inputs"]}),
-        )
-
-
-class Kernel:
-    """A generated C function bound from its recorded interface (`KernelInterface`): ctypes
-    argtypes and restype come from model.json, and a call names its arguments,
-    `kernel(X0=X0, p=p, steps=96, ...)`, numpy arrays checked for element type, contiguity,
-    writability (outputs) and length before the C sees them. `cfunction` is the bare ctypes one."""
-
-    def __init__(self, lib: ctypes.CDLL, interface: KernelInterface):
-        self.interface = interface
-        self.cfunction = lib[interface.c_symbol]
-        self.cfunction.restype = None if interface.restype is None else getattr(ctypes, interface.restype)
-        self.cfunction.argtypes = [getattr(ctypes, a.ctype) for a in interface.arguments]
-
-    def __call__(self, **values):
-        interface = self.interface
-        unknown = set(values) - {a.name for a in interface.arguments}
-        missing = [a.name for a in interface.arguments if a.name not in values]
-        if unknown or missing:
-            raise TypeError(f"{interface.c_symbol}: unknown arguments {sorted(unknown)}, missing {missing}")
-        scalars = {a.name: values[a.name] for a in interface.arguments if not a.pointer}
-        return self.cfunction(
-            *(
-                self._pass(a, values[a.name], scalars) if a.pointer else values[a.name]
-                for a in interface.arguments
-            )
-        )
-
-    def _pass(self, argument: KernelArgument, value, scalars: Mapping[str, Any]):
-        where = f"{self.interface.c_symbol}({argument.name})"
-        if value is None:
-            if not argument.optional:
-                raise TypeError(f"{where}: an array is required")
-            return None
-        if not isinstance(value, np.ndarray) or value.dtype != argument.dtype or not value.flags.c_contiguous:
-            raise TypeError(f"{where}: a C-contiguous numpy array of {argument.dtype} is required")
-        if argument.role == "out" and not value.flags.writeable:
-            raise TypeError(f"{where}: the output array is read-only")
-        if argument.length is not None:
-            need = math.prod(int(scalars[f]) if isinstance(f, str) else f for f in argument.length)
-            if value.size < need:
-                raise ValueError(f"{where}: {value.size} elements where {need} are needed")
-        return value.ctypes.data
-
-
-class CBackend:
-    """Calls the compiled generated C through ctypes, bound from the interfaces model.json records."""
-
-    name = "c"
-
-    def __init__(self, generated: GeneratedModel):
-        source = (generated.root / generated.c_source).read_text()
-        header = (generated.root / generated.c_header).read_text()
-        if generated.input_hash not in source or generated.input_hash not in header:
-            raise GeneratedFilesError(
-                f"{generated.c_source} or {generated.c_header} does not match model.json: "
-                "run `modelgen regenerate`"
-            )
-        self._source, self._headers = source, {generated.c_header: header}
-        self._generated = generated
-        self._lanes: tuple[int, Mapping[bool, Kernel]] | None = None
-        self.library_path = build.build(source, generated.name, self._headers)
-        self._lib = build.load(self.library_path)
-        self._functions = {
-            fn.name: (Kernel(self._lib, fn.interface).cfunction, fn.shape)
-            for fn in generated.functions.values()
-        }
-        # NAME_run_rk4, NAME_run_rk4_located, NAME_flow, NAME_rhs_batch, ..., called by argument name
-        self.kernels = frozen({name: Kernel(self._lib, k) for name, k in generated.kernels.items()})
-        self.rhs_batch = self.kernels["rhs_batch"].cfunction  # bare, for per-call benchmarks
-
-    def lane_kernel(self, located: bool = False) -> tuple[int, Kernel]:
-        """(width, NAME_run_rk4_lanes, or NAME_run_rk4_lanes_located) of the vector build for this CPU
-        (`build.lane_width`: 8 lanes with AVX-512, 4 with AVX2, 1 otherwise), built once on first use."""
-        if self._lanes is None:
-            width = build.lane_width()
-            flags = build.vector_flags(self._generated.name, width)
-            try:
-                library = build.load(build.build(self._source, self._generated.name, self._headers, flags))
-            except BuildError as exc:
-                if width == 1:
-                    raise
-                warnings.warn(  # a compiler without these flags: the lanes run one at a time, same numbers
-                    f"modelgen: the vector build of {self._generated.name} failed, so lanes run one at a time "
-                    f"(same numbers, slower). Reason: {str(exc).splitlines()[0]}",
-                    RuntimeWarning,
-                    stacklevel=2,
-                )
-                width, flags = 1, build.vector_flags(self._generated.name, 1)
-                library = build.load(build.build(self._source, self._generated.name, self._headers, flags))
-            built = int(Kernel(library, self._generated.kernels["lanes"]).cfunction())
-            if built != width:
-                raise BuildError(
-                    f"the lane build of {self._generated.name} has {built} lanes where {width} were asked"
-                )
-            kernels = self._generated.kernels
-            self._lanes = (
-                width,
-                {
-                    False: Kernel(library, kernels["run_rk4_lanes"]),
-                    True: Kernel(library, kernels["run_rk4_lanes_located"]),
-                },
-            )
-        width, kernels = self._lanes
-        return width, kernels[located]
-
-    def __call__(self, name: str, *args: np.ndarray) -> np.ndarray:
-        cfn, shape = self._functions[name]
-        out = np.empty(shape[0] * shape[1])
-        cfn(*(a.ctypes.data for a in args), out.ctypes.data)
-        return out.reshape(shape) if shape[1] > 1 else out
-
-
-class CasadiBackend:
-    """Calls the serialised CasADi Functions of the generated model."""
-
-    name = "casadi"
-    fallback = False  # True where the C could not be built and this stands in for it
-
-    def __init__(self, generated: GeneratedModel):
-        self._functions = {
-            fn.name: (casadi.Function.deserialize((generated.root / fn.casadi_file).read_text()), fn.shape)
-            for fn in generated.functions.values()
-        }
-
-    def function(self, name: str):
-        return self._functions[name][0]
-
-    def __call__(self, name: str, *args: np.ndarray) -> np.ndarray:
-        fn, shape = self._functions[name]
-        out = np.asarray(fn(*args)).reshape(-1)
-        return out.reshape(shape) if shape[1] > 1 else out
 
 
 _warned_no_compiler = False

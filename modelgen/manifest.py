@@ -1,0 +1,180 @@
+"""What a generated model's model.json says, read without sympy: the names and orders of its
+states, inputs and parameters, its generated functions, and the recorded interfaces
+(`KernelInterface`) of its exported C functions (`modelgen.emit.interface` writes them)."""
+
+from __future__ import annotations
+
+import json
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType as frozen
+from typing import Any
+
+from modelgen.declared_values import DeclaredParameter
+from modelgen.errors import GeneratedFilesError
+from modelgen.resources import generated_dir
+
+
+@dataclass(frozen=True)
+class KernelArgument:
+    """One argument of a generated C function, as model.json records it (`modelgen.emit.interface`)."""
+
+    name: str
+    c_type: str
+    ctype: str  # the ctypes type it is passed as
+    dtype: str | None  # a pointer's element type (numpy name); None for a scalar
+    role: str  # "in" or "out"
+    length: (
+        tuple[int | str, ...] | None
+    )  # least elements: a product of integers and scalar arguments; None unchecked
+    optional: bool
+
+    @property
+    def pointer(self) -> bool:
+        return self.dtype is not None
+
+
+@dataclass(frozen=True)
+class KernelInterface:
+    """One exported generated C function: symbol, arguments, return type and return codes."""
+
+    name: str
+    c_symbol: str
+    restype: str | None
+    arguments: tuple[KernelArgument, ...]
+    return_codes: Mapping[int, str]
+
+    @staticmethod
+    def from_json(info: Mapping[str, Any]) -> "KernelInterface":
+        return KernelInterface(
+            info["name"],
+            info["c_symbol"],
+            info["restype"],
+            tuple(
+                KernelArgument(
+                    a["name"],
+                    a["c_type"],
+                    a["ctype"],
+                    a["dtype"],
+                    a["role"],
+                    None if a["length"] is None else tuple(a["length"]),
+                    a["optional"],
+                )
+                for a in info["arguments"]
+            ),
+            frozen({int(c["code"]): c["meaning"] for c in info["return_codes"]}),
+        )
+
+
+@dataclass(frozen=True)
+class GeneratedFunction:
+    name: str
+    c_symbol: str
+    arguments: tuple[str, ...]
+    output: str
+    shape: tuple[int, int]
+    casadi_file: str
+    interface: KernelInterface
+
+
+@dataclass(frozen=True)
+class GeneratedModel:
+    """What generated/NAME/model.json says: names and orders of the generated code."""
+
+    name: str
+    title: str
+    input_hash: str
+    root: Path
+    states: tuple[str, ...]
+    inputs: tuple[str, ...]
+    parameters: tuple[str, ...]
+    mesh_coordinate: str
+    c_source: str
+    functions: Mapping[str, GeneratedFunction]
+    kernels: Mapping[str, KernelInterface]  # the other exported C functions: run_rk4, flow, rhs_batch, ...
+    c_header: str
+    mesh_unit: str = "m"
+    mesh_stiffness: str | None = None  # the input that is the mesh spring's stiffness
+    state_units: tuple[str, ...] = ()
+    declared: tuple[DeclaredParameter, ...] = ()
+    input_series: Mapping[str, Any] = field(
+        default_factory=dict
+    )  # name -> {mean, cos, sin} of declared inputs
+    drive: Mapping[str, Any] = field(default_factory=dict)
+    input_signs: Mapping[str, str] = field(default_factory=dict)  # name -> sign, as the model file declares
+
+    @staticmethod
+    def read(name: str | Path, root: Path | None = None) -> "GeneratedModel":
+        """A shipped model by name (in generated/, or `root`), or any generated model by its folder
+        (what `modelgen regenerate --model FILE --out DIR` wrote: DIR/NAME, holding model.json)."""
+        if isinstance(name, Path) or (
+            isinstance(name, str) and ("/" in name or "\\" in name or name in (".", ".."))
+        ):
+            root = Path(name)
+            if not (root / "model.json").is_file():
+                raise GeneratedFilesError(
+                    f"model {str(name)!r} is refused: no model.json in that folder (a generated model's "
+                    "folder is what `modelgen regenerate --out DIR` writes as DIR/NAME)"
+                )
+        elif not isinstance(name, str) or not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", name):
+            raise GeneratedFilesError(
+                f"model name {name!r} is refused: a generated model's name is an identifier "
+                "(letters, digits, _), such as facegear, facegear8 or spur, or a path to a "
+                "generated model's folder"
+            )
+        else:
+            root = (root or generated_dir()) / name
+        try:
+            info = json.loads((root / "model.json").read_text())
+        except FileNotFoundError:
+            raise GeneratedFilesError(
+                f"no generated model '{name}' in {root.parent}: run `modelgen regenerate`"
+            ) from None
+        functions = {
+            f["name"]: GeneratedFunction(
+                f["name"],
+                f["c_symbol"],
+                tuple(f["arguments"]),
+                f["output"],
+                tuple(f["shape"]),
+                f["casadi"],
+                KernelInterface.from_json(f["interface"]),
+            )
+            for f in info["functions"]
+        }
+        kernels = frozen({k["name"]: KernelInterface.from_json(k) for k in info["kernels"]})
+        return GeneratedModel(
+            name=info["name"],
+            title=info["title"],
+            input_hash=info["input_hash"],
+            root=root,
+            states=tuple(s["name"] for s in info["states"]),
+            inputs=tuple(s["name"] for s in info["inputs"]),
+            parameters=tuple(s["name"] for s in info["parameters"]),
+            mesh_coordinate=info["mesh_coordinate"],
+            mesh_stiffness=info.get("mesh_stiffness"),
+            c_source=info["c_source"],
+            functions=functions,
+            kernels=kernels,
+            c_header=info["c_header"],
+            mesh_unit=next(
+                (st["unit"] for st in info["states"] if st["name"] == info["mesh_coordinate"]), "m"
+            ),
+            state_units=tuple(st["unit"] for st in info["states"]),
+            declared=tuple(
+                DeclaredParameter(
+                    q["name"],
+                    q["description"],
+                    q["unit"],
+                    q.get("sign", "real"),
+                    q.get("default"),
+                    None if q.get("range") is None else tuple(q["range"]),
+                )
+                for q in info["parameters"]
+            ),
+            input_series=frozen({q["name"]: q["series"] for q in info["inputs"] if q.get("series")}),
+            drive=frozen(info["drive"]),
+            input_signs=frozen({q["name"]: q.get("sign", "real") for q in info["inputs"]}),
+        )
