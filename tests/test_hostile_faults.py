@@ -213,12 +213,13 @@ def test_a_full_disk_under_the_cache_is_one_build_error_and_models_run_through_c
     elif where == "checksum":  # the compiler could write, the checksum beside the library cannot
         monkeypatch.setattr(os, "fsync", _no_space)
         words = f"building spur in the compile cache {tmp_path} failed: {tmp_path}"
-    else:  # built, but no private copy to load can be made
-        build.build(source, name, headers)
+    else:  # built, but no private copy to load can be made (mkstemp is the process's own: build first,
+        # so the cache folder's writability probe, which uses it too, is not what fails)
+        built = build.build(source, name, headers)
         monkeypatch.setattr(build.tempfile, "mkstemp", _no_space)
         words = "no private copy could be made (no space left on device)"
     with pytest.raises(BuildError, match="no space left on device") as caught:
-        build.load(build.build(source, name, headers))
+        build.load(built if where == "load-copy" else build.build(source, name, headers))
     assert words in str(caught.value) and "\n" not in str(caught.value)
     if where == "checksum":
         return  # a BuildError as the others: the fallback is shown by them (without a second compile)
