@@ -22,6 +22,8 @@ from modelgen.version import __version__
 _LAZY = {  # name -> the module that defines it
     "Model": "modelgen.runtime",
     "load_model": "modelgen.runtime",
+    "OperatingPoint": "modelgen.runtime.point",
+    "RunPlan": "modelgen.runtime.plan",
     "RunResult": "modelgen.simulate",
     "run": "modelgen.simulate",
     "sweep": "modelgen.sweeps",

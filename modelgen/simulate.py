@@ -13,7 +13,6 @@ Two methods:
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import NamedTuple
@@ -25,16 +24,17 @@ from modelgen.drive_names import drive_aliases
 from modelgen.errors import ParameterError
 from modelgen.value_rules import check_bound, check_integer, check_state
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps, count_text
-from modelgen.runtime import CasadiBackend, CBackend, Model
-
-# Chosen by the step-halving study in benchmarks/convergence.py (see the README): RK4 steps per
-# period of the highest natural frequency, per period of the highest harmonic of a time-varying
-# input (the rectangular mesh stiffness excites the upper modes hard), and the least per mesh period.
-STEPS_PER_NATURAL_PERIOD = 32
-STEPS_PER_INPUT_HARMONIC = 160
-MIN_STEPS_PER_MESH_PERIOD = 96
-DIVERGENCE_BOUND = 1e3  # |X_i| beyond this (m or m/s) is no gear vibration: a blow-up
-METHODS = ("rk4", "cvodes")
+from modelgen.runtime import CasadiBackend, Model
+from modelgen.runtime.plan import (  # the step rule and the methods live with the run plan
+    DIVERGENCE_BOUND as DIVERGENCE_BOUND,
+    METHODS as METHODS,
+    MIN_STEPS_PER_MESH_PERIOD as MIN_STEPS_PER_MESH_PERIOD,
+    STEPS_PER_INPUT_HARMONIC as STEPS_PER_INPUT_HARMONIC,
+    STEPS_PER_NATURAL_PERIOD as STEPS_PER_NATURAL_PERIOD,
+    resolve_method as resolve_method,
+    rule_steps,
+)
+from modelgen.runtime.point import stage_table as stage_table
 
 
 class Statistics(NamedTuple):
@@ -158,21 +158,13 @@ def steps_per_period(
     >>> steps_per_period(spur, 1.0, per_input_harmonic=50)  # 32 and 50 are fewer than the minimum
     96
     """
-    rpm = speed  # the body's name for it (modelgen.drive_names)
-    harmonics = max((s.harmonics for s in model.input_series() if not s.is_constant), default=0)
-    natural = per_natural_period * model.highest_natural_frequency / model.mesh_frequency(rpm)
-    return max(int(minimum), int(math.ceil(natural)), int(math.ceil(per_input_harmonic * harmonics)))
-
-
-@lru_cache(maxsize=64)
-def stage_table(model: Model, steps: int) -> np.ndarray:
-    """Inputs at the 2*steps half-step phases of one mesh period, row-major (2*steps, n_inputs).
-
-    The phases do not depend on the speed, so a sweep computes each table once (read-only)."""
-    theta = np.pi * np.arange(2 * steps) / steps
-    table = np.ascontiguousarray(model.inputs_at_phase(theta))
-    table.flags.writeable = False
-    return table
+    return rule_steps(
+        model,
+        model.mesh_frequency(speed),
+        per_natural_period=per_natural_period,
+        per_input_harmonic=per_input_harmonic,
+        minimum=minimum,
+    )
 
 
 @lru_cache(maxsize=64)
@@ -244,31 +236,6 @@ def _diverged(rpm, torque, method, steps, poincare, final, reason, locate_impact
 def _figures(total: np.ndarray, count: int) -> Statistics:
     s, ss, mx, mn = total
     return _statistics((math.sqrt(max(ss / count, 0.0)), s / count, mx, mn))
-
-
-_warned_fallback = False
-
-
-def resolve_method(model: Model, method: str | None, locate_impacts: bool = False) -> tuple[str, bool]:
-    """(method, locate_impacts) a run will use: None means "rk4" where the compiled C is there;
-    without it "rk4" runs as "cvodes" (slower; said once), which adapts its step and so has no
-    impacts to locate."""
-    global _warned_fallback
-    if method is not None and method not in METHODS:
-        raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
-    if method is None:  # the model's load already said, once, if it runs through CasADi
-        return ("rk4", locate_impacts) if isinstance(model.backend, CBackend) else ("cvodes", False)
-    if method == "rk4" and not isinstance(model.backend, CBackend):
-        if not _warned_fallback and not getattr(model.backend, "fallback", False):
-            warnings.warn(
-                "modelgen: no compiled C for this model, so method 'rk4' runs as 'cvodes' (CasADi, adaptive, "
-                "slower; locate_impacts does not apply)",
-                RuntimeWarning,
-                stacklevel=3,
-            )
-            _warned_fallback = True
-        return "cvodes", False
-    return method, locate_impacts
 
 
 def check_size(

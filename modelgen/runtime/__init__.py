@@ -36,6 +36,7 @@ from modelgen.parameter_sets import (
     Reference,
 )
 from modelgen.resources import DEFAULT_MODEL
+from modelgen.runtime.point import OperatingPoint
 
 # the manifest reader and the backends live in their own modules; imported back (as themselves)
 # so that `from modelgen.runtime import CBackend, GeneratedModel, ...` keeps working
@@ -473,12 +474,53 @@ class Model:
         >>> p.shape, float(p[-1])  # T_1 last
         ((16,), 100.0)
         """
+        values = dict(self._base, **{self._load: self._checked_load(torque)})
+        return np.array([values[n] for n in self.generated.parameters])
+
+    def _checked_load(self, load) -> float:
         d = self.generated.drive
-        load = _check_number(torque, f"load {d['load']} (torque)", f"a finite number ({d['load_unit']})")
+        load = _check_number(load, f"load {d['load']} (torque)", f"a finite number ({d['load_unit']})")
         if self._load_rule is not None:  # a declared load: its sign and range too
             self._load_rule.check(load)
+        return load
+
+    def at(self, speed: float, load: float) -> OperatingPoint:
+        """This model at one speed and one load, checked once: what runs there take.
+
+        Parameters
+        ----------
+        speed : float
+            The speed in the model's drive (`drive`: the face gear's pinion rpm, the spur pair's
+            Omega): a finite number > 0.
+        load : float
+            The load in the model's drive (the face gear's pinion torque T_1 in N m, the spur pair's
+            F_m): a finite number (a declared load also within its sign and range).
+
+        Returns
+        -------
+        OperatingPoint
+            Its mesh frequency, parameter vector (read-only), input series and input tables.
+
+        Raises
+        ------
+        ParameterError
+            Naming the speed or the load, where either breaks its rule.
+
+        Examples
+        --------
+        >>> import modelgen
+        >>> point = modelgen.load_model(case="unmodified").at(6000.0, 100.0)
+        >>> point.mesh_frequency, float(point.parameters[-1])  # 19 teeth at 100 rev/s; T_1 last
+        (1900.0, 100.0)
+        """
+        speed = self._speed(speed)
+        load = self._checked_load(load)
         values = dict(self._base, **{self._load: load})
-        return np.array([values[n] for n in self.generated.parameters])
+        parameters = np.array([values[n] for n in self.generated.parameters])
+        parameters.flags.writeable = False
+        return OperatingPoint(
+            self, speed, load, self.frequency_per_speed * speed, parameters, self.input_series()
+        )
 
     # dynamics
     def _state(self, X) -> np.ndarray:
