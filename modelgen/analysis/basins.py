@@ -36,7 +36,7 @@ from modelgen.lanes import batch_size, lane_width, run_lanes
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
 from modelgen.runtime import Model
 from modelgen.simulate import DIVERGENCE_BOUND, check_run, check_size, steps_per_period
-from modelgen.sweeps.execute import Executor
+from modelgen.execute import Executor
 from modelgen.value_rules import (
     check_bound,
     check_integer,

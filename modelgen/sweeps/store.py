@@ -46,7 +46,7 @@ from modelgen.simulate import (
     STEPS_PER_NATURAL_PERIOD,
     RunResult,
 )
-from modelgen.sweeps.execute import Task
+from modelgen.sweeps.chains import Task
 
 FORMAT = 1  # of the partial files and the fingerprint
 

@@ -1,0 +1,184 @@
+"""The speed sweep: `sweep(model, speeds, load, ...)` runs every speed (independent, or chains up and
+down from speed to speed), resumable from a store, and returns an xarray Dataset."""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import xarray as xr
+
+from modelgen.drive_names import drive_aliases
+from modelgen.errors import Interrupted
+from modelgen.execute import Executor
+from modelgen.limits import DEFAULT_LIMITS, Limits
+from modelgen.runtime import Model
+from modelgen.simulate import DIVERGENCE_BOUND, RunResult, resolve_method
+from modelgen.sweeps.chains import chain_orders, run_chains
+from modelgen.sweeps.checks import check_sweep, lane_choice, series_outputs, sweep_settings
+from modelgen.sweeps.dataset import build_dataset
+from modelgen.sweeps.store import (
+    PartialStore,
+    load_finished,
+    sweep_arguments,
+    sweep_fingerprint,
+    write_finished,
+)
+
+
+@drive_aliases
+def sweep(
+    model: Model,
+    speed: Sequence[float],
+    load: float,
+    *,
+    transient_periods: int = 300,
+    record_periods: int = 100,
+    direction: str = "independent",
+    initial_state=None,
+    workers: int | None = None,
+    store: str | os.PathLike | None = None,
+    scheduler: str | None = None,
+    method: str | None = None,
+    locate_impacts: bool = False,
+    bound: float = DIVERGENCE_BOUND,
+    series: Sequence[str] = (),
+    samples_per_period: int = 32,
+    progress: Callable[[int], object] | None = None,
+    limits: Limits = DEFAULT_LIMITS,
+    lanes: bool | None = None,
+) -> xr.Dataset:
+    """Run every speed and return the Poincaré sections and per-speed figures as a Dataset.
+
+    Parameters
+    ----------
+    model, load :
+        As for `run`; the same load at every speed (`torque=` is an alias).
+    speed : sequence of float
+        The speeds (distinct; sorted in the result; `rpm=` is an alias).
+    transient_periods, record_periods, method, locate_impacts, bound :
+        As for `run`, at every speed.
+    direction : {'independent', 'up', 'down', 'both'}
+        Every speed from `initial_state` in parallel, or each from the previous speed's final
+        state (Sect. 3.3), or an up and a down chain side by side (a `direction` dimension).
+    initial_state : array, optional
+        Where independent speeds and chains start (zeros by default).
+    workers : int, optional
+        Local processes (None: all cores); they die with the sweep.
+    store : path, optional
+        A NetCDF file to save to; each finished speed is kept at once under PATH.partial/, so a
+        killed sweep started again with the same arguments resumes (bit for bit). A store already
+        complete is read, not computed again (logged: "already complete"); one of other arguments is
+        refused, naming the arguments that differ.
+    scheduler : str, optional
+        "tcp://host:port" of a Dask scheduler to run the speeds on instead.
+    lanes : bool, optional
+        Independent speeds W neighbours at a time through the lane kernel (`modelgen.lanes`),
+        each batch with the largest step count of its speeds; None (default) wherever it serves
+        (direction 'independent', RK4 plain or located, no series), False speed by speed. The width used is
+        the Dataset's attribute `lanes`.
+    series, samples_per_period :
+        Outputs to keep as time series (state names, "mesh_deflection", "mesh_force"), about
+        `samples_per_period` samples per mesh period.
+    progress : callable, optional
+        Called with the number of speeds newly finished (tqdm's `update` fits).
+    limits : Limits
+        The memory and steps the sweep may take (`modelgen.limits`).
+
+    Returns
+    -------
+    xarray.Dataset
+        `poincare` (rpm, period, state), `poincare_deflection`, `final_state`, `delta_*` and
+        `force_*` (rms, mean, max, min), impact counts, `diverged`, and attributes with every
+        parameter, the case, the input hash, the method and the step rule.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = modelgen.sweep(spur, [0.8, 0.9, 1.3], 0.1, transient_periods=200, record_periods=4, workers=1)
+    >>> dict(ds.sizes), ds["separation_periods"].values.tolist()   # the teeth separate at 0.9
+    ({'speed': 3, 'period': 4, 'state': 2}, [0, 4, 0])
+    """
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
+    method, locate_impacts = resolve_method(model, method, locate_impacts)
+    speeds, X0 = check_sweep(
+        model,
+        rpm,
+        torque,
+        transient_periods,
+        record_periods,
+        direction,
+        initial_state,
+        workers,
+        method,
+        bound,
+        locate_impacts,
+        scheduler,
+        store,
+        limits,
+    )
+    outputs = series_outputs(model, series, samples_per_period)
+    torque = float(torque)
+    settings = sweep_settings(
+        torque,
+        transient_periods,
+        record_periods,
+        direction,
+        method,
+        locate_impacts,
+        bound,
+        lane_choice(model, lanes, direction, method, locate_impacts, outputs),
+        outputs,
+        samples_per_period,
+    )
+    logging.getLogger("modelgen.sweeps").info(
+        "sweep: %d speeds %s, %s, %s",
+        len(speeds),
+        direction,
+        f"{settings['lanes']} lanes per kernel call" if settings["lanes"] > 1 else "speed by speed",
+        f"{workers or os.cpu_count()} local workers" if scheduler is None else f"Dask scheduler {scheduler}",
+    )
+    fingerprint = sweep_fingerprint(model, speeds, X0, settings)
+    arguments = sweep_arguments(model, speeds, X0, settings) if store is not None else None
+    store_path = Path(store) if store is not None else None
+    if store_path is not None and store_path.exists():
+        finished = load_finished(store_path, fingerprint, arguments)
+        if finished is not None:  # None: its bytes are damaged, so it is computed again (it warned)
+            logging.getLogger("modelgen.sweeps").info(
+                "sweep: store %s is already complete (the same sweep): read, nothing computed", store_path
+            )
+            return finished
+    chains = chain_orders(direction, len(speeds))
+    done: dict[tuple[str, int], RunResult] = {}
+    partial = PartialStore(store_path, fingerprint, arguments) if store_path is not None else None
+    try:
+        with Executor(
+            model, workers, scheduler
+        ) as executor:  # first: a scheduler that does not answer leaves no store
+            if partial is not None:
+                done = partial.load(chains, speeds)
+                if progress and done:
+                    progress(len(done))
+            results = run_chains(speeds, X0, chains, done, settings, executor, partial, progress, limits)
+    except KeyboardInterrupt:
+        total = len(speeds) * len(chains)
+        if partial is None:
+            raise Interrupted(
+                "sweep interrupted: nothing is saved (give a store to keep the finished speeds)"
+            ) from None
+        raise Interrupted(
+            f"sweep interrupted: {partial.saved} of {total} speeds are saved in {partial.root}; "
+            f"run the same sweep again with the same store {store_path} to resume from them"
+        ) from None
+    else:
+        dataset = build_dataset(model, speeds, X0, chains, results, settings, fingerprint)
+        if store_path is not None:
+            write_finished(dataset, store_path)
+            partial.remove()
+    finally:
+        if partial is not None:
+            partial.unlock()  # however the sweep ends (the store's lock: one writer at a time)
+    return dataset

@@ -1,0 +1,118 @@
+"""One speed from many initial states, run like the speeds of an independent sweep (in lanes)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from modelgen.drive_names import drive_aliases
+from modelgen.execute import Executor
+from modelgen.lanes import batch_size
+from modelgen.limits import DEFAULT_LIMITS, Limits, check_items, count_text
+from modelgen.runtime import Model
+from modelgen.simulate import (
+    DIVERGENCE_BOUND,
+    RunResult,
+    check_run,
+    check_size,
+    resolve_method,
+    steps_per_period,
+)
+from modelgen.sweeps.chains import Task, _run_batch, _run_task
+from modelgen.sweeps.checks import lane_choice
+from modelgen.value_rules import check_bound, check_states, check_workers
+
+
+@drive_aliases
+def sweep_states(
+    model: Model,
+    speed: float,
+    load: float,
+    initial_states: Sequence,
+    *,
+    transient_periods: int = 300,
+    record_periods: int = 100,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    method: str | None = None,
+    bound: float = DIVERGENCE_BOUND,
+    locate_impacts: bool = False,
+    limits: Limits = DEFAULT_LIMITS,
+) -> list[RunResult]:
+    """One speed from many initial states, run like the speeds of an independent sweep (in lanes).
+
+    Parameters
+    ----------
+    model, speed, load, transient_periods, record_periods, method, bound, locate_impacts :
+        As for `run`.
+    initial_states : sequence of array
+        The states to start from, in `model.state_names` order.
+    workers, scheduler, limits :
+        As for `sweep`.
+
+    Returns
+    -------
+    list of RunResult
+        In the order of `initial_states`.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> spur = modelgen.load_model(model="spur")  # in its jump window two attractors coexist
+    >>> runs = modelgen.sweep_states(spur, 0.85, 0.1, [[0.0, 0.0], [1.0, 0.0]], workers=1)
+    >>> [r.separation_periods for r in runs]  # from rest it loses contact; from 1.0 it stays in mesh
+    [100, 0]
+    """
+    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
+    method, locate_impacts = resolve_method(model, method, locate_impacts)
+    if hasattr(initial_states, "__len__"):  # the states are checked one by one in Python
+        check_items(len(initial_states), f"{count_text(len(initial_states))} initial states", limits)
+    states = [
+        check_run(
+            model, rpm, torque, transient_periods, record_periods, x, method, locate_impacts=locate_impacts
+        )
+        for x in check_states("initial_states", initial_states, model.state_names, None, "run")
+    ]
+    check_bound(bound)
+    check_workers(workers)
+    check_size(model, steps_per_period(model, float(rpm)), transient_periods, record_periods, 0, limits)
+    args = (
+        float(torque),
+        int(transient_periods),
+        int(record_periods),
+        method,
+        float(bound),
+        0,
+        bool(locate_impacts),
+        limits,
+    )
+    results: dict[int, RunResult] = {}
+    tasks = [Task("independent", i, float(rpm), tuple(x)) for i, x in enumerate(states)]
+    width = lane_choice(model, None, "independent", method, locate_impacts, ())
+    with Executor(model, workers, scheduler) as executor:
+        if width > 1:  # one speed: the lanes share its steps, each equals its scalar run bit for bit
+            steps = steps_per_period(model, float(rpm))
+            lane_args = (
+                steps,
+                float(torque),
+                int(transient_periods),
+                int(record_periods),
+                float(bound),
+                bool(locate_impacts),
+                limits,
+            )
+            chunk = batch_size(len(tasks), width, workers)
+            in_flight = {
+                executor.submit(_run_batch, (tuple(tasks[k : k + chunk]), *lane_args)): tuple(
+                    range(k, min(k + chunk, len(tasks)))
+                )
+                for k in range(0, len(tasks), chunk)
+            }
+        else:
+            in_flight = {executor.submit(_run_task, (task, *args)): (task.index,) for task in tasks}
+        while in_flight:
+            for future in executor.wait(list(in_flight)):
+                indices = in_flight.pop(future)
+                found = future.result()
+                for i, result in zip(indices, found if isinstance(found, list) else [found]):
+                    results[i] = result
+    return [results[i] for i in range(len(states))]
