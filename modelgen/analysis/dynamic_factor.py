@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from modelgen.analysis.floquet import linear_rk4_period
+from modelgen.orbits.floquet import linear_rk4_period
 from modelgen.drive_names import drive_aliases
 from modelgen.analysis.resonance import contact_state, contact_system, half_backlash
 from modelgen.errors import ModelgenError, ParameterError

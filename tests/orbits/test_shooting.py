@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 import modelgen
-from modelgen.analysis.shooting import shoot, state_scale
+from modelgen.orbits.shooting import shoot, state_scale
 from modelgen.errors import ModelgenError
-from modelgen.flow import flow
+from modelgen.orbits.flow import flow
 
 
 def test_stable_orbit_is_the_sweeps_attractor_with_fd_multipliers():
@@ -31,7 +31,7 @@ def test_stable_orbit_is_the_sweeps_attractor_with_fd_multipliers():
 
 
 def test_shooting_finds_the_unstable_orbit_a_sweep_cannot():
-    from modelgen.continuation import continue_orbit
+    from modelgen.orbits.continuation import continue_orbit
 
     m = modelgen.load_model(model="spur")
     branch = continue_orbit(m, shoot(m, 0.6, 0.1, [1.1, 0.0]), (0.6, 1.2))

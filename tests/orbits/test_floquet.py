@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import modelgen
-from modelgen.analysis.floquet import crossing, is_stable, mathieu_chart, parametric_chart
+from modelgen.orbits.floquet import crossing, is_stable, mathieu_chart, parametric_chart
 
 
 def test_crossings_are_named_by_where_the_multiplier_leaves():

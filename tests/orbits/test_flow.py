@@ -8,8 +8,8 @@ import pytest
 
 import modelgen
 from modelgen.errors import ParameterError
-from modelgen.analysis.shooting import state_scale
-from modelgen.flow import flow
+from modelgen.orbits.shooting import state_scale
+from modelgen.orbits.flow import flow
 
 
 def fd_monodromy(model, rpm, torque, X, *, steps=None, eps=1e-6):
@@ -125,7 +125,7 @@ def test_monodromy_equals_cvodes_sensitivities(name, kwargs, rpm, load, X0, rtol
 
 
 def test_shooting_without_a_compiler_goes_through_cvodes():
-    from modelgen.analysis.shooting import shoot
+    from modelgen.orbits.shooting import shoot
 
     c, cas = (
         modelgen.load_model(model="spur", backend="c"),

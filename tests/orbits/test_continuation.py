@@ -7,8 +7,8 @@ import pytest
 
 import modelgen
 from modelgen.analysis import classify_motion, jump_windows
-from modelgen.analysis.shooting import shoot
-from modelgen.continuation import continue_orbit, switch_at_period_doubling, trace
+from modelgen.orbits.shooting import shoot
+from modelgen.orbits.continuation import continue_orbit, switch_at_period_doubling, trace
 from modelgen.errors import ParameterError
 
 
