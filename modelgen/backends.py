@@ -16,7 +16,8 @@ import numpy as np
 
 from modelgen import build
 from modelgen.errors import BuildError, GeneratedFilesError
-from modelgen.manifest import GeneratedModel, KernelArgument, KernelInterface
+from modelgen.kernel_interface import KernelArgument, KernelInterface
+from modelgen.manifest import GeneratedModel
 
 
 class Kernel:
@@ -53,10 +54,10 @@ class Kernel:
             return None
         if not isinstance(value, np.ndarray) or value.dtype != argument.dtype or not value.flags.c_contiguous:
             raise TypeError(f"{where}: a C-contiguous numpy array of {argument.dtype} is required")
-        if argument.role == "out" and not value.flags.writeable:
+        if argument.direction == "out" and not value.flags.writeable:
             raise TypeError(f"{where}: the output array is read-only")
-        if argument.length is not None:
-            need = math.prod(int(scalars[f]) if isinstance(f, str) else f for f in argument.length)
+        if argument.shape is not None:
+            need = math.prod(int(scalars[f]) if isinstance(f, str) else f for f in argument.shape)
             if value.size < need:
                 raise ValueError(f"{where}: {value.size} elements where {need} are needed")
         return value.ctypes.data

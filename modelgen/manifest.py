@@ -1,6 +1,7 @@
 """What a generated model's model.json says, read without sympy: the names and orders of its
-states, inputs and parameters, its generated functions, and the recorded interfaces
-(`KernelInterface`) of its exported C functions (`modelgen.emit.interface` writes them)."""
+states, inputs and parameters, its generated functions, and the recorded interfaces of its
+exported C functions (`modelgen.kernel_interface.KernelInterface`, which `modelgen.emit.interface`
+fills and this module reads back)."""
 
 from __future__ import annotations
 
@@ -14,58 +15,9 @@ from typing import Any
 
 from modelgen.declared_values import DeclaredParameter
 from modelgen.errors import GeneratedFilesError
+from modelgen.kernel_interface import KernelArgument as KernelArgument  # re-exported: the runtime's name
+from modelgen.kernel_interface import KernelInterface
 from modelgen.resources import generated_dir
-
-
-@dataclass(frozen=True)
-class KernelArgument:
-    """One argument of a generated C function, as model.json records it (`modelgen.emit.interface`)."""
-
-    name: str
-    c_type: str
-    ctype: str  # the ctypes type it is passed as
-    dtype: str | None  # a pointer's element type (numpy name); None for a scalar
-    role: str  # "in" or "out"
-    length: (
-        tuple[int | str, ...] | None
-    )  # least elements: a product of integers and scalar arguments; None unchecked
-    optional: bool
-
-    @property
-    def pointer(self) -> bool:
-        return self.dtype is not None
-
-
-@dataclass(frozen=True)
-class KernelInterface:
-    """One exported generated C function: symbol, arguments, return type and return codes."""
-
-    name: str
-    c_symbol: str
-    restype: str | None
-    arguments: tuple[KernelArgument, ...]
-    return_codes: Mapping[int, str]
-
-    @staticmethod
-    def from_json(info: Mapping[str, Any]) -> "KernelInterface":
-        return KernelInterface(
-            info["name"],
-            info["c_symbol"],
-            info["restype"],
-            tuple(
-                KernelArgument(
-                    a["name"],
-                    a["c_type"],
-                    a["ctype"],
-                    a["dtype"],
-                    a["role"],
-                    None if a["length"] is None else tuple(a["length"]),
-                    a["optional"],
-                )
-                for a in info["arguments"]
-            ),
-            frozen({int(c["code"]): c["meaning"] for c in info["return_codes"]}),
-        )
 
 
 @dataclass(frozen=True)

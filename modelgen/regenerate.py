@@ -12,7 +12,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from modelgen.derive import derive
-from modelgen.docs import derivation_markdown
+from modelgen.derivation_page import derivation_markdown
 from modelgen.emit import EmittedModel, emit_model
 from modelgen.fileio import write_atomic
 from modelgen.modelfile.loader import load_model_file

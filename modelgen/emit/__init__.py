@@ -16,9 +16,10 @@ from sympy.printing.codeprinter import PrintMethodNotImplementedError
 
 from modelgen.derive import DerivedModel
 from modelgen.emit.c_code import MatrixFunction, emit_c, emit_header
-from modelgen.emit.interface import CFunction, Sizes, kernel_interfaces, matrix_interface
+from modelgen.emit.interface import Sizes, kernel_interfaces, matrix_interface
 from modelgen.emit.casadi_functions import emit_casadi
 from modelgen.errors import DerivationError
+from modelgen.kernel_interface import KernelInterface
 from modelgen.value_rules import sign_of
 from modelgen.resources import templates_dir
 
@@ -35,7 +36,8 @@ GENERATOR_SOURCES = (
     "fourier.py",
     "modelfile/*.py",
     "derive.py",
-    "docs.py",
+    "derivation_page.py",
+    "kernel_interface.py",
     "emit/*.py",
 )
 
@@ -148,7 +150,7 @@ def input_hash(model: DerivedModel, document: str) -> str:
     return h.hexdigest()
 
 
-def interfaces(model: DerivedModel, functions: tuple[MatrixFunction, ...]) -> tuple[CFunction, ...]:
+def interfaces(model: DerivedModel, functions: tuple[MatrixFunction, ...]) -> tuple[KernelInterface, ...]:
     """The recorded interface of every exported C function: the matrix functions, then the kernels."""
     sizes = Sizes(len(model.state_descriptions), len(model.inputs), len(model.parameters))
     name = model.spec.name
@@ -156,7 +158,10 @@ def interfaces(model: DerivedModel, functions: tuple[MatrixFunction, ...]) -> tu
 
 
 def manifest(
-    model: DerivedModel, digest: str, functions: tuple[MatrixFunction, ...], exported: tuple[CFunction, ...]
+    model: DerivedModel,
+    digest: str,
+    functions: tuple[MatrixFunction, ...],
+    exported: tuple[KernelInterface, ...],
 ) -> dict:
     """What the runtime needs to call the generated code without sympy: names, orders, shapes."""
     spec = model.spec

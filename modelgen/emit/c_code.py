@@ -15,6 +15,7 @@ import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
 from modelgen.derive import DerivedModel
+from modelgen.kernel_interface import KernelInterface
 from modelgen.resources import templates_dir
 from modelgen.texts import c_comment
 
@@ -205,14 +206,22 @@ def _lanes(body: dict) -> dict:
 
 
 def environment() -> jinja2.Environment:
-    """The templates' environment: an unknown variable is an error, not an empty string."""
-    return jinja2.Environment(
+    """The templates' environment: an unknown variable is an error, not an empty string. The filter
+    `prose` writes a recorded interface's prose (`KernelInterface.prose`) as a C comment."""
+    env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates_dir())),
         undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True,
         trim_blocks=True,
         lstrip_blocks=True,
     )
+    env.filters["prose"] = interface_comment
+    return env
+
+
+def interface_comment(interface: KernelInterface) -> str:
+    """/* c_symbol: what it does. / each argument / each return code */, every line through c_comment."""
+    return "/* " + "\n * ".join(c_comment(line) for line in interface.prose()) + "\n */"
 
 
 # the templates the C source is rendered from (model.c.j2 includes the others) and the header's
