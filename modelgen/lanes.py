@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
@@ -20,18 +21,10 @@ import numpy as np
 from modelgen.errors import ParameterError
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
 from modelgen.runtime import CBackend, Model
-from modelgen.simulate import (
-    DIVERGENCE_BOUND,
-    RunResult,
-    check_run,
-    check_size,
-    input_coefficients,
-    kernel_result,
-    run,
-    stage_table,
-    steps_per_period,
-)
-from modelgen.value_rules import check_bound, check_integer, check_loads, check_speeds, check_states
+from modelgen.runtime.plan import DIVERGENCE_BOUND, RunPlan
+from modelgen.runtime.point import OperatingPoint, stage_table
+from modelgen.simulate import RunResult, check_size, input_coefficients, kernel_result, run_point
+from modelgen.value_rules import check_loads, check_speeds, check_states
 
 
 def lane_width(model: Model) -> int:
@@ -81,19 +74,26 @@ def _check_vectors(model: Model, vectors, loads: np.ndarray) -> np.ndarray:
     differs from the run's: each run's RunResult names its load, so the two must agree."""
     names = model.generated.parameters
     P = check_states("parameter_vectors", vectors, names, len(loads), "run", "a parameter vector")
-    at = names.index(model.drive["load"])
     for k, row in enumerate(P):
         for rule, value in zip(model.generated.declared, row):
             try:
                 rule.check(float(value))
             except ParameterError as error:
                 raise ParameterError(f"parameter_vectors row {k}: {error}") from None
+    _check_loads(model, P, loads)
+    return P
+
+
+def _check_loads(model: Model, P: np.ndarray, loads: np.ndarray) -> None:
+    """Refuse parameter vectors, shape (n_runs, n_parameters), whose load differs from their run's."""
+    names = model.generated.parameters
+    at = names.index(model.drive["load"])
+    for k, row in enumerate(P):
         if row[at] != loads[k]:
             raise ParameterError(
                 f"parameter_vectors row {k} is refused: its load {names[at]} = {float(row[at])!r} differs "
                 f"from the run's load {float(loads[k])!r} (give the vector at the run's load: variant_vectors)"
             )
-    return P
 
 
 def run_lanes(
@@ -116,14 +116,14 @@ def run_lanes(
     ----------
     model : Model
         From `load_model`.
-    speeds : sequence of float
+    speeds : array_like, shape (n_speeds,)
         The runs' speeds (any order; repeats allowed: other loads or initial states).
-    loads : float or sequence of float
+    loads : float or array_like, shape (n_speeds,)
         One load for all, or one per speed.
     transient_periods, record_periods, bound, limits :
         As for `run`.
-    initial_states : array, optional
-        (speeds, states); zeros by default.
+    initial_states : array_like, shape (n_speeds, n_states), optional
+        Each run's initial state; zeros by default.
     steps : int, optional
         RK4 steps per mesh period for every run (default: the largest the step rule gives any of
         them, so that each still meets it).
@@ -131,8 +131,8 @@ def run_lanes(
         Split every step whose mesh deflection crosses +-B, as `run(..., locate_impacts=True)`
         does (NAME_run_rk4_lanes_located: the lanes take whole steps together, and a lane whose step
         crosses takes the scalar split step).
-    parameter_vectors : array, optional
-        (speeds, parameters): each run's own parameter vector, in place of the model's at its load:
+    parameter_vectors : array_like, shape (n_speeds, n_parameters), optional
+        Each run's own parameter vector, in place of the model's at its load:
         `Model.parameter_vector` of a variant of this model (other values, the same generated code
         and inputs, as `variant_vectors` checks).
 
@@ -152,84 +152,125 @@ def run_lanes(
     >>> bool((together[1].poincare == alone.poincare).all())  # bit for bit
     True
     """
+    plan = RunPlan(transient_periods, record_periods, None, locate_impacts, bound, steps, limits)
     speeds = check_speeds("speeds", speeds, speed_note(model))
     count = len(speeds)
     check_items(count, f"{count_text(count)} runs", limits)  # each is checked in Python below
     loads = _broadcast(loads, count, "loads")
+    points = [model.at(s, q) for s, q in zip(speeds, loads)]
+    return run_points(points, plan, initial_states, parameter_vectors=parameter_vectors)
+
+
+def _one_model(points, what: str) -> Model:
+    """The model of every point of `points` (one model: the lanes of a call share its code)."""
+    model = points[0].model if len(points) and isinstance(points[0], OperatingPoint) else None
+    for k, point in enumerate(points):
+        if not isinstance(point, OperatingPoint) or point.model is not model:
+            raise ParameterError(
+                f"{what}[{k}] = {point!r:.80} is refused: every point must be an OperatingPoint of one model "
+                "(Model.at)"
+            )
+    if model is None:
+        raise ParameterError(f"{what} is refused: give at least one operating point (Model.at)")
+    return model
+
+
+def run_points(
+    points: Sequence[OperatingPoint],
+    plan: RunPlan,
+    initial_states=None,
+    *,
+    parameter_vectors=None,
+) -> list[RunResult]:
+    """One RunResult per operating point, W lanes a kernel call: what `run_lanes` does, from
+    checked records.
+
+    Parameters
+    ----------
+    points : sequence of OperatingPoint
+        The runs' points, all of one model (`Model.at`); speeds and loads may differ.
+    plan : RunPlan
+        As for every run; the call takes one step count, `plan.steps` or the largest the step rule
+        gives any point. Without the compiled C (or with method 'cvodes') the points run one by one.
+    initial_states : array_like, shape (n_points, n_states), optional
+        Each run's initial state; zeros by default.
+    parameter_vectors : array_like, shape (n_points, n_parameters), optional
+        Each run's own parameter vector (a variant's, `variant_vectors`), at its point's load.
+
+    Returns
+    -------
+    list of RunResult
+        In the order of `points`.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.lanes import run_points
+    >>> spur = modelgen.load_model(model="spur")
+    >>> plan = modelgen.RunPlan(transient_periods=50, record_periods=4, steps=64)
+    >>> [r.separation_periods for r in run_points([spur.at(0.9, 0.1), spur.at(1.3, 0.1)], plan)]
+    [4, 0]
+    """
+    model = _one_model(points, "points")
+    count = len(points)
+    check_items(count, f"{count_text(count)} runs", plan.limits)
     n = len(model.state_names)
-    starts = (
+    X0 = (
         np.zeros((count, n))
         if initial_states is None
         else check_states("initial_states", initial_states, model.state_names, count)
     )
-    bound = check_bound(bound)
-    X0 = np.array(
-        [
-            check_run(model, s, q, transient_periods, record_periods, x, "rk4", locate_impacts=locate_impacts)
-            for s, q, x in zip(speeds, loads, starts)
-        ]
-    )
+    loads = np.array([p.load for p in points])
     if parameter_vectors is None:
-        P = np.stack([model.parameter_vector(q) for q in loads])
+        P = np.stack([p.parameters for p in points])
     else:
         P = _check_vectors(model, parameter_vectors, loads)
-    if steps is None:
-        steps = max(steps_per_period(model, s) for s in speeds)
-    steps = check_integer("steps", steps, 2, "(steps per mesh period)")
-    check_size(model, steps, transient_periods, record_periods, 0, limits)
-    check_array(count * (record_periods + 2) * n, 8, f"{count_text(count)} runs' Poincaré points", limits)
-    if not isinstance(model.backend, CBackend) and parameter_vectors is not None:
+    steps = plan.steps if plan.steps is not None else max(plan.steps_at(p) for p in points)
+    return _run_points(points, plan.resolved(model), steps, X0, P, parameter_vectors is not None)
+
+
+def _run_points(points, plan: RunPlan, steps: int, X0, P, variants: bool) -> list[RunResult]:
+    """`run_points` after its checks: `plan` resolved, one step count, states and vectors (n_points, .)."""
+    model = points[0].model
+    count, n = X0.shape
+    check_size(model, steps, plan.transient_periods, plan.record_periods, 0, plan.limits)
+    check_array(
+        count * (plan.record_periods + 2) * n, 8, f"{count_text(count)} runs' Poincaré points", plan.limits
+    )
+    if plan.method != "rk4" and variants:
         raise ParameterError(
             "parameter_vectors needs the generated C (a compiler): run each variant with `run`"
         )
-    if not isinstance(model.backend, CBackend):  # no compiler: the runs one by one, through CasADi
-        return [
-            run(
-                model,
-                s,
-                q,
-                transient_periods=transient_periods,
-                record_periods=record_periods,
-                initial_state=x,
-                steps=steps,
-                bound=bound,
-                locate_impacts=locate_impacts,
-                limits=limits,
-            )
-            for s, q, x in zip(speeds, loads, X0)
-        ]
-    width, kernel = model.backend.lane_kernel(bool(locate_impacts))
+    if plan.method != "rk4":  # no compiler: the runs one by one, through CasADi
+        one = replace(plan, steps=steps)
+        return [run_point(p, one, x) for p, x in zip(points, X0)]
+    width, kernel = model.backend.lane_kernel(plan.locate_impacts)
     table = stage_table(model, steps)
-    series = input_coefficients(model) if locate_impacts else None
+    series = input_coefficients(model) if plan.locate_impacts else None
     results: list[RunResult] = []
     for first in range(0, count, width):
         batch = list(range(first, min(first + width, count)))
         lanes = batch + [batch[-1]] * (width - len(batch))  # the last call's spare lanes repeat its last run
         results += _call(
-            model,
             kernel,
             width,
             table,
             steps,
-            speeds[lanes],
-            loads[lanes],
+            [points[k] for k in lanes],
             P[lanes],
             X0[lanes],
-            int(transient_periods),
-            int(record_periods),
-            float(bound),
+            plan,
             series,
         )[: len(batch)]
     return results
 
 
-def _call(
-    model, kernel, width, table, steps, speeds, loads, P, X0, n_transient, n_record, bound, series
-) -> list[RunResult]:
+def _call(kernel, width, table, steps, points, P, X0, plan: RunPlan, series) -> list[RunResult]:
     """One lane-kernel call; `series` is the inputs' (coef, H) for the located kernel, else None."""
+    n_record = plan.record_periods
     n = X0.shape[1]
     p = P.T  # [parameter, lane]
-    h = np.array([1.0 / (model.mesh_frequency(s) * steps) for s in speeds])
+    h = np.array([1.0 / (point.mesh_frequency * steps) for point in points])
     X_final = np.zeros((n, width))
     poincare = np.full((n_record, n, width), np.nan)
     stats = np.zeros((8, width))
@@ -242,9 +283,9 @@ def _call(
         h=h,
         lanes=width,
         steps=steps,
-        n_transient=n_transient,
+        n_transient=plan.transient_periods,
         n_record=n_record,
-        bound=bound,
+        bound=plan.bound,
         X_final=X_final,
         poincare=poincare,
         stats=stats,
@@ -256,8 +297,8 @@ def _call(
         raise ParameterError(f"the lane kernel refused the call (code {status}): lanes {width}")
     return [
         kernel_result(
-            speeds[lane],
-            loads[lane],
+            points[lane].speed,
+            points[lane].load,
             steps,
             int(codes[lane]),
             counts[:, lane],
@@ -265,7 +306,7 @@ def _call(
             X_final[:, lane].copy(),
             stats[:, lane],
             n_record,
-            bound,
+            plan.bound,
             **({} if series is None else dict(locate_impacts=True, split_steps=int(counts[3, lane]))),
         )
         for lane in range(width)
@@ -358,14 +399,14 @@ def chain_lanes(
     ----------
     model : Model
         From `load_model`.
-    speeds : sequence of float
+    speeds : array_like, shape (n_speeds,)
         The speeds, in the order every chain runs them.
-    loads : float or sequence of float
+    loads : float or array_like, shape (n_chains,)
         One load for all chains, or one per chain.
-    initial_states : array
-        (chains, states): where each chain starts.
-    parameter_vectors : array, optional
-        (chains, parameters), from `variant_vectors`: each chain's own values.
+    initial_states : array_like, shape (n_chains, n_states)
+        Where each chain starts.
+    parameter_vectors : array_like, shape (n_chains, n_parameters), optional
+        From `variant_vectors`: each chain's own values.
     transient_periods, record_periods, bound, locate_impacts, limits :
         As for `run` (the limits hold for every speed, checked before the first runs).
     reduce : callable, optional
@@ -386,39 +427,86 @@ def chain_lanes(
     >>> rows  # the lighter load loses contact
     [[4, 4, 4], [0, 0, 0]]
     """
+    plan = RunPlan(transient_periods, record_periods, None, locate_impacts, bound, None, limits)
     speeds = check_speeds("speeds", speeds, speed_note(model))
     states = check_states("initial_states", initial_states, model.state_names, None, "chain")
     loads = _broadcast(loads, len(states), "loads", "chain")
-    check_bound(bound)
+    size = len(speeds) * len(states)
+    check_items(size, f"{count_text(len(states))} chains of {count_text(len(speeds))} speeds", limits)
+    rows = [[model.at(s, q) for q in loads] for s in speeds]
+    return chain_points(rows, plan, states, parameter_vectors=parameter_vectors, reduce=reduce)
+
+
+def chain_points(
+    rows: Sequence[Sequence[OperatingPoint]],
+    plan: RunPlan,
+    initial_states,
+    *,
+    parameter_vectors=None,
+    reduce: Callable[[RunResult], object] = lambda r: r,
+) -> list[list]:
+    """Chains side by side, one lane call per row of points: what `chain_lanes` does, from checked
+    records.
+
+    Parameters
+    ----------
+    rows : sequence of sequence of OperatingPoint
+        rows[i][k]: chain k's point at step i, all of one model; chain k runs rows[0][k],
+        rows[1][k], ... each from its previous final state (the last that did not diverge).
+    plan : RunPlan
+        As for every run; each row takes one step count, `plan.steps` or the largest the step rule
+        gives its points (the limits are checked for the longest row before the first runs).
+    initial_states : array_like, shape (n_chains, n_states)
+        Where each chain starts.
+    parameter_vectors : array_like, shape (n_chains, n_parameters), optional
+        From `variant_vectors`: each chain's own values (at its points' loads).
+    reduce : callable, optional
+        Applied to each RunResult where it ran (default: keep the RunResult).
+
+    Returns
+    -------
+    list of list
+        [chain][row]: `reduce` of each run.
+
+    Examples
+    --------
+    >>> import numpy as np, modelgen
+    >>> from modelgen.lanes import chain_points
+    >>> spur = modelgen.load_model(model="spur")
+    >>> rows = [[spur.at(s, 0.05), spur.at(s, 0.3)] for s in (0.8, 0.9, 1.0)]
+    >>> plan = modelgen.RunPlan(transient_periods=200, record_periods=4)
+    >>> chain_points(rows, plan, np.zeros((2, 2)), reduce=lambda r: r.separation_periods)
+    [[4, 4, 4], [0, 0, 0]]
+    """
+    rows = [tuple(row) for row in rows]
+    model = _one_model([p for row in rows for p in row], "rows")
+    states = check_states("initial_states", initial_states, model.state_names, None, "chain")
+    for i, row in enumerate(rows):
+        if len(row) != len(states):
+            raise ParameterError(
+                f"rows[{i}] holds {len(row)} points for {len(states)} chains: give one point per chain"
+            )
     if not callable(reduce):
         raise ParameterError(f"reduce = {reduce!r} is refused: it must be a function of a RunResult")
-    # every speed's run within the limits before the first runs (the lowest speed takes the most steps)
     check_items(
-        len(speeds) * len(states),
-        f"{count_text(len(states))} chains of {count_text(len(speeds))} speeds",
-        limits,
+        len(rows) * len(states),
+        f"{count_text(len(states))} chains of {count_text(len(rows))} speeds",
+        plan.limits,
     )
-    if len(states):
-        check_run(
-            model, float(speeds[0]), float(loads[0]), transient_periods, record_periods, states[0], "rk4"
-        )
-    steps = max(steps_per_period(model, float(s)) for s in speeds)
-    check_size(model, steps, transient_periods, record_periods, 0, limits)
+    if parameter_vectors is not None:
+        parameter_vectors = _check_vectors(model, parameter_vectors, np.array([p.load for p in rows[0]]))
+    # each row's steps, and the longest row within the limits before the first runs
+    steps = [plan.steps if plan.steps is not None else max(plan.steps_at(p) for p in row) for row in rows]
+    check_size(model, max(steps), plan.transient_periods, plan.record_periods, 0, plan.limits)
+    plan = plan.resolved(model)
     out: list[list] = [[] for _ in states]
-    for speed in speeds:
-        results = run_lanes(
-            model,
-            [float(speed)] * len(states),
-            loads,
-            initial_states=states,
-            transient_periods=transient_periods,
-            record_periods=record_periods,
-            steps=steps_per_period(model, float(speed)),
-            bound=bound,
-            locate_impacts=locate_impacts,
-            parameter_vectors=parameter_vectors,
-            limits=limits,
-        )
+    for row, row_steps in zip(rows, steps):
+        if parameter_vectors is None:
+            P = np.stack([p.parameters for p in row])
+        else:
+            P = parameter_vectors
+            _check_loads(model, P, np.array([p.load for p in row]))
+        results = _run_points(row, plan, row_steps, states.copy(), P, parameter_vectors is not None)
         for k, r in enumerate(results):
             out[k].append(reduce(r))
             if not r.diverged:

@@ -12,6 +12,7 @@ Two methods:
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -22,7 +23,7 @@ import numpy as np
 
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import ParameterError
-from modelgen.value_rules import check_bound, check_integer, check_state
+from modelgen.value_rules import check_integer, check_state
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps, count_text
 from modelgen.runtime import CasadiBackend, Model
 from modelgen.runtime.plan import (  # the step rule and the methods live with the run plan
@@ -34,6 +35,8 @@ from modelgen.runtime.plan import (  # the step rule and the methods live with t
     resolve_method as resolve_method,
     rule_steps,
 )
+from modelgen.runtime.plan import RunPlan
+from modelgen.runtime.point import OperatingPoint
 from modelgen.runtime.point import stage_table as stage_table
 
 
@@ -75,8 +78,8 @@ class RunResult:
     backside_periods: int  # recorded periods with a sample in delta < -B
     diverged: bool = False
     reason: str = ""
-    series: np.ndarray | None = field(default=None, repr=False)  # (samples, n_states + 2)
-    series_dt: float = 0.0
+    samples: np.ndarray | None = field(default=None, repr=False)  # (n_samples, n_states + 2)
+    series_dt: float = 0.0  # the time between two samples
     locate_impacts: bool = False  # steps were split at the crossings of +-B
     split_steps: int = 0  # crossings of +-B located in the recorded periods (locate_impacts only)
 
@@ -98,12 +101,17 @@ class RunResult:
             )
         )
         arrays = f"poincare {_shape(self.poincare)}" + (
-            "" if self.series is None else f", series {_shape(self.series)}"
+            "" if self.samples is None else f", samples {_shape(self.samples)}"
         )
         return (
             f"RunResult(speed={self.speed:g}, load={self.load:g}, {how}, {figures}, "
             f"diverged={self.diverged}, {arrays})"
         )
+
+    @property
+    def series(self) -> np.ndarray | None:
+        """`samples` under its former name (kept while callers move to `samples`)."""
+        return self.samples
 
     @property
     def rpm(self):
@@ -114,6 +122,22 @@ class RunResult:
     def torque(self) -> float:
         """`load` under the face gear's name (modelgen.drive_names)."""
         return self.load
+
+
+_dataclass_init = RunResult.__init__
+
+
+@functools.wraps(_dataclass_init)
+def _init(self, *args, series=None, **kwargs) -> None:
+    """The dataclass's __init__, taking `series=` as `samples=` too (its former name)."""
+    if series is not None:
+        if kwargs.get("samples") is not None:
+            raise TypeError("RunResult() got samples and its former name series: give one")
+        kwargs["samples"] = series
+    _dataclass_init(self, *args, **kwargs)
+
+
+RunResult.__init__ = _init  # type: ignore[method-assign]
 
 
 @drive_aliases
@@ -186,8 +210,8 @@ def input_coefficients(model: Model) -> tuple[np.ndarray, int]:
 
 def check_run(
     model: Model,
-    rpm,
-    torque,
+    speed,
+    load,
     transient_periods,
     record_periods,
     initial_state,
@@ -195,30 +219,29 @@ def check_run(
     *,
     locate_impacts: bool = False,
 ) -> np.ndarray:
-    """Refuse bad run arguments before any work; return the initial state (zeros by default)."""
-    model.mesh_frequency(rpm)  # refuses a bad speed
-    model.parameter_vector(torque)  # refuses a bad torque
-    for name, value in (("transient_periods", transient_periods), ("record_periods", record_periods)):
-        check_integer(name, value, 0 if name[0] == "t" else 1)
+    """Refuse bad run arguments before any work; return the initial state (zeros by default).
+
+    Kept while callers move to `Model.at` and `RunPlan`, which check the same once."""
+    model.at(speed, load)
     if method not in METHODS:
+        RunPlan(transient_periods, record_periods)
         raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
-    if not isinstance(locate_impacts, (bool, np.bool_)):
-        raise ParameterError(f"locate_impacts = {locate_impacts!r} is refused: it must be True or False")
-    if locate_impacts and method != "rk4":
-        raise ParameterError(
-            f"locate_impacts applies to method 'rk4' (the fixed-step kernel), not {method!r}, "
-            "which adapts its step by itself"
-        )
-    if initial_state is None:
+    RunPlan(transient_periods, record_periods, method, locate_impacts)
+    return initial(model, initial_state)
+
+
+def initial(model: Model, state) -> np.ndarray:
+    """The initial state of a run: zeros for None, else checked, shape (n_states,)."""
+    if state is None:
         return np.zeros(len(model.state_names))
-    return check_state("initial_state", initial_state, model.state_names)
+    return check_state("initial_state", state, model.state_names)
 
 
-def _diverged(rpm, torque, method, steps, poincare, final, reason, locate_impacts=False) -> RunResult:
+def _diverged(speed, load, method, steps, poincare, final, reason, locate_impacts=False) -> RunResult:
     nan4 = (math.nan,) * 4
     return RunResult(
-        float(rpm),
-        float(torque),
+        float(speed),
+        float(load),
         method,
         steps,
         poincare,
@@ -330,90 +353,110 @@ def run(
     >>> r.poincare.shape, r.separation_periods, r.diverged
     ((4, 2), 0, False)
     """
-    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    method, locate_impacts = resolve_method(model, method, locate_impacts)
-    X0 = check_run(
-        model,
-        rpm,
-        torque,
-        transient_periods,
-        record_periods,
-        initial_state,
-        method,
-        locate_impacts=locate_impacts,
-    )
-    bound = check_bound(bound)
-    steps = steps_per_period(model, rpm) if steps is None else steps
-    steps = check_integer("steps", steps, 2, "(steps per mesh period)")
+    plan = RunPlan(transient_periods, record_periods, method, locate_impacts, bound, steps, limits)
+    return run_point(model.at(speed, load), plan, initial_state, series_stride)
+
+
+def run_point(
+    point: OperatingPoint,
+    plan: RunPlan,
+    initial_state=None,
+    series_stride: int | None = None,
+) -> RunResult:
+    """One run at an operating point, as `plan` says: what `run` does, from checked records.
+
+    Parameters
+    ----------
+    point : OperatingPoint
+        The model at a speed and a load (`Model.at`).
+    plan : RunPlan
+        The periods, method, step count, bound and limits (resolved against the point's model here).
+    initial_state : array_like, shape (n_states,), optional
+        The state to start from, in `state_names` order (zeros by default).
+    series_stride : int, optional
+        Keep every n-th sample of [state, mesh deflection, mesh force] as `samples` (0 or None: none).
+
+    Returns
+    -------
+    RunResult
+        As `run` returns it.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.simulate import run_point
+    >>> spur = modelgen.load_model(model="spur")
+    >>> r = run_point(spur.at(1.3, 0.1), modelgen.RunPlan(transient_periods=200, record_periods=4))
+    >>> r.poincare.shape, r.separation_periods, r.diverged
+    ((4, 2), 0, False)
+    """
+    model = point.model
+    plan = plan.resolved(model)
+    X0 = initial(model, initial_state)
+    steps = plan.steps_at(point)
     if series_stride is not None:
         check_integer("series_stride", series_stride, 0, "(0: no series)")
+    stride = int(series_stride) if series_stride else 0
     # CVODES keeps every sample of the record, as a series of stride 1
     check_size(
         model,
         steps,
-        transient_periods,
-        record_periods,
-        int(series_stride or 0) if method == "rk4" else 1,
-        limits,
+        plan.transient_periods,
+        plan.record_periods,
+        stride if plan.method == "rk4" else 1,
+        plan.limits,
     )
-    if method == "cvodes":
-        return _run_cvodes(
-            model,
-            float(rpm),
-            float(torque),
-            transient_periods,
-            record_periods,
-            X0,
-            steps,
-            series_stride,
-            bound,
-        )
-    backend = model.backend
+    if plan.method == "cvodes":
+        return _run_cvodes(point, plan, X0, steps, stride)
+    return _run_rk4(point, plan, X0, steps, stride)
+
+
+def _run_rk4(point: OperatingPoint, plan: RunPlan, X0: np.ndarray, steps: int, stride: int) -> RunResult:
+    """One call of the generated RK4 kernel (located where the plan says)."""
+    model = point.model
     n = len(model.state_names)
-    table = stage_table(model, steps)
-    p = model.parameter_vector(torque)
-    h = 1.0 / (model.mesh_frequency(rpm) * steps)
+    n_record = plan.record_periods
+    h = 1.0 / (point.mesh_frequency * steps)
     X_final = np.empty(n)
-    poincare = np.full((record_periods, n), np.nan)
+    poincare = np.full((n_record, n), np.nan)
     stats = np.empty(8)
     counts = np.zeros(4, dtype=np.int64)  # the plain kernel fills the first 3
-    stride = int(series_stride) if series_stride else 0
-    series = np.full(((record_periods * steps + stride - 1) // stride if stride else 1, n + 2), np.nan)
+    samples = np.full(((n_record * steps + stride - 1) // stride if stride else 1, n + 2), np.nan)
     arguments = dict(
         X0=X0,
-        u_table=table,
-        p=p,
+        u_table=point.input_table(steps),
+        p=point.parameters,
         steps=steps,
         h=h,
-        n_transient=int(transient_periods),
-        n_record=int(record_periods),
-        bound=float(bound),
+        n_transient=plan.transient_periods,
+        n_record=n_record,
+        bound=plan.bound,
         X_final=X_final,
         poincare=poincare,
         stats=stats,
         counts=counts,
-        series=series if stride else None,
+        series=samples if stride else None,
         stride=stride or 1,
     )
-    if locate_impacts:
+    if plan.locate_impacts:
         coef, H = input_coefficients(model)
-        code = backend.kernels["run_rk4_located"](coef=coef, H=H, **arguments)
+        code = model.backend.kernels["run_rk4_located"](coef=coef, H=H, **arguments)
     else:
-        code = backend.kernels["run_rk4"](**arguments)
+        code = model.backend.kernels["run_rk4"](**arguments)
     return kernel_result(
-        rpm,
-        torque,
+        point.speed,
+        point.load,
         steps,
         code,
         counts,
         poincare,
         X_final,
         stats,
-        record_periods,
-        bound,
-        series=series if stride else None,
+        n_record,
+        plan.bound,
+        samples=samples if stride else None,
         series_dt=h * stride if stride else 0.0,
-        locate_impacts=bool(locate_impacts),
+        locate_impacts=plan.locate_impacts,
         split_steps=int(counts[3]),
     )
 
@@ -489,23 +532,22 @@ def _cvodes_integrators(
 
 
 def _run_cvodes(
-    model: Model,
-    rpm,
-    torque,
-    n_transient,
-    n_record,
-    X0,
-    samples,
-    series_stride,
-    bound,
+    point: OperatingPoint,
+    plan: RunPlan,
+    X0: np.ndarray,
+    samples: int,
+    stride: int,
     rtol: float = 1e-10,
     atol: float = 1e-14,
 ) -> RunResult:
+    """CVODES in the mesh phase, sampled `samples` times a period (its statistics from every sample)."""
+    model, speed, load = point.model, point.speed, point.load
+    n_record, bound = plan.record_periods, plan.bound
     transient, record, deflection, force, half_backlash = _cvodes_integrators(
-        model, n_transient, n_record, samples, rtol, atol
+        model, plan.transient_periods, n_record, samples, rtol, atol
     )
-    p = model.parameter_vector(torque)
-    omega = 2.0 * math.pi * model.mesh_frequency(rpm)
+    p = point.parameters
+    omega = 2.0 * math.pi * point.mesh_frequency
     P = np.r_[p, omega]
     n = len(model.state_names)
     try:
@@ -513,8 +555,8 @@ def _run_cvodes(
         grid = np.asarray(record(x0=X, p=P)["xf"])  # (n, n_record * samples), at the end of each sample
     except RuntimeError as exc:
         return _diverged(
-            rpm,
-            torque,
+            speed,
+            load,
             "cvodes",
             samples,
             np.full((n_record, n), np.nan),
@@ -533,8 +575,8 @@ def _run_cvodes(
     final = grid[:, -1].copy()
     if not np.all(np.isfinite(grid)) or np.max(np.abs(grid)) > bound:
         return _diverged(
-            rpm,
-            torque,
+            speed,
+            load,
             "cvodes",
             samples,
             poincare,
@@ -542,12 +584,10 @@ def _run_cvodes(
             f"|state| exceeded {bound:g} or became non-finite",
         )
     per_period = lambda mask: int(np.sum(np.any(mask.reshape(n_record, samples), axis=1)))  # noqa: E731
-    stride = int(series_stride) if series_stride else 0
-    series = np.c_[starts.T, d, F][::stride] if stride else None
     stat = lambda v: (float(np.sqrt(np.mean(v * v))), float(np.mean(v)), float(np.max(v)), float(np.min(v)))  # noqa: E731
     return RunResult(
-        rpm,
-        torque,
+        speed,
+        load,
         "cvodes",
         samples,
         poincare,
@@ -556,6 +596,6 @@ def _run_cvodes(
         stat(F),
         per_period(np.abs(d) <= B),
         per_period(d < -B),
-        series=series,
-        series_dt=stride / (samples * model.mesh_frequency(rpm)) if stride else 0.0,
+        samples=np.c_[starts.T, d, F][::stride] if stride else None,
+        series_dt=stride / (samples * point.mesh_frequency) if stride else 0.0,
     )

@@ -58,7 +58,7 @@ def test_where_nothing_crosses_the_located_run_is_the_plain_one(which, rpm, torq
     assert located.split_steps == 0 and located.separation_periods == located.backside_periods == 0
     scale = np.max(np.abs(plain.poincare), axis=0)
     assert np.max(np.abs(located.poincare - plain.poincare) / scale) < 1e-12
-    np.testing.assert_allclose(located.series, plain.series, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(located.samples, plain.samples, rtol=1e-12, atol=0)
     np.testing.assert_allclose(located.delta + located.force, plain.delta + plain.force, rtol=1e-12)
 
 

@@ -9,7 +9,7 @@ import sympy as sp
 
 import modelgen
 from modelgen.errors import ParameterError
-from modelgen.simulate import run, stage_table, steps_per_period
+from modelgen.simulate import RunResult, run, stage_table, steps_per_period
 from tests.conftest import long_checks
 
 
@@ -89,9 +89,9 @@ def test_fixed_step_default_agrees_with_adaptive_cvodes():
 def test_figures_match_the_sampled_series(unmodified):
     r = run(unmodified, 3000.0, 600.0, transient_periods=20, record_periods=10, series_stride=1)
     n = len(unmodified.state_names)
-    d, F = r.series[:, n], r.series[:, n + 1]
+    d, F = r.samples[:, n], r.samples[:, n + 1]
     assert len(d) == 10 * r.steps_per_period
-    assert np.array_equal(d, r.series[:, 4])  # the mesh deflection is the state delta
+    assert np.array_equal(d, r.samples[:, 4])  # the mesh deflection is the state delta
     assert r.delta == pytest.approx((math.sqrt(np.mean(d * d)), np.mean(d), d.max(), d.min()), rel=1e-12)
     assert r.force == pytest.approx((math.sqrt(np.mean(F * F)), np.mean(F), F.max(), F.min()), rel=1e-12)
     B = unmodified.params["half_backlash"]
@@ -103,11 +103,11 @@ def test_figures_match_the_sampled_series(unmodified):
     k = unmodified.input("k_m", np.arange(len(d)) * r.series_dt, 3000.0)
     f = np.where(d > B, d - B, np.where(d < -B, d + B, 0.0))
     assert np.allclose(
-        F, k * f + unmodified.params["c_m"] * r.series[:, 9], rtol=1e-9, atol=1e-9 * np.abs(F).max()
+        F, k * f + unmodified.params["c_m"] * r.samples[:, 9], rtol=1e-9, atol=1e-9 * np.abs(F).max()
     )
     # the Poincaré points are the states at the period ends: the next period's first sample
     assert np.allclose(
-        r.poincare[:-1], r.series[r.steps_per_period :: r.steps_per_period, :n], rtol=0, atol=0
+        r.poincare[:-1], r.samples[r.steps_per_period :: r.steps_per_period, :n], rtol=0, atol=0
     )
 
 
@@ -152,7 +152,7 @@ def test_a_run_result_has_a_short_repr_and_named_figures():
     ):
         assert part in text
     assert "separation_periods=8" in text and "diverged=False" in text
-    assert "poincare (8, 2)" in text and f"series {r.series.shape}" in text  # shapes, not contents
+    assert "poincare (8, 2)" in text and f"samples {r.samples.shape}" in text  # shapes, not contents
     # named, and a tuple in the order it always had: rms, mean, max, min
     rms, mean, mx, mn = r.delta
     assert (r.delta.rms, r.delta.mean, r.delta.max, r.delta.min) == (rms, mean, mx, mn) == tuple(r.delta)
@@ -161,3 +161,22 @@ def test_a_run_result_has_a_short_repr_and_named_figures():
     assert r.delta.max >= r.delta.mean >= r.delta.min
     diverged = run(spur, 0.9, 0.1, bound=1e-3)
     assert diverged.diverged and "diverged=True" in repr(diverged) and len(repr(diverged)) < 300
+
+
+def test_samples_keep_their_former_name_series_for_now():
+    spur = modelgen.load_model(model="spur")
+    r = modelgen.run(spur, 0.9, 0.1, transient_periods=20, record_periods=2, series_stride=4)
+    assert r.series is r.samples and r.samples.shape == (80, 4)
+    again = RunResult(
+        **{
+            **{f: getattr(r, f) for f in ("speed", "load", "method", "steps_per_period")},
+            "poincare": r.poincare,
+            "final_state": r.final_state,
+            "delta": r.delta,
+            "force": r.force,
+            "separation_periods": 0,
+            "backside_periods": 0,
+            "series": r.samples,
+        }
+    )
+    assert again.samples is r.samples

@@ -36,7 +36,8 @@ from modelgen.parameter_sets import (
     Reference,
 )
 from modelgen.resources import DEFAULT_MODEL
-from modelgen.runtime.point import OperatingPoint
+from modelgen.runtime.plan import RunPlan as RunPlan
+from modelgen.runtime.point import OperatingPoint as OperatingPoint
 
 # the manifest reader and the backends live in their own modules; imported back (as themselves)
 # so that `from modelgen.runtime import CBackend, GeneratedModel, ...` keeps working
