@@ -306,3 +306,52 @@ def test_a_located_sweep_runs_its_independent_speeds_in_the_located_lanes(unmodi
         )
         assert np.array_equal(ds["poincare"].values[i], alone.poincare)
         assert ds["backside_periods"].values[i] == alone.backside_periods
+
+
+def test_the_point_forms_equal_the_keyword_forms_bit_for_bit(unmodified):
+    """run_points and chain_points take points (of other loads too) and one plan."""
+    from modelgen.lanes import chain_lanes, chain_points, run_points
+    from modelgen.simulate import run_point
+
+    plan = modelgen.RunPlan(transient_periods=30, record_periods=6, locate_impacts=True)
+    points = [unmodified.at(3000.0, 600.0), unmodified.at(5300.0, 300.0), unmodified.at(6600.0, 50.0)]
+    together = run_points(points, plan)
+    keyword = run_lanes(
+        unmodified,
+        [3000.0, 5300.0, 6600.0],
+        [600.0, 300.0, 50.0],
+        transient_periods=30,
+        record_periods=6,
+        locate_impacts=True,
+    )
+    steps = max(plan.steps_at(p) for p in points)
+    for point, lane, again in zip(points, together, keyword):
+        _same(lane, again)
+        _same(lane, run_point(point, modelgen.RunPlan(30, 6, locate_impacts=True, steps=steps)))
+    rows = [[unmodified.at(s, 600.0), unmodified.at(s, 100.0)] for s in (2600.0, 2900.0)]
+    chains = chain_points(rows, plan, np.zeros((2, 10)))
+    again = chain_lanes(
+        unmodified,
+        [2600.0, 2900.0],
+        [600.0, 100.0],
+        np.zeros((2, 10)),
+        transient_periods=30,
+        record_periods=6,
+        locate_impacts=True,
+    )
+    for chain, other in zip(chains, again):
+        for a, b in zip(chain, other):
+            _same(a, b)
+
+
+def test_the_point_forms_refuse_points_of_other_models_or_none(unmodified):
+    from modelgen.lanes import chain_points, run_points
+
+    spur = modelgen.load_model(model="spur")
+    plan = modelgen.RunPlan(transient_periods=2, record_periods=1)
+    with pytest.raises(modelgen.errors.ParameterError, match=r"points\[1\] .* one model"):
+        run_points([unmodified.at(3000.0, 600.0), spur.at(1.0, 0.1)], plan)
+    with pytest.raises(modelgen.errors.ParameterError, match="at least one"):
+        run_points([], plan)
+    with pytest.raises(modelgen.errors.ParameterError, match=r"rows\[0\] holds 1 points for 2 chains"):
+        chain_points([[spur.at(1.0, 0.1)]], plan, np.zeros((2, 2)))
