@@ -16,10 +16,13 @@ again with a warning naming it; one from another sweep is refused by name; a str
 alone with a warning. Local worker processes die with the sweep (even under SIGKILL), and Ctrl-C
 stops it with one message saying what is saved and how to resume.
 
-speed_sweep    sweep: the speeds of a drive, independent or chained, resumable
-state_sweep    sweep_states: one speed from many initial states
-variant_sweep  sweep_variants: up/down sweeps of a model's variants, a lane each
-checks         the arguments every sweep checks first, its settings, lanes and series outputs
+speed_sweep    sweep_points (and sweep): the speeds of a drive, independent or chained, resumable
+state_sweep    sweep_states_at (and sweep_states): one speed from many initial states
+variant_sweep  sweep_variants_at (and sweep_variants): up/down sweeps of a model's variants, a lane each
+checks         the points and arguments every sweep checks first, SweepSettings, lanes, series
+
+Each takes operating points (`Model.at`) and a `RunPlan`, which checked themselves; the keyword forms
+build them and call it.
 dataset        the Dataset, its attributes, NetCDF
 store          the per-speed files, the fingerprint, checksums and resuming
 chains         the tasks: chains of speeds, lane batches (run by `modelgen.execute.Executor`)
@@ -28,21 +31,25 @@ chains         the tasks: chains of speeds, lane batches (run by `modelgen.execu
 from __future__ import annotations
 
 from modelgen.execute import scheduler_address
-from modelgen.sweeps.checks import DIRECTIONS
+from modelgen.sweeps.checks import DIRECTIONS, SweepSettings
 from modelgen.sweeps.dataset import FIGURES
-from modelgen.sweeps.speed_sweep import sweep
-from modelgen.sweeps.state_sweep import sweep_states
+from modelgen.sweeps.speed_sweep import sweep, sweep_points
+from modelgen.sweeps.state_sweep import sweep_states, sweep_states_at
 from modelgen.sweeps.store import sweep_fingerprint
-from modelgen.sweeps.variant_sweep import sweep_variants
+from modelgen.sweeps.variant_sweep import sweep_variants, sweep_variants_at
 
 _fingerprint = sweep_fingerprint  # the name tests/test_located.py imports
 
 __all__ = [
     "DIRECTIONS",
     "FIGURES",
+    "SweepSettings",
     "scheduler_address",
     "sweep",
     "sweep_fingerprint",
+    "sweep_points",
     "sweep_states",
+    "sweep_states_at",
     "sweep_variants",
+    "sweep_variants_at",
 ]

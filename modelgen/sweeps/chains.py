@@ -2,96 +2,84 @@
 
 `run_chains` runs what is not done yet through an `Executor` (`modelgen.execute`): a continued
 chain's speed starts from its predecessor's final state; independent speeds run one task each, or
-W neighbours at a time through the lane kernel.
+W neighbours at a time through the lane kernel. A worker receives its task (or batch) and the
+sweep's `RunPlan`, nothing else.
 """
 
 from __future__ import annotations
 
-import functools
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from modelgen.execute import Executor
 from modelgen.lanes import run_lanes
-from modelgen.limits import DEFAULT_LIMITS, Limits
 from modelgen.runtime import Model
-from modelgen.simulate import RunResult, run, steps_per_period
+from modelgen.runtime.plan import RunPlan
+from modelgen.runtime.point import OperatingPoint
+from modelgen.simulate import RunResult, run
 
 
 @dataclass(frozen=True)
 class Task:
-    """One speed of one chain: what a worker needs besides the model."""
+    """One speed of one chain: what a worker needs besides the model and the plan."""
 
     chain: str  # "independent", "up" or "down"
-    index: int  # position in the ascending rpm array
-    rpm: float
+    index: int  # position in the ascending speeds
+    speed: float
+    load: float
     initial_state: tuple[float, ...]
+    series_stride: int | None = None  # keep every n-th sample as a series (None: none)
+
+    @property
+    def rpm(self) -> float:
+        """`speed` under the face gear's name (modelgen.drive_names)."""
+        return self.speed
 
 
-def _run_task(
-    model: Model,
-    task: Task,
-    torque: float,
-    transient: int,
-    record: int,
-    method: str,
-    bound: float,
-    samples_per_period: int,
-    locate_impacts: bool = False,
-    limits: Limits = DEFAULT_LIMITS,
-) -> RunResult:
-    """Worker side: one speed of a chain (`run`), its series sampled about `samples_per_period` times a period."""
-    stride = max(1, steps_per_period(model, task.rpm) // samples_per_period) if samples_per_period else None
+def _run_task(model: Model, task: Task, plan: RunPlan) -> RunResult:
+    """Worker side: one speed of a chain, as the plan says."""
     return run(
         model,
-        task.rpm,
-        torque,
-        transient_periods=transient,
-        record_periods=record,
+        task.speed,
+        task.load,
+        transient_periods=plan.transient_periods,
+        record_periods=plan.record_periods,
         initial_state=np.array(task.initial_state),
-        method=method,
-        bound=bound,
-        series_stride=stride,
-        locate_impacts=locate_impacts,
-        limits=limits,
+        method=plan.method,
+        steps=plan.steps,
+        bound=plan.bound,
+        series_stride=task.series_stride,
+        locate_impacts=plan.locate_impacts,
+        limits=plan.limits,
     )
 
 
-def _run_batch(
-    model: Model,
-    tasks: tuple[Task, ...],
-    steps: int,
-    torque: float,
-    transient: int,
-    record: int,
-    bound: float,
-    locate_impacts: bool = False,
-    limits: Limits = DEFAULT_LIMITS,
-) -> list[RunResult]:
-    """Independent speeds W at a time through the lane kernel, with one step count (the largest of
-    their fixed batch's, so that each still meets the step rule)."""
+def _run_batch(model: Model, tasks: tuple[Task, ...], plan: RunPlan) -> list[RunResult]:
+    """Worker side: independent speeds W at a time through the lane kernel, with the plan's one
+    step count (`lane_batches`: the largest of their fixed batch's, so that each meets the step rule)."""
     return run_lanes(
         model,
-        [t.rpm for t in tasks],
-        torque,
-        transient_periods=transient,
-        record_periods=record,
+        [t.speed for t in tasks],
+        tasks[0].load,
+        transient_periods=plan.transient_periods,
+        record_periods=plan.record_periods,
         initial_states=np.array([t.initial_state for t in tasks]),
-        steps=steps,
-        bound=bound,
-        locate_impacts=locate_impacts,
-        limits=limits,
+        steps=plan.steps,
+        bound=plan.bound,
+        locate_impacts=plan.locate_impacts,
+        limits=plan.limits,
     )
 
 
-def lane_batches(speeds, width: int, steps_of) -> list[tuple[list[int], int]]:
+def lane_batches(points: Sequence[OperatingPoint], width: int, plan: RunPlan) -> list[tuple[list[int], int]]:
     """The independent speeds (ascending) cut into fixed batches of `width` neighbours, each with its
     step count: fixed by index, so that a resumed sweep runs every speed with the same steps."""
     out = []
-    for first in range(0, len(speeds), width):
-        indices = list(range(first, min(first + width, len(speeds))))
-        out.append((indices, max(steps_of(float(speeds[i])) for i in indices)))
+    for first in range(0, len(points), width):
+        indices = list(range(first, min(first + width, len(points))))
+        out.append((indices, max(plan.steps_at(points[i]) for i in indices)))
     return out
 
 
@@ -106,86 +94,82 @@ def chain_orders(direction: str, n: int) -> dict[str, list[int]]:
     }[direction]
 
 
-def run_chains(
-    speeds, X0, chains, done, settings, executor: Executor, partial, progress, limits=DEFAULT_LIMITS
-):
-    """Run what is not done: every chain's speeds in order, each from its predecessor's final state.
-    `limits` reach every run, in whichever worker it runs (they are not in `settings`: they do not
-    change a result, so a sweep resumed with other limits uses the speeds already stored)."""
-    results = dict(done)
-    continued = {name: name != "independent" for name in chains}
-    # per chain: the next position to run and the state it starts from
+def _resume_points(chains: dict, done: dict, X0: np.ndarray) -> tuple[dict[str, int], dict[str, np.ndarray]]:
+    """Per chain, the next position to run and the state it starts from, after what is done."""
     cursor: dict[str, int] = {}
     carried: dict[str, np.ndarray] = {}
     for name, order in chains.items():
-        position = 0
-        state = X0
+        position, state = 0, X0
         while position < len(order) and (name, order[position]) in done:
             r = done[(name, order[position])]
-            if continued[name] and not r.diverged:
+            if name != "independent" and not r.diverged:
                 state = r.final_state
             position += 1
         cursor[name], carried[name] = position, state
+    return cursor, carried
 
-    def pending_tasks(name: str):
+
+def run_chains(
+    points: Sequence[OperatingPoint],
+    X0: np.ndarray,
+    chains: dict[str, list[int]],
+    done: dict,
+    plan: RunPlan,
+    lanes: int,
+    stride_of: Callable[[OperatingPoint], int | None],
+    executor: Executor,
+    partial=None,
+    progress=None,
+) -> dict[tuple[str, int], RunResult]:
+    """Run what is not done: every chain's speeds in order, each from its predecessor's final state;
+    independent ones `lanes` neighbours per task where lanes > 1. The plan's limits reach every run,
+    in whichever worker it runs (they change no result, so a sweep resumed with other limits uses
+    the speeds already stored)."""
+    results = dict(done)
+    cursor, carried = _resume_points(chains, done, X0)
+
+    def task(name: str, i: int, state) -> Task:
+        p = points[i]
+        return Task(name, i, p.speed, p.load, tuple(state), stride_of(p))
+
+    def pending_tasks(name: str) -> list[Task]:
         order = chains[name]
-        if not continued[name]:
-            return [Task(name, i, float(speeds[i]), tuple(X0)) for i in order if (name, i) not in results]
+        if name == "independent":
+            return [task(name, i, X0) for i in order if (name, i) not in results]
         if cursor[name] >= len(order):
             return []
-        i = order[cursor[name]]
-        return [Task(name, i, float(speeds[i]), tuple(carried[name]))]
+        return [task(name, order[cursor[name]], carried[name])]
 
-    args = (
-        settings["torque"],
-        settings["transient_periods"],
-        settings["record_periods"],
-        settings["method"],
-        settings["bound"],
-        settings["samples_per_period"],
-        settings["locate_impacts"],
-        limits,
-    )
     in_flight = {}
-    width = settings.get("lanes", 1)
-    # independent speeds: slowest (lowest rpm, most steps per period) first, for balance; with
+    # independent speeds: slowest (lowest speed, most steps per period) first, for balance; with
     # lanes, W neighbouring speeds per task
     for name in chains:
         pending = pending_tasks(name)
-        if width > 1 and not continued[name]:
+        if lanes > 1 and name == "independent":
             by_index = {t.index: t for t in pending}
-            for indices, steps in lane_batches(
-                speeds, width, functools.partial(steps_per_period, executor.model)
-            ):
+            for indices, steps in lane_batches(points, lanes, plan):
                 batch = tuple(by_index[i] for i in indices if i in by_index)
                 if batch:
-                    lane_args = (steps, args[0], args[1], args[2], args[4], args[6], limits)
-                    in_flight[executor.submit(_run_batch, (batch, *lane_args))] = batch
+                    in_flight[executor.submit(_run_batch, (batch, replace(plan, steps=steps)))] = batch
             continue
-        for task in pending:
-            in_flight[executor.submit(_run_task, (task, *args))] = task
+        for t in pending:
+            in_flight[executor.submit(_run_task, (t, plan))] = t
     while in_flight:
-        finished = executor.wait(list(in_flight))
-        for future in finished:
-            task = in_flight.pop(future)
-            if isinstance(task, tuple):  # a batch of lanes
-                for one, result in zip(task, future.result()):
-                    results[(one.chain, one.index)] = result
-                    if partial is not None:
-                        partial.save(one, result)
-                if progress:
-                    progress(len(task))
-                continue
-            result = future.result()
-            results[(task.chain, task.index)] = result
-            if partial is not None:
-                partial.save(task, result)
+        for future in executor.wait(list(in_flight)):
+            ran = in_flight.pop(future)
+            batch = ran if isinstance(ran, tuple) else (ran,)
+            found = future.result()
+            for one, result in zip(batch, found if isinstance(ran, tuple) else [found]):
+                results[(one.chain, one.index)] = result
+                if partial is not None:
+                    partial.save(one, result)
             if progress:
-                progress(1)
-            if continued[task.chain]:
-                if not result.diverged:
-                    carried[task.chain] = result.final_state
-                cursor[task.chain] += 1
-                for nxt in pending_tasks(task.chain):
-                    in_flight[executor.submit(_run_task, (nxt, *args))] = nxt
+                progress(len(batch))
+            if isinstance(ran, tuple) or ran.chain == "independent":
+                continue
+            if not found.diverged:
+                carried[ran.chain] = found.final_state
+            cursor[ran.chain] += 1
+            for nxt in pending_tasks(ran.chain):
+                in_flight[executor.submit(_run_task, (nxt, plan))] = nxt
     return results

@@ -3,21 +3,37 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 
 import numpy as np
 import xarray as xr
 
 from modelgen.runtime import Model
+from modelgen.runtime.plan import RunPlan
+from modelgen.runtime.point import OperatingPoint
 from modelgen.simulate import RunResult
-from modelgen.sweeps.store import step_rule
+from modelgen.sweeps.checks import SweepSettings
+from modelgen.runtime.plan import step_rule
 from modelgen.version import __version__
 
 FIGURES = ("rms", "mean", "max", "min")
 
 
-def build_dataset(model, speeds, X0, chains, results, settings, fingerprint) -> xr.Dataset:
+def build_dataset(
+    points: Sequence[OperatingPoint],
+    X0: np.ndarray,
+    chains: dict[str, list[int]],
+    results: dict,
+    plan: RunPlan,
+    settings: SweepSettings,
+    fingerprint: str,
+) -> xr.Dataset:
+    """The sweep's Dataset: per chain and speed its Poincaré points, figures and counts, with the
+    attributes that say what it ran (`points` ascending, of one model at one load)."""
+    model = points[0].model
+    speeds = np.array([p.speed for p in points])
     names = list(model.state_names)
-    record = settings["record_periods"]
+    record = plan.record_periods
     blocks = []
     for chain in chains:
         rows = [results[(chain, i)] for i in range(len(speeds))]
@@ -26,14 +42,14 @@ def build_dataset(model, speeds, X0, chains, results, settings, fingerprint) -> 
             values = np.array([getattr(r, quantity) for r in rows])
             for k, figure in enumerate(FIGURES):
                 figures[f"{quantity}_{figure}"] = ("speed", values[:, k])
-        extra = _series_variables(model, rows, settings["series"]) if settings["series"] else {}
+        extra = _series_variables(model, rows, settings.series) if settings.series else {}
         poincare = np.array([r.poincare for r in rows])
         block = xr.Dataset(
             {
                 "poincare": (("speed", "period", "state"), poincare),
                 "poincare_deflection": (
                     ("speed", "period"),
-                    _section_deflection(model, poincare, settings["torque"]),
+                    _section_deflection(points[0], poincare),
                 ),
                 "final_state": (("speed", "state"), np.array([r.final_state for r in rows])),
                 **figures,
@@ -52,30 +68,29 @@ def build_dataset(model, speeds, X0, chains, results, settings, fingerprint) -> 
                 "period": np.arange(record),
                 "state": names,
                 "state_unit": ("state", list(model.generated.state_units)),
-                **({"output": list(settings["series"])} if settings["series"] else {}),
+                **({"output": list(settings.series)} if settings.series else {}),
             },
         )
         blocks.append(block)
-    if settings["direction"] == "both":
+    if settings.direction == "both":
         dataset = xr.concat(blocks, dim=xr.DataArray(list(chains), dims="direction", name="direction"))
     else:
         dataset = blocks[0]
     _describe(dataset, model)
-    dataset.attrs.update(_attributes(model, X0, settings, fingerprint))
+    dataset.attrs.update(_attributes(model, X0, plan, settings, fingerprint))
     return dataset
 
 
-def _section_deflection(model: Model, poincare: np.ndarray, torque: float) -> np.ndarray:
+def _section_deflection(point: OperatingPoint, poincare: np.ndarray) -> np.ndarray:
     """The mesh deflection at each Poincaré point (rpm, period): a state of a reduced model, an
     output (affine in the state, delta = Gamma q) of one in full coordinates; the points lie at the
     mesh phase 0, where the inputs are the same for all."""
-    c, at_rest = model.mesh_deflection_coefficients(
-        model.inputs_at_phase([0.0])[0], model.parameter_vector(torque)
-    )
+    model = point.model
+    c, at_rest = model.mesh_deflection_coefficients(model.inputs_at_phase([0.0])[0], point.parameters)
     return poincare @ c + at_rest
 
 
-def _series_variables(model: Model, rows: list[RunResult], outputs: list[str]) -> dict:
+def _series_variables(model: Model, rows: list[RunResult], outputs: Sequence[str]) -> dict:
     """The chosen outputs' time series, (rpm, sample, output), NaN-padded where a speed has fewer."""
     columns = [(*model.state_names, "mesh_deflection", "mesh_force").index(o) for o in outputs]
     length = max((len(r.series) for r in rows if r.series is not None), default=0)
@@ -135,28 +150,28 @@ def _describe(ds: xr.Dataset, model: Model) -> None:
         )
 
 
-def _attributes(model: Model, X0, settings, fingerprint) -> dict:
+def _attributes(model: Model, X0, plan: RunPlan, settings: SweepSettings, fingerprint) -> dict:
     attrs = {
         "title": f"modelgen speed sweep of {model.generated.title}",
         "model": model.name,
         "model_input_hash": model.generated.input_hash,
         "case": str(model.case),
-        "load": settings["torque"],
+        "load": settings.load,
         "load_parameter": model.drive["load"],
         "load_unit": model.drive["load_unit"],
         "speed_parameter": model.drive["speed"],
         "speed_unit": model.drive["speed_unit"],
         "parameter_set": model.parameter_set.name,
-        "direction": settings["direction"],
-        "method": settings["method"],
+        "direction": settings.direction,
+        "method": plan.method,
         # 1: steps split at the crossings of +-B (NetCDF has no bool)
-        "locate_impacts": int(settings["locate_impacts"]),
+        "locate_impacts": int(plan.locate_impacts),
         # trajectories per generated-kernel call (1: the scalar kernel, speed by speed)
-        "lanes": settings["lanes"],
-        "transient_periods": settings["transient_periods"],
-        "record_periods": settings["record_periods"],
-        "divergence_bound": settings["bound"],
-        "samples_per_period": settings["samples_per_period"],
+        "lanes": settings.lanes,
+        "transient_periods": plan.transient_periods,
+        "record_periods": plan.record_periods,
+        "divergence_bound": plan.bound,
+        "samples_per_period": settings.samples_per_period,
         "initial_state": X0,
         "step_rule": json.dumps(step_rule()),
         "modelgen_version": __version__,

@@ -1,5 +1,6 @@
-"""The speed sweep: `sweep(model, speeds, load, ...)` runs every speed (independent, or chains up and
-down from speed to speed), resumable from a store, and returns an xarray Dataset."""
+"""The speed sweep: `sweep_points(points, plan, ...)` runs every operating point (independent, or
+chains up and down from speed to speed), resumable from a store, and returns an xarray Dataset;
+`sweep(model, speeds, load, ...)` is its keyword form."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import os
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+import numpy as np
 import xarray as xr
 
 from modelgen.drive_names import drive_aliases
@@ -15,9 +17,11 @@ from modelgen.errors import Interrupted
 from modelgen.execute import Executor
 from modelgen.limits import DEFAULT_LIMITS, Limits
 from modelgen.runtime import Model
-from modelgen.simulate import DIVERGENCE_BOUND, RunResult, resolve_method
+from modelgen.runtime.plan import RunPlan
+from modelgen.runtime.point import OperatingPoint
+from modelgen.simulate import DIVERGENCE_BOUND, RunResult
 from modelgen.sweeps.chains import chain_orders, run_chains
-from modelgen.sweeps.checks import check_sweep, lane_choice, series_outputs, sweep_settings
+from modelgen.sweeps.checks import SweepSettings, check_sweep, lane_choice, series_outputs, speed_points
 from modelgen.sweeps.dataset import build_dataset
 from modelgen.sweeps.store import (
     PartialStore,
@@ -26,6 +30,8 @@ from modelgen.sweeps.store import (
     sweep_fingerprint,
     write_finished,
 )
+
+_log = logging.getLogger("modelgen.sweeps")
 
 
 @drive_aliases
@@ -102,79 +108,116 @@ def sweep(
     >>> dict(ds.sizes), ds["separation_periods"].values.tolist()   # the teeth separate at 0.9
     ({'speed': 3, 'period': 4, 'state': 2}, [0, 4, 0])
     """
-    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    method, locate_impacts = resolve_method(model, method, locate_impacts)
-    speeds, X0 = check_sweep(
-        model,
-        rpm,
-        torque,
-        transient_periods,
-        record_periods,
-        direction,
-        initial_state,
-        workers,
-        method,
-        bound,
-        locate_impacts,
-        scheduler,
-        store,
-        limits,
+    plan = RunPlan(transient_periods, record_periods, method, locate_impacts, bound, limits=limits)
+    points = speed_points(model, speed, load, limits, 2 if direction == "both" else 1)
+    return sweep_points(
+        points,
+        plan,
+        direction=direction,
+        initial_state=initial_state,
+        workers=workers,
+        store=store,
+        scheduler=scheduler,
+        series=series,
+        samples_per_period=samples_per_period,
+        progress=progress,
+        lanes=lanes,
     )
+
+
+def sweep_points(
+    points: Sequence[OperatingPoint],
+    plan: RunPlan,
+    *,
+    direction: str = "independent",
+    initial_state=None,
+    workers: int | None = None,
+    store: str | os.PathLike | None = None,
+    scheduler: str | None = None,
+    series: Sequence[str] = (),
+    samples_per_period: int = 32,
+    progress: Callable[[int], object] | None = None,
+    lanes: bool | None = None,
+) -> xr.Dataset:
+    """`sweep` over operating points of one model at one load (`Model.at`), as `plan` says.
+
+    Parameters
+    ----------
+    points : sequence of OperatingPoint
+        The speeds, at one load (distinct; sorted in the result).
+    plan : RunPlan
+        The periods, method, bound, steps and limits of every run (resolved against the model).
+    direction, initial_state, workers, store, scheduler, series, samples_per_period, progress, lanes :
+        As for `sweep`.
+
+    Returns
+    -------
+    xarray.Dataset
+        As `sweep` returns it; its fingerprint holds the plan's fields.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.sweeps import sweep_points
+    >>> spur = modelgen.load_model(model="spur")
+    >>> plan = modelgen.RunPlan(transient_periods=200, record_periods=4)
+    >>> ds = sweep_points([spur.at(s, 0.1) for s in (0.8, 0.9, 1.3)], plan, workers=1)
+    >>> ds["separation_periods"].values.tolist()
+    [0, 4, 0]
+    """
+    points, X0 = check_sweep(points, plan, direction, initial_state, workers, scheduler, store)
+    model = points[0].model
+    plan = plan.resolved(model)
     outputs = series_outputs(model, series, samples_per_period)
-    torque = float(torque)
-    settings = sweep_settings(
-        torque,
-        transient_periods,
-        record_periods,
+    settings = SweepSettings(
+        points[0].load,
         direction,
-        method,
-        locate_impacts,
-        bound,
-        lane_choice(model, lanes, direction, method, locate_impacts, outputs),
         outputs,
-        samples_per_period,
+        int(samples_per_period) if outputs else 0,
+        lane_choice(model, lanes, direction, plan, outputs),
     )
-    logging.getLogger("modelgen.sweeps").info(
+    _log.info(
         "sweep: %d speeds %s, %s, %s",
-        len(speeds),
+        len(points),
         direction,
-        f"{settings['lanes']} lanes per kernel call" if settings["lanes"] > 1 else "speed by speed",
+        f"{settings.lanes} lanes per kernel call" if settings.lanes > 1 else "speed by speed",
         f"{workers or os.cpu_count()} local workers" if scheduler is None else f"Dask scheduler {scheduler}",
     )
-    fingerprint = sweep_fingerprint(model, speeds, X0, settings)
-    arguments = sweep_arguments(model, speeds, X0, settings) if store is not None else None
+    speeds = np.array([p.speed for p in points])
+    entries = settings.entries(plan)
+    fingerprint = sweep_fingerprint(model, speeds, X0, entries)
+    arguments = sweep_arguments(model, speeds, X0, entries) if store is not None else None
     store_path = Path(store) if store is not None else None
     if store_path is not None and store_path.exists():
         finished = load_finished(store_path, fingerprint, arguments)
         if finished is not None:  # None: its bytes are damaged, so it is computed again (it warned)
-            logging.getLogger("modelgen.sweeps").info(
+            _log.info(
                 "sweep: store %s is already complete (the same sweep): read, nothing computed", store_path
             )
             return finished
-    chains = chain_orders(direction, len(speeds))
-    done: dict[tuple[str, int], RunResult] = {}
+    chains = chain_orders(direction, len(points))
     partial = PartialStore(store_path, fingerprint, arguments) if store_path is not None else None
+
+    def stride_of(point: OperatingPoint) -> int | None:
+        samples = settings.samples_per_period
+        return max(1, plan.steps_at(point) // samples) if samples else None
+
     try:
         with Executor(
             model, workers, scheduler
         ) as executor:  # first: a scheduler that does not answer leaves no store
+            done: dict[tuple[str, int], RunResult] = {}
             if partial is not None:
                 done = partial.load(chains, speeds)
                 if progress and done:
                     progress(len(done))
-            results = run_chains(speeds, X0, chains, done, settings, executor, partial, progress, limits)
+            results = run_chains(
+                points, X0, chains, done, plan, settings.lanes, stride_of, executor, partial, progress
+            )
     except KeyboardInterrupt:
-        total = len(speeds) * len(chains)
-        if partial is None:
-            raise Interrupted(
-                "sweep interrupted: nothing is saved (give a store to keep the finished speeds)"
-            ) from None
-        raise Interrupted(
-            f"sweep interrupted: {partial.saved} of {total} speeds are saved in {partial.root}; "
-            f"run the same sweep again with the same store {store_path} to resume from them"
-        ) from None
+        raise _interrupted(partial, len(points) * len(chains), store_path) from None
     else:
-        dataset = build_dataset(model, speeds, X0, chains, results, settings, fingerprint)
+        dataset = build_dataset(points, X0, chains, results, plan, settings, fingerprint)
         if store_path is not None:
             write_finished(dataset, store_path)
             partial.remove()
@@ -182,3 +225,13 @@ def sweep(
         if partial is not None:
             partial.unlock()  # however the sweep ends (the store's lock: one writer at a time)
     return dataset
+
+
+def _interrupted(partial: PartialStore | None, total: int, store_path: Path | None) -> Interrupted:
+    """What Ctrl-C says: what is saved, and how to resume."""
+    if partial is None:
+        return Interrupted("sweep interrupted: nothing is saved (give a store to keep the finished speeds)")
+    return Interrupted(
+        f"sweep interrupted: {partial.saved} of {total} speeds are saved in {partial.root}; "
+        f"run the same sweep again with the same store {store_path} to resume from them"
+    )

@@ -1,25 +1,22 @@
-"""One speed from many initial states, run like the speeds of an independent sweep (in lanes)."""
+"""One speed from many initial states, run like the speeds of an independent sweep (in lanes):
+`sweep_states_at(point, initial_states, plan, ...)`, and `sweep_states` its keyword form."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 from modelgen.drive_names import drive_aliases
 from modelgen.execute import Executor
 from modelgen.lanes import batch_size
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_items, count_text
 from modelgen.runtime import Model
-from modelgen.simulate import (
-    DIVERGENCE_BOUND,
-    RunResult,
-    check_run,
-    check_size,
-    resolve_method,
-    steps_per_period,
-)
+from modelgen.runtime.plan import RunPlan
+from modelgen.runtime.point import OperatingPoint
+from modelgen.simulate import DIVERGENCE_BOUND, RunResult, check_size
 from modelgen.sweeps.chains import Task, _run_batch, _run_task
 from modelgen.sweeps.checks import lane_choice
-from modelgen.value_rules import check_bound, check_states, check_workers
+from modelgen.value_rules import check_states, check_workers
 
 
 @drive_aliases
@@ -62,53 +59,59 @@ def sweep_states(
     >>> [r.separation_periods for r in runs]  # from rest it loses contact; from 1.0 it stays in mesh
     [100, 0]
     """
-    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    method, locate_impacts = resolve_method(model, method, locate_impacts)
+    plan = RunPlan(transient_periods, record_periods, method, locate_impacts, bound, limits=limits)
+    return sweep_states_at(model.at(speed, load), initial_states, plan, workers=workers, scheduler=scheduler)
+
+
+def sweep_states_at(
+    point: OperatingPoint,
+    initial_states: Sequence,
+    plan: RunPlan,
+    *,
+    workers: int | None = None,
+    scheduler: str | None = None,
+) -> list[RunResult]:
+    """`sweep_states` at an operating point (`Model.at`), as `plan` says.
+
+    Parameters
+    ----------
+    point : OperatingPoint
+        The speed and load.
+    initial_states : array_like, shape (runs, n_states)
+        The states to start from, in `model.state_names` order.
+    plan : RunPlan
+        The periods, method, bound, steps and limits of every run.
+    workers, scheduler :
+        As for `sweep`.
+
+    Returns
+    -------
+    list of RunResult
+        In the order of `initial_states`.
+    """
+    model = point.model
+    plan = plan.resolved(model)
     if hasattr(initial_states, "__len__"):  # the states are checked one by one in Python
-        check_items(len(initial_states), f"{count_text(len(initial_states))} initial states", limits)
-    states = [
-        check_run(
-            model, rpm, torque, transient_periods, record_periods, x, method, locate_impacts=locate_impacts
-        )
-        for x in check_states("initial_states", initial_states, model.state_names, None, "run")
-    ]
-    check_bound(bound)
+        check_items(len(initial_states), f"{count_text(len(initial_states))} initial states", plan.limits)
+    states = check_states("initial_states", initial_states, model.state_names, None, "run")
     check_workers(workers)
-    check_size(model, steps_per_period(model, float(rpm)), transient_periods, record_periods, 0, limits)
-    args = (
-        float(torque),
-        int(transient_periods),
-        int(record_periods),
-        method,
-        float(bound),
-        0,
-        bool(locate_impacts),
-        limits,
-    )
+    steps = plan.steps_at(point)
+    check_size(model, steps, plan.transient_periods, plan.record_periods, 0, plan.limits)
     results: dict[int, RunResult] = {}
-    tasks = [Task("independent", i, float(rpm), tuple(x)) for i, x in enumerate(states)]
-    width = lane_choice(model, None, "independent", method, locate_impacts, ())
+    tasks = [Task("independent", i, point.speed, point.load, tuple(x)) for i, x in enumerate(states)]
+    width = lane_choice(model, None, "independent", plan)
     with Executor(model, workers, scheduler) as executor:
         if width > 1:  # one speed: the lanes share its steps, each equals its scalar run bit for bit
-            steps = steps_per_period(model, float(rpm))
-            lane_args = (
-                steps,
-                float(torque),
-                int(transient_periods),
-                int(record_periods),
-                float(bound),
-                bool(locate_impacts),
-                limits,
-            )
+            batch_plan = replace(plan, steps=steps)
             chunk = batch_size(len(tasks), width, workers)
             in_flight = {
-                executor.submit(_run_batch, (tuple(tasks[k : k + chunk]), *lane_args)): tuple(
+                executor.submit(_run_batch, (tuple(tasks[k : k + chunk]), batch_plan)): tuple(
                     range(k, min(k + chunk, len(tasks)))
                 )
                 for k in range(0, len(tasks), chunk)
             }
         else:
-            in_flight = {executor.submit(_run_task, (task, *args)): (task.index,) for task in tasks}
+            in_flight = {executor.submit(_run_task, (task, plan)): (task.index,) for task in tasks}
         while in_flight:
             for future in executor.wait(list(in_flight)):
                 indices = in_flight.pop(future)

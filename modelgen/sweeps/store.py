@@ -40,12 +40,8 @@ import xarray as xr
 from modelgen.errors import PathError, StoreError, StoreWarning
 from modelgen.fileio import check_output_folder, write_atomic
 from modelgen.runtime import Model
-from modelgen.simulate import (
-    MIN_STEPS_PER_MESH_PERIOD,
-    STEPS_PER_INPUT_HARMONIC,
-    STEPS_PER_NATURAL_PERIOD,
-    RunResult,
-)
+from modelgen.runtime.plan import step_rule
+from modelgen.simulate import RunResult
 from modelgen.sweeps.chains import Task
 
 FORMAT = 1  # of the partial files and the fingerprint
@@ -53,7 +49,8 @@ FORMAT = 1  # of the partial files and the fingerprint
 
 def sweep_arguments(model: Model, speeds: np.ndarray, X0: np.ndarray, settings: dict) -> dict:
     """Everything the numbers depend on, as plain JSON values: what the fingerprint hashes, kept in a
-    partial store's fingerprint file after the hash, so that a refused resume names what differs."""
+    partial store's fingerprint file after the hash, so that a refused resume names what differs.
+    `settings`: the run plan's and the sweep's entries (`SweepSettings.entries`), `torque` the load."""
     return json.loads(_arguments_text(model, speeds, X0, settings))
 
 
@@ -164,14 +161,6 @@ def finished_arguments(dataset: xr.Dataset) -> dict:
     if parameters:
         found["parameters"] = parameters
     return {k: v for k, v in found.items() if v is not None}
-
-
-def step_rule() -> dict:
-    return {
-        "per_natural_period": STEPS_PER_NATURAL_PERIOD,
-        "per_input_harmonic": STEPS_PER_INPUT_HARMONIC,
-        "minimum": MIN_STEPS_PER_MESH_PERIOD,
-    }
 
 
 _SPEED_FILE = re.compile(r"(independent|up|down)-(\d{6})\.npz")

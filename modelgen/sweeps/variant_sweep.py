@@ -1,8 +1,10 @@
-"""Up/down sweeps of variants of one model (other parameter values), a lane per variant."""
+"""Up/down sweeps of variants of one model (other parameter values), a lane per variant:
+`sweep_variants_at(models, points, plan, ...)`, and `sweep_variants` its keyword form."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass, replace
 
 import numpy as np
 import xarray as xr
@@ -13,28 +15,38 @@ from modelgen.execute import Executor
 from modelgen.lanes import chain_lanes, lane_width, variant_vectors
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_items, count_text
 from modelgen.runtime import Model
+from modelgen.runtime.plan import RunPlan
+from modelgen.runtime.point import OperatingPoint
 from modelgen.simulate import DIVERGENCE_BOUND
 from modelgen.sweeps.chains import chain_orders
-from modelgen.sweeps.checks import check_sweep, sweep_settings
+from modelgen.sweeps.checks import SweepSettings, check_sweep, speed_points
 from modelgen.sweeps.dataset import build_dataset
 from modelgen.sweeps.store import sweep_fingerprint
 
 
-def _variant_chain(
-    model: Model, speeds, load, starts, vectors, transient, record, bound, locate_impacts, limits
-):
+@dataclass(frozen=True)
+class VariantChain:
+    """One chain of speeds for a group of variants: what a worker needs besides the model and plan."""
+
+    speeds: tuple[float, ...]  # in the chain's order
+    load: float
+    starts: np.ndarray  # shape (variants, n_states): where each variant's chain starts
+    vectors: np.ndarray  # shape (variants, n_parameters): each variant's parameter vector
+
+
+def _variant_chain(model: Model, chain: VariantChain, plan: RunPlan) -> list[list]:
     """Worker side: one chain's speeds (in order) for these variants' parameter vectors, as lanes."""
     return chain_lanes(
         model,
-        speeds,
-        load,
-        starts,
-        parameter_vectors=vectors,
-        transient_periods=transient,
-        record_periods=record,
-        bound=bound,
-        locate_impacts=locate_impacts,
-        limits=limits,
+        list(chain.speeds),
+        chain.load,
+        chain.starts,
+        parameter_vectors=chain.vectors,
+        transient_periods=plan.transient_periods,
+        record_periods=plan.record_periods,
+        bound=plan.bound,
+        locate_impacts=plan.locate_impacts,
+        limits=plan.limits,
     )
 
 
@@ -81,7 +93,33 @@ def sweep_variants(
     >>> [ds["separation_periods"].sel(direction="up").values.tolist() for ds in (light, damped)]
     [[4, 4, 4], [0, 0, 4]]
     """
-    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
+    models = list(models)
+    if not models:
+        raise ParameterError("models must hold at least one variant")
+    plan = RunPlan(transient_periods, record_periods, "rk4", locate_impacts, bound, limits=limits)
+    points = speed_points(models[0], speed, load, limits, 2 if direction == "both" else 1)
+    return sweep_variants_at(
+        models, points, plan, direction=direction, initial_state=initial_state, workers=workers
+    )
+
+
+def sweep_variants_at(
+    models: Sequence[Model],
+    points: Sequence[OperatingPoint],
+    plan: RunPlan,
+    *,
+    direction: str = "both",
+    initial_state=None,
+    workers: int | None = None,
+) -> list[xr.Dataset]:
+    """`sweep_variants` at the operating points of the first variant (`Model.at`), as `plan` says
+    (the lane kernel: its method None or 'rk4'); the other variants run at the same speeds and load.
+
+    Returns
+    -------
+    list of xarray.Dataset
+        One per variant, as `sweep_variants` returns them.
+    """
     models = list(models)
     if not models:
         raise ParameterError("models must hold at least one variant")
@@ -90,48 +128,35 @@ def sweep_variants(
             "direction 'independent' is refused here: sweep_variants runs chains ('up', 'down', 'both'); "
             "independent speeds of each variant already run in lanes in sweep"
         )
+    if plan.method not in (None, "rk4"):
+        raise ParameterError(f"method {plan.method!r} is refused here: variants run in the RK4 lane kernel")
+    plan = replace(plan, method="rk4")
     model = models[0]
-    speeds, X0 = check_sweep(
-        model,
-        rpm,
-        torque,
-        transient_periods,
-        record_periods,
-        direction,
-        initial_state,
-        workers,
-        "rk4",
-        bound,
-        locate_impacts,
-        None,
-        None,
-        limits,
-    )
+    points, X0 = check_sweep(points, plan, direction, initial_state, workers)
+    if points[0].model is not model:
+        raise ParameterError("sweep_variants_at's points must be of its first variant (Model.at)")
+    speeds, load = np.array([p.speed for p in points]), points[0].load
     check_items(
         len(models) * len(speeds) * (2 if direction == "both" else 1),
         f"{count_text(len(models))} variants' sweeps of {count_text(len(speeds))} speeds",
-        limits,
+        plan.limits,
     )
-    vectors = variant_vectors(model, models, float(torque))
+    vectors = variant_vectors(model, models, load)
     width = lane_width(model)
-    settings = sweep_settings(
-        torque, transient_periods, record_periods, direction, "rk4", locate_impacts, bound, width
-    )
+    settings = SweepSettings(load, direction, lanes=width)
     chains = chain_orders(direction, len(speeds))
     # a task per chain and group of W variants
     groups = [slice(k, min(k + width, len(models))) for k in range(0, len(models), width)]
     tasks = [(name, g) for name in chains for g in groups]
     arguments = [
         (
-            speeds[chains[name]],
-            float(torque),
-            np.repeat(X0[None, :], g.stop - g.start, axis=0),
-            vectors[g],
-            int(transient_periods),
-            int(record_periods),
-            float(bound),
-            bool(locate_impacts),
-            limits,
+            VariantChain(
+                tuple(speeds[chains[name]].tolist()),
+                load,
+                np.repeat(X0[None, :], g.stop - g.start, axis=0),
+                vectors[g],
+            ),
+            plan,
         )
         for name, g in tasks
     ]
@@ -142,7 +167,16 @@ def sweep_variants(
         for k, row in zip(range(g.start, g.stop), rows):
             for i, r in zip(chains[name], row):
                 results[k][(name, i)] = r
+    entries = settings.entries(plan)
     return [
-        build_dataset(m, speeds, X0, chains, found, settings, sweep_fingerprint(m, speeds, X0, settings))
+        build_dataset(
+            [m.at(p.speed, load) for p in points],
+            X0,
+            chains,
+            found,
+            plan,
+            settings,
+            sweep_fingerprint(m, speeds, X0, entries),
+        )
         for m, found in zip(models, results)
     ]
