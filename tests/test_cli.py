@@ -584,14 +584,14 @@ def test_a_bar_on_a_terminal_stays_on_stderr(tmp_path, capsys, monkeypatch):
 
 
 def test_reproduce_prints_its_stages_and_a_bar_counts_them(tmp_path, capsys, monkeypatch):
-    import modelgen.reproduce
+    import modelgen.models.facegear.reproduce
 
     def fake(out, *, quick=False, workers=None, log=print):
         for stage in ("sweeps 100..10000 rpm", "basins", "report"):
             log(stage)
         return Path(out) / "report.md"
 
-    monkeypatch.setattr(modelgen.reproduce, "reproduce", fake)
+    monkeypatch.setattr(modelgen.models.facegear.reproduce, "reproduce", fake)
     assert main(["reproduce", "--quick", "--out", str(tmp_path)]) == 0
     printed = capsys.readouterr()
     assert printed.out.splitlines() == [

@@ -51,7 +51,7 @@ def with_bar(delay: float, desc: str, function: Callable) -> Callable:
 
 def _said(args: argparse.Namespace, dest: str) -> str:
     """The option string the user gave for `dest` (its first name if none was given)."""
-    return getattr(args, f"said_{dest}", None) or {"rpm": "--speed", "torque": "--load"}[dest]
+    return getattr(args, f"said_{dest}", None) or {"speed": "--speed", "load": "--load"}[dest]
 
 
 def speeds_from_text(text: str, option: str = "--speed") -> np.ndarray:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from modelgen import gearing
+from modelgen.models.facegear import gearing
 from modelgen.errors import ParameterError
 from modelgen.models.facegear.parameter_file import FaceGearParameters
 from modelgen.fourier import FourierSeries

@@ -15,7 +15,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from modelgen import gearing
+from modelgen.models.facegear import gearing
 from modelgen.errors import ParameterError
 from modelgen.fileio import read_toml
 from modelgen.fourier import MAX_HARMONICS

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from modelgen import gearing
+from modelgen.models.facegear import gearing
 
 
 def test_tregold_contact_ratio_of_reference_design_is_about_1_5():

@@ -18,8 +18,8 @@ import sympy as sp
 from scipy.optimize import brentq, fsolve
 
 from modelgen.errors import ParameterError
-from modelgen.geometry import surfaces as S
-from modelgen.geometry.design import FaceGearDesign, design_from_parameters
+from modelgen.models.facegear.geometry import surfaces as S
+from modelgen.models.facegear.geometry.design import FaceGearDesign, design_from_parameters
 
 
 @dataclass(frozen=True)

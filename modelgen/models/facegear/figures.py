@@ -1,17 +1,15 @@
 """Figures of the tooth contact analysis (the paper's Fig 3): the contact points on the face-gear
-tooth and the arm of the meshing force. Thin layer: a TCA result in, PNG out."""
+tooth and the arm of the meshing force. Thin layer: a TCA result in, PNG out (drawn with pyplot;
+the backend is the caller's: the command line sets Agg)."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from modelgen.figure_tools import save_figure  # noqa: E402
+from modelgen.figure_tools import save_figure
 
 
 def on_tooth(radius: np.ndarray, height: np.ndarray, design) -> np.ndarray:
@@ -35,8 +33,8 @@ def contact_path(result, path: Path) -> Path:
     Parameters
     ----------
     result : TCAResult
-        From `modelgen.geometry.tca.tooth_contact_analysis` of a design
-        (`modelgen.geometry.limits.checked_design`).
+        From `modelgen.models.facegear.geometry.tca.tooth_contact_analysis` of a design
+        (`modelgen.models.facegear.geometry.radial_limits.checked_design`).
     path : path
         Where the PNG is written (its folder is created).
 
@@ -50,8 +48,8 @@ def contact_path(result, path: Path) -> Path:
     >>> import matplotlib; matplotlib.use("Agg")
     >>> import tempfile
     >>> from pathlib import Path
-    >>> from modelgen.geometry.limits import checked_design
-    >>> from modelgen.geometry.tca import tooth_contact_analysis
+    >>> from modelgen.models.facegear.geometry.radial_limits import checked_design
+    >>> from modelgen.models.facegear.geometry.tca import tooth_contact_analysis
     >>> from modelgen.parameter_sets import find
     >>> from modelgen.plots import contact_path
     >>> values = dict(find("facegear").resolve(None, None).values)  # the face gear's parameter file
@@ -109,10 +107,10 @@ def arm_of_meshing_force(result, fit, path: Path) -> Path:
     Parameters
     ----------
     result : TCAResult
-        From `modelgen.geometry.tca.tooth_contact_analysis`: the arm over the whole range and the
+        From `modelgen.models.facegear.geometry.tca.tooth_contact_analysis`: the arm over the whole range and the
         active pair's part (left panel).
     fit : ArmFit or None
-        From `modelgen.geometry.arm.fit_arm` of the result (point contact): the arm over one mesh
+        From `modelgen.models.facegear.geometry.arm.fit_arm` of the result (point contact): the arm over one mesh
         cycle and its series (right panel, left empty for None).
     path : path
         Where the PNG is written (its folder is created).
@@ -127,9 +125,9 @@ def arm_of_meshing_force(result, fit, path: Path) -> Path:
     >>> import matplotlib; matplotlib.use("Agg")
     >>> import tempfile
     >>> from pathlib import Path
-    >>> from modelgen.geometry.arm import fit_arm
-    >>> from modelgen.geometry.limits import checked_design
-    >>> from modelgen.geometry.tca import tooth_contact_analysis
+    >>> from modelgen.models.facegear.geometry.arm import fit_arm
+    >>> from modelgen.models.facegear.geometry.radial_limits import checked_design
+    >>> from modelgen.models.facegear.geometry.tca import tooth_contact_analysis
     >>> from modelgen.parameter_sets import find
     >>> from modelgen.plots import arm_of_meshing_force
     >>> params = find("facegear").resolve(None, None)  # the face gear's parameter file

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from modelgen.geometry.tca import TCAResult
+from modelgen.models.facegear.geometry.tca import TCAResult
 from modelgen.fourier import FourierSeries
 
 
@@ -35,7 +35,7 @@ def arm_cycle(result: TCAResult, contact_ratio: float, samples: int = 720) -> tu
     Parameters
     ----------
     result : TCAResult
-        From `modelgen.geometry.tca.tooth_contact_analysis`.
+        From `modelgen.models.facegear.geometry.tca.tooth_contact_analysis`.
     contact_ratio : float
         The Tregold contact ratio ICR, in [1, 2).
     samples : int
@@ -51,11 +51,11 @@ def arm_cycle(result: TCAResult, contact_ratio: float, samples: int = 720) -> tu
     Examples
     --------
     >>> from modelgen.parameter_sets import find
-    >>> from modelgen.geometry.limits import checked_design
+    >>> from modelgen.models.facegear.geometry.radial_limits import checked_design
     >>> params = find("facegear").resolve(None, None)
     >>> design = checked_design(dict(params.values), modified=True)
-    >>> from modelgen.geometry.arm import arm_cycle
-    >>> from modelgen.geometry.tca import tooth_contact_analysis
+    >>> from modelgen.models.facegear.geometry.arm import arm_cycle
+    >>> from modelgen.models.facegear.geometry.tca import tooth_contact_analysis
     >>> theta, r_m = arm_cycle(tooth_contact_analysis(design), params["contact_ratio"])
     >>> theta.shape, round(float(r_m.min()), 2), round(float(r_m.max()), 2)
     ((720,), 49.76, 56.55)
@@ -75,7 +75,7 @@ def fit_arm(result: TCAResult, contact_ratio: float, harmonics: int, samples: in
     Parameters
     ----------
     result : TCAResult
-        From `modelgen.geometry.tca.tooth_contact_analysis`.
+        From `modelgen.models.facegear.geometry.tca.tooth_contact_analysis`.
     contact_ratio : float
         The Tregold contact ratio ICR, in [1, 2): it places the cycle (`arm_cycle`).
     harmonics : int
@@ -92,11 +92,11 @@ def fit_arm(result: TCAResult, contact_ratio: float, harmonics: int, samples: in
     Examples
     --------
     >>> from modelgen.parameter_sets import find
-    >>> from modelgen.geometry.limits import checked_design
+    >>> from modelgen.models.facegear.geometry.radial_limits import checked_design
     >>> params = find("facegear").resolve(None, None)
     >>> design = checked_design(dict(params.values), modified=True)
-    >>> from modelgen.geometry.arm import fit_arm
-    >>> from modelgen.geometry.tca import tooth_contact_analysis
+    >>> from modelgen.models.facegear.geometry.arm import fit_arm
+    >>> from modelgen.models.facegear.geometry.tca import tooth_contact_analysis
     >>> result = tooth_contact_analysis(design)
     >>> fit = fit_arm(result, params["contact_ratio"], params["arm_harmonics"])
     >>> fit.series.harmonics, round(fit.series.mean, 2)  # mm

@@ -2,8 +2,9 @@
 the paper's claims beside what the model shows, with the speeds. Nothing here is tuned to agree:
 a claim the model does not show is reported as not reproduced.
 
-This module runs the sweeps and draws the figures; the claims are graded in
-`modelgen.reproduce_claims`, the report's text is written by `modelgen.reproduce_report`.
+This module runs the sweeps and draws the figures; what they show is gathered in `findings`, the
+claims are graded in `claims`, the report's text is written by `report` (all of this package).
+It draws with pyplot and leaves the backend to its caller (the command line sets Agg).
 """
 
 from __future__ import annotations
@@ -13,56 +14,38 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-
-from modelgen.analysis import coexisting_attractors, impact_class, jump_windows, mesh_harmonics, spectrum  # noqa: E402
-from modelgen.analysis.bifurcations import (  # noqa: E402
+from modelgen.analysis import coexisting_attractors, impact_class, jump_windows, mesh_harmonics, spectrum
+from modelgen.analysis.bifurcations import (
     motion_classes,
     period_doublings,
     up_down_classes,
 )
-from modelgen.analysis.dynamic_factor import dynamic_factor_map  # noqa: E402
-from modelgen.analysis.motion import motion_name  # noqa: E402
-from modelgen.analysis.resonance import campbell_crossings, modes  # noqa: E402
-from modelgen.analysis.shooting import shoot  # noqa: E402
-from modelgen.continuation import Branch, continue_orbit  # noqa: E402
-from modelgen.errors import ModelgenError  # noqa: E402
-from modelgen.fileio import write_atomic  # noqa: E402
-from modelgen.models.facegear.paper import CLAIMED_SPEEDS  # noqa: E402
-from modelgen.plots import bifurcation_map, campbell_diagram, map_with_dynamic_factor, save_figure  # noqa: E402
-from modelgen.reproduce_claims import (  # noqa: E402
+from modelgen.analysis.dynamic_factor import dynamic_factor_map
+from modelgen.analysis.motion import motion_name
+from modelgen.analysis.resonance import campbell_crossings, modes
+from modelgen.analysis.shooting import shoot
+from modelgen.continuation import Branch, continue_orbit
+from modelgen.errors import ModelgenError
+from modelgen.fileio import write_atomic
+from modelgen.models.facegear.paper import CLAIMED_SPEEDS
+from modelgen.models.facegear.reproduce.claims import _confirm_chaos, _label, claims
+from modelgen.models.facegear.reproduce.findings import (
     LOAD,
     ZOOM_CASES,
     ZOOM_RPM,
     FullSweeps,
     Grids,
     ZoomFindings,
-    _confirm_chaos,
-    _label,
-    claims,
 )
-from modelgen.reproduce_report import _report  # noqa: E402
-from modelgen.runtime import load_model  # noqa: E402
-from modelgen.simulate import run  # noqa: E402
-from modelgen.sweeps import sweep  # noqa: E402
-
-# what the tests and docs reach as modelgen.reproduce.X
-from modelgen.reproduce_claims import (  # noqa: E402, F401
-    NOT,
-    PAPER_ZOOM,
-    REPRODUCED,
-    SHIFTED,
-    Claim,
-    _claims_table,
-    _describe_classes,
-    _doubling_claim,
-    _jump_claim,
-)
+from modelgen.models.facegear.reproduce.report import _report
+from modelgen.plots import bifurcation_map, campbell_diagram, map_with_dynamic_factor, save_figure
+from modelgen.runtime import load_model
+from modelgen.simulate import run
+from modelgen.sweeps import sweep
 
 
 def _harmonics(ds: xr.Dataset, per_speed: float) -> np.ndarray:

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 
 from modelgen.errors import ParameterError
-from modelgen.geometry.arm import fit_arm
-from modelgen.geometry.limits import checked_design, radial_limits
-from modelgen.geometry.surfaces import broadcast, numeric
-from modelgen.geometry.tca import tooth_contact_analysis
+from modelgen.models.facegear.geometry.arm import fit_arm
+from modelgen.models.facegear.geometry.radial_limits import checked_design, radial_limits
+from modelgen.models.facegear.geometry.surfaces import broadcast, numeric
+from modelgen.models.facegear.geometry.tca import tooth_contact_analysis
 from modelgen.models.facegear.parameter_file import load_parameters
 
 

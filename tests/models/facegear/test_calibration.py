@@ -2,7 +2,15 @@
 
 import pytest
 
-from modelgen.calibration import PHENOMENA, REFERENCE, SCREEN_SPACE, combinations, calibrate, score, screen
+from modelgen.models.facegear.calibration import (
+    PHENOMENA,
+    REFERENCE,
+    SCREEN_SPACE,
+    combinations,
+    calibrate,
+    score,
+    screen,
+)
 from modelgen.errors import ParameterError
 
 
@@ -64,7 +72,8 @@ def test_search_orders_best_first_and_includes_the_reference():
 
 
 def test_candidates_that_share_inputs_are_scored_as_lanes_with_the_numbers_of_their_own_sweeps():
-    from modelgen import calibration, load_model
+    from modelgen import load_model
+    from modelgen.models.facegear import calibration
 
     choices = [
         dict(REFERENCE, case="unmodified", half_backlash=b, mesh_damping_ratio=z)

@@ -68,7 +68,7 @@ REFERENCE = {
     "load_ratio": 0.2,
     "half_backlash": 50e-6,
 }
-CALIBRATION_FILE = Path(__file__).resolve().parent / "models" / "facegear" / "calibration.json"
+CALIBRATION_FILE = Path(__file__).resolve().with_name("calibration.json")  # the shipped search (reproduce)
 SPEED_TOL = 0.02  # "at the paper's speed": within 2 %
 RANGE = (5000.0, 7500.0)
 PHENOMENA = (

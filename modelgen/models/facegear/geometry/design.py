@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from modelgen.errors import ParameterError
-from modelgen.geometry.surfaces import Flank
+from modelgen.models.facegear.geometry.surfaces import Flank
 
 
 def involute(angle: float) -> float:

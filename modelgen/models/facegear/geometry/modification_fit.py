@@ -10,8 +10,8 @@ from typing import Any
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from modelgen.geometry.limits import checked_design
-from modelgen.geometry.tca import tooth_contact_analysis
+from modelgen.models.facegear.geometry.radial_limits import checked_design
+from modelgen.models.facegear.geometry.tca import tooth_contact_analysis
 
 PAPER_ARM_RANGE_MM = (48.8, 56.0)
 

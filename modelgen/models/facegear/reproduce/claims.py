@@ -1,6 +1,6 @@
-"""The paper's Sect. 3 claims, each measured on this model's sweeps and graded: the findings the
-reproduction gathers (its grids, the zoom findings of a case, the full sweeps), the claims read off
-them with their thresholds, and the claims table of the report. Nothing here is tuned to agree: a
+"""The paper's Sect. 3 claims, each measured on this model's sweeps and graded: the claims read off
+the reproduction's findings (`findings`: its grids, the zoom findings of a case, the full sweeps)
+with their thresholds, and the claims table of the report. Nothing here is tuned to agree: a
 claim the model does not show is graded not reproduced.
 """
 
@@ -19,83 +19,21 @@ from modelgen.analysis.bifurcations import (
     near,
     windows_at,
 )
-from modelgen.analysis.dynamic_factor import DynamicFactorMap
 from modelgen.analysis.lyapunov import lyapunov_speeds
 from modelgen.analysis.motion import motion_name
-from modelgen.analysis.resonance import Crossing, modes
+from modelgen.analysis.resonance import modes
 from modelgen.analysis.sources import NEAR_MODE, response_source
-from modelgen.calibration import PAPER_CHAOS, PAPER_DOUBLINGS, PAPER_JUMP, SPEED_TOL
+from modelgen.models.facegear.calibration import PAPER_CHAOS, PAPER_DOUBLINGS, PAPER_JUMP, SPEED_TOL
 from modelgen.continuation import Branch
-
-ZOOM_RPM = (5000.0, 7500.0)  # the paper's 5500-7500 rpm, widened so that a shifted phenomenon is seen
-PAPER_ZOOM = (5500.0, 7500.0)
-ZOOM_CASES = (2, "unmodified")  # Sect. 3.3's text names case 2; Fig 15's caption, Fig 7 (unmodified)
-LOAD = 600.0  # N m: the heavy load of Sect. 3.3 (Figs 7, 13-15)
-
-
-@dataclass(frozen=True)
-class Grids:
-    """Speed grids and period counts of one reproduction."""
-
-    full_rpm: np.ndarray  # the maps 100 .. 10000 rpm (Figs 6-12)
-    zoom_rpm: np.ndarray  # 5000 .. 7500 rpm up and down (Figs 13, 15)
-    df_rpm: np.ndarray  # the dynamic-factor maps
-    transient: int  # long: above 6000 rpm the support modes need ~1000 mesh periods to die out
-    record: int
-    samples_per_period: int
-    starts: int  # random initial states of the coexisting-solution search (besides the sweeps' states)
-    search_transient: int  # transient mesh periods of each search run
-    lyapunov_checks: int  # chaotic speeds per sweep direction whose Lyapunov exponent is computed
-    continuation: tuple  # cases whose period-1 branch is continued through the zoom range
-
-    @staticmethod
-    def quick() -> "Grids":
-        return Grids(
-            np.linspace(100, 10000, 100),
-            np.linspace(*ZOOM_RPM, 41),
-            np.linspace(1000, 10000, 46),
-            800,
-            32,
-            16,
-            4,
-            800,
-            2,
-            (2,),
-        )
-
-    @staticmethod
-    def paper() -> "Grids":
-        return Grids(
-            np.linspace(100, 10000, 991),
-            np.linspace(*ZOOM_RPM, 501),
-            np.linspace(100, 10000, 496),
-            2000,
-            100,
-            32,
-            32,
-            4000,
-            6,
-            (2, "unmodified"),
-        )
-
-
-@dataclass(frozen=True)
-class ZoomFindings:
-    """What the up and down sweeps 5000-7500 rpm and the tools on top of them show for one case."""
-
-    case: object
-    model: object  # the drive of this case
-    modes: tuple  # its modes (frequencies, mesh participation, damping)
-    zoom: xr.Dataset
-    dynamic_factor: DynamicFactorMap
-    crossings: tuple[Crossing, ...]
-    windows: list
-    impacts: xr.DataArray
-    classes: dict  # direction -> [Motion]
-    doublings: list  # (rpm, direction, "P1 -> P2")
-    chaos: list  # (rpm, direction, Lyapunov exponent per mesh period): non-periodic speeds it confirms
-    searches: dict  # rpm -> [Attractor]
-    branch: Branch | str | None
+from modelgen.models.facegear.reproduce.findings import (  # noqa: F401 (reached as claims.NAME)
+    LOAD,
+    PAPER_ZOOM,
+    ZOOM_CASES,
+    ZOOM_RPM,
+    FullSweeps,
+    Grids,
+    ZoomFindings,
+)
 
 
 def _sub_mesh_share(ds: xr.Dataset, per_speed: float, k: int) -> float:
@@ -242,25 +180,6 @@ class Claim:
     found: str  # the speed(s) found, rpm
     shown: str  # what the model shows, with its numbers
     verdict: str  # REPRODUCED, SHIFTED or NOT
-
-
-@dataclass(frozen=True)
-class FullSweeps:
-    """The sweeps 100-10000 rpm from rest and what the Sect. 3.1 claims read off them."""
-
-    grids: Grids
-    light: xr.Dataset  # unmodified, 10 N m
-    heavy: xr.Dataset  # unmodified, 600 N m
-    cases: dict  # case -> its sweep at 600 N m
-    light_harmonics: np.ndarray  # (rpm, 8) mesh harmonics of delta, 10 N m
-    per_speed: float  # mesh frequency per rpm
-    model: object  # the unmodified drive the sweeps ran
-    light_classes: list  # motion class per speed, 10 N m
-    heavy_classes: list  # motion class per speed, 600 N m
-
-    @property
-    def rpm(self) -> np.ndarray:
-        return self.light["speed"].values
 
 
 FULL = "sweep 100-10000 rpm from rest"

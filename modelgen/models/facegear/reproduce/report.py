@@ -9,19 +9,17 @@ from pathlib import Path
 
 import numpy as np
 
-from modelgen.calibration import CALIBRATION_FILE, SPEED_TOL
-from modelgen.reproduce_claims import (
+from modelgen.models.facegear.calibration import CALIBRATION_FILE, SPEED_TOL
+from modelgen.models.facegear.reproduce.claims import (
     NOT,
-    PAPER_ZOOM,
     REPRODUCED,
     SHIFTED,
-    ZOOM_RPM,
     Claim,
-    Grids,
     _bands,
     _claims_table,
     _label,
 )
+from modelgen.models.facegear.reproduce.findings import PAPER_ZOOM, ZOOM_RPM, Grids
 
 
 def _cases_text(data: dict) -> str:

@@ -53,7 +53,7 @@ def test_reproduce_quick_writes_every_figure_and_the_report(tmp_path, capsys):
 
 
 def test_the_claims_are_data_and_the_table_is_written_from_them_in_one_place():
-    from modelgen.reproduce import NOT, REPRODUCED, Claim, _claims_table
+    from modelgen.models.facegear.reproduce.claims import NOT, REPRODUCED, Claim, _claims_table
 
     rows = [
         Claim("a | b", "case 2 (text)", "sweep", "5631", "shown", REPRODUCED),
@@ -84,7 +84,7 @@ def unmodified():
 
 
 def _findings(unmodified, rpm, *, classes=None, windows=(), impacts=None, delta_min=None):
-    from modelgen.reproduce import ZoomFindings
+    from modelgen.models.facegear.reproduce.findings import ZoomFindings
 
     model, found, df = unmodified
     rpm = np.asarray(rpm, dtype=float)
@@ -107,7 +107,7 @@ def test_the_jump_rows_source_is_read_off_the_response_with_each_branchs_impacts
     """The 5290-5315 rpm window comes from 6 f_m = f5 (order 6 carries 33 um at 5300 rpm, order 4
     2.4 um); each branch's impact class is reported: the down branch impacts on both sides."""
     from modelgen.analysis.jumps import JumpWindow
-    from modelgen.reproduce import _jump_claim
+    from modelgen.models.facegear.reproduce.claims import _jump_claim
 
     rpm = [5290.0, 5300.0, 5315.0]
     f = _findings(
@@ -143,7 +143,7 @@ def test_the_doubling_row_grades_each_of_the_papers_events_by_speed_and_kind(unm
     """A period-1 -> period-2 -> period-1 bubble at 6579-6581 rpm (seen by both sweeps) is one
     doubling: 'in kind' for one of the paper's doublings, not the paper's 6545 rpm period-1 ->
     period-3 (another kind at its speed); the row is 'in kind', never 'reproduced' by pooling."""
-    from modelgen.reproduce import _doubling_claim
+    from modelgen.models.facegear.reproduce.claims import _doubling_claim
 
     rpm = [6570.0, 6579.0, 6581.0, 6590.0]
     periods = [1, 2, 2, 1]
@@ -164,7 +164,7 @@ def test_the_doubling_row_grades_each_of_the_papers_events_by_speed_and_kind(unm
 
 
 def test_fig14_titles_the_case_and_gives_each_attractor_one_colour(unmodified, monkeypatch, tmp_path):
-    from modelgen import reproduce
+    from modelgen.models.facegear.reproduce import runs as reproduce
     from modelgen.analysis import classify_motion
     from modelgen.analysis.attractors import Attractor
     from modelgen.simulate import run

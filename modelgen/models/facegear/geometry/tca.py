@@ -15,8 +15,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from modelgen.errors import ModelgenError
-from modelgen.geometry.design import FaceGearDesign
-from modelgen.geometry.surfaces import broadcast, numeric
+from modelgen.models.facegear.geometry.design import FaceGearDesign
+from modelgen.models.facegear.geometry.surfaces import broadcast, numeric
 
 TOLERANCE = 1e-11  # mm, on the residual
 
@@ -139,7 +139,7 @@ def tooth_contact_analysis(
     Parameters
     ----------
     design : FaceGearDesign
-        The drive's geometry (`modelgen.geometry.limits.checked_design`).
+        The drive's geometry (`modelgen.models.facegear.geometry.radial_limits.checked_design`).
     samples : int
         Pinion angles phi_1, evenly spaced over the span.
     span : float
@@ -162,10 +162,10 @@ def tooth_contact_analysis(
     --------
     >>> import numpy as np
     >>> from modelgen.parameter_sets import find
-    >>> from modelgen.geometry.limits import checked_design
+    >>> from modelgen.models.facegear.geometry.radial_limits import checked_design
     >>> params = find("facegear").resolve(None, None)
     >>> design = checked_design(dict(params.values), modified=True)
-    >>> from modelgen.geometry.tca import tooth_contact_analysis
+    >>> from modelgen.models.facegear.geometry.tca import tooth_contact_analysis
     >>> result = tooth_contact_analysis(design)
     >>> result.contact, len(result.points)
     ('point', 121)

@@ -1,0 +1,80 @@
+"""The options several commands share, stated once: which model (--model, --case, --params), its
+speed and load (--speed/--rpm, --load/--torque, remembering which the user typed), the periods of a
+run (--transient, --record), --locate-impacts and --workers."""
+
+from __future__ import annotations
+
+import argparse
+
+from modelgen.resources import DEFAULT_MODEL
+
+MODEL_HELP = (
+    "a shipped model (facegear, facegear8, spur) or the folder of a generated model "
+    "(what `modelgen regenerate --model FILE --out DIR` writes as DIR/NAME)"
+)
+CASE_HELP = "the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)"
+
+
+def _case(text: str) -> object:
+    return int(text) if text.isdigit() else text
+
+
+class Said(argparse.Action):
+    """Stores the value and the option string the user typed (--speed or --rpm), so that an error
+    names the option as it was given."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        setattr(namespace, self.dest, values)
+        setattr(namespace, f"said_{self.dest}", option_string)
+
+
+def model_options(p: argparse.ArgumentParser, case_help: str = CASE_HELP) -> None:
+    """--model, --case, --params: which generated model, its case and its parameter file."""
+    p.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
+    p.add_argument("--case", type=_case, help=case_help)
+    p.add_argument("--params", help="parameter TOML file (default: the reference set)")
+
+
+def speed_option(p: argparse.ArgumentParser, help: str, *, metavar: str = "SPEED", **kwargs) -> None:
+    """--speed (alias --rpm) into `args.speed`, with the option string typed in `args.said_speed`."""
+    p.add_argument("--speed", "--rpm", dest="speed", action=Said, metavar=metavar, help=help, **kwargs)
+
+
+def load_option(p: argparse.ArgumentParser, help: str, *, metavar: str = "LOAD", **kwargs) -> None:
+    """--load (alias --torque) into `args.load`, with the option string typed in `args.said_load`."""
+    p.add_argument("--load", "--torque", dest="load", action=Said, metavar=metavar, help=help, **kwargs)
+
+
+def locate_option(p: argparse.ArgumentParser) -> None:
+    """--locate-impacts: the rk4 runs split each step at the crossings of +-B."""
+    p.add_argument(
+        "--locate-impacts",
+        action="store_true",
+        help="rk4: split each step where delta crosses +-B at "
+        "the crossing (accurate through impacts; about 1.1-1.3x the cost)",
+    )
+
+
+def period_options(p: argparse.ArgumentParser) -> None:
+    """--transient, --record: the mesh periods each run throws away, then records."""
+    p.add_argument("--transient", type=int, default=300, help="transient mesh periods")
+    p.add_argument("--record", type=int, default=100, help="recorded mesh periods")
+
+
+def workers_option(p: argparse.ArgumentParser) -> None:
+    """--workers: the local processes."""
+    p.add_argument("--workers", type=int, help="local processes (default: all cores)")
+
+
+def run_options(p: argparse.ArgumentParser) -> None:
+    """What a run of sweep and simulate takes: the model, its load, periods, method, --locate-impacts."""
+    model_options(p)
+    load_option(
+        p,
+        "the run's load, the model's drive.load (the face gear's pinion torque T_1 in N m, the spur's F_m)",
+        type=float,
+        required=True,
+    )
+    period_options(p)
+    p.add_argument("--method", default="rk4", help="rk4 (generated C, default) or cvodes (CasADi, adaptive)")
+    locate_option(p)

@@ -1,0 +1,101 @@
+"""`modelgen simulate`: one speed, its time series, phase portrait and spectrum."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from types import MappingProxyType
+
+from modelgen.commands import Command
+from modelgen.commands.options import run_options, speed_option
+from modelgen.errors import ModelgenError
+from modelgen.fileio import write_atomic
+from modelgen.units import length_scale, quantity, setting
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    run_options(p)
+    speed_option(
+        p, "the model's drive.speed (the face gear's pinion rpm, the spur's Omega)", type=float, required=True
+    )
+    p.add_argument("--out", default="results", help="output folder (default: results)")
+    p.add_argument(
+        "--csv",
+        action="store_true",
+        help="also write every sample of the recorded periods as CSV (tens of MB at the default 100 periods)",
+    )
+
+
+def run(args: argparse.Namespace) -> int:
+    """One speed, its time series, phase portrait and spectrum."""
+    from modelgen.plots import run_panels
+    from modelgen.runtime import load_model
+    from modelgen.simulate import run as run_once
+
+    model = load_model(args.params, model=args.model, case=args.case)
+    result = run_once(
+        model,
+        args.speed,
+        args.load,
+        transient_periods=args.transient,
+        record_periods=args.record,
+        method=args.method,
+        locate_impacts=args.locate_impacts,
+        series_stride=1,
+    )
+    if result.diverged:
+        raise ModelgenError(f"the run diverged: {result.reason}")
+    out = Path(args.out)
+    drive = model.drive
+    case = "" if model.case is None else f"-case{model.case}"
+    speed_tag = "rpm" if drive["speed_unit"] == "rpm" else drive["speed"]
+    load_tag = drive["load_unit"].replace(" ", "") if drive["load_unit"] != "1" else drive["load"]
+    stem = f"simulate-{args.speed:g}{speed_tag}-{args.load:g}{load_tag}{case}"
+    title = (
+        f"{model.name}{'' if model.case is None else f', case {model.case}'}: "
+        f"{setting(drive['speed'], args.speed, drive['speed_unit'])}, {setting(drive['load'], args.load, drive['load_unit'])} "
+        f"({result.method}, {result.steps_per_period} steps per mesh period)"
+    )
+    png = run_panels(
+        result,
+        model.mesh_frequency(args.speed),
+        model.state_names,
+        out / f"{stem}.png",
+        mesh_coordinate=model.generated.mesh_coordinate,
+        mesh_unit=model.generated.mesh_unit,
+        title=title,
+    )
+    names = [*model.state_names, "mesh_deflection", "mesh_force"]
+    table = (
+        "time_s,"
+        + ",".join(names)
+        + "\n"
+        + "\n".join(
+            f"{k * result.series_dt:.9e}," + ",".join(f"{v:.9e}" for v in row)
+            for k, row in enumerate(result.series)
+        )
+    )
+    if args.csv:
+        write_atomic(out / f"{stem}.csv", table + "\n")
+    d = result.delta
+    scale = length_scale(model.generated.mesh_unit, d)
+    shown = lambda v: quantity(v, model.generated.mesh_unit, ".4g", scale=scale)  # noqa: E731
+    print(
+        f"{setting(drive['speed'], args.speed, drive['speed_unit'])}, {setting(drive['load'], args.load, drive['load_unit'])}"
+        f"{'' if model.case is None else f', case {model.case}'}: {model.generated.mesh_coordinate} rms "
+        f"{shown(d.rms)}, mean {shown(d.mean)}, range {shown(d.min)} .. {shown(d.max)}; "
+        f"separation in {result.separation_periods} and back-side contact in {result.backside_periods} of {args.record} periods"
+    )
+    print(f"panels -> {png}" + (f"\ntime series -> {out / (stem + '.csv')}" if args.csv else ""))
+    return 0
+
+
+COMMAND = Command(
+    "simulate",
+    "one speed: time series, phase portrait, spectrum",
+    add_arguments,
+    run,
+    paths=MappingProxyType({"params": "file", "out": "folder"}),
+    draws=True,
+    order=50,
+)
