@@ -20,6 +20,8 @@ import ast
 import math
 import sys
 from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import NoReturn
 
 import sympy as sp
 
@@ -76,6 +78,15 @@ def parse_expression(
     """The sympy expression of `text`, whose free names must be keys of `names`.
 
     `calls` adds functions of the model's own (like dot(q) for a velocity) to FUNCTIONS."""
+    text, tree = _syntax_tree(text, where)
+    expression, _ = _Builder(text, names, dict(FUNCTIONS, **(calls or {})), where).build(tree, 0)
+    _check_result(expression, where)
+    return expression
+
+
+def _syntax_tree(text: str, where: str) -> tuple[str, ast.Expression]:
+    """The stripped text and its syntax tree (nothing run), refused if too long, not printable
+    ASCII, not an expression, too deep for Python's parser or of too many parts."""
     if not isinstance(text, str):
         raise ExpressionError(f"{where}: an expression must be a string, not {type(text).__name__}")
     if len(text) > MAX_LENGTH:
@@ -98,145 +109,174 @@ def parse_expression(
     nodes = sum(1 for _ in ast.walk(tree))
     if nodes > MAX_NODES:
         raise ExpressionError(f"{where}: the expression has {nodes} parts, more than {MAX_NODES}")
-    functions = dict(FUNCTIONS, **(calls or {}))
+    return text, tree
 
-    def refuse(node: ast.AST, why: str):
+
+_REFUSED_NODES = {
+    ast.Attribute: "attribute access",
+    ast.Subscript: "subscripts",
+    ast.Lambda: "lambdas",
+    ast.Compare: "comparisons",
+    ast.BoolOp: "boolean operators",
+    ast.IfExp: "conditional expressions",
+}
+
+
+@dataclass(frozen=True)
+class _Builder:
+    """A syntax tree -> sympy, node by node through the whitelist; each built node is
+    (sympy expression, its value in floating point if it is a constant, else None)."""
+
+    text: str
+    names: Mapping[str, sp.Basic]
+    functions: Mapping[str, Callable]
+    where: str
+
+    def refuse(self, node: ast.AST, why: str) -> NoReturn:
         column = getattr(node, "col_offset", None)
         at = f" at column {column + 1}" if column is not None else ""
-        raise ExpressionError(f"{where}: {why}{at}")
+        raise ExpressionError(f"{self.where}: {why}{at}")
 
-    def constant(node: ast.AST, value: Callable[[], float], exact: sp.Expr | None = None) -> float:
+    def constant(self, node: ast.AST, value: Callable[[], float], exact: sp.Expr | None = None) -> float:
         """A constant subexpression's value in floating point, refused beyond a double's range."""
         try:
             v = float(value())
         except OverflowError:
-            refuse(node, f"a constant is beyond the range of a double (magnitude up to {DOUBLE_MAX:.3g})")
+            self.refuse(
+                node, f"a constant is beyond the range of a double (magnitude up to {DOUBLE_MAX:.3g})"
+            )
         except ZeroDivisionError:
-            refuse(node, "a constant divides by zero")
+            self.refuse(node, "a constant divides by zero")
         except ValueError:
-            refuse(node, "a constant is not a real number (log or sqrt of a negative number, or of 0)")
+            self.refuse(node, "a constant is not a real number (log or sqrt of a negative number, or of 0)")
         if isinstance(v, complex) or not math.isfinite(v) or abs(v) > DOUBLE_MAX:
-            refuse(node, f"a constant is beyond the range of a double (magnitude up to {DOUBLE_MAX:.3g})")
+            self.refuse(
+                node, f"a constant is beyond the range of a double (magnitude up to {DOUBLE_MAX:.3g})"
+            )
         if abs(v) < DOUBLE_MIN and (v != 0 or (exact is not None and exact != 0)):
-            refuse(
+            self.refuse(
                 node,
                 f"a constant is nonzero but below the range of a double (magnitude down to {DOUBLE_MIN:.3g})",
             )
         return v
 
-    def magnitude(node: ast.AST, log10: float) -> None:
+    def magnitude(self, node: ast.AST, log10: float) -> None:
         """Refuse a product, quotient or power of constants by its size, before computing it."""
         if log10 > math.log10(DOUBLE_MAX):
-            refuse(
+            self.refuse(
                 node,
                 f"a constant would be about 1e{log10:.0f}, beyond the range of a double (magnitude "
                 f"up to {DOUBLE_MAX:.3g})",
             )
         if log10 < math.log10(DOUBLE_MIN):
-            refuse(
+            self.refuse(
                 node,
                 f"a constant would be about 1e{log10:.0f}, below the range of a double (nonzero "
                 f"magnitude down to {DOUBLE_MIN:.3g})",
             )
 
-    def power(node: ast.AST, base: float, exponent: float) -> float:
+    def power(self, node: ast.AST, base: float, exponent: float) -> float:
         if base != 0:
-            magnitude(node, exponent * math.log10(abs(base)))
+            self.magnitude(node, exponent * math.log10(abs(base)))
         result = base**exponent
         if isinstance(result, complex):
             raise ValueError
         return result
 
-    def product(node: ast.AST, a: float, b: float, divide: bool) -> float:
+    def product(self, node: ast.AST, a: float, b: float, divide: bool) -> float:
         if a != 0 and b != 0:
-            magnitude(node, math.log10(abs(a)) + (-1 if divide else 1) * math.log10(abs(b)))
+            self.magnitude(node, math.log10(abs(a)) + (-1 if divide else 1) * math.log10(abs(b)))
         return a / b if divide else a * b
 
-    def build(node: ast.AST, depth: int) -> tuple[sp.Expr, float | None]:
+    def build(self, node: ast.AST, depth: int) -> tuple[sp.Expr, float | None]:
         """(sympy expression, its value if it is a constant, else None)"""
         if depth > MAX_DEPTH:
-            refuse(node, f"the expression is nested deeper than {MAX_DEPTH}")
+            self.refuse(node, f"the expression is nested deeper than {MAX_DEPTH}")
         if isinstance(node, ast.Expression):
-            return build(node.body, depth + 1)
+            return self.build(node.body, depth + 1)
         if isinstance(node, ast.Constant):
-            if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
-                refuse(node, f"only numbers are allowed as constants, not {node.value!r}")
-            value = constant(node, lambda: node.value)
-            written = ast.get_source_segment(text, node) or ""
-            if value == 0 and any(ch in "123456789" for ch in written.lower().split("e")[0]):
-                refuse(node, f"the number {written} is below the smallest double and would become 0")
-            return (sp.Integer(node.value) if isinstance(node.value, int) else sp.Float(node.value)), value
+            return self.number(node)
         if isinstance(node, ast.Name):
-            if node.id.startswith("_"):
-                refuse(node, f"the name '{node.id}' is refused (names may not start with an underscore)")
-            if node.id not in names:
-                refuse(node, f"the name '{node.id}' is not declared (coordinates, parameters and inputs are)")
-            named = names[node.id]
-            return named, (float(named) if named.is_number else None)
+            return self.name(node)
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
-            value, v = build(node.operand, depth + 1)
+            value, v = self.build(node.operand, depth + 1)
             if isinstance(node.op, ast.UAdd):
                 return value, v
             return -value, (None if v is None else -v)
         if isinstance(node, ast.BinOp):
             chain = _chain(node)  # a + b - c ... (or a * b / c ...) is one level, built left to right
-            built = build(chain[0], depth + 1)
+            built = self.build(chain[0], depth + 1)
             for link in chain[1:]:
-                built = combine(link, built, build(link.right, depth + 1))
+                built = self.combine(link, built, self.build(link.right, depth + 1))
             return built
         if isinstance(node, ast.Call):
-            if not isinstance(node.func, ast.Name):
-                refuse(node, "only plain function names may be called")
-            if node.func.id not in functions:
-                refuse(
-                    node,
-                    f"the function '{node.func.id}' is unknown (allowed: {', '.join(sorted(functions))})",
-                )
-            if node.keywords:
-                refuse(node, "keyword arguments are not allowed")
-            built = [build(a, depth + 1) for a in node.args]
-            arguments = [e for e, _ in built]
-            try:
-                result = functions[node.func.id](*arguments)
-            except (TypeError, ValueError) as exc:
-                refuse(node, f"{node.func.id}() cannot take these arguments ({exc})")
-            v = None
-            if node.func.id in _FLOAT_FUNCTIONS and len(built) == 1 and built[0][1] is not None:
-                v = constant(node, lambda: _FLOAT_FUNCTIONS[node.func.id](built[0][1]), result)
-            return result, v
-        what = {
-            ast.Attribute: "attribute access",
-            ast.Subscript: "subscripts",
-            ast.Lambda: "lambdas",
-            ast.Compare: "comparisons",
-            ast.BoolOp: "boolean operators",
-            ast.IfExp: "conditional expressions",
-        }
-        refuse(node, f"{what.get(type(node), type(node).__name__)} is not allowed in an expression")
+            return self.call(node, depth)
+        self.refuse(
+            node, f"{_REFUSED_NODES.get(type(node), type(node).__name__)} is not allowed in an expression"
+        )
 
-    def combine(node: ast.BinOp, left_built, right_built) -> tuple[sp.Expr, float | None]:
+    def number(self, node: ast.Constant) -> tuple[sp.Expr, float]:
+        """An int or float literal, refused if it is not one or would round to 0."""
+        if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
+            self.refuse(node, f"only numbers are allowed as constants, not {node.value!r}")
+        value = self.constant(node, lambda: node.value)
+        written = ast.get_source_segment(self.text, node) or ""
+        if value == 0 and any(ch in "123456789" for ch in written.lower().split("e")[0]):
+            self.refuse(node, f"the number {written} is below the smallest double and would become 0")
+        return (sp.Integer(node.value) if isinstance(node.value, int) else sp.Float(node.value)), value
+
+    def name(self, node: ast.Name) -> tuple[sp.Expr, float | None]:
+        """A declared name (no leading underscore)."""
+        if node.id.startswith("_"):
+            self.refuse(node, f"the name '{node.id}' is refused (names may not start with an underscore)")
+        if node.id not in self.names:
+            self.refuse(
+                node, f"the name '{node.id}' is not declared (coordinates, parameters and inputs are)"
+            )
+        named = self.names[node.id]
+        return named, (float(named) if named.is_number else None)
+
+    def call(self, node: ast.Call, depth: int) -> tuple[sp.Expr, float | None]:
+        """A call of a known function by its plain name, positional arguments only."""
+        if not isinstance(node.func, ast.Name):
+            self.refuse(node, "only plain function names may be called")
+        if node.func.id not in self.functions:
+            self.refuse(
+                node,
+                f"the function '{node.func.id}' is unknown (allowed: {', '.join(sorted(self.functions))})",
+            )
+        if node.keywords:
+            self.refuse(node, "keyword arguments are not allowed")
+        built = [self.build(a, depth + 1) for a in node.args]
+        arguments = [e for e, _ in built]
+        try:
+            result = self.functions[node.func.id](*arguments)
+        except (TypeError, ValueError) as exc:
+            self.refuse(node, f"{node.func.id}() cannot take these arguments ({exc})")
+        v = None
+        if node.func.id in _FLOAT_FUNCTIONS and len(built) == 1 and built[0][1] is not None:
+            v = self.constant(node, lambda: _FLOAT_FUNCTIONS[node.func.id](built[0][1]), result)
+        return result, v
+
+    def combine(self, node: ast.BinOp, left_built, right_built) -> tuple[sp.Expr, float | None]:
         """node.op of its operands, each built as (expression, value if constant, else None)."""
         (left, a), (right, b) = left_built, right_built
         both = a is not None and b is not None
         if isinstance(node.op, ast.Pow) and b is not None and abs(b) > MAX_EXPONENT:
-            refuse(node, f"the exponent {right} is larger than {MAX_EXPONENT}")
+            self.refuse(node, f"the exponent {right} is larger than {MAX_EXPONENT}")
         operations = {
             ast.Add: (lambda: a + b, lambda: left + right),
             ast.Sub: (lambda: a - b, lambda: left - right),
-            ast.Mult: (lambda: product(node, a, b, False), lambda: left * right),
-            ast.Div: (lambda: product(node, a, b, True), lambda: left / right),
-            ast.Pow: (lambda: power(node, a, b), lambda: left**right),
+            ast.Mult: (lambda: self.product(node, a, b, False), lambda: left * right),
+            ast.Div: (lambda: self.product(node, a, b, True), lambda: left / right),
+            ast.Pow: (lambda: self.power(node, a, b), lambda: left**right),
         }
         if type(node.op) not in operations:
-            refuse(node, f"the operator {type(node.op).__name__} is not allowed (only + - * / **)")
+            self.refuse(node, f"the operator {type(node.op).__name__} is not allowed (only + - * / **)")
         floating, exact = operations[type(node.op)]
-        v = constant(node, floating) if both else None  # refused before sympy computes it exactly
+        v = self.constant(node, floating) if both else None  # refused before sympy computes it exactly
         result = exact()
-        return result, (None if v is None else constant(node, lambda: v, result))
-
-    expression, _ = build(tree, 0)
-    _check_result(expression, where)
-    return expression
+        return result, (None if v is None else self.constant(node, lambda: v, result))
 
 
 _FAMILIES = ((ast.Add, ast.Sub), (ast.Mult, ast.Div))

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -132,63 +133,22 @@ def _entries(data: dict, section: str, path: Path, *, sign_default: str | None) 
 
 
 def load_model_file(path: str | Path) -> ModelSpec:
-    """Read and check a model file; nothing in it is executed."""
+    """Read and check a model file; nothing in it is executed.
+
+    Section by section, in this order: the sections and keys, [model], the texts, [coordinates],
+    [parameters], [drive], [inputs], the names, then the expressions of [energy], [mesh], [forces],
+    [damping] and [time]; the spec is then checked to be well posed."""
     path = Path(path)
     data = read_toml(path, "model file", ModelFileError)
-    for section, content in data.items():
-        if section not in SECTIONS:
-            raise ModelFileError(
-                f"model file {path}: section [{section}] is unknown; known: {', '.join(SECTIONS)}"
-            )
-        allowed = SECTIONS[section]
-        if allowed is not None and isinstance(content, dict) and not set(content) <= allowed:
-            extra = sorted(set(content) - allowed)[0]
-            raise ModelFileError(
-                f"model file {path}: key '{extra}' in [{section}] is unknown; known: {', '.join(sorted(allowed))}"
-            )
-    model = _table(data, "model", path)
-    if not (isinstance(model.get("name"), str) and re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", model["name"])):
-        raise ModelFileError(
-            f"model file {path}: [model] name must be an identifier (it prefixes the C functions: "
-            "ASCII letters, digits and _, starting with a letter)"
-        )
-    if len(model["name"]) > MAX_MODEL_NAME:
-        raise ModelFileError(
-            f"model file {path}: [model] name has {len(model['name'])} characters, more than "
-            f"{MAX_MODEL_NAME} (it names the generated files and C functions)"
-        )
+    _check_sections(data, path)
+    model = _model_table(data, path)
     _check_texts(data, path)
     t = sp.Symbol("t", real=True)
     names: dict[str, Any] = {}
-    coordinates = []
-    for name, entry in _entries(data, "coordinates", path, sign_default="real"):
-        function = sp.Function(name, **dict(SIGNS[entry["sign"]].assumptions))(t)
-        coordinates.append(Coordinate(function, entry["description"], entry["unit"]))
-        names[name] = function
-    parameters = []
-    for name, entry in _entries(data, "parameters", path, sign_default="real"):
-        symbol = sp.Symbol(name, **dict(SIGNS[entry["sign"]].assumptions))
-        bounds = _bounds(entry, f"model file {path}: [parameters.{name}]")
-        default = _default(entry, bounds, f"model file {path}: [parameters.{name}]")
-        parameters.append(Quantity(symbol, entry["description"], entry["unit"], default, bounds))
-        names[name] = symbol
+    coordinates = _coordinates(data, path, t, names)
+    parameters = _parameters(data, path, names)
     drive = _drive(data, path, {q.name for q in parameters})
-    inputs = []
-    for name, entry in _entries(data, "inputs", path, sign_default="real"):
-        function = sp.Function(name, **dict(SIGNS[entry["sign"]].assumptions))(t)
-        series = _series(entry, f"model file {path}: [inputs.{name}]", {q.name for q in parameters}, drive)
-        inputs.append(
-            (
-                function,
-                Quantity(
-                    sp.Symbol(name, **dict(SIGNS[entry["sign"]].assumptions)),
-                    entry["description"],
-                    entry["unit"],
-                    series=series,
-                ),
-            )
-        )
-        names[name] = function
+    inputs = _inputs(data, path, t, names, {q.name for q in parameters}, drive)
     _check_names(
         path,
         coordinates,
@@ -196,81 +156,30 @@ def load_model_file(path: str | Path) -> ModelSpec:
         [q for _, q in inputs],
         data.get("time", {}).get("nondimensional_frequency", "varpi"),
     )
-    coordinate_functions = {c.function for c in coordinates}
-
-    def dot(q):
-        if q not in coordinate_functions:
-            raise ValueError("dot() takes a coordinate")
-        return sp.Derivative(q, t)
-
-    def expr(section: str, key: str) -> sp.Expr:
-        text = _table(data, section, path).get(key)
-        if text is None:
-            raise ModelFileError(f"model file {path}: [{section}] needs '{key}'")
-        return parse_expression(
-            text, names, where=f"model file {path}, [{section}] {key}", calls={"dot": dot}
-        )
-
-    def symbol(section: str, key: str) -> sp.Symbol:
-        value = expr(section, key)
-        if not isinstance(value, sp.Symbol):
-            raise ExpressionError(f"model file {path}, [{section}] {key}: must name one parameter")
-        return value
-
+    read = _Expressions(data, path, names, t, frozenset(c.function for c in coordinates))
     mesh = _table(data, "mesh", path)
-    stiffness = expr("mesh", "stiffness")
+    stiffness = read.expr("mesh", "stiffness")
     if stiffness not in {f for f, _ in inputs}:
         raise ModelFileError(f"model file {path}, [mesh] stiffness: must name one of the [inputs]")
-    nonlinearity = mesh.get("nonlinearity", "none")
-    if nonlinearity not in ("backlash", "none"):
-        raise ModelFileError(
-            f"model file {path}, [mesh] nonlinearity {nonlinearity!r} is unknown: choose backlash or none"
-        )
-    rayleigh = data.get("damping", {}).get("rayleigh", ["0", "0"])
-    if not (isinstance(rayleigh, list) and len(rayleigh) == 2 and all(isinstance(r, str) for r in rayleigh)):
-        raise ModelFileError(f"model file {path}, [damping] rayleigh: give two parameter names [alpha, beta]")
-    rayleigh_symbols = tuple(
-        parse_expression(r, names, where=f"model file {path}, [damping] rayleigh") for r in rayleigh
-    )
-    for value in rayleigh_symbols:
-        if not (isinstance(value, sp.Symbol) or value == 0):
-            raise ExpressionError(f"model file {path}, [damping] rayleigh: must name two parameters")
-    varpi_name = data.get("time", {}).get("nondimensional_frequency", "varpi")
-    if not isinstance(varpi_name, str) or not varpi_name.isidentifier():
-        raise ModelFileError(f"model file {path}, [time] nondimensional_frequency: must be a name")
-    coordinate_name = mesh.get("coordinate_name", MESH_COORDINATE)
-    why = (
-        "it must be a name"
-        if not isinstance(coordinate_name, str)
-        else (None if coordinate_name == MESH_COORDINATE else refusal(coordinate_name))
-    )
-    if why is None:
-        declared = {c.name for c in coordinates} | {q.name for q in parameters} | {q.name for _, q in inputs}
-        taken = declared | set(derived_names([c.name for c in coordinates])) | {varpi_name}
-        clash = next((n for n in (coordinate_name, coordinate_name + "_dot") if n in taken), None)
-        if clash is not None:
-            why = (
-                f"'{clash}' is declared or derived already (the reduced state is named {coordinate_name}, "
-                f"{coordinate_name}_dot)"
-            )
-    if why is not None:
-        raise ModelFileError(
-            f"model file {path}, [mesh] coordinate_name {coordinate_name!r} is refused: {why}"
-        )
+    nonlinearity = _nonlinearity(mesh, path)
+    rayleigh = _rayleigh(data, path, names)
+    varpi_name = _varpi_name(data, path)
+    declared = {c.name for c in coordinates} | {q.name for q in parameters} | {q.name for _, q in inputs}
+    coordinate_name = _mesh_coordinate_name(mesh, path, declared, [c.name for c in coordinates], varpi_name)
     spec = ModelSpec(
         name=str(model.get("name", "")),
         title=str(model.get("title", "")),
         source=str(model.get("source", "")),
         time=t,
         coordinates=tuple(coordinates),
-        kinetic_energy=expr("energy", "kinetic"),
-        support_potential=expr("energy", "potential"),
-        mesh_coordinate=expr("mesh", "coordinate"),
+        kinetic_energy=read.expr("energy", "kinetic"),
+        support_potential=read.expr("energy", "potential"),
+        mesh_coordinate=read.expr("mesh", "coordinate"),
         mesh_stiffness=stiffness,
-        mesh_damping=expr("mesh", "damping"),
-        nonlinearity=Backlash(symbol("mesh", "half_backlash")) if nonlinearity == "backlash" else None,
-        virtual_work=expr("forces", "virtual_work"),
-        rayleigh=rayleigh_symbols,
+        mesh_damping=read.expr("mesh", "damping"),
+        nonlinearity=Backlash(read.symbol("mesh", "half_backlash")) if nonlinearity == "backlash" else None,
+        virtual_work=read.expr("forces", "virtual_work"),
+        rayleigh=rayleigh,
         nondimensional_frequency=sp.Symbol(varpi_name, real=True, positive=True),
         parameters=tuple(parameters),
         inputs=tuple(inputs),
@@ -283,6 +192,170 @@ def load_model_file(path: str | Path) -> ModelSpec:
     )
     check_well_posed(spec, f"model file {path}")
     return spec
+
+
+def _check_sections(data: dict, path: Path) -> None:
+    """Every section is one of SECTIONS, and every key of a fixed section one of its keys."""
+    for section, content in data.items():
+        if section not in SECTIONS:
+            raise ModelFileError(
+                f"model file {path}: section [{section}] is unknown; known: {', '.join(SECTIONS)}"
+            )
+        allowed = SECTIONS[section]
+        if allowed is not None and isinstance(content, dict) and not set(content) <= allowed:
+            extra = sorted(set(content) - allowed)[0]
+            raise ModelFileError(
+                f"model file {path}: key '{extra}' in [{section}] is unknown; known: {', '.join(sorted(allowed))}"
+            )
+
+
+def _model_table(data: dict, path: Path) -> dict:
+    """[model], its name an identifier of at most MAX_MODEL_NAME characters."""
+    model = _table(data, "model", path)
+    if not (isinstance(model.get("name"), str) and re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", model["name"])):
+        raise ModelFileError(
+            f"model file {path}: [model] name must be an identifier (it prefixes the C functions: "
+            "ASCII letters, digits and _, starting with a letter)"
+        )
+    if len(model["name"]) > MAX_MODEL_NAME:
+        raise ModelFileError(
+            f"model file {path}: [model] name has {len(model['name'])} characters, more than "
+            f"{MAX_MODEL_NAME} (it names the generated files and C functions)"
+        )
+    return model
+
+
+def _coordinates(data: dict, path: Path, t: sp.Symbol, names: dict[str, Any]) -> list[Coordinate]:
+    """[coordinates]: each a function of time with its sign's assumptions, added to `names`."""
+    coordinates = []
+    for name, entry in _entries(data, "coordinates", path, sign_default="real"):
+        function = sp.Function(name, **dict(SIGNS[entry["sign"]].assumptions))(t)
+        coordinates.append(Coordinate(function, entry["description"], entry["unit"]))
+        names[name] = function
+    return coordinates
+
+
+def _parameters(data: dict, path: Path, names: dict[str, Any]) -> list[Quantity]:
+    """[parameters]: each a symbol with its sign, range and default, added to `names`."""
+    parameters = []
+    for name, entry in _entries(data, "parameters", path, sign_default="real"):
+        symbol = sp.Symbol(name, **dict(SIGNS[entry["sign"]].assumptions))
+        bounds = _bounds(entry, f"model file {path}: [parameters.{name}]")
+        default = _default(entry, bounds, f"model file {path}: [parameters.{name}]")
+        parameters.append(Quantity(symbol, entry["description"], entry["unit"], default, bounds))
+        names[name] = symbol
+    return parameters
+
+
+def _inputs(
+    data: dict, path: Path, t: sp.Symbol, names: dict[str, Any], parameters: set[str], drive: Drive
+) -> list[tuple[sp.Expr, Quantity]]:
+    """[inputs]: each (its function of time, its Quantity with the series), added to `names`."""
+    inputs = []
+    for name, entry in _entries(data, "inputs", path, sign_default="real"):
+        function = sp.Function(name, **dict(SIGNS[entry["sign"]].assumptions))(t)
+        series = _series(entry, f"model file {path}: [inputs.{name}]", parameters, drive)
+        inputs.append(
+            (
+                function,
+                Quantity(
+                    sp.Symbol(name, **dict(SIGNS[entry["sign"]].assumptions)),
+                    entry["description"],
+                    entry["unit"],
+                    series=series,
+                ),
+            )
+        )
+        names[name] = function
+    return inputs
+
+
+@dataclass(frozen=True)
+class _Expressions:
+    """The file's expressions by section and key, parsed over its declared names (dot(q) a velocity)."""
+
+    data: dict
+    path: Path
+    names: dict[str, Any]
+    t: sp.Symbol
+    coordinate_functions: frozenset
+
+    def dot(self, q):
+        if q not in self.coordinate_functions:
+            raise ValueError("dot() takes a coordinate")
+        return sp.Derivative(q, self.t)
+
+    def expr(self, section: str, key: str) -> sp.Expr:
+        text = _table(self.data, section, self.path).get(key)
+        if text is None:
+            raise ModelFileError(f"model file {self.path}: [{section}] needs '{key}'")
+        return parse_expression(
+            text, self.names, where=f"model file {self.path}, [{section}] {key}", calls={"dot": self.dot}
+        )
+
+    def symbol(self, section: str, key: str) -> sp.Symbol:
+        value = self.expr(section, key)
+        if not isinstance(value, sp.Symbol):
+            raise ExpressionError(f"model file {self.path}, [{section}] {key}: must name one parameter")
+        return value
+
+
+def _nonlinearity(mesh: dict, path: Path) -> str:
+    """[mesh] nonlinearity: backlash or none (the default)."""
+    nonlinearity = mesh.get("nonlinearity", "none")
+    if nonlinearity not in ("backlash", "none"):
+        raise ModelFileError(
+            f"model file {path}, [mesh] nonlinearity {nonlinearity!r} is unknown: choose backlash or none"
+        )
+    return nonlinearity
+
+
+def _rayleigh(data: dict, path: Path, names: dict[str, Any]) -> tuple[sp.Expr, sp.Expr]:
+    """[damping] rayleigh: two parameter names [alpha, beta] (or 0), none by default."""
+    rayleigh = data.get("damping", {}).get("rayleigh", ["0", "0"])
+    if not (isinstance(rayleigh, list) and len(rayleigh) == 2 and all(isinstance(r, str) for r in rayleigh)):
+        raise ModelFileError(f"model file {path}, [damping] rayleigh: give two parameter names [alpha, beta]")
+    symbols = tuple(
+        parse_expression(r, names, where=f"model file {path}, [damping] rayleigh") for r in rayleigh
+    )
+    for value in symbols:
+        if not (isinstance(value, sp.Symbol) or value == 0):
+            raise ExpressionError(f"model file {path}, [damping] rayleigh: must name two parameters")
+    return symbols
+
+
+def _varpi_name(data: dict, path: Path) -> str:
+    """[time] nondimensional_frequency: a name, varpi by default."""
+    varpi_name = data.get("time", {}).get("nondimensional_frequency", "varpi")
+    if not isinstance(varpi_name, str) or not varpi_name.isidentifier():
+        raise ModelFileError(f"model file {path}, [time] nondimensional_frequency: must be a name")
+    return varpi_name
+
+
+def _mesh_coordinate_name(
+    mesh: dict, path: Path, declared: set[str], coordinates: list[str], varpi_name: str
+) -> str:
+    """[mesh] coordinate_name: the reduced state's name (delta by default), neither it nor its
+    _dot declared or derived already."""
+    coordinate_name = mesh.get("coordinate_name", MESH_COORDINATE)
+    why = (
+        "it must be a name"
+        if not isinstance(coordinate_name, str)
+        else (None if coordinate_name == MESH_COORDINATE else refusal(coordinate_name))
+    )
+    if why is None:
+        taken = declared | set(derived_names(coordinates)) | {varpi_name}
+        clash = next((n for n in (coordinate_name, coordinate_name + "_dot") if n in taken), None)
+        if clash is not None:
+            why = (
+                f"'{clash}' is declared or derived already (the reduced state is named {coordinate_name}, "
+                f"{coordinate_name}_dot)"
+            )
+    if why is not None:
+        raise ModelFileError(
+            f"model file {path}, [mesh] coordinate_name {coordinate_name!r} is refused: {why}"
+        )
+    return coordinate_name
 
 
 def _check_names(

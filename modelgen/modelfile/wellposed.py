@@ -12,6 +12,8 @@ else (no defaults: a parameter set supplies the values) left to the runtime.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import sympy as sp
 
 from modelgen.errors import ModelFileError
@@ -27,31 +29,60 @@ def _short(expr: sp.Basic) -> str:
     return text if len(text) <= _SHOWN else text[:_SHOWN] + " ..."
 
 
-def check_well_posed(spec: ModelSpec, where: str) -> None:
-    """Raise ModelFileError (prefixed by `where`) naming the first key and coordinate that break a rule."""
-    t = spec.time
-    q = [c.function for c in spec.coordinates]
-    names = [c.name for c in spec.coordinates]
-    v = [sp.Symbol(f"_v{i}", real=True) for i in range(len(q))]  # the velocities, as plain symbols
-    to_v = {sp.Derivative(f, t): s for f, s in zip(q, v)}
-    T, V, delta, W = spec.kinetic_energy, spec.support_potential, spec.mesh_coordinate, spec.virtual_work
-    if not q:
-        raise ModelFileError(f"{where}: [coordinates] declares no coordinate")
+@dataclass(frozen=True)
+class _Motion:
+    """A spec's coordinates as the checks read them: the functions q(t), their names, and the
+    velocities as plain symbols (to_v: dq/dt -> v)."""
 
-    for name, f in zip(names, q):
+    q: list[sp.Expr]
+    names: list[str]
+    v: list[sp.Symbol]
+    to_v: dict
+
+    @classmethod
+    def of(cls, spec: ModelSpec) -> _Motion:
+        q = [c.function for c in spec.coordinates]
+        v = [sp.Symbol(f"_v{i}", real=True) for i in range(len(q))]
+        to_v = {sp.Derivative(f, spec.time): s for f, s in zip(q, v)}
+        return cls(q, [c.name for c in spec.coordinates], v, to_v)
+
+
+def check_well_posed(spec: ModelSpec, where: str) -> None:
+    """Raise ModelFileError (prefixed by `where`) naming the first key and coordinate that break a rule.
+
+    The checks run in the order of the derivation: the coordinates, the kinetic energy's mass
+    matrix (constant, a quadratic form, positive definite), the support potential, the mesh
+    coordinate, then the mesh damping and the forces."""
+    motion = _Motion.of(spec)
+    _check_coordinates(spec, motion, where)
+    _check_positive_definite(spec, _mass_matrix(spec, motion, where), motion.names, where)
+    _check_potential(spec, motion, where)
+    _check_mesh_coordinate(spec, motion, where)
+    _check_damping_and_forces(spec, motion, where)
+
+
+def _check_coordinates(spec: ModelSpec, m: _Motion, where: str) -> None:
+    """There is a coordinate, each appears in an energy, and each has kinetic energy."""
+    T, V, delta, W = spec.kinetic_energy, spec.support_potential, spec.mesh_coordinate, spec.virtual_work
+    if not m.q:
+        raise ModelFileError(f"{where}: [coordinates] declares no coordinate")
+    for name, f in zip(m.names, m.q):
         if not any(e.has(f) for e in (T, V, delta, W)):
             raise ModelFileError(
                 f"{where}: the coordinate '{name}' appears in no energy ([energy] kinetic, "
                 "potential, [mesh] coordinate, [forces] virtual_work)"
             )
-        if not T.has(sp.Derivative(f, t)):
+        if not T.has(sp.Derivative(f, spec.time)):
             raise ModelFileError(
                 f"{where}, [energy] kinetic: the coordinate '{name}' has no kinetic energy "
                 f"(dot({name}) appears in no term), so the mass matrix (eq 9) is singular"
             )
 
-    # kinetic energy: 1/2 v^T M v with M constant (eq 2)
-    Tv = T.xreplace(to_v)
+
+def _mass_matrix(spec: ModelSpec, m: _Motion, where: str) -> sp.Matrix:
+    """The kinetic energy's M, checked to be 1/2 v^T M v with M constant (eq 2)."""
+    q, names, v, t = m.q, m.names, m.v, spec.time
+    Tv = spec.kinetic_energy.xreplace(m.to_v)
     M = sp.Matrix(len(v), len(v), lambda i, j: sp.diff(Tv, v[i], v[j]))
     for i, name in enumerate(names):
         for j in range(len(v)):
@@ -71,10 +102,13 @@ def check_well_posed(spec: ModelSpec, where: str) -> None:
             f"{where}, [energy] kinetic: must be 1/2 dot(q)^T M dot(q) (eq 2); the terms "
             f"{_short(rest.xreplace({s: sp.Symbol(f'dot({n})') for s, n in zip(v, names)}))} are not"
         )
-    _check_positive_definite(spec, M, names, where)
+    return M
 
-    # support potential: 1/2 q^T K q, K constant (eq 3)
-    if V.has(*to_v):
+
+def _check_potential(spec: ModelSpec, m: _Motion, where: str) -> None:
+    """The support potential is 1/2 q^T K q with K constant (eq 3), free of the velocities."""
+    q, names, V = m.q, m.names, spec.support_potential
+    if V.has(*m.to_v):
         raise ModelFileError(f"{where}, [energy] potential: must not depend on the velocities")
     grad = [sp.diff(V, f) for f in q]
     K = sp.Matrix(len(q), len(q), lambda i, j: sp.diff(grad[i], q[j]))
@@ -93,8 +127,11 @@ def check_well_posed(spec: ModelSpec, where: str) -> None:
                 "constant forces belong in [forces] virtual_work"
             )
 
-    # mesh coordinate: delta = Gamma q (eqs 4-6)
-    if delta.has(*to_v):
+
+def _check_mesh_coordinate(spec: ModelSpec, m: _Motion, where: str) -> None:
+    """The mesh coordinate is delta = Gamma q (eqs 4-6): linear, on some coordinate, no offset."""
+    q, names, delta = m.q, m.names, spec.mesh_coordinate
+    if delta.has(*m.to_v):
         raise ModelFileError(f"{where}, [mesh] coordinate: must not depend on the velocities")
     gamma = [sp.diff(delta, f) for f in q]
     for name, g in zip(names, gamma):
@@ -114,8 +151,13 @@ def check_well_posed(spec: ModelSpec, where: str) -> None:
             "delta is Gamma q (eq 5), so an offset would be lost: put a preload in [forces]"
         )
 
+
+def _check_damping_and_forces(spec: ModelSpec, m: _Motion, where: str) -> None:
+    """The mesh damping is an expression of parameters; the virtual work is linear in the
+    coordinates; neither depends on the velocities."""
+    q, names, W = m.q, m.names, spec.virtual_work
     for key, expr in (("[mesh] damping", spec.mesh_damping), ("[forces] virtual_work", W)):
-        if expr.has(*to_v):
+        if expr.has(*m.to_v):
             raise ModelFileError(f"{where}, {key}: must not depend on the velocities")
     moving = [n for n, f in zip(names, q) if spec.mesh_damping.has(f)]
     varying = [qty.name for f, qty in spec.inputs if spec.mesh_damping.has(f)]
