@@ -1,22 +1,6 @@
-"""Shared by the figure modules (modelgen.plots, plots_tooth_contact, plots_state_grids): writing a
-figure as PNG, atomically."""
+"""Moved to `modelgen.plots.figure_tools`; this re-export stays for the session's other importers
+(modelgen.models.facegear.figures) and is then removed."""
 
-from __future__ import annotations
+from modelgen.plots.figure_tools import save_figure
 
-import io
-from pathlib import Path
-
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from modelgen.fileio import write_atomic  # noqa: E402
-
-
-def save_figure(fig, path: Path) -> Path:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=130)
-    plt.close(fig)
-    write_atomic(Path(path), buffer.getvalue())
-    return Path(path)
+__all__ = ["save_figure"]

@@ -11,6 +11,7 @@ import pytest  # noqa: E402
 
 import modelgen  # noqa: E402
 from modelgen import plots  # noqa: E402
+from modelgen.plots import campbell as campbell_figure  # noqa: E402
 from modelgen.analysis.dynamic_factor import dynamic_factor_map  # noqa: E402
 from modelgen.analysis.resonance import campbell_crossings, modes  # noqa: E402
 from modelgen.cli import main  # noqa: E402
@@ -37,15 +38,15 @@ def drawn():
     df = dynamic_factor_map(model, np.linspace(1000, 10000, 10), 600.0)
     marks = tuple((s, f"{s:g}") for s in (5631.0, 5651.0, 5701.0, 5762.0, 5781.0, 6545.0, 6585.0))
     kept = {}
-    original = plots.save_figure
-    plots.save_figure = lambda fig, path: kept.setdefault("fig", fig)
+    original = campbell_figure.save_figure  # the name campbell_diagram saves through
+    campbell_figure.save_figure = lambda fig, path: kept.setdefault("fig", fig)
     try:
         plots.campbell_diagram(
             found, crossings, model.drive, model.frequency_per_speed, (100, 10000), None,
             orders=1, dynamic_factor=df, marks=marks,
         )  # fmt: skip
     finally:
-        plots.save_figure = original
+        campbell_figure.save_figure = original
     return kept["fig"], crossings, marks
 
 

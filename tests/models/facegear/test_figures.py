@@ -3,10 +3,10 @@ the top land), the harmonics figures down to a floor of 1e-6 of the largest harm
 
 import numpy as np
 
-from modelgen.geometry.limits import checked_design
-from modelgen.geometry.tca import tooth_contact_analysis
+from modelgen.models.facegear.geometry.radial_limits import checked_design
+from modelgen.models.facegear.geometry.tca import tooth_contact_analysis
 from modelgen.parameter_sets import find
-from modelgen.plots import contact_path, on_tooth
+from modelgen.models.facegear.figures import contact_path, on_tooth
 
 
 def test_the_contact_figure_draws_only_the_tooths_surface(tmp_path):
@@ -30,7 +30,7 @@ def test_the_contact_figure_draws_only_the_tooths_surface(tmp_path):
 
 
 def test_harmonics_below_the_floor_are_not_drawn():
-    from modelgen.reproduce import HARMONIC_FLOOR, _floored
+    from modelgen.models.facegear.reproduce.runs import HARMONIC_FLOOR, _floored
 
     values = np.array([1.0, 1e-3, 1e-7, 1e-15])
     shown, floor = _floored(values, 1.0)

@@ -6,13 +6,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import xarray as xr  # noqa: E402
-
-from modelgen.figure_tools import save_figure  # noqa: E402
+from modelgen.plots.figure_tools import save_figure
 
 
 def basin_map(ds: xr.Dataset, path: Path) -> Path:

@@ -1,0 +1,100 @@
+"""Panels more than one figure draws on its axes: the dynamic factor by source beneath a map or a
+Campbell diagram, and the marked speeds as labelled vertical lines."""
+
+from __future__ import annotations
+
+import numpy as np
+
+# colours of the dynamic-factor panel's sources: none is a level's (red, purple), the marks' (grey) or
+# the unstable ticks' (black)
+SOURCE_COLOURS = ("tab:blue", "tab:green", "tab:brown", "tab:cyan", "tab:olive", "tab:pink")
+MARK_COLOUR = "0.45"
+
+
+def dynamic_factor_panel(bx, df, *, log: bool) -> None:
+    """The unloading ratio DF by source against speed with its separation and back-side levels,
+    unstable speeds ticked, and the rating dynamic factor (max / static mesh force) of all inputs."""
+    floor = 1e-3
+    others = iter(SOURCE_COLOURS * (1 + len(df.sources) // len(SOURCE_COLOURS)))
+    for k, source in enumerate(df.sources):
+        values = np.maximum(df.factor[k], floor) if log else df.factor[k]
+        bx.plot(
+            df.speeds,
+            values,
+            lw=1.6 if source == "all" else 0.9,
+            color="k" if source == "all" else next(others),
+            label="unloading ratio, all inputs" if source == "all" else f"{source} alone",
+        )
+        unstable = df.radius[k] >= 1.0
+        if unstable.any():
+            bx.plot(
+                df.speeds[unstable],
+                np.full(unstable.sum(), 1.5 * floor if log else 0.0),
+                "|",
+                color="k",
+                label="linear system unstable" if k == 0 else None,
+            )
+    if getattr(df, "rating", None) is not None:
+        bx.plot(
+            df.speeds,
+            df.rating[0],
+            "--",
+            color="k",
+            lw=1.0,
+            label="rating dynamic factor F_max / F_static (K_v), all inputs",
+        )
+    bx.axhline(df.separation_level, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
+    bx.axhline(
+        df.backside_level,
+        color="tab:purple",
+        ls=":",
+        lw=1,
+        label=f"back-side contact (DF = {df.backside_level:.2f})",
+    )
+    if log:
+        bx.set_yscale("log")
+        top = max(float(np.nanmax(df.factor)), float(np.nanmax(df.rating)) if df.rating is not None else 0.0)
+        bx.set_ylim(floor, max(10.0, 1.5 * top))
+    bx.set_ylabel("unloading ratio DF, rating factor (1)")
+    bx.legend(fontsize=7, ncol=3, loc="best")
+
+
+def speed_marks(axes, marks, lo: float, hi: float, label: str = "marked speeds") -> None:
+    """Grey vertical lines at the marked speeds on every axis (one legend entry, `label`, on the
+    first), their labels along the first's top, staggered downwards where neighbours would overlap."""
+    inside = sorted((float(s), text) for s, text in marks if lo <= s <= hi)
+    for a in axes:
+        for k, (speed, _) in enumerate(inside):
+            a.axvline(
+                speed,
+                color=MARK_COLOUR,
+                lw=0.7,
+                ls="-.",
+                alpha=0.8,
+                label=label if k == 0 and a is axes[0] else None,
+            )
+        a.grid(alpha=0.3)
+    if not inside:
+        return
+    first = axes[0]
+    width = first.get_window_extent().width or 1.0  # pixels
+    gap = 11.0 * first.figure.dpi / 72.0 / width * (hi - lo)  # a rotated 6-pt label is about 8 pt wide
+    last: list[float] = []  # the last label's speed on each row
+    for speed, text in inside:
+        row = next((r for r, s in enumerate(last) if speed - s >= gap), len(last))
+        if row == len(last):
+            last.append(speed)
+        last[row] = speed
+        first.annotate(
+            text,
+            (speed, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(0, -2 - 24 * row),
+            textcoords="offset points",
+            rotation=90,
+            fontsize=6,
+            color="0.25",
+            va="top",
+            ha="center",
+            bbox=dict(boxstyle="square,pad=0.1", fc="white", ec="none", alpha=0.7),
+        )
