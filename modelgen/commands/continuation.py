@@ -6,13 +6,11 @@ import argparse
 from pathlib import Path
 from types import MappingProxyType
 
-import numpy as np
 
 from modelgen.commands import Command
 from modelgen.commands.common import _said, _speed_range
 from modelgen.commands.options import load_option, model_options, speed_option
 from modelgen.fileio import write_atomic
-from modelgen.units import setting, span
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -44,7 +42,8 @@ def run(args: argparse.Namespace) -> int:
     """Periodic orbits continued in speed, their branches, folds and period doublings."""
     from tqdm import tqdm
 
-    from modelgen.orbits.continuation import check_speed_tol, section_deflections, trace
+    from modelgen.analysis.continuation_report import bifurcations_table, branches_table, continuation_text
+    from modelgen.orbits.continuation import check_speed_tol, trace
     from modelgen.plots import continuation_map
     from modelgen.runtime import load_model
 
@@ -66,61 +65,13 @@ def run(args: argparse.Namespace) -> int:
             workers=args.workers,
             progress=bar.update,
         )
-    drive = model.drive
-    width = max((b.period for b in traced.branches), default=1)
-    rows = [
-        ",".join(
-            ["branch", "period", "point", "speed", "stable", "max_abs_multiplier"]
-            + [f"section{j}_{model.generated.mesh_coordinate}" for j in range(width)]
-            + list(model.state_names)
-        )
-    ]
-    drawn = []
-    for i, b in enumerate(traced.branches):
-        deflection = section_deflections(model, b, args.load)
-        drawn.append((b.rpm, deflection, b.stable, b.period))
-        for k in range(len(b.rpm)):
-            sections = list(deflection[k]) + [float("nan")] * (width - b.period)
-            rows.append(
-                ",".join(
-                    [
-                        str(i),
-                        str(b.period),
-                        str(k),
-                        f"{b.rpm[k]:.10g}",
-                        str(int(b.stable[k])),
-                        f"{abs(b.multipliers[k][0]):.8g}",
-                    ]
-                    + [f"{v:.9e}" for v in sections]
-                    + [f"{v:.9e}" for v in b.states[k]]
-                )
-            )
-    write_atomic(out / "branches.csv", "\n".join(rows) + "\n")
-    events = traced.bifurcations
-    lines = ["kind,period,speed,max_abs_multiplier,multipliers"]
-    marks = []
-    u0 = model.inputs_at_phase([0.0])[0]
-    p = model.parameter_vector(args.load)
-    for e in events:
-        d = float(np.ravel(model.backend("mesh_deflection", e.state, u0, p))[0])
-        marks.append((e.kind, e.rpm, d))
-        mus = " ".join(f"{m.real:.6g}{m.imag:+.6g}j" for m in e.multipliers[:4])
-        lines.append(f"{e.kind},{e.period},{e.rpm:.10g},{abs(e.multipliers[0]):.8g},{mus}")
-    write_atomic(out / "bifurcations.csv", "\n".join(lines) + "\n")
+    branches, drawn = branches_table(model, traced, args.load)
+    write_atomic(out / "branches.csv", branches)
+    bifurcations, marks = bifurcations_table(model, traced.bifurcations, args.load)
+    write_atomic(out / "bifurcations.csv", bifurcations)
     write_atomic(out / "sweep.nc", traced.sweep.to_netcdf(None, engine="scipy"))
     png = continuation_map(traced.sweep, drawn, marks, out / "continuation.png")
-    print(
-        f"{len(traced.branches)} branch(es), {sum(len(b.rpm) for b in traced.branches)} orbits; "
-        f"{len(events)} bifurcation(s):"
-    )
-    for kind, speed, d in marks:
-        print(f"  {kind:16s} at {setting(drive['speed'], speed, drive['speed_unit'], '.6g')}")
-    for i, b in enumerate(traced.branches):
-        print(
-            f"  branch {i}: period-{b.period}, {span(drive['speed'], b.rpm.min(), b.rpm.max(), drive['speed_unit'], '.6g')}, "
-            f"{int(b.stable.sum())} of "
-            f"{len(b.rpm)} orbits stable; {b.stopped}"
-        )
+    print("\n".join(continuation_text(model, traced, marks)))
     print(
         f"branches -> {out / 'branches.csv'}\nbifurcations -> {out / 'bifurcations.csv'}\n"
         f"sweeps -> {out / 'sweep.nc'}\nfigure -> {png}"
