@@ -69,8 +69,8 @@ class KernelArgument:
         return f"{self.c_type} {self.name}"
 
     def shape_text(self) -> str:
-        """The shape rule as the C prose writes it: "[n_record * 10]" ("" for a scalar or no rule)."""
-        return f"[{' * '.join(str(f) for f in self.shape)}]" if self.shape else ""
+        """The shape rule as the C prose writes it: "[n_record*10]" ("" for a scalar or no rule)."""
+        return f"[{'*'.join(str(f) for f in self.shape)}]" if self.shape else ""
 
     def as_json(self) -> dict:
         return {

@@ -29,8 +29,25 @@ SHIPPED_MODELS: dict[str, Callable[[], ModelSpec]] = {
 }
 
 
-def generate(spec: ModelSpec) -> EmittedModel:
-    """One model's files, in memory."""
+PACKAGE_DIR = MODELS_DIR.parent
+
+
+def model_file_name(path: Path | None, spec: ModelSpec) -> str:
+    """The model file as the generated C names it: a file inside the package by its path relative to
+    the package ("models/facegear/model.toml"), any other by its file name; a spec given without
+    its file (built in Python, or read by a caller), its shipped model's file if it has that name."""
+    if path is None:
+        if spec.name not in SHIPPED_MODELS:
+            return ""
+        path = MODELS_DIR / spec.name / "model.toml"
+    resolved = Path(path).resolve()
+    if resolved.is_relative_to(PACKAGE_DIR):
+        return resolved.relative_to(PACKAGE_DIR).as_posix()
+    return resolved.name
+
+
+def generate(spec: ModelSpec, model_file: Path | None = None) -> EmittedModel:
+    """One model's files, in memory (`model_file`: the file `spec` was read from, which the C names)."""
     t0 = time.perf_counter()
     model = derive(spec)  # ModelSpec -> DerivedModel (sympy)
     t1 = time.perf_counter()
@@ -38,7 +55,7 @@ def generate(spec: ModelSpec) -> EmittedModel:
     notes = find(spec.drive.parameter_set).notes if spec.drive.parameter_set else DerivationNotes()
     document = derivation_markdown(model, notes)  # DerivedModel -> Markdown
     t2 = time.perf_counter()
-    emitted = emit_model(model, document)  # DerivedModel -> C, CasADi, manifest
+    emitted = emit_model(model, document, notes, model_file_name(model_file, spec))  # -> C, CasADi, manifest
     t3 = time.perf_counter()
     log.info("%s: derive %.2f s, docs %.2f s, emit %.2f s", spec.name, t1 - t0, t2 - t1, t3 - t2)
     return emitted
@@ -47,8 +64,11 @@ def generate(spec: ModelSpec) -> EmittedModel:
 def generate_all(names: list[str] | None = None, files: list[Path] | None = None) -> list[EmittedModel]:
     """The shipped models (all, or those named), or the models of the given files."""
     if files:
-        return [generate(load_model_file(f)) for f in files]
-    return [generate(SHIPPED_MODELS[n]()) for n in (names or sorted(SHIPPED_MODELS))]
+        return [generate(load_model_file(f), Path(f)) for f in files]
+    return [
+        generate(SHIPPED_MODELS[n](), MODELS_DIR / n / "model.toml")
+        for n in (names or sorted(SHIPPED_MODELS))
+    ]
 
 
 def write(out_dir: Path, emitted: list[EmittedModel]) -> list[Path]:

@@ -19,9 +19,11 @@ from modelgen.emit.c_code import MatrixFunction, emit_c, emit_header
 from modelgen.emit.interface import Sizes, kernel_interfaces, matrix_interface
 from modelgen.emit.casadi_functions import emit_casadi
 from modelgen.errors import DerivationError
+from modelgen.parameter_sets import DerivationNotes
 from modelgen.kernel_interface import KernelInterface
 from modelgen.value_rules import sign_of
 from modelgen.resources import templates_dir
+from modelgen.version import __version__
 
 # Bump when the emitted files change for a reason neither the spec nor the generator's source shows.
 EMITTER_VERSION = "1"
@@ -58,49 +60,79 @@ class EmittedModel:
     files: tuple[tuple[str, bytes], ...]  # (path relative to generated/NAME, content)
 
 
-def model_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
-    """The functions every generated model provides, as (name, arguments, matrix) data."""
+def citation(notes: DerivationNotes, step: str) -> str:
+    """ " (eq 20)", " (eqs 26-28)": where the parameter set's source numbers `step`, else ""."""
+    number = notes.equation_numbers.get(step)
+    if not number:
+        return ""
+    if number.startswith("eq"):
+        return f" ({number})"
+    return f" ({'eqs' if any(ch in number for ch in ',-') else 'eq'} {number})"
+
+
+def model_functions(
+    model: DerivedModel, notes: DerivationNotes = DerivationNotes()
+) -> tuple[MatrixFunction, ...]:
+    """The functions every generated model provides, as (name, arguments, matrix) data; each says
+    what it computes in the framework's words, with the equation numbers of the parameter set's
+    source where its notes give them (`DerivationNotes.equation_numbers`, keyed by derivation step)."""
     red, st = model.reduced, model.state
+
+    def cite(step: str) -> str:
+        return citation(notes, step)
+
+    backlash = model.spec.nonlinearity.half_backlash if model.spec.nonlinearity else 0
     return (
         MatrixFunction(
-            "rhs", "dX/dt of the state equation (eqs 26-28), physical time", ("X", "u", "p"), "dX", st.rhs
+            "rhs",
+            f"dX/dt of the state equation{cite('state_section')}, physical time",
+            ("X", "u", "p"),
+            "dX",
+            st.rhs,
         ),
         MatrixFunction("jacobian", "d(dX/dt)/dX, row-major", ("X", "u", "p"), "J", st.jacobian),
-        MatrixFunction("mass_matrix", "{M} of eq 20, row-major", ("u", "p"), "M", red.mass),
+        MatrixFunction(
+            "mass_matrix",
+            f"the reduced mass matrix{cite('reduced_mass')}, row-major",
+            ("u", "p"),
+            "M",
+            red.mass,
+        ),
         MatrixFunction(
             "stiffness_matrix",
-            "{K} of eq 21 plus the mesh stiffness linearised at f(delta) = delta, row-major",
+            f"the reduced stiffness matrix{cite('reduced_stiffness')} plus the mesh stiffness linearised at "
+            "f(delta) = delta, row-major",
             ("u", "p"),
             "K",
             red.linear_stiffness,
         ),
         MatrixFunction(
             "damping_matrix",
-            "C of eq 25 plus the mesh damping, row-major",
+            f"the proportional damping matrix{cite('damping')} plus the mesh damping, row-major",
             ("u", "p"),
             "C",
             red.linear_damping,
         ),
         MatrixFunction(
             "mesh_deflection",
-            "the mesh coordinate delta (eq 4)",
+            f"the mesh coordinate delta{cite('mesh_coordinate')}",
             ("X", "u", "p"),
             "out",
             sp.ImmutableMatrix([[red.mesh_coordinate]]),
         ),
         MatrixFunction(
             "mesh_force",
-            "the dynamic mesh force k_m f(delta) + c_m delta_dot (eq 15)",
+            f"the dynamic mesh force k_m f(delta) + c_m delta_dot{cite('mesh_force')}",
             ("X", "u", "p"),
             "out",
             sp.ImmutableMatrix([[st.mesh_force]]),
         ),
         MatrixFunction(
             "half_backlash",
-            "B of eq 14 (0 without backlash)",
+            f"the half backlash B (0 without backlash) of the mesh law{cite('mesh_force')}",
             ("p",),
             "out",
-            sp.ImmutableMatrix([[model.spec.nonlinearity.half_backlash if model.spec.nonlinearity else 0]]),
+            sp.ImmutableMatrix([[backlash]]),
         ),
     )
 
@@ -111,11 +143,11 @@ def side_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
     if model.spec.nonlinearity is None:
         return ()
     out = []
-    for mode, (rhs, jac) in zip(model.spec.nonlinearity.SIDES, model.state.sides):
+    for side, (rhs, jac) in zip(model.spec.nonlinearity.SIDES, model.state.sides):
         out.append(
             MatrixFunction(
-                f"rhs_{mode}",
-                f"dX/dt with f(delta) of the {mode} side",
+                f"rhs_{side}",
+                f"dX/dt with f(delta) of the {side} side",
                 ("X", "u", "p"),
                 "dX",
                 sp.ImmutableMatrix(rhs),
@@ -124,8 +156,8 @@ def side_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
         )
         out.append(
             MatrixFunction(
-                f"jacobian_{mode}",
-                f"d(dX/dt)/dX with f(delta) of the {mode} side",
+                f"jacobian_{side}",
+                f"d(dX/dt)/dX with f(delta) of the {side} side",
                 ("X", "u", "p"),
                 "J",
                 sp.ImmutableMatrix(jac),
@@ -135,12 +167,14 @@ def side_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
     return tuple(out)
 
 
-def input_hash(model: DerivedModel, document: str) -> str:
+def input_hash(model: DerivedModel, document: str, model_file: str = "") -> str:
     """sha256 of what the generated files come from: the spec, the templates, the generator's source
     (`generator_sources`: the model-file parser, spec, derive, docs, emit) and the derivation
-    document (which a parameter set's notes annotate)."""
+    document (which a parameter set's notes annotate), the model file's name and modelgen's version
+    (both of which the C names)."""
     h = hashlib.sha256()
     h.update(model.spec.canonical_text().encode())
+    h.update(f"\nmodel file {model_file}\nmodelgen {__version__}\n".encode())
     h.update(b"\nderivation document\n" + document.encode())
     h.update(f"\nemitter {EMITTER_VERSION} sympy {sp.__version__}\n".encode())
     for template in sorted(templates_dir().glob("*.j2")):
@@ -218,14 +252,23 @@ def manifest(
     }
 
 
-def emit_model(model: DerivedModel, derivation_markdown: str) -> EmittedModel:
-    """DerivedModel (+ its derivation document) -> every file of generated/NAME."""
-    digest = input_hash(model, derivation_markdown)
-    functions = model_functions(model)
+def emit_model(
+    model: DerivedModel,
+    derivation_markdown: str,
+    notes: DerivationNotes = DerivationNotes(),
+    model_file: str = "",
+) -> EmittedModel:
+    """DerivedModel (+ its derivation document, the parameter set's notes that numbered it, and the
+    name of the model file it came from, which the C names) -> every file of generated/NAME."""
+    digest = input_hash(model, derivation_markdown, model_file)
+    functions = model_functions(model, notes)
     exported = interfaces(model, functions)
-    info = manifest(model, digest, functions, exported)
+    info = manifest(model, digest, functions, exported) | {
+        "model_file": model_file,
+        "modelgen_version": __version__,
+    }
     try:
-        c_source = emit_c(model, functions + side_functions(model), digest, exported)
+        c_source = emit_c(model, functions + side_functions(model), digest, exported, model_file)
     except PrintMethodNotImplementedError as exc:  # a function the derivation made that C cannot print
         raise DerivationError(
             f"model '{model.spec.name}': the derived equations cannot be printed as C: "
@@ -233,7 +276,7 @@ def emit_model(model: DerivedModel, derivation_markdown: str) -> EmittedModel:
         ) from None
     files = [
         (f"{model.spec.name}.c", c_source.encode()),
-        (f"{model.spec.name}.h", emit_header(model, digest, exported).encode()),
+        (f"{model.spec.name}.h", emit_header(model, digest, exported, model_file).encode()),
         ("model.json", (json.dumps(info, indent=2, sort_keys=True) + "\n").encode()),
         ("derivation.md", derivation_markdown.encode()),
     ]

@@ -7,6 +7,7 @@ inputs and parameters it reads unpacked into named locals, so the C reads like t
 from __future__ import annotations
 
 import re
+import textwrap
 
 from dataclasses import dataclass
 
@@ -18,6 +19,7 @@ from modelgen.derive import DerivedModel
 from modelgen.kernel_interface import KernelInterface
 from modelgen.resources import templates_dir
 from modelgen.texts import c_comment
+from modelgen.version import __version__
 
 
 @dataclass(frozen=True)
@@ -179,7 +181,7 @@ def _body(
         "unpack": unpack,
         "cse": [{"name": s.name, "code": printer.doprint(e)} for s, e in replacements],
         "entries": [
-            {"index": i * cols + j, "row": i, "col": j, "code": printer.doprint(e)}
+            {"index": i * cols + j, "row": i, "col": j, "code": printer.doprint(e), "comment": ""}
             for (i, j, _), e in zip(entries, reduced)
         ],
         "dense": len(entries) == rows * cols,
@@ -221,7 +223,11 @@ def environment() -> jinja2.Environment:
 
 def interface_comment(interface: KernelInterface) -> str:
     """/* c_symbol: what it does. / each argument / each return code */, every line through c_comment."""
-    return "/* " + "\n * ".join(c_comment(line) for line in interface.prose()) + "\n */"
+    lines = []
+    for line in interface.prose():  # an argument's or a code's description wraps under its start
+        indent = 16 if line.startswith("  returns") else 20 if line.startswith("  ") else 4
+        lines += textwrap.wrap(c_comment(line), 100, subsequent_indent=" " * indent, break_on_hyphens=False)
+    return "/* " + "\n * ".join(lines) + "\n */"
 
 
 # the templates the C source is rendered from (model.c.j2 includes the others) and the header's
@@ -229,7 +235,22 @@ C_TEMPLATES = ("model.c.j2", "step.c.j2", "crossings.c.j2", "rk4.c.j2", "variati
 HEADER_TEMPLATE = "model.h.j2"
 
 
-def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest: str, interfaces) -> dict:
+def short_expression(expr: sp.Expr, limit: int = 60) -> str:
+    """The expression a hoisted constant stands for, as a comment names it: sympy's text, shortened."""
+    text = " ".join(sp.sstr(expr).split())
+    return c_comment(text if len(text) <= limit else text[: limit - 3] + "...")
+
+
+def _named_constants(body: dict, constants: list[tuple[sp.Symbol, sp.Expr]]) -> dict:
+    """The constants' body with each c[k] = ... followed by a comment naming what it is."""
+    return dict(
+        body, entries=[dict(e, comment=short_expression(constants[e["index"]][1])) for e in body["entries"]]
+    )
+
+
+def c_context(
+    model: DerivedModel, functions: tuple[MatrixFunction, ...], digest: str, interfaces, model_file: str = ""
+) -> dict:
     """Every variable of the C templates: the printed functions, the model's names and sizes, and
     the recorded interfaces (`kernels`, by name) whose prototypes head the kernels' definitions.
 
@@ -268,12 +289,14 @@ def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest
         source=c_comment(spec.source),
         digest=digest,
         sympy_version=sp.__version__,
+        modelgen_version=__version__,
+        model_file=model_file_text(model_file),
         reduction=c_comment(model.reduced.reason),
         **{
             key: [{"index": i, "name": n, "description": d, "unit": u} for i, (n, d, u) in enumerate(rows)]
             for key, rows in (("states", states), ("inputs", inputs), ("parameters", parameters))
         },
-        constants=_body(constants_fn, names, printer),
+        constants=_named_constants(_body(constants_fn, names, printer), constants),
         n_constants=len(constants),
         functions=[
             dict(
@@ -286,14 +309,16 @@ def c_context(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest
         ],
         sides=sides,
         lane_functions=lane_functions,
-        n_states=len(states),
-        n_inputs=len(model.inputs),
-        n_parameters=len(model.parameters),
         kernels={f.name: f for f in interfaces},
     )
 
 
-def header_context(model: DerivedModel, digest: str, interfaces) -> dict:
+def model_file_text(model_file: str) -> str:
+    """The model file as the C's opening comment names it (through c_comment: a user's file name)."""
+    return c_comment(model_file) if model_file else "(none: a spec built in Python)"
+
+
+def header_context(model: DerivedModel, digest: str, interfaces, model_file: str = "") -> dict:
     """Every variable of the header template: the prototypes of the exported functions."""
     spec = model.spec
     return dict(
@@ -301,6 +326,8 @@ def header_context(model: DerivedModel, digest: str, interfaces) -> dict:
         title=c_comment(spec.title),
         digest=digest,
         sympy_version=sp.__version__,
+        modelgen_version=__version__,
+        model_file=model_file_text(model_file),
         guard=f"MODELGEN_{spec.name.upper()}_H",
         n_states=len(model.state_descriptions),
         n_inputs=len(model.inputs),
@@ -309,11 +336,15 @@ def header_context(model: DerivedModel, digest: str, interfaces) -> dict:
     )
 
 
-def emit_c(model: DerivedModel, functions: tuple[MatrixFunction, ...], digest: str, interfaces) -> str:
+def emit_c(
+    model: DerivedModel, functions: tuple[MatrixFunction, ...], digest: str, interfaces, model_file: str = ""
+) -> str:
     """The whole C source of the model (it includes the header `emit_header` writes)."""
-    return environment().get_template("model.c.j2").render(c_context(model, functions, digest, interfaces))
+    context = c_context(model, functions, digest, interfaces, model_file)
+    return environment().get_template("model.c.j2").render(context)
 
 
-def emit_header(model: DerivedModel, digest: str, interfaces) -> str:
+def emit_header(model: DerivedModel, digest: str, interfaces, model_file: str = "") -> str:
     """NAME.h: the prototypes of every exported function, from their recorded interfaces."""
-    return environment().get_template(HEADER_TEMPLATE).render(header_context(model, digest, interfaces))
+    context = header_context(model, digest, interfaces, model_file)
+    return environment().get_template(HEADER_TEMPLATE).render(context)

@@ -62,7 +62,7 @@ RUN_CODES = (
 FLOW_CODES = ((0, "finished"), (1, "the state or Phi became non-finite"))
 LANES_CODES = ((0, "finished (each lane's own code in codes)"), (3, "lanes differs from the library's LANES"))
 
-U_TABLE = "the inputs at the 2*steps half steps of one mesh period, u_table[k * N_INPUTS + i]"
+U_TABLE = "the inputs at the 2*steps half steps of one mesh period, row k at half step k"
 COEF = "per input [mean, cos_1 .. cos_H, sin_1 .. sin_H] of its series in the mesh phase: N_INPUTS rows of 1 + 2 H"
 STATS = (
     "over the samples at the start of every recorded step: sum, sum of squares, max, min of the mesh "
