@@ -34,6 +34,18 @@ class FourierSeries:
         return not any(self.cos) and not any(self.sin)
 
     def __call__(self, theta: np.ndarray | float) -> np.ndarray | float:
+        """The series' value at the mesh phase `theta`.
+
+        Parameters
+        ----------
+        theta : float or array_like, shape (n,)
+            Mesh phases (rad); any shape.
+
+        Returns
+        -------
+        float or numpy.ndarray, shape (n,)
+            A float for a scalar `theta`, else an array of its shape.
+        """
         theta = np.asarray(theta, dtype=float)
         value = np.full_like(theta, self.mean)
         for r, c in enumerate(self.cos, start=1):

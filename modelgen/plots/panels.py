@@ -13,7 +13,18 @@ MARK_COLOUR = "0.45"
 
 def dynamic_factor_panel(bx, df, *, log: bool) -> None:
     """The unloading ratio DF by source against speed with its separation and back-side levels,
-    unstable speeds ticked, and the rating dynamic factor (max / static mesh force) of all inputs."""
+    unstable speeds ticked, and the rating dynamic factor (max / static mesh force) of all inputs.
+
+    Parameters
+    ----------
+    bx : matplotlib.axes.Axes
+        The axes drawn on.
+    df : DynamicFactorMap
+        From `modelgen.analysis.dynamic_factor.dynamic_factor_map`: `speeds`, shape (speeds,);
+        `factor`, `radius` and `rating`, shape (sources, speeds).
+    log : bool
+        A logarithmic DF axis (floored at 1e-3), as beneath the Campbell diagram.
+    """
     floor = 1e-3
     others = iter(SOURCE_COLOURS * (1 + len(df.sources) // len(SOURCE_COLOURS)))
     for k, source in enumerate(df.sources):
@@ -61,7 +72,19 @@ def dynamic_factor_panel(bx, df, *, log: bool) -> None:
 
 def speed_marks(axes, marks, lo: float, hi: float, label: str = "marked speeds") -> None:
     """Grey vertical lines at the marked speeds on every axis (one legend entry, `label`, on the
-    first), their labels along the first's top, staggered downwards where neighbours would overlap."""
+    first), their labels along the first's top, staggered downwards where neighbours would overlap.
+
+    Parameters
+    ----------
+    axes : sequence of matplotlib.axes.Axes
+        The axes, sharing the speed axis; the labels go along the first's top.
+    marks : sequence of (float, str)
+        (speed, label) pairs; those outside [lo, hi] are left out.
+    lo, hi : float
+        The speed axis's limits.
+    label : str
+        The marks' one legend entry.
+    """
     inside = sorted((float(s), text) for s, text in marks if lo <= s <= hi)
     for a in axes:
         for k, (speed, _) in enumerate(inside):

@@ -147,7 +147,18 @@ def _basin_figure(ds: xr.Dataset):
 
 def grid_extent(values: np.ndarray) -> tuple[float, float]:
     """The span of a grid axis's cells (each value at the centre of its cell, as pcolormesh draws
-    them with shading='nearest')."""
+    them with shading='nearest').
+
+    Parameters
+    ----------
+    values : array_like, shape (n,)
+        The axis's values, ascending or descending, n >= 1 (a single value spans a cell of 1).
+
+    Returns
+    -------
+    (float, float)
+        The outer edges of the first and the last cell.
+    """
     values = np.asarray(values, dtype=float)
     if len(values) < 2:
         return float(values[0]) - 0.5, float(values[0]) + 0.5
@@ -162,7 +173,20 @@ REGIMES = ("period-1", "period-n (n > 1)", "transient", "quasi-periodic", "chaot
 
 def regime_labels(motion: np.ndarray, period: np.ndarray) -> np.ndarray:
     """Each cell's index in REGIMES, from its motion name ('period-1', 'period-2', ...; the internal
-    'period-n' with its period in a chart written before the names, too)."""
+    'period-n' with its period in a chart written before the names, too).
+
+    Parameters
+    ----------
+    motion : array_like of str, shape (loads, speeds)
+        Each cell's motion class (a regime chart's `motion`); any shape.
+    period : array_like of int, shape (loads, speeds)
+        Each cell's period (a regime chart's `period`), the shape of `motion`.
+
+    Returns
+    -------
+    numpy.ndarray of int, shape (loads, speeds)
+        Each cell's index in REGIMES, the shape of `motion`.
+    """
     from modelgen.analysis.motion import motion_name
 
     names = np.array([motion_name(str(k), int(p)) for k, p in zip(np.ravel(motion), np.ravel(period))])
