@@ -55,8 +55,7 @@ def lane_width(model: Model) -> int:
 
 def speed_note(model: Model) -> str:
     """The drive's speed, as the refusal of a bad speed names it (`value_rules.check_speeds`)."""
-    d = model.drive
-    return f"{d['speed']}: {d['speed_description']}, {d['speed_unit']}"
+    return model.drive.speed_note()
 
 
 def batch_size(count: int, width: int, workers: int | None) -> int:
@@ -87,7 +86,7 @@ def _check_vectors(model: Model, vectors, loads: np.ndarray) -> np.ndarray:
 def _check_loads(model: Model, P: np.ndarray, loads: np.ndarray) -> None:
     """Refuse parameter vectors, shape (n_runs, n_parameters), whose load differs from their run's."""
     names = model.generated.parameters
-    at = names.index(model.drive["load"])
+    at = names.index(model.drive.load)
     for k, row in enumerate(P):
         if row[at] != loads[k]:
             raise ParameterError(

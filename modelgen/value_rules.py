@@ -122,6 +122,16 @@ def check_positive(name: str, value: Any, note: str = "") -> float:
     return float(value)
 
 
+def check_real(name: str, value: Any, note: str = "") -> float:
+    """Refuse `value` of argument `name` unless it is a finite real number (numpy's too; not a bool
+    or a string); `note` is added to the rule, e.g. its unit."""
+    if not (is_number(value) and math.isfinite(value)):
+        raise ParameterError(
+            f"{name} = {_shown(value)} is refused: it must be a finite number" + (f" {note}" if note else "")
+        )
+    return float(value)
+
+
 def check_tolerance(name: str, value: Any) -> float:
     """Refuse a relative tolerance outside [TOLERANCE_FLOOR, 1): at 0, NaN or below round-off no two
     points match (every run its own attractor), at 1 or more every two do."""

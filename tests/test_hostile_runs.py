@@ -136,9 +136,9 @@ def test_without_a_compiler_runs_shooting_and_continuation_go_through_casadi():
     r = run(spur, 1.3, 0.1, transient_periods=20, record_periods=2)  # default method: cvodes here
     assert r.method == "cvodes" and not r.diverged
     with pytest.warns(RuntimeWarning, match="runs as 'cvodes'"):  # an explicit rk4 falls back, saying so
-        import modelgen.simulate as simulate
+        import modelgen.runtime.plan as plan
 
-        simulate._warned_fallback = False
+        plan._warned_fallback = False
         r2 = run(spur, 1.3, 0.1, transient_periods=20, record_periods=2, method="rk4", locate_impacts=True)
     assert r2.method == "cvodes" and np.allclose(r2.poincare, r.poincare)
     orbit = shoot(spur, 1.3, 0.1, r.final_state)
