@@ -345,8 +345,8 @@ def variant_vectors(model: Model, variants: Sequence[Model], load: float) -> np.
 
     Returns
     -------
-    ndarray
-        (variants, parameters). A variant whose generated code, inputs, mesh frequency or highest
+    ndarray, shape (n_variants, n_parameters)
+        One parameter vector per variant. A variant whose generated code, inputs, mesh frequency or highest
         natural frequency differ from the model's is refused by name (the lanes of one call share
         the input table and the steps per period).
 

@@ -322,7 +322,7 @@ def run(
         torque T_1, the spur pair's Omega and F_m); `rpm=` and `torque=` are aliases.
     transient_periods, record_periods : int
         Mesh periods run first and thrown away, then recorded.
-    initial_state : array, optional
+    initial_state : array_like, shape (n_states,), optional
         The state to start from, in `model.state_names` order (zeros by default).
     method : {'rk4', 'cvodes'}, optional
         Fixed-step RK4 in the generated C (default; without a compiler it runs as 'cvodes'), or
@@ -330,7 +330,7 @@ def run(
     steps : int, optional
         RK4 steps per mesh period (default: `steps_per_period`'s rule).
     series_stride : int, optional
-        Keep every n-th sample of [state, mesh deflection, mesh force] as `series`.
+        Keep every n-th sample of [state, mesh deflection, mesh force] as `samples`.
     bound : float
         A state beyond it (m, m/s) is a blow-up: the run is marked diverged.
     locate_impacts : bool

@@ -83,10 +83,6 @@ class Drive:
         """The speed as a refusal names it: 'rpm: pinion speed, rpm'."""
         return f"{self.speed}: {self.speed_description}, {self.speed_unit}"
 
-    def speed_rule(self) -> str:
-        """The rule of a speed, as `Model.at` states it: 'a finite number > 0 (pinion speed, rpm)'."""
-        return f"a finite number > 0 ({self.speed_description}, {self.speed_unit})"
-
     def speed_unit_text(self) -> str:
         """The speed's unit as printed ('rpm'; '' for a dimensionless speed)."""
         return unit_text(self.speed_unit)

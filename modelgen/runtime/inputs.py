@@ -57,7 +57,7 @@ class ModelInputs:
 
         Parameters
         ----------
-        t : float or array_like
+        t : float or array_like, shape (n_times,)
             Times in seconds (per unit time for a dimensionless model).
         speed : float
             The speed in the model's drive (`drive`: the face gear's pinion rpm, the spur pair's
@@ -65,8 +65,8 @@ class ModelInputs:
 
         Returns
         -------
-        ndarray
-            The phase at each time, of the shape of `t` (0-dimensional for a scalar).
+        ndarray, shape of `t`
+            The phase at each time (0-dimensional for a scalar `t`).
 
         Examples
         --------
@@ -86,7 +86,7 @@ class ModelInputs:
         name : str
             The input's name, one of `generated.inputs` (the face gear's k_m, r_m and eta, the
             spur pair's k and e).
-        t : float or array_like
+        t : float or array_like, shape (n_times,)
             Times in seconds (per unit time for a dimensionless model).
         speed : float
             The speed in the model's drive (`drive`: the face gear's pinion rpm, the spur pair's
@@ -137,12 +137,12 @@ class ModelInputs:
 
         Parameters
         ----------
-        theta : float or array_like
+        theta : float or array_like, shape (n_phases,)
             Mesh phases in radians (flattened).
 
         Returns
         -------
-        ndarray
+        ndarray, shape (n_phases, n_inputs)
             One row per phase, one column per input in `generated.inputs` order.
 
         Examples
@@ -172,7 +172,7 @@ class ModelInputs:
 
         Returns
         -------
-        ndarray
+        ndarray, shape (n_inputs,)
             One value per name of `generated.inputs`.
 
         Examples
@@ -191,7 +191,7 @@ class ModelInputs:
 
         Returns
         -------
-        ndarray
+        ndarray, shape (n_inputs,)
             The mean of each input's Fourier series, one per name of `generated.inputs`.
 
         Examples

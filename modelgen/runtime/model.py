@@ -179,7 +179,7 @@ class Model(ModelInputs, ModelModes):
 
         Returns
         -------
-        ndarray
+        ndarray, shape (n_parameters,)
             One value per name of `generated.parameters`, the load among them.
 
         Examples
@@ -259,7 +259,7 @@ class Model(ModelInputs, ModelModes):
         ----------
         t : float
             The time in seconds (per unit time for a dimensionless model): it sets the inputs.
-        X : array_like
+        X : array_like, shape (n_states,)
             The state, in `state_names` order.
         speed : float
             The speed in the model's drive (`drive`: the face gear's pinion rpm, the spur pair's
@@ -270,7 +270,7 @@ class Model(ModelInputs, ModelModes):
 
         Returns
         -------
-        ndarray
+        ndarray, shape (n_states,)
             dX/dt, in `state_names` order.
 
         Examples
@@ -292,7 +292,7 @@ class Model(ModelInputs, ModelModes):
         ----------
         t : float
             The time in seconds (per unit time for a dimensionless model): it sets the inputs.
-        X : array_like
+        X : array_like, shape (n_states,)
             The state, in `state_names` order.
         speed : float
             The speed in the model's drive (`drive`: the face gear's pinion rpm, the spur pair's
@@ -303,8 +303,8 @@ class Model(ModelInputs, ModelModes):
 
         Returns
         -------
-        ndarray
-            The Jacobian of `rhs`, (n_states, n_states): row i is d(dX_i/dt)/dX.
+        ndarray, shape (n_states, n_states)
+            The Jacobian of `rhs`: row i is d(dX_i/dt)/dX.
 
         Examples
         --------

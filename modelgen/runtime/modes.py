@@ -44,15 +44,15 @@ class ModelModes:
 
         Parameters
         ----------
-        u : ndarray
+        u : ndarray, shape (n_inputs,)
             Inputs, in the generated code's input order (as `input_vector` gives them).
-        p : ndarray
+        p : ndarray, shape (n_parameters,)
             Parameter values, in the generated code's parameter order (as `parameter_vector`
             gives them).
 
         Returns
         -------
-        c : ndarray
+        c : ndarray, shape (n_states,)
             The mesh deflection's coefficient of each state, in `state_names` order.
         d : float
             Its value at the zero state.
@@ -78,13 +78,13 @@ class ModelModes:
 
         Parameters
         ----------
-        u : array_like, optional
+        u : array_like, shape (n_inputs,), optional
             Inputs, in the generated code's input order (default: `mean_input_vector`).
 
         Returns
         -------
-        tuple of ndarray
-            M, K_lin and C_lin, each (n, n) with n the number of coordinates.
+        tuple of ndarray, each shape (n, n)
+            M, K_lin and C_lin, n the number of generalised coordinates.
 
         Examples
         --------
@@ -107,7 +107,7 @@ class ModelModes:
 
         Returns
         -------
-        ndarray
+        ndarray, shape (n,)
             One frequency per generalised coordinate, from the eigenvalues of M^-1 K_lin
             (`linear_matrices`).
 
