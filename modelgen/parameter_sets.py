@@ -109,8 +109,14 @@ class OperatingRange:
 
 @dataclass(frozen=True)
 class DerivationNotes:
-    """A parameter set's part of the derivation document: equation numbers of its source by step
-    (keys as `modelgen.docs.STEPS`), and paragraphs printed after a step."""
+    """A parameter set's part of the derivation document and of the generated C: equation numbers of
+    its source by step (keys as `modelgen.derivation_page.STEPS`), and paragraphs printed after a step.
+
+    The derivation page heads its steps with the equation numbers, and the generated C's function
+    descriptions (`modelgen.emit.model_functions`) cite those of "state_section" (rhs),
+    "reduced_mass", "reduced_stiffness", "damping" (the matrices), "mesh_coordinate"
+    (mesh_deflection) and "mesh_force" (mesh_force, half_backlash), and no others: a model without a
+    parameter set, or a set without notes, cites none."""
 
     equation_numbers: Mapping[str, str] = field(default_factory=dict)
     paragraphs: Mapping[str, str] = field(default_factory=dict)

@@ -7,6 +7,7 @@ would be written with what is on disk, without writing.
 from __future__ import annotations
 
 import logging
+import os
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -40,10 +41,10 @@ def model_file_name(path: Path | None, spec: ModelSpec) -> str:
         if spec.name not in SHIPPED_MODELS:
             return ""
         path = MODELS_DIR / spec.name / "model.toml"
-    resolved = Path(path).resolve()
-    if resolved.is_relative_to(PACKAGE_DIR):
-        return resolved.relative_to(PACKAGE_DIR).as_posix()
-    return resolved.name
+    absolute = Path(os.path.abspath(path))  # the text only: a name the file system refuses is named too
+    if absolute.is_relative_to(PACKAGE_DIR):
+        return absolute.relative_to(PACKAGE_DIR).as_posix()
+    return absolute.name
 
 
 def generate(spec: ModelSpec, model_file: Path | None = None) -> EmittedModel:

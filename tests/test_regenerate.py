@@ -192,3 +192,16 @@ def test_regenerate_check_reports_stale_files_after_spec_py_changes(copy, monkey
     _touched(monkeypatch, tmp_path, "spec.py")
     assert main(["regenerate", "--check", "--out", str(copy)]) == 1
     assert "spur.c (differs)" in capsys.readouterr().err
+
+
+def test_the_c_names_a_users_model_file_by_its_name_and_a_shipped_one_by_its_path(tmp_path):
+    from modelgen.regenerate import MODELS_DIR, SHIPPED_MODELS, generate, model_file_name
+
+    spur = SHIPPED_MODELS["spur"]()
+    assert model_file_name(MODELS_DIR / "spur" / "model.toml", spur) == "models/spur/model.toml"
+    assert model_file_name(None, spur) == "models/spur/model.toml"  # a shipped model's spec, its file
+    assert model_file_name(tmp_path / "mine.toml", spur) == "mine.toml"
+    files = dict(generate(spur, tmp_path / "x??=y*.toml").files)
+    for name in ("spur.c", "spur.h"):
+        assert " * Model file: x? ?=y*.toml\n" in files[name].decode()  # through c_comment: no trigraph
+    assert '"model_file": "x??=y*.toml"' in files["model.json"].decode()

@@ -85,7 +85,8 @@ def _with_texts(spec: ModelSpec, text: str) -> ModelSpec:
 
 def _sources(spec: ModelSpec, folder: Path) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
-    for name, data in generate(spec).files:
+    # the model file's name reaches the C too (its opening comments): the same text in it
+    for name, data in generate(spec, Path("/elsewhere") / f"{spec.title}.toml").files:
         if name.endswith((".c", ".h")):
             (folder / name).write_bytes(data)
     return folder / f"{spec.name}.c"

@@ -27,6 +27,8 @@ from modelgen.parameter_sets import (
 )
 from modelgen.value_rules import POSITIVE, REAL, Rule
 
+# The paper's equation numbers by derivation step: the derivation page heads its steps with them and
+# the generated C's function descriptions cite them.
 NOTES = DerivationNotes(
     equation_numbers={
         "energies": "eqs 1-4",
