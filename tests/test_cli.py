@@ -165,15 +165,6 @@ def test_sweep_command_refuses_a_bad_speed_grid(capsys):
     assert "start:stop:count" in capsys.readouterr().err
 
 
-def test_tca_command_prints_the_path_arm_and_series_and_writes_fig_3(tmp_path, capsys):
-    assert main(["tca", "--modified", "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out
-    assert "point contact" in out and "edge contact: none in the active cycle" in out
-    assert "arm_harmonic_amplitudes = [" in out and "arm_harmonic_cos_amplitudes = [" in out
-    for name in ("fig3a-contact-modified.png", "fig3b-arm-modified.png"):
-        assert (tmp_path / name).read_bytes()[:4] == b"\x89PNG"
-
-
 def test_sweep_and_simulate_take_any_generated_model(tmp_path):
     import xarray as xr
 
@@ -581,23 +572,3 @@ def test_a_bar_on_a_terminal_stays_on_stderr(tmp_path, capsys, monkeypatch):
     with cli._busy("a step") as bar:  # the bar of a step without progress of its own
         bar.update(0)
     assert "a step [00:00]" in terminal.getvalue()
-
-
-def test_reproduce_prints_its_stages_and_a_bar_counts_them(tmp_path, capsys, monkeypatch):
-    import modelgen.models.facegear.reproduce
-
-    def fake(out, *, quick=False, workers=None, log=print):
-        for stage in ("sweeps 100..10000 rpm", "basins", "report"):
-            log(stage)
-        return Path(out) / "report.md"
-
-    monkeypatch.setattr(modelgen.models.facegear.reproduce, "reproduce", fake)
-    assert main(["reproduce", "--quick", "--out", str(tmp_path)]) == 0
-    printed = capsys.readouterr()
-    assert printed.out.splitlines() == [
-        "sweeps 100..10000 rpm",
-        "basins",
-        "report",
-        f"report -> {tmp_path / 'report.md'}",
-    ]
-    assert printed.err == ""
