@@ -65,7 +65,15 @@ def _chart_model(args: argparse.Namespace):
 
 def _chart_by_factor(model, speeds: np.ndarray, variation: np.ndarray, stiffness: str, delay: float):
     """`parametric_chart`, one variation factor at a time (the rows are independent; every call with
-    the steps of the lowest speed, as one call takes), so that a bar counts the factors done."""
+    the steps of the lowest speed, as one call takes), so that a bar counts the factors done.
+
+    Parameters
+    ----------
+    speeds : array_like, shape (n,)
+        The chart's speeds.
+    variation : array_like, shape (m,)
+        The factors on the mesh stiffness's variation, one row each.
+    """
     from tqdm import tqdm
 
     from modelgen.analysis.floquet import StabilityChart, parametric_chart

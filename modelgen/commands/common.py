@@ -55,7 +55,13 @@ def _said(args: argparse.Namespace, dest: str) -> str:
 
 
 def speeds_from_text(text: str, option: str = "--speed") -> np.ndarray:
-    """'start:stop:count' (inclusive, like numpy.linspace) or a comma-separated list of numbers."""
+    """'start:stop:count' (inclusive, like numpy.linspace) or a comma-separated list of numbers.
+
+    Returns
+    -------
+    ndarray, shape (count,)
+        The values; a refusal names `option` as the user typed it.
+    """
     try:
         if ":" in text:
             start, stop, count = text.split(":")

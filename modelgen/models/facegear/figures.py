@@ -13,7 +13,22 @@ from modelgen.figure_tools import save_figure
 
 
 def on_tooth(radius: np.ndarray, height: np.ndarray, design) -> np.ndarray:
-    """Where points lie on the face-gear tooth's surface: within the face width and below the top land."""
+    """Where points lie on the face-gear tooth's surface: within the face width and below the top land.
+
+    Parameters
+    ----------
+    radius : array_like, shape (n,)
+        The points' radii in the face gear's frame, mm.
+    height : array_like, shape (n,)
+        Their heights z_2, mm.
+    design : FaceGearDesign
+        The drive's geometry (its face width and top land).
+
+    Returns
+    -------
+    ndarray of bool, shape (n,)
+        True where the point is on the tooth.
+    """
     return (
         (radius >= design.inner_radius) & (radius <= design.outer_radius) & (height <= design.face_top + 1e-9)
     )
