@@ -9,7 +9,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from modelgen.figure_tools import save_figure
+from modelgen.plots.figure_tools import save_figure
 
 
 def on_tooth(radius: np.ndarray, height: np.ndarray, design) -> np.ndarray:
