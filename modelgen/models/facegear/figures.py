@@ -66,7 +66,7 @@ def contact_path(result, path: Path) -> Path:
     >>> from modelgen.models.facegear.geometry.radial_limits import checked_design
     >>> from modelgen.models.facegear.geometry.tca import tooth_contact_analysis
     >>> from modelgen.parameter_sets import find
-    >>> from modelgen.plots import contact_path
+    >>> from modelgen.models.facegear.figures import contact_path
     >>> values = dict(find("facegear").resolve(None, None).values)  # the face gear's parameter file
     >>> result = tooth_contact_analysis(checked_design(values, modified=True))
     >>> result.contact
@@ -144,7 +144,7 @@ def arm_of_meshing_force(result, fit, path: Path) -> Path:
     >>> from modelgen.models.facegear.geometry.radial_limits import checked_design
     >>> from modelgen.models.facegear.geometry.tca import tooth_contact_analysis
     >>> from modelgen.parameter_sets import find
-    >>> from modelgen.plots import arm_of_meshing_force
+    >>> from modelgen.models.facegear.figures import arm_of_meshing_force
     >>> params = find("facegear").resolve(None, None)  # the face gear's parameter file
     >>> result = tooth_contact_analysis(checked_design(dict(params.values), modified=True))
     >>> fit = fit_arm(result, params["contact_ratio"], params["arm_harmonics"])
