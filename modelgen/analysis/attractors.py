@@ -89,15 +89,14 @@ def coexisting_attractors(
     >>> [a.share for a in coexisting_attractors(spur, 0.85, 0.1, starts, record_periods=16, workers=1)]
     [0.5, 0.5]
     """
-    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     # checked before the runs (sweep_states checks the rest): a motion class needs two points
     check_tolerance("tol", tol)
     check_integer("record_periods", record_periods, 2, "(a motion class needs two Poincaré points)")
     check_workers(workers)
     results = sweep_states(
         model,
-        rpm,
-        torque,
+        speed,
+        load,
         initial_states,
         transient_periods=transient_periods,
         record_periods=record_periods,

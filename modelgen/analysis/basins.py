@@ -24,6 +24,7 @@ converging ('transient') is not settled either. Motions are named by `motion.mot
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, replace
 
 import numpy as np
 import xarray as xr
@@ -35,16 +36,11 @@ from modelgen.errors import ParameterError
 from modelgen.lanes import batch_size, lane_width, run_lanes
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
 from modelgen.runtime import Model
-from modelgen.simulate import DIVERGENCE_BOUND, check_run, check_size, steps_per_period
+from modelgen.runtime.plan import RunPlan
+from modelgen.runtime.point import OperatingPoint
+from modelgen.simulate import DIVERGENCE_BOUND, check_size
 from modelgen.execute import Executor
-from modelgen.value_rules import (
-    check_bound,
-    check_integer,
-    check_state,
-    check_states,
-    check_tolerance,
-    check_workers,
-)
+from modelgen.value_rules import check_integer, check_state, check_states, check_tolerance, check_workers
 
 MAX_PERIOD = 16  # periods sought per run (longer ones count as non-periodic)
 POINTS = 16  # Poincaré points kept per attractor in the Dataset
@@ -120,28 +116,41 @@ def next_transient(done: int, record: int, longest: int) -> int | None:
     return after if after >= done + record else None
 
 
-def _reduce(
-    model: Model, speed, load, states, transient, record, bound, coordinate, longest, limits=DEFAULT_LIMITS
-):
-    """Worker side: run the states in lanes, continue those not settled (up to `longest` periods
-    before the record), keep of each what grouping needs and the transient it had."""
-    out: list = [None] * len(states)
-    todo, starts, done, extra = np.arange(len(states)), np.asarray(states), int(transient), int(transient)
+@dataclass(frozen=True)
+class BasinPart:
+    """Some initial states at one point: what a worker needs besides the model and the plan."""
+
+    speed: float
+    load: float
+    states: np.ndarray  # shape (runs, n_states)
+    coordinate: int  # the mesh coordinate's position in the state
+    longest: int  # the longest transient a run not yet settled is continued to
+
+
+def _reduce(model: Model, part: BasinPart, plan: RunPlan) -> list:
+    """Worker side: run the states in lanes, continue those not settled (up to `part.longest`
+    periods before the record), keep of each what grouping needs and the transient it had."""
+    out: list = [None] * len(part.states)
+    todo, starts = np.arange(len(part.states)), np.asarray(part.states)
+    done = extra = plan.transient_periods
+    record = plan.record_periods
     while True:
         runs = run_lanes(
             model,
-            [speed] * len(todo),
-            load,
+            [part.speed] * len(todo),
+            part.load,
             initial_states=starts,
             transient_periods=extra,
             record_periods=record,
-            bound=bound,
-            limits=limits,
+            steps=plan.steps,
+            bound=plan.bound,
+            locate_impacts=plan.locate_impacts,
+            limits=plan.limits,
         )
         for i, r in zip(todo, runs):
-            out[i] = (*_verdict(r, coordinate), done)
+            out[i] = (*_verdict(r, part.coordinate), done)
         again = [k for k, i in enumerate(todo) if out[i][0] == "not settled"]
-        after = next_transient(done, record, longest)
+        after = next_transient(done, record, part.longest)
         if not again or after is None:
             return out
         starts = np.array([runs[k].final_state for k in again])
@@ -159,24 +168,22 @@ def _grid_runs(grid) -> int:
     return int(np.prod([max(int(c), 0) for c in counts], dtype=object)) if ok and counts else 0
 
 
-def _check_work(
-    model: Model, speed, load, runs: int, transient_periods, record_periods, limits: Limits, longest=None
-) -> None:
+def _check_work(point: OperatingPoint, plan: RunPlan, runs: int, longest: int) -> None:
     """Refuse a basin map whose runs (each its own run, reduced and grouped in Python), whose memory
     (per run: its state, its reduced points, a deflection sequence, labels) or whose longest run
-    (continued to `longest` periods before its record) exceed `limits`, before any grid is built
-    or any worker starts."""
-    check_run(model, speed, load, transient_periods, record_periods, None, "rk4")
-    transient_periods = max(int(transient_periods), int(longest or 0))
+    (continued to `longest` periods before its record) exceed the plan's limits, before any grid
+    is built or any worker starts."""
+    model, limits, record = point.model, plan.limits, plan.record_periods
     n = len(model.state_names)
     check_items(runs, f"a basin map of {count_text(runs)} runs", limits)
     check_array(
-        runs * ((MAX_PERIOD + 4) * n + int(record_periods) + 50),
+        runs * ((MAX_PERIOD + 4) * n + record + 50),
         8,
         f"a basin map of {count_text(runs)} runs (its states, reduced runs and labels)",
         limits,
     )
-    check_size(model, steps_per_period(model, speed), transient_periods, record_periods, 0, limits)
+    transient = max(plan.transient_periods, longest)
+    check_size(model, plan.steps_at(point), transient, record, 0, limits)
 
 
 def _matches(kind, period, signature, rep, scale, tol) -> bool:
@@ -257,38 +264,68 @@ def basins(
     """
     # every argument is checked before any grid is built or any worker starts
     check_integer("record_periods", record_periods, 2, "(a motion class needs two Poincaré points)")
-    check_run(model, speed, load, transient_periods, record_periods, None, "rk4")
+    plan = RunPlan(transient_periods, record_periods, "rk4", bound=bound, limits=limits)
+    return basins_at(
+        model.at(speed, load),
+        plan,
+        grid=grid,
+        initial_states=initial_states,
+        base=base,
+        tol=tol,
+        workers=workers,
+        max_transient_periods=max_transient_periods,
+    )
+
+
+def basins_at(
+    point: OperatingPoint,
+    plan: RunPlan,
+    *,
+    grid: Mapping[str, tuple[float, float, int]] | None = None,
+    initial_states: Sequence | None = None,
+    base=None,
+    tol: float = 1e-3,
+    workers: int | None = None,
+    max_transient_periods: int | None = None,
+) -> xr.Dataset:
+    """`basins` at an operating point (`Model.at`), as `plan` says (its record at least two periods;
+    the lane kernel, RK4: its method None or 'rk4').
+
+    Returns
+    -------
+    Dataset
+        As `basins` returns it.
+    """
+    model = point.model
+    check_integer("record_periods", plan.record_periods, 2, "(a motion class needs two Poincaré points)")
+    if plan.method not in (None, "rk4"):
+        raise ParameterError(f"method {plan.method!r} is refused here: basins run in the RK4 lane kernel")
+    plan = replace(plan, method="rk4")
     check_tolerance("tol", tol)
     check_workers(workers)
-    check_bound(bound)
     longest = LONGEST_TRANSIENT if max_transient_periods is None else max_transient_periods
     longest = max(
         check_integer("max_transient_periods", longest, 0, "(periods before the record)"),
-        int(transient_periods),
-    )  # transient_periods: checked by check_run above
+        plan.transient_periods,
+    )
     if (grid is None) == (initial_states is None):
         raise ParameterError("basins needs a grid or initial_states (one of them)")
     if grid is None and base is not None:
         raise ParameterError("base is refused with initial_states: it is the state a grid varies from")
     if grid is not None:
-        _check_work(model, speed, load, _grid_runs(grid), transient_periods, record_periods, limits, longest)
-        axes, states = grid_states(model, grid, base, limits=limits)
+        _check_work(point, plan, _grid_runs(grid), longest)
+        axes, states = grid_states(model, grid, base, limits=plan.limits)
     else:
         axes, states = {}, check_states("initial_states", initial_states, model.state_names, None, "run")
-    # a bad speed, load or period count is refused before any worker starts
-    check_run(model, speed, load, transient_periods, record_periods, states[0], "rk4")
-    _check_work(model, speed, load, len(states), transient_periods, record_periods, limits, longest)
+    _check_work(point, plan, len(states), longest)
     coordinate = list(model.state_names).index(model.generated.mesh_coordinate)
     chunk = batch_size(len(states), lane_width(model), workers)
-    fixed = (float(speed), float(load))
-    run_args = (int(transient_periods), int(record_periods), float(bound), coordinate, int(longest), limits)
     parts = [slice(k, min(k + chunk, len(states))) for k in range(0, len(states), chunk)]
+    tasks = [(BasinPart(point.speed, point.load, states[s], coordinate, longest), plan) for s in parts]
     with Executor(model, workers, None) as executor:
-        done = executor.gather(_reduce, [(*fixed, states[part], *run_args) for part in parts])
+        done = executor.gather(_reduce, tasks)
     reduced = [run for runs in done for run in runs]  # the parts are consecutive, in order
-    return _dataset(
-        model, speed, load, axes, states, reduced, tol, transient_periods, record_periods, longest
-    )
+    return _dataset(point, plan, axes, states, reduced, tol, longest)
 
 
 def minimal_period(points: np.ndarray, scale: np.ndarray, tol: float) -> int:
@@ -303,7 +340,9 @@ def minimal_period(points: np.ndarray, scale: np.ndarray, tol: float) -> int:
     return n
 
 
-def _dataset(model, speed, load, axes, states, reduced, tol, transient, record, longest) -> xr.Dataset:
+def _group(reduced: list, tol: float) -> tuple[np.ndarray, list[tuple], list[Motion]]:
+    """The attractor of each reduced run (-1: diverged, -2: not settled), the attractors'
+    representatives and their motions; each periodic run taken at its minimal period within tol."""
     finished = [r for r in reduced if r[0] == "period-n"]
     scale = np.max([np.max(np.abs(r[2]), axis=0) for r in finished], axis=0) if finished else None
     if scale is not None:
@@ -340,6 +379,12 @@ def _dataset(model, speed, load, axes, states, reduced, tol, transient, record, 
     labels = renumber[labels]
     representatives = [representatives[a] for a in kept]
     motions = [motions[a] for a in kept]
+    return labels, representatives, motions
+
+
+def _dataset(point: OperatingPoint, plan: RunPlan, axes, states, reduced, tol, longest) -> xr.Dataset:
+    model = point.model
+    labels, representatives, motions = _group(reduced, tol)
     count = len(representatives)
     n = len(model.state_names)
     points = np.full((count, POINTS, n), np.nan)
@@ -394,15 +439,15 @@ def _dataset(model, speed, load, axes, states, reduced, tol, transient, record, 
         title=f"modelgen basins of attraction of {model.generated.title}",
         model=model.name,
         case=str(model.case),
-        speed=float(speed),
+        speed=point.speed,
         speed_parameter=model.drive["speed"],
         speed_unit=model.drive["speed_unit"],
-        load=float(load),
+        load=point.load,
         load_parameter=model.drive["load"],
         load_unit=model.drive["load_unit"],
-        transient_periods=int(transient),
+        transient_periods=plan.transient_periods,
         max_transient_periods=int(longest),
-        record_periods=int(record),
+        record_periods=plan.record_periods,
         tol=float(tol),
         lanes=lane_width(model),
         model_input_hash=model.generated.input_hash,

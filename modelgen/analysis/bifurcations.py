@@ -15,6 +15,7 @@ import xarray as xr
 from modelgen.analysis.impacts import impact_class
 from modelgen.analysis.jumps import JumpWindow
 from modelgen.analysis.motion import Motion, classify_motion
+from modelgen.drive_names import drive_aliases
 
 DIRECTIONS = ("up", "down")
 
@@ -93,13 +94,14 @@ def up_down_classes(ds: xr.Dataset) -> dict[str, list[Motion]]:
     return {d: motion_classes(ds.sel(direction=d)) for d in DIRECTIONS}
 
 
-def period_doublings(rpm: Sequence[float], motions: Sequence[Motion]) -> list[PeriodDoubling]:
-    """P_n -> P_2n between neighbouring speeds, in the order of `rpm` (the sweep's order).
+@drive_aliases
+def period_doublings(speed: Sequence[float], motions: Sequence[Motion]) -> list[PeriodDoubling]:
+    """P_n -> P_2n between neighbouring speeds, in the order of `speed` (the sweep's order).
 
     Parameters
     ----------
-    rpm : sequence of float
-        The speeds, in the sweep's order.
+    speed : sequence of float
+        The speeds, in the sweep's order (`rpm=` is an alias).
     motions : sequence of Motion
         Their motion classes (`motion_classes`).
 
@@ -117,7 +119,7 @@ def period_doublings(rpm: Sequence[float], motions: Sequence[Motion]) -> list[Pe
     """
     periods = [m.period if m.kind == "period-n" else None for m in motions]
     return [
-        PeriodDoubling(float(rpm[k]), periods[k - 1], periods[k])
+        PeriodDoubling(float(speed[k]), periods[k - 1], periods[k])
         for k in range(1, len(periods))
         if periods[k - 1] and periods[k] and periods[k] == 2 * periods[k - 1]
     ]
@@ -128,20 +130,21 @@ def chaotic_indices(motions: Sequence[Motion]) -> list[int]:
     return [k for k, m in enumerate(motions) if m.kind == "chaotic"]
 
 
-def chaotic_speeds(rpm: Sequence[float], motions: Sequence[Motion]) -> list[float]:
+@drive_aliases
+def chaotic_speeds(speed: Sequence[float], motions: Sequence[Motion]) -> list[float]:
     """The speeds classified chaotic.
 
     Parameters
     ----------
-    rpm : sequence of float
-        The speeds, in the sweep's order.
+    speed : sequence of float
+        The speeds, in the sweep's order (`rpm=` is an alias).
     motions : sequence of Motion
         Their motion classes (`motion_classes`).
 
     Returns
     -------
     list of float
-        The speeds whose motion is "chaotic", in the order of `rpm`.
+        The speeds whose motion is "chaotic", in the order of `speed`.
 
     Examples
     --------
@@ -159,26 +162,27 @@ def chaotic_speeds(rpm: Sequence[float], motions: Sequence[Motion]) -> list[floa
     >>> chaotic_speeds([0.6, 0.7, 0.8, 0.9, 1.0], [regular, chaos, chaos, regular, chaos])
     [0.7, 0.8, 1.0]
     """
-    return [float(rpm[k]) for k in chaotic_indices(motions)]
+    return [float(speed[k]) for k in chaotic_indices(motions)]
 
 
-def chaos_onsets(rpm: Sequence[float], motions: Sequence[Motion]) -> list[float]:
+@drive_aliases
+def chaos_onsets(speed: Sequence[float], motions: Sequence[Motion]) -> list[float]:
     """The first speed of every run of consecutive chaotic speeds.
 
-    A run is of neighbours in the order of `rpm`, and its first speed is the first in that order
+    A run is of neighbours in the order of `speed`, and its first speed is the first in that order
     (the lowest, for the ascending speeds of a sweep's Dataset, in either direction).
 
     Parameters
     ----------
-    rpm : sequence of float
-        The speeds, in the sweep's order.
+    speed : sequence of float
+        The speeds, in the sweep's order (`rpm=` is an alias).
     motions : sequence of Motion
         Their motion classes (`motion_classes`).
 
     Returns
     -------
     list of float
-        One speed per run of chaotic speeds, in the order of `rpm`.
+        One speed per run of chaotic speeds, in the order of `speed`.
 
     Examples
     --------
@@ -196,7 +200,7 @@ def chaos_onsets(rpm: Sequence[float], motions: Sequence[Motion]) -> list[float]
     >>> chaos_onsets([0.6, 0.7, 0.8, 0.9, 1.0], [regular, chaos, chaos, regular, chaos])
     [0.7, 1.0]
     """
-    return [float(rpm[k]) for k in chaotic_indices(motions) if k == 0 or motions[k - 1].kind != "chaotic"]
+    return [float(speed[k]) for k in chaotic_indices(motions) if k == 0 or motions[k - 1].kind != "chaotic"]
 
 
 def first_impact(ds: xr.Dataset, kind: str = "single-sided impact", direction: str = "up") -> float | None:
@@ -245,4 +249,4 @@ def matched(found: Sequence[float], targets: Sequence[float], tol: float) -> lis
 
 def windows_at(windows: Sequence[JumpWindow], start: float, end: float, tol: float) -> list[JumpWindow]:
     """The jump windows whose both ends are near (`start`, `end`)."""
-    return [w for w in windows if near(w.start_rpm, start, tol) and near(w.end_rpm, end, tol)]
+    return [w for w in windows if near(w.start, start, tol) and near(w.end, end, tol)]

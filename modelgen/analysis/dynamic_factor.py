@@ -225,8 +225,7 @@ def dynamic_factor_map(
     >>> [round(float(f), 3) for f in df.rating[0]]  # largest mesh force over the static one
     [1.266, 3.01]
     """
-    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    setup = _setup(model, rpm, torque, sources, limits, "a dynamic-factor map")
+    setup = _setup(model, speed, load, sources, limits, "a dynamic-factor map")
     shape = (len(setup.sources), len(setup.speeds))
     factor, radius, rating = np.full(shape, np.nan), np.full(shape, np.nan), np.full(shape, np.nan)
     for k, where, rho, delta, force in _solutions(model, setup):
@@ -260,11 +259,12 @@ class _Setup:
     sign: float
     elastic: float  # sign * delta_static - B
     buckets: np.ndarray  # RK4 steps per period of each speed
+    frequencies: np.ndarray  # the mesh frequency at each speed (its operating point's)
 
 
-def _static(model: Model, torque: float) -> tuple[np.ndarray, float, float]:
-    """(a state in contact, the static mesh deflection, the static mesh force) under the mean load."""
-    p = model.parameter_vector(torque)
+def _static(model: Model, load: float, p: np.ndarray) -> tuple[np.ndarray, float, float]:
+    """(a state in contact, the static mesh deflection, the static mesh force) under the mean load,
+    `p` the parameter vector at `load`."""
     B = half_backlash(model, p)
     mean = model.mean_input_vector()
     X_contact = contact_state(model, mean, p, depth=3.0)
@@ -274,7 +274,7 @@ def _static(model: Model, torque: float) -> tuple[np.ndarray, float, float]:
     delta_static = float(c0 @ X_static + d0)
     if abs(delta_static) - B <= 1e-9 * max(B, abs(delta_static)):
         raise ModelgenError(
-            f"at {model.drive['load']} = {torque:g} the static mesh deflection {delta_static:.4g} lies in the "
+            f"at {model.drive['load']} = {load:g} the static mesh deflection {delta_static:.4g} lies in the "
             f"backlash (|delta| <= B = {B:.4g}): the teeth are not loaded, so there is no dynamic factor"
         )
     return X_contact, delta_static, float(np.ravel(model.backend("mesh_force", X_static, mean, p))[0])
@@ -301,8 +301,7 @@ def static_mesh_force(model: Model, load: float) -> float:
     >>> round(static_mesh_force(modelgen.load_model(model="spur"), 0.1), 6)
     0.1
     """
-    torque = load  # the body's name for it (modelgen.drive_names)
-    return _static(model, torque)[2]
+    return _static(model, load, model.parameter_vector(load))[2]
 
 
 def rating_factor(ds, model: Model):
@@ -339,15 +338,15 @@ def rating_factor(ds, model: Model):
     return out.rename("rating_factor")
 
 
-def _setup(model: Model, rpm, torque: float, sources, limits: Limits, what: str) -> _Setup:
-    """The checked speeds and sources, the static deflection and force, and the step buckets."""
-    speeds = np.sort(np.asarray(rpm, dtype=float).reshape(-1))
+def _setup(model: Model, speed, load: float, sources, limits: Limits, what: str) -> _Setup:
+    """The checked speeds (each an operating point) and sources, the static deflection and force,
+    and the step buckets."""
+    speeds = np.sort(np.asarray(speed, dtype=float).reshape(-1))
     if speeds.size == 0:
         raise ParameterError("rpm must be a non-empty sequence of speeds")
     check_items(speeds.size, f"{what} of {count_text(speeds.size)} speeds", limits)
-    for s in speeds:
-        model.mesh_frequency(float(s))  # refuses a bad speed
-    p = model.parameter_vector(torque)
+    points = [model.at(float(s), load) for s in speeds]
+    p = points[0].parameters.copy()
     names = model.generated.inputs
     varying = tuple(n for n, s in zip(names, model.input_series()) if not s.is_constant)
     sources = (ALL, *varying) if sources is None else tuple(sources)
@@ -359,7 +358,7 @@ def _setup(model: Model, rpm, torque: float, sources, limits: Limits, what: str)
             )
     B = half_backlash(model, p)
     mean = model.mean_input_vector()
-    X_contact, delta_static, force_static = _static(model, torque)
+    X_contact, delta_static, force_static = _static(model, load, p)
     sign = 1.0 if delta_static > 0 else -1.0
     slowest = steps_per_period(model, float(np.min(speeds)))  # the most steps: refused before any table
     check_steps(slowest, f"one mesh period of {what} at its lowest speed {np.min(speeds):.4g}", limits)
@@ -385,6 +384,7 @@ def _setup(model: Model, rpm, torque: float, sources, limits: Limits, what: str)
         sign,
         sign * delta_static - B,
         buckets,
+        np.array([point.mesh_frequency for point in points]),
     )
 
 
@@ -392,7 +392,7 @@ def _solutions(model: Model, setup: _Setup):
     """(source index, speed indices, spectral radius, delta, force) of the periodic solution in
     contact, per source and bucket of speeds sharing a step count; delta and force at the steps."""
     names = model.generated.inputs
-    omega_all = 2.0 * math.pi * np.array([model.mesh_frequency(float(s)) for s in setup.speeds])
+    omega_all = 2.0 * math.pi * setup.frequencies
     for steps in np.unique(setup.buckets):
         where = np.nonzero(setup.buckets == steps)[0]
         theta = np.pi * np.arange(2 * steps) / steps
@@ -462,8 +462,7 @@ def steady_state(
     >>> [round(float(a), 4) for a in state.harmonics(3)], round(state.static_force, 6)
     ([0.0266, 0.0, 0.0], 0.1)
     """
-    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    setup = _setup(model, rpm, torque, (source,), limits, "a steady state")
+    setup = _setup(model, speed, load, (source,), limits, "a steady state")
     out: list = [None] * len(setup.speeds)
     for _, where, rho, delta, force in _solutions(model, setup):
         steps = delta.shape[1]

@@ -52,25 +52,25 @@ def jump_windows(ds: xr.Dataset, quantity: str = "delta_rms", rtol: float = 0.02
     """
     if "direction" not in ds.dims:
         raise ValueError("jump_windows needs a sweep with direction='both'")
-    rpm = ds["speed"].values
+    speeds = ds["speed"].values
     up = ds[quantity].sel(direction="up").values
     down = ds[quantity].sel(direction="down").values
     differ = np.abs(up - down) > rtol * np.maximum(np.abs(up), np.abs(down))
     windows = []
     k = 0
-    while k < len(rpm):
+    while k < len(speeds):
         if not differ[k]:
             k += 1
             continue
         j = k
-        while j + 1 < len(rpm) and differ[j + 1]:
+        while j + 1 < len(speeds) and differ[j + 1]:
             j += 1
         windows.append(
             JumpWindow(
-                float(rpm[k]),
-                float(rpm[j]),
-                float(rpm[j]),
-                float(rpm[k]),
+                float(speeds[k]),
+                float(speeds[j]),
+                float(speeds[j]),
+                float(speeds[k]),
                 float(
                     np.max(
                         np.abs(up[k : j + 1] - down[k : j + 1])

@@ -8,7 +8,7 @@ renormalisation (Benettin et al.) to a gear model at one speed, each mesh period
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,8 +17,10 @@ from modelgen.drive_names import drive_aliases
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.lanes import lane_width, run_lanes, speed_note
 from modelgen.runtime import Model
+from modelgen.runtime.plan import RunPlan
+from modelgen.runtime.point import OperatingPoint
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_items, check_steps, count_text
-from modelgen.simulate import check_run, check_size, run, steps_per_period
+from modelgen.simulate import check_size, run
 from modelgen.value_rules import (
     check_integer,
     check_positive,
@@ -167,24 +169,23 @@ def _distance(a, b, scale, speed, period: int) -> float:
     return d
 
 
-def _check_work(model: Model, speeds, load, transient_periods, periods, limits: Limits) -> None:
+def _check_work(points: Sequence[OperatingPoint], plan: RunPlan, periods) -> None:
     """Refuse an estimate whose runs (two a period per speed, each started from Python) or whose
-    steps at its slowest speed (the transient, then two trajectories over `periods`) exceed
-    `limits`, before the first run."""
-    if not (isinstance(periods, (int, np.integer)) and periods > 0 and len(speeds)):
+    steps at its slowest speed (the transient, then two trajectories over `periods`) exceed the
+    plan's limits, before the first run."""
+    if not (isinstance(periods, (int, np.integer)) and periods > 0 and len(points)):
         return  # refused by name with the other options
-    slowest = min(speeds)
-    check_run(model, slowest, load, transient_periods, 1, None, "rk4")
-    slowest = float(slowest)
-    runs = len(speeds) * (2 * int(periods) + 1)
+    slowest = min(points, key=lambda p: p.speed)
+    limits, transient = plan.limits, plan.transient_periods
+    runs = len(points) * (2 * int(periods) + 1)
     check_items(
-        runs, f"lyapunov over {count_text(periods)} periods at {count_text(len(speeds))} speeds", limits
+        runs, f"lyapunov over {count_text(periods)} periods at {count_text(len(points))} speeds", limits
     )
-    steps = steps_per_period(model, slowest)
-    check_size(model, steps, transient_periods, 1, 1, limits)  # the reference run keeps a series
+    steps = plan.steps_at(slowest)
+    check_size(slowest.model, steps, transient, 1, 1, limits)  # the reference run keeps a series
     check_steps(
-        steps * (int(transient_periods) + 1 + 2 * int(periods)),
-        f"lyapunov at speed {slowest:g}: a transient of {count_text(transient_periods)} mesh periods and two "
+        steps * (transient + 1 + 2 * int(periods)),
+        f"lyapunov at speed {slowest.speed:g}: a transient of {count_text(transient)} mesh periods and two "
         f"trajectories over {count_text(periods)} of {count_text(steps)} steps",
         limits,
     )
@@ -238,14 +239,16 @@ def lyapunov(
     >>> bool(-0.06 < exponent.per_second < -0.03)
     True
     """
-    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
     _check_options(periods, separation, seed)
-    _check_work(model, [rpm], torque, transient_periods, periods, limits)
+    point = model.at(speed, load)
+    plan = RunPlan(transient_periods, 1, "rk4", limits=limits)
+    _check_work([point], plan, periods)
+    speed, load = point.speed, point.load
     base = run(
         model,
-        rpm,
-        torque,
-        transient_periods=transient_periods,
+        speed,
+        load,
+        transient_periods=plan.transient_periods,
         record_periods=1,
         initial_state=initial_state,
         series_stride=1,
@@ -260,18 +263,18 @@ def lyapunov(
     total = 0.0
     for period in range(1, periods + 1):
         a = _final(
-            run(model, rpm, torque, transient_periods=0, record_periods=1, initial_state=a, limits=limits),
+            run(model, speed, load, transient_periods=0, record_periods=1, initial_state=a, limits=limits),
             period,
         )
         b = _final(
-            run(model, rpm, torque, transient_periods=0, record_periods=1, initial_state=b, limits=limits),
+            run(model, speed, load, transient_periods=0, record_periods=1, initial_state=b, limits=limits),
             period,
         )
-        d = _distance(a, b, scale, rpm, period)
+        d = _distance(a, b, scale, speed, period)
         total += math.log(d / separation)
         b = a + (b - a) * (separation / d)
     per_period = total / periods
-    return GearLyapunov(per_period * model.mesh_frequency(rpm), per_period, periods)
+    return GearLyapunov(per_period * point.mesh_frequency, per_period, periods)
 
 
 def lyapunov_speeds(
@@ -315,61 +318,106 @@ def lyapunov_speeds(
     """
     speeds = [float(s) for s in check_speeds("speeds", speeds, speed_note(model))]
     _check_options(periods, separation, seed)
+    plan = RunPlan(transient_periods, 1, "rk4", limits=limits)
+    return lyapunov_points(
+        [model.at(s, load) for s in speeds],
+        plan,
+        periods=periods,
+        initial_states=initial_states,
+        separation=separation,
+        seed=seed,
+    )
+
+
+def _references(
+    chunk: list[OperatingPoint], plan: RunPlan, steps: int, starts_at, separation: float, seed: int
+) -> tuple[np.ndarray, list[np.ndarray]]:
+    """As `lyapunov`: each point's reference after the transient (`steps` per period), its scale,
+    and the perturbed state beside it (the pairs of lanes of the estimate)."""
+    starts, scales = [], []
+    for point, start in zip(chunk, starts_at):
+        model = point.model
+        n = len(model.state_names)
+        base = run(
+            model,
+            point.speed,
+            point.load,
+            transient_periods=plan.transient_periods,
+            record_periods=1,
+            initial_state=start,
+            series_stride=1,
+            steps=steps,
+            limits=plan.limits,
+        )
+        scale = np.max(np.abs(base.series[:, :n]), axis=0)
+        scale[scale == 0] = 1.0
+        direction = np.random.default_rng(seed).normal(size=n)
+        a = _final(base, 0)
+        starts += [a, a + separation * scale * direction / np.linalg.norm(direction)]
+        scales.append(scale)
+    return np.array(starts), scales
+
+
+def lyapunov_points(
+    points: Sequence[OperatingPoint],
+    plan: RunPlan,
+    *,
+    periods: int = 200,
+    initial_states=None,
+    separation: float = 1e-8,
+    seed: int = 0,
+) -> list[GearLyapunov]:
+    """`lyapunov_speeds` at operating points of one model (`Model.at`), the plan's transient, steps
+    and limits (its record is one period a step of the estimate).
+
+    Returns
+    -------
+    list of GearLyapunov
+        In the order of `points`.
+    """
+    points = list(points)
+    _check_options(periods, separation, seed)
+    model = points[0].model if points else None
+    if model is None or any(not isinstance(p, OperatingPoint) or p.model is not model for p in points):
+        raise ParameterError("lyapunov_points needs operating points of one model (Model.at)")
     n = len(model.state_names)
     starts_at = (
-        np.zeros((len(speeds), n))
+        np.zeros((len(points), n))
         if initial_states is None
-        else check_states("initial_states", initial_states, model.state_names, len(speeds))
+        else check_states("initial_states", initial_states, model.state_names, len(points))
     )
-    _check_work(model, speeds, load, transient_periods, periods, limits)
+    _check_work(points, plan, periods)
     width = max(2, lane_width(model) // 2 * 2)
     groups: dict[int, list[int]] = {}
-    for k, s in enumerate(speeds):
-        groups.setdefault(steps_per_period(model, s), []).append(k)
+    for k, point in enumerate(points):
+        groups.setdefault(plan.steps_at(point), []).append(k)
     out: dict[int, GearLyapunov] = {}
     for steps, members in groups.items():
         for first in range(0, len(members), width // 2):
             chunk = members[first : first + width // 2]
-            starts, scales = [], []
-            for k in chunk:  # as lyapunov: the reference after the transient, its scale, the perturbation
-                base = run(
-                    model,
-                    speeds[k],
-                    load,
-                    transient_periods=transient_periods,
-                    record_periods=1,
-                    initial_state=starts_at[k],
-                    series_stride=1,
-                    steps=steps,
-                    limits=limits,
-                )
-                scale = np.max(np.abs(base.series[:, :n]), axis=0)
-                scale[scale == 0] = 1.0
-                direction = np.random.default_rng(seed).normal(size=n)
-                a = _final(base, 0)
-                starts += [a, a + separation * scale * direction / np.linalg.norm(direction)]
-                scales.append(scale)
-            states = np.array(starts)
+            at = dict(steps=steps, limits=plan.limits)
+            states, scales = _references(
+                [points[k] for k in chunk], plan, steps, starts_at[chunk], separation, seed
+            )
             totals = np.zeros(len(chunk))
-            lane_speeds = [speeds[k] for k in chunk for _ in (0, 1)]
+            lane_points = [points[k] for k in chunk for _ in (0, 1)]
             for period in range(1, periods + 1):
                 ends = run_lanes(
                     model,
-                    lane_speeds,
-                    load,
+                    [p.speed for p in lane_points],
+                    [p.load for p in lane_points],
                     transient_periods=0,
                     record_periods=1,
                     initial_states=states,
-                    steps=steps,
-                    limits=limits,
+                    **at,
                 )
                 states = np.array([_final(r, period) for r in ends])
                 for j in range(len(chunk)):
                     a, b = states[2 * j], states[2 * j + 1]
-                    d = _distance(a, b, scales[j], speeds[chunk[j]], period)
+                    d = _distance(a, b, scales[j], points[chunk[j]].speed, period)
                     totals[j] += math.log(d / separation)
                     states[2 * j + 1] = a + (b - a) * (separation / d)
             for j, k in enumerate(chunk):
                 per_period = totals[j] / periods
-                out[k] = GearLyapunov(per_period * model.mesh_frequency(speeds[k]), per_period, periods)
-    return [out[k] for k in range(len(speeds))]
+                out[k] = GearLyapunov(per_period * points[k].mesh_frequency, per_period, periods)
+    return [out[k] for k in range(len(points))]

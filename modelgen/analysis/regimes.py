@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
+from dataclasses import dataclass, replace
 
 import numpy as np
 import xarray as xr
@@ -22,17 +23,12 @@ from modelgen.analysis.motion import classify_motion, motion_name
 from modelgen.errors import ParameterError
 from modelgen.lanes import chain_lanes, lane_width, speed_note
 from modelgen.runtime import Model
+from modelgen.runtime.plan import RunPlan
+from modelgen.runtime.point import OperatingPoint
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
-from modelgen.simulate import DIVERGENCE_BOUND, check_run, check_size, steps_per_period
+from modelgen.simulate import DIVERGENCE_BOUND, check_size
 from modelgen.execute import Executor
-from modelgen.value_rules import (
-    check_bound,
-    check_integer,
-    check_speeds,
-    check_state,
-    check_workers,
-    real_array,
-)
+from modelgen.value_rules import check_integer, check_speeds, check_state, check_workers, real_array
 
 DIRECTIONS = ("up", "down")
 # the chart's load dimension: not "load", which `Dataset.load` (a method) shadows as an attribute
@@ -47,38 +43,45 @@ def _reduced(r) -> tuple[str, int, str, float]:
     return motion_name(motion), motion.period or 0, impact_of(r), r.delta[0]
 
 
-def _chains(
-    model: Model, speeds, loads, transient, record, bound, start, locate_impacts=False, limits=DEFAULT_LIMITS
-):
+@dataclass(frozen=True)
+class LoadGroup:
+    """Some loads' chains over the speeds: what a worker needs besides the model and the plan."""
+
+    speeds: tuple[float, ...]  # in the chains' order
+    loads: np.ndarray  # shape (loads,)
+    start: np.ndarray  # shape (n_states,): where every chain starts
+
+
+def _chains(model: Model, group: LoadGroup, plan: RunPlan):
     """Worker side: the chains of these loads over the speeds (in order), reduced run by run."""
     rows = chain_lanes(
         model,
-        speeds,
-        loads,
-        np.repeat(np.asarray(start, dtype=float)[None, :], len(loads), axis=0),
-        transient_periods=transient,
-        record_periods=record,
-        bound=bound,
-        locate_impacts=locate_impacts,
+        np.array(group.speeds),
+        group.loads,
+        np.repeat(np.asarray(group.start, dtype=float)[None, :], len(group.loads), axis=0),
+        transient_periods=plan.transient_periods,
+        record_periods=plan.record_periods,
+        bound=plan.bound,
+        locate_impacts=plan.locate_impacts,
         reduce=_reduced,
-        limits=limits,
+        limits=plan.limits,
     )
     kind, period, impact, rms = (np.array([[run[f] for run in row] for row in rows]) for f in range(4))
     return kind.astype(object), period.astype(np.int32), impact.astype(object), rms.astype(float)
 
 
-def _check_work(model: Model, speeds, loads, transient_periods, record_periods, limits: Limits) -> None:
+def _check_work(model: Model, speeds: int, loads: int, plan: RunPlan, slowest_steps: int) -> None:
     """Refuse a chart whose cells (each a run, reduced in Python), whose tables (per cell: two
     object and two string entries, a period and an rms), whose lanes' Poincaré points or whose
-    slowest run exceed `limits`, before anything is allocated or any worker starts."""
-    check_run(model, float(speeds[0]), float(loads[0]), transient_periods, record_periods, None, "rk4")
-    cells = len(loads) * len(speeds)
-    what = f"a regime chart of {count_text(len(loads))} loads x {count_text(len(speeds))} speeds"
+    slowest run exceed the plan's limits, before anything is allocated or any worker starts."""
+    limits, record = plan.limits, plan.record_periods
+    cells = loads * speeds
+    what = f"a regime chart of {count_text(loads)} loads x {count_text(speeds)} speeds"
     check_items(cells, what, limits)
     check_array(cells, 400, f"{what} (its motion, period, impact and rms per cell)", limits)
     n = len(model.state_names)
-    check_array(len(loads) * (int(record_periods) + 2) * n, 8, f"{what} (its lanes' Poincaré points)", limits)
-    check_size(model, steps_per_period(model, float(speeds[0])), transient_periods, record_periods, 0, limits)
+    check_array(loads * (record + 2) * n, 8, f"{what} (its lanes' Poincaré points)", limits)
+    check_size(model, slowest_steps, plan.transient_periods, record, 0, limits)
 
 
 def regime_chart(
@@ -137,8 +140,8 @@ def regime_chart(
         raise ParameterError(f"direction {direction!r} is refused: a regime chart runs chains 'up' or 'down'")
     # every argument is checked before any worker starts (a motion class needs two Poincaré points)
     check_integer("record_periods", record_periods, 2, "(a motion class needs two Poincaré points)")
+    plan = RunPlan(transient_periods, record_periods, "rk4", locate_impacts, bound, limits=limits)
     check_workers(workers)
-    check_bound(bound)
     speeds = np.sort(check_speeds("speeds", speeds, speed_note(model)))
     loads = real_array("loads", loads, "a finite number or a flat sequence of them")
     if loads.ndim > 1 or loads.size < 1:
@@ -146,25 +149,75 @@ def regime_chart(
     loads = loads.reshape(-1)
     if len(np.unique(speeds)) != len(speeds):
         raise ParameterError("speeds are refused: they must be distinct")
-    _check_work(model, speeds, loads, transient_periods, record_periods, limits)
+    _check_work(
+        model, len(speeds), len(loads), plan, plan.steps_at(model.at(float(speeds[0]), float(loads[0])))
+    )
     if len(np.unique(loads)) != len(loads):
         raise ParameterError("loads are refused: they must be distinct (each is a row of the chart)")
+    rows = [[model.at(float(s), float(q)) for s in speeds] for q in loads]
+    return regime_chart_points(rows, plan, direction=direction, initial_state=initial_state, workers=workers)
+
+
+def _grid_of(rows: Sequence[Sequence[OperatingPoint]]) -> tuple[Model, np.ndarray, np.ndarray]:
+    """The model, the ascending speeds and the loads of a chart's points, or a refusal: one model,
+    each row one load, each column one speed, speeds and loads distinct."""
+    rows = [list(row) for row in rows]
+    if not rows or not rows[0] or any(len(row) != len(rows[0]) for row in rows):
+        raise ParameterError(
+            "a regime chart's points must be rows (one per load) of equal length (one per speed)"
+        )
+    if any(not isinstance(p, OperatingPoint) for row in rows for p in row):
+        raise ParameterError("a regime chart's points must be operating points (Model.at)")
+    model = rows[0][0].model
+    speed = np.array([[p.speed for p in row] for row in rows])
+    load = np.array([[p.load for p in row] for row in rows])
+    if any(p.model is not model for row in rows for p in row):
+        raise ParameterError("a regime chart's points must be of one model")
+    if not (np.all(speed == speed[0]) and np.all(load == load[:, :1])):
+        raise ParameterError("a regime chart's points must share each row's load and each column's speed")
+    speeds, loads = speed[0], load[:, 0]
+    if len(np.unique(speeds)) != len(speeds):
+        raise ParameterError("speeds are refused: they must be distinct")
+    if len(np.unique(loads)) != len(loads):
+        raise ParameterError("loads are refused: they must be distinct (each is a row of the chart)")
+    if np.any(np.diff(speeds) < 0):
+        raise ParameterError("a regime chart's speeds must ascend along each row")
+    return model, speeds, loads
+
+
+def regime_chart_points(
+    rows: Sequence[Sequence[OperatingPoint]],
+    plan: RunPlan,
+    *,
+    direction: str = "up",
+    initial_state=None,
+    workers: int | None = None,
+) -> xr.Dataset:
+    """`regime_chart` over a grid of operating points (`Model.at`), as `plan` says: `rows[i][j]` at
+    load i and speed j (speeds ascending along each row); the record at least two periods, the
+    lane kernel (its method None or 'rk4').
+
+    Returns
+    -------
+    Dataset
+        As `regime_chart` returns it.
+    """
+    if direction not in DIRECTIONS:
+        raise ParameterError(f"direction {direction!r} is refused: a regime chart runs chains 'up' or 'down'")
+    check_integer("record_periods", plan.record_periods, 2, "(a motion class needs two Poincaré points)")
+    if plan.method not in (None, "rk4"):
+        raise ParameterError(
+            f"method {plan.method!r} is refused here: a regime chart runs the RK4 lane kernel"
+        )
+    plan = replace(plan, method="rk4")
+    check_workers(workers)
+    model, speeds, loads = _grid_of(rows)
+    _check_work(model, len(speeds), len(loads), plan, plan.steps_at(rows[0][0]))
     start = (
         np.zeros(len(model.state_names))
         if initial_state is None
         else check_state("initial_state", initial_state, model.state_names)
     )
-    for q in loads:
-        check_run(
-            model,
-            float(speeds[0]),
-            float(q),
-            transient_periods,
-            record_periods,
-            start,
-            "rk4",
-            locate_impacts=locate_impacts,
-        )
     order = speeds if direction == "up" else speeds[::-1]
     width = lane_width(model)
     cores = workers or os.cpu_count() or 1
@@ -175,21 +228,9 @@ def regime_chart(
     period = np.zeros((len(loads), len(speeds)), dtype=np.int32)
     impact = np.empty((len(loads), len(speeds)), dtype=object)
     rms = np.full((len(loads), len(speeds)), np.nan)
-    arguments = [
-        (
-            order,
-            loads[g],
-            int(transient_periods),
-            int(record_periods),
-            float(bound),
-            start,
-            bool(locate_impacts),
-            limits,
-        )
-        for g in groups
-    ]
+    tasks = [(LoadGroup(tuple(order.tolist()), loads[g], start), plan) for g in groups]
     with Executor(model, workers, None) as executor:
-        done = executor.gather(_chains, arguments)
+        done = executor.gather(_chains, tasks)
     for g, (k, p, i, r) in zip(groups, done):
         if direction == "down":  # back to ascending speeds
             k, p, i, r = k[:, ::-1], p[:, ::-1], i[:, ::-1], r[:, ::-1]
@@ -216,9 +257,9 @@ def regime_chart(
         model=model.name,
         case=str(model.case),
         direction=direction,
-        locate_impacts=int(bool(locate_impacts)),
-        transient_periods=int(transient_periods),
-        record_periods=int(record_periods),
+        locate_impacts=int(plan.locate_impacts),
+        transient_periods=plan.transient_periods,
+        record_periods=plan.record_periods,
         speed_parameter=drive["speed"],
         speed_unit=drive["speed_unit"],
         load_parameter=drive["load"],

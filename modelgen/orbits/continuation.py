@@ -13,19 +13,20 @@ from __future__ import annotations
 
 import math
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from modelgen.drive_names import drive_aliases
 from modelgen.orbits.floquet import crossing, is_stable, multipliers
-from modelgen.orbits.shooting import PeriodicOrbit, shoot, state_scale
+from modelgen.orbits.shooting import PeriodicOrbit, shoot_at, state_scale
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.value_rules import check_integer
-from modelgen.orbits.flow import flow
+from modelgen.orbits.flow import flow_at, flow_steps
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, check_steps, count_text
 from modelgen.runtime import Model
-from modelgen.simulate import run, steps_per_period
+from modelgen.runtime.plan import RunPlan
+from modelgen.simulate import run
 from modelgen.sweeps import sweep
 
 
@@ -71,25 +72,16 @@ class _Point:
 
 
 class _Problem:
-    def __init__(
-        self,
-        model: Model,
-        torque: float,
-        period: int,
-        steps: int,
-        xs: np.ndarray,
-        ss: float,
-        limits: Limits = DEFAULT_LIMITS,
-    ):
-        self.model, self.torque, self.period, self.steps, self.xs, self.ss = (
-            model,
-            torque,
-            period,
-            steps,
-            xs,
-            ss,
-        )
-        self.limits = limits
+    """The continuation's equations at one load: the period-n Poincaré map over the plan's flows
+    (its steps fixed, its limits), X scaled by `xs` and the speed by `ss`."""
+
+    def __init__(self, model: Model, load: float, period: int, plan: RunPlan, xs: np.ndarray, ss: float):
+        self.model, self.load, self.period, self.plan, self.xs, self.ss = model, load, period, plan, xs, ss
+        self.steps = plan.steps
+
+    def flow(self, speed: float, X: np.ndarray, periods: int | None = None):
+        """The flow over `periods` (default: the branch's period) at this speed and the load."""
+        return flow_at(self.model.at(speed, self.load), X, self.plan, periods=periods or self.period)
 
     def unscale(self, y: np.ndarray) -> tuple[np.ndarray, float]:
         return y[:-1] * self.xs, float(y[-1] * self.ss)
@@ -99,11 +91,10 @@ class _Problem:
         X, s = self.unscale(y)
         if not s > 0:
             raise ModelgenError(f"continuation reached a speed {s:g} <= 0")
-        at = dict(periods=self.period, steps=self.steps, limits=self.limits)
-        F = flow(self.model, s, self.torque, X, **at)
+        F = self.flow(s, X)
         ds = 1e-6 * s
-        plus = flow(self.model, s + ds, self.torque, X, **at).state
-        minus = flow(self.model, s - ds, self.torque, X, **at).state
+        plus = self.flow(s + ds, X).state
+        minus = self.flow(s - ds, X).state
         G = (F.state - X) / self.xs
         n = len(X)
         J = np.empty((n, n + 1))
@@ -233,15 +224,36 @@ def continue_orbit(
     >>> bool(branch.stable.all()), branch.bifurcations    # in mesh: the linear oscillator
     (True, ())
     """
-    rpm_range = speed_range  # the body's name for it (modelgen.drive_names)
-    lo, hi = sorted(float(r) for r in rpm_range)
+    plan = RunPlan(steps=flow_steps(steps) if steps else None, limits=limits)
+    return continue_orbit_at(
+        model,
+        start,
+        speed_range,
+        plan,
+        step=step,
+        max_step=max_step,
+        min_step=min_step,
+        max_points=max_points,
+        tol=tol,
+        speed_tol=speed_tol,
+        direction=direction,
+    )
+
+
+def _check_range(speed_range, start: PeriodicOrbit) -> tuple[float, float]:
+    """(low, high) of a continuation's speed range, holding the start orbit, or a refusal."""
+    lo, hi = sorted(float(r) for r in speed_range)
     if not (lo > 0 and lo < hi):
-        raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")
-    if not lo <= start.rpm <= hi:
-        raise ParameterError(f"the start orbit's speed {start.rpm:g} is outside rpm_range [{lo:g}, {hi:g}]")
+        raise ParameterError(f"rpm_range {speed_range!r} is refused: it must be two speeds 0 < low < high")
+    if not lo <= start.speed <= hi:
+        raise ParameterError(f"the start orbit's speed {start.speed:g} is outside rpm_range [{lo:g}, {hi:g}]")
+    return lo, hi
+
+
+def _check_steps(step, max_step, min_step, tol, max_points, direction) -> None:
+    """Refuse pseudo-arclength steps, a tolerance, a point count or a direction continuation cannot use."""
     if direction not in (1, -1):
         raise ParameterError(f"direction {direction!r} is refused: +1 (speed up) or -1 (speed down)")
-    speed_tol = check_speed_tol(speed_tol, lo, hi)
     for name, value in (("step", step), ("max_step", max_step), ("min_step", min_step), ("tol", tol)):
         if not _positive(value):
             raise ParameterError(f"{name} = {value!r} is refused: it must be a finite number > 0")
@@ -250,15 +262,44 @@ def continue_orbit(
             f"step = {step!r} is refused: it must lie in [min_step, max_step] = [{min_step!r}, {max_step!r}]"
         )
     check_integer("max_points", max_points, 2)
-    steps = steps or max(start.steps, steps_per_period(model, lo))
-    _check_branch(len(start.state), int(start.period), int(steps), max_points, limits)
+
+
+def continue_orbit_at(
+    model: Model,
+    start: PeriodicOrbit,
+    speed_range: tuple[float, float],
+    plan: RunPlan,
+    *,
+    step: float = 0.01,
+    max_step: float = 0.05,
+    min_step: float = 1e-6,
+    max_points: int = 2000,
+    tol: float = 1e-9,
+    speed_tol: float | None = None,
+    direction: int = 1,
+) -> Branch:
+    """`continue_orbit` with every flow as `plan` says (`flow_at`: its method, its steps per mesh
+    period, default the larger of the start orbit's and the step rule's at the range's low end,
+    and its limits).
+
+    Returns
+    -------
+    Branch
+        As `continue_orbit` returns it.
+    """
+    lo, hi = _check_range(speed_range, start)
+    speed_tol = check_speed_tol(speed_tol, lo, hi)
+    _check_steps(step, max_step, min_step, tol, max_points, direction)
+    steps = plan.steps or max(start.steps, plan.steps_at(model.at(lo, start.load)))
+    plan = replace(plan, steps=steps)
+    _check_branch(len(start.state), int(start.period), int(steps), max_points, plan.limits)
     orbit = (
         start
         if steps == start.steps
-        else shoot(model, start.rpm, start.torque, start.state, period=start.period, steps=steps)
+        else shoot_at(model.at(start.speed, start.load), start.state, plan, period=start.period)
     )
-    problem = _Problem(model, start.torque, start.period, steps, orbit_scale(model, orbit), hi - lo, limits)
-    y = np.concatenate([orbit.state / problem.xs, [orbit.rpm / problem.ss]])
+    problem = _Problem(model, start.load, start.period, plan, orbit_scale(model, orbit, plan.limits), hi - lo)
+    y = np.concatenate([orbit.state / problem.xs, [orbit.speed / problem.ss]])
     _, J, M = problem.evaluate(y)
     t = problem.tangent(J, None) * direction
     points = [_Point(y, t, M, multipliers(M))]
@@ -292,7 +333,7 @@ def continue_orbit(
             events += _locate(problem, here, point, speed_tol, tol)
         if corner is not None and _retraces(points[: corner[0]], y_new):
             stopped = (
-                f"came back along itself after a corner at speed {corner[1].rpm:g}, which it could not "
+                f"came back along itself after a corner at speed {corner[1].speed:g}, which it could not "
                 "pass (such as grazing of |delta| = B)"
             )
             points, events, corner = points[: corner[0]], events[: corner[2]], None
@@ -337,30 +378,23 @@ def _retraces(points: list, y: np.ndarray, tol: float = 1e-4) -> bool:
 
 def _halved(problem: _Problem, X: np.ndarray, speed: float) -> bool:
     """Whether a period-2n orbit has become the period-n one (its two section points met)."""
-    half = flow(
-        problem.model,
-        speed,
-        problem.torque,
-        X,
-        periods=problem.period // 2,
-        steps=problem.steps,
-        limits=problem.limits,
-    ).state
+    half = problem.flow(speed, X, problem.period // 2).state
     return bool(np.max(np.abs(half - X) / problem.xs) < 1e-5)
 
 
-def orbit_scale(model: Model, orbit: PeriodicOrbit) -> np.ndarray:
+def orbit_scale(model: Model, orbit: PeriodicOrbit, limits: Limits = DEFAULT_LIMITS) -> np.ndarray:
     """A size per coordinate: its largest |value| over the orbit (never below 1e-3 of the largest
     of its half: displacements, velocities), so that every coordinate counts alike in arclength."""
     r = run(
         model,
-        orbit.rpm,
-        orbit.torque,
+        orbit.speed,
+        orbit.load,
         transient_periods=0,
         record_periods=orbit.period,
         initial_state=orbit.state,
         steps=orbit.steps,
         series_stride=1,
+        limits=limits,
     )
     n = len(orbit.state)
     return state_scale(np.max(np.abs(r.series[:, :n]), axis=0))
@@ -415,45 +449,46 @@ def _complex_radius(mu: np.ndarray) -> float:
     return float(np.max(np.abs(complex_))) if len(complex_) else 0.0
 
 
+@drive_aliases
 def switch_at_period_doubling(
-    model: Model, event: Bifurcation, torque: float, *, steps: int | None = None
+    model: Model,
+    event: Bifurcation,
+    load: float,
+    *,
+    steps: int | None = None,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> PeriodicOrbit:
     """The period-2n orbit born at a period doubling: shooting on P^2n from the period-n orbit
     displaced along the eigenvector of the multiplier -1, a little to either side of the
-    bifurcation speed (the new orbit's distance grows like the square root of the offset)."""
+    bifurcation speed (the new orbit's distance grows like the square root of the offset).
+    `steps` per mesh period (default: the step rule at each speed) and `limits` reach every flow
+    (`torque=` is an alias of `load`)."""
     if event.kind != "period-doubling":
         raise ParameterError(f"branch switching needs a period-doubling point, not a {event.kind}")
-    mu, vectors = np.linalg.eig(_monodromy_at(model, event, torque, steps))
+    plan = RunPlan(steps=None if steps is None else flow_steps(steps), limits=limits)
+    at_event = flow_at(model.at(event.speed, load), event.state, plan, periods=event.period)
+    mu, vectors = np.linalg.eig(at_event.monodromy)
     v = np.real(vectors[:, np.argmin(np.abs(mu + 1.0))])
     scale = state_scale(event.state)
     v = v / np.max(np.abs(v / scale))
     for offset in (1e-3, 3e-3, 1e-2):
-        for speed in (event.rpm * (1 - offset), event.rpm * (1 + offset)):
+        for speed in (event.speed * (1 - offset), event.speed * (1 + offset)):
+            point = model.at(speed, load)
             for amplitude in (0.01, 0.03, 0.1, 0.3):
                 for sign in (1.0, -1.0):
+                    guess = event.state + sign * amplitude * v
                     try:
-                        orbit = shoot(
-                            model,
-                            speed,
-                            torque,
-                            event.state + sign * amplitude * v,
-                            period=2 * event.period,
-                            steps=steps,
-                        )
+                        orbit = shoot_at(point, guess, plan, period=2 * event.period)
                     except ModelgenError:
                         continue
-                    half = flow(
-                        model, speed, torque, orbit.state, periods=event.period, steps=orbit.steps
-                    ).state
-                    if np.max(np.abs(half - orbit.state) / scale) > 1e-4:  # its two section points differ
+                    half = flow_at(point, orbit.state, replace(plan, steps=orbit.steps), periods=event.period)
+                    if (
+                        np.max(np.abs(half.state - orbit.state) / scale) > 1e-4
+                    ):  # its two section points differ
                         return orbit
     raise ModelgenError(
-        f"no period-{2 * event.period} orbit was found next to the period doubling at {event.rpm:g}"
+        f"no period-{2 * event.period} orbit was found next to the period doubling at {event.speed:g}"
     )
-
-
-def _monodromy_at(model: Model, event: Bifurcation, torque: float, steps: int | None) -> np.ndarray:
-    return flow(model, event.rpm, torque, event.state, periods=event.period, steps=steps).monodromy
 
 
 @dataclass(frozen=True)
@@ -522,10 +557,9 @@ def trace(
     >>> [(e.kind, round(e.speed, 2)) for e in traced.bifurcations]  # the folds at its ends
     [('fold', 0.8), ('fold', 0.91)]
     """
-    rpm_range, torque = speed_range, load  # the body's names for them (modelgen.drive_names)
-    lo, hi = sorted(float(r) for r in rpm_range)
+    lo, hi = sorted(float(r) for r in speed_range)
     if not (lo > 0 and lo < hi):
-        raise ParameterError(f"rpm_range {rpm_range!r} is refused: it must be two speeds 0 < low < high")
+        raise ParameterError(f"rpm_range {speed_range!r} is refused: it must be two speeds 0 < low < high")
     check_integer("sweep_points", sweep_points, 2)
     check_speed_tol(speed_tol, lo, hi)
     check_items(2 * sweep_points, f"up and down sweeps of {count_text(sweep_points)} speeds", limits)
@@ -534,7 +568,7 @@ def trace(
     ds = sweep(
         model,
         speeds,
-        torque,
+        load,
         direction="both",
         transient_periods=transient_periods,
         record_periods=record_periods,
@@ -543,14 +577,14 @@ def trace(
         limits=limits,
     )
     branches: list[Branch] = []
+    plan = RunPlan(limits=limits)  # the flows: the step rule at each speed, within the limits
     for direction, index in (("up", 0), ("down", -1)):
         start_state = ds["final_state"].sel(direction=direction).values[index]
-        speed = float(speeds[index])
         try:
-            orbit = shoot(model, speed, torque, start_state)
+            orbit = shoot_at(model.at(float(speeds[index]), load), start_state, plan)
         except ModelgenError:
             continue  # no period-1 orbit there (the sweep is not periodic at that end)
-        if any(_on_branch(model, b, orbit) for b in branches):
+        if any(_on_branch(model, b, orbit, plan) for b in branches):
             continue
         branches.append(
             continue_orbit(
@@ -568,10 +602,10 @@ def trace(
             if event.kind != "period-doubling":
                 continue
             try:
-                doubled = switch_at_period_doubling(model, event, torque, steps=branch.steps)
+                doubled = switch_at_period_doubling(model, event, load, steps=branch.steps, limits=limits)
             except ModelgenError:
                 continue
-            if any(_on_branch(model, b, doubled) for b in branches):
+            if any(_on_branch(model, b, doubled, plan) for b in branches):
                 continue
             for direction in (1, -1):
                 part = continue_orbit(
@@ -588,30 +622,38 @@ def trace(
     return Traced(ds, tuple(branches))
 
 
-def _on_branch(model: Model, branch: Branch, orbit: PeriodicOrbit, tol: float = 1e-3) -> bool:
-    """Whether the branch passes through the orbit (through any of its n section points)."""
-    if branch.period != orbit.period or len(branch.rpm) < 2:
+def _on_branch(model: Model, branch: Branch, orbit: PeriodicOrbit, plan: RunPlan, tol: float = 1e-3) -> bool:
+    """Whether the branch passes through the orbit (through any of its n section points; the
+    flows between them at the orbit's steps, within the plan's limits)."""
+    if branch.period != orbit.period or len(branch.speed) < 2:
         return False
     scale = state_scale(orbit.state)
+    point, at = model.at(orbit.speed, orbit.load), replace(plan, steps=orbit.steps)
     sections = [orbit.state]
     for _ in range(orbit.period - 1):
-        sections.append(flow(model, orbit.rpm, orbit.torque, sections[-1], steps=orbit.steps).state)
+        sections.append(flow_at(point, sections[-1], at).state)
     return any(
         np.max(np.abs(state - x) / scale) < tol
-        for state in _through(branch.rpm, branch.states, orbit.rpm)
+        for state in _through(branch.speed, branch.states, orbit.speed)
         for x in sections
     )
 
 
-def section_deflections(model: Model, branch: Branch, torque: float) -> np.ndarray:
+@drive_aliases
+def section_deflections(
+    model: Model, branch: Branch, load: float, *, limits: Limits = DEFAULT_LIMITS
+) -> np.ndarray:
     """The mesh deflection at each of the n Poincaré points of every orbit of a period-n branch,
-    shape (points, n): what a bifurcation map shows for that orbit."""
+    shape (points, n): what a bifurcation map shows for that orbit (`torque=` is an alias of
+    `load`; `limits` reach the flows between the points)."""
     u0 = model.inputs_at_phase([0.0])[0]
-    p = model.parameter_vector(torque)
-    out = np.empty((len(branch.rpm), branch.period))
-    for k, (speed, X) in enumerate(zip(branch.rpm, branch.states)):
+    p = model.parameter_vector(load)
+    plan = RunPlan(steps=branch.steps or None, limits=limits)
+    out = np.empty((len(branch.speed), branch.period))
+    for k, (speed, X) in enumerate(zip(branch.speed, branch.states)):
+        point = model.at(float(speed), load)
         for j in range(branch.period):
             out[k, j] = float(np.ravel(model.backend("mesh_deflection", X, u0, p))[0])
             if j + 1 < branch.period:
-                X = flow(model, float(speed), torque, X, steps=branch.steps).state
+                X = flow_at(point, X, plan).state
     return out

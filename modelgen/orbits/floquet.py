@@ -84,9 +84,18 @@ def spectral_radius(monodromies: np.ndarray) -> np.ndarray:
     return np.max(np.abs(np.linalg.eigvals(monodromies)), axis=-1)
 
 
-def mathieu_chart(a: np.ndarray, q: np.ndarray, steps: int = 400) -> np.ndarray:
-    """Spectral radius of x'' + (a + 2 q cos 2t) x = 0 over its period pi, on the grid (q, a)."""
+def mathieu_chart(
+    a: np.ndarray, q: np.ndarray, steps: int = 400, *, limits: Limits = DEFAULT_LIMITS
+) -> np.ndarray:
+    """Spectral radius of x'' + (a + 2 q cos 2t) x = 0 over its period pi, on the grid (q, a); its
+    table of A(t) (4 numbers per grid point and half step) checked against `limits` first."""
     a, q = np.asarray(a, dtype=float), np.asarray(q, dtype=float)
+    check_array(
+        a.size * q.size * 2 * int(steps) * 4,
+        8,
+        f"a Mathieu chart of {a.size} x {q.size} points at {steps} steps per period",
+        limits,
+    )
     t = math.pi * np.arange(2 * steps) / (2 * steps)
     Q, A, T = np.meshgrid(q, a, t, indexing="ij")
     table = np.zeros((*Q.shape, 2, 2))
@@ -130,8 +139,7 @@ def parametric_chart(
         raise ParameterError(
             f"variation is refused: the factors must be finite and >= 0 (got {variation.tolist()[:5]}...)"
         )
-    for s in speeds:
-        model.mesh_frequency(float(s))  # refuses a bad speed
+    frequencies = [model.mesh_frequency(float(s)) for s in speeds]  # each speed checked here
     names = model.generated.inputs
     if stiffness_input not in names:
         raise ParameterError(
@@ -172,7 +180,7 @@ def parametric_chart(
         matrices.append(np.stack(rows))
     base = np.stack(matrices)  # physical time: x' = A x; one period lasts 1 / f_m
     radius = np.empty((len(variation), len(speeds)))
-    for k, s in enumerate(speeds):
-        period = 1.0 / model.mesh_frequency(float(s))
+    for k, f in enumerate(frequencies):
+        period = 1.0 / f
         radius[:, k] = spectral_radius(linear_monodromy(base, period / (2 * steps)))
     return StabilityChart(speeds, variation, radius)

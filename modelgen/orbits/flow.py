@@ -24,7 +24,9 @@ from modelgen.errors import ModelgenError, ParameterError
 from modelgen.value_rules import check_integer
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_steps
 from modelgen.runtime import Model
-from modelgen.simulate import input_coefficients, phase_dae, resolve_method, steps_per_period
+from modelgen.runtime.plan import RunPlan
+from modelgen.runtime.point import OperatingPoint
+from modelgen.simulate import input_coefficients, phase_dae
 
 
 @dataclass(frozen=True)
@@ -81,20 +83,50 @@ def flow(
     >>> f.monodromy.shape, bool(np.allclose(f.state, r.final_state, atol=1e-8))
     ((2, 2), True)
     """
-    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
-    method, _ = resolve_method(model, method)
+    plan = RunPlan(method=method, steps=None if steps is None else flow_steps(steps), limits=limits)
+    return flow_at(model.at(speed, load), X0, plan, periods=periods)
+
+
+def flow_steps(steps) -> int:
+    """A flow's steps per mesh period: at least 2, said in the flow's words."""
+    steps = int(steps)
+    if steps < 2:
+        raise ParameterError(f"steps = {steps} is refused: a mesh period needs at least 2 steps")
+    return steps
+
+
+def flow_at(point: OperatingPoint, X0, plan: RunPlan, *, periods: int = 1) -> Flow:
+    """`flow` at an operating point (`Model.at`): the plan's method, steps per mesh period (None:
+    the step rule at the point) and limits; its periods and bound do not apply.
+
+    Parameters
+    ----------
+    point : OperatingPoint
+        The speed and load.
+    X0 : array_like, shape (n_states,)
+        The state at mesh phase 0.
+    plan : RunPlan
+        The method, the steps and the limits.
+    periods : int
+        Mesh periods to integrate.
+
+    Returns
+    -------
+    Flow
+        As `flow` returns it.
+    """
+    model = point.model
+    plan = plan.resolved(model)
     n = len(model.state_names)
     X0 = np.ascontiguousarray(X0, dtype=float).reshape(-1)
     if X0.shape != (n,) or not np.all(np.isfinite(X0)):
         raise ParameterError(f"the state must be {n} finite numbers ordered {', '.join(model.state_names)}")
     check_integer("periods", periods, 1)
-    steps = steps_per_period(model, rpm) if steps is None else int(steps)
-    if steps < 2:
-        raise ParameterError(f"steps = {steps} is refused: a mesh period needs at least 2 steps")
-    check_steps(steps * int(periods), f"a flow over {periods} mesh periods of {steps} steps", limits)
-    omega = 2.0 * np.pi * model.mesh_frequency(rpm)
-    p = model.parameter_vector(torque)
-    if method == "cvodes":
+    steps = plan.steps_at(point)
+    check_steps(steps * int(periods), f"a flow over {periods} mesh periods of {steps} steps", plan.limits)
+    omega = 2.0 * np.pi * point.mesh_frequency
+    p = point.parameters
+    if plan.method == "cvodes":
         return _flow_cvodes(model, X0, p, omega, int(periods), steps)
     coef, H = input_coefficients(model)
     X, Phi, counts = np.empty(n), np.empty((n, n)), np.zeros(1, dtype=np.int64)
@@ -111,7 +143,7 @@ def flow(
         counts=counts,
     )
     if code:
-        raise ModelgenError(f"the flow became non-finite at speed {rpm:g} from the given state")
+        raise ModelgenError(f"the flow became non-finite at speed {point.speed:g} from the given state")
     return Flow(X, Phi, steps, int(counts[0]))
 
 

@@ -4,15 +4,18 @@ from the same monodromy matrix."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from modelgen.drive_names import drive_aliases
 from modelgen.orbits.floquet import is_stable, multipliers
 from modelgen.errors import ModelgenError
-from modelgen.orbits.flow import flow
+from modelgen.limits import DEFAULT_LIMITS, Limits
+from modelgen.orbits.flow import flow_at, flow_steps
 from modelgen.runtime import Model
+from modelgen.runtime.plan import RunPlan
+from modelgen.runtime.point import OperatingPoint
 
 
 @dataclass(frozen=True)
@@ -68,6 +71,7 @@ def shoot(
     tol: float = 1e-10,
     max_iterations: int = 40,
     scale: np.ndarray | None = None,
+    limits: Limits = DEFAULT_LIMITS,
 ) -> PeriodicOrbit:
     """The period-`period` orbit near `guess`: damped Newton on G(X) = P^n(X) - X, with the
     Jacobian M - I from the variational equations.
@@ -83,6 +87,8 @@ def shoot(
     steps, tol, max_iterations, scale :
         RK4 steps per period; the tolerance on ``|P^n(X) - X|`` relative to `scale` (default: the
         orbit's size); Newton's iterations.
+    limits : Limits
+        The steps every flow may take (`modelgen.limits`).
 
     Returns
     -------
@@ -98,9 +104,44 @@ def shoot(
     >>> orbit.stable, np.round(np.abs(orbit.multipliers), 4)   # exp(-zeta T), T = 2 pi / 1.3
     (True, array([0.7853, 0.7853]))
     """
-    rpm, torque = speed, load  # the body's names for them (modelgen.drive_names)
+    plan = RunPlan(steps=None if steps is None else flow_steps(steps), limits=limits)
+    return shoot_at(
+        model.at(speed, load), guess, plan, period=period, tol=tol, max_iterations=max_iterations, scale=scale
+    )
+
+
+def shoot_at(
+    point: OperatingPoint,
+    guess,
+    plan: RunPlan,
+    *,
+    period: int = 1,
+    tol: float = 1e-10,
+    max_iterations: int = 40,
+    scale: np.ndarray | None = None,
+) -> PeriodicOrbit:
+    """`shoot` at an operating point (`Model.at`), each flow as `plan` says (`flow_at`: its method,
+    steps per mesh period and limits).
+
+    Parameters
+    ----------
+    point : OperatingPoint
+        The speed and load.
+    guess : array_like, shape (n_states,)
+        A state near the orbit.
+    plan : RunPlan
+        The method, steps and limits of every flow.
+    period, tol, max_iterations, scale :
+        As for `shoot`.
+
+    Returns
+    -------
+    PeriodicOrbit
+        As `shoot` returns it.
+    """
     X = np.asarray(guess, dtype=float).reshape(-1).copy()
-    F = flow(model, rpm, torque, X, periods=period, steps=steps)
+    F = flow_at(point, X, plan, periods=period)
+    plan = replace(plan, steps=F.steps)  # every trial at the first flow's steps
     s = (
         state_scale(np.maximum(np.abs(X), np.abs(F.state)))
         if scale is None
@@ -112,7 +153,7 @@ def shoot(
         if residual < tol:
             mu = multipliers(F.monodromy)
             return PeriodicOrbit(
-                float(rpm), float(torque), period, X, mu, F.monodromy, float(residual), iteration, F.steps
+                point.speed, point.load, period, X, mu, F.monodromy, float(residual), iteration, F.steps
             )
         G = F.state - X
         try:
@@ -123,7 +164,7 @@ def shoot(
         for _ in range(12):  # halve until the residual drops
             trial = X + step * dX
             try:
-                Ft = flow(model, rpm, torque, trial, periods=period, steps=F.steps)
+                Ft = flow_at(point, trial, plan, periods=period)
             except ModelgenError:
                 step *= 0.5
                 continue
@@ -135,6 +176,6 @@ def shoot(
         else:
             break
     raise ModelgenError(
-        f"shooting found no period-{period} orbit at {rpm:g} from the guess "
+        f"shooting found no period-{period} orbit at {point.speed:g} from the guess "
         f"(residual {residual:.2e} after {max_iterations} Newton steps)"
     )

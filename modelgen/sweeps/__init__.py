@@ -1,6 +1,6 @@
 """Speed sweeps: many runs, in parallel or continued from speed to speed, resumable, as xarray.
 
-`sweep(model, rpm, torque, ...)` runs `modelgen.simulate.run` at every speed and returns an
+`sweep(model, speeds, load, ...)` runs `modelgen.simulate.run` at every speed and returns an
 `xarray.Dataset`. Directions: "independent" (every speed from the same initial state, in parallel),
 "up" / "down" (each speed starts from the previous speed's final state, Sect. 3.3), "both" (an up
 and a down chain, run side by side and kept apart along a `direction` dimension).

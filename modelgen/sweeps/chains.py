@@ -32,11 +32,6 @@ class Task:
     initial_state: tuple[float, ...]
     series_stride: int | None = None  # keep every n-th sample as a series (None: none)
 
-    @property
-    def rpm(self) -> float:
-        """`speed` under the face gear's name (modelgen.drive_names)."""
-        return self.speed
-
 
 def _run_task(model: Model, task: Task, plan: RunPlan) -> RunResult:
     """Worker side: one speed of a chain, as the plan says."""

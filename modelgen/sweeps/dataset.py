@@ -82,7 +82,7 @@ def build_dataset(
 
 
 def _section_deflection(point: OperatingPoint, poincare: np.ndarray) -> np.ndarray:
-    """The mesh deflection at each Poincaré point (rpm, period): a state of a reduced model, an
+    """The mesh deflection at each Poincaré point (speed, period): a state of a reduced model, an
     output (affine in the state, delta = Gamma q) of one in full coordinates; the points lie at the
     mesh phase 0, where the inputs are the same for all."""
     model = point.model
@@ -91,7 +91,7 @@ def _section_deflection(point: OperatingPoint, poincare: np.ndarray) -> np.ndarr
 
 
 def _series_variables(model: Model, rows: list[RunResult], outputs: Sequence[str]) -> dict:
-    """The chosen outputs' time series, (rpm, sample, output), NaN-padded where a speed has fewer."""
+    """The chosen outputs' time series, (speed, sample, output), NaN-padded where a speed has fewer."""
     columns = [(*model.state_names, "mesh_deflection", "mesh_force").index(o) for o in outputs]
     length = max((len(r.series) for r in rows if r.series is not None), default=0)
     data = np.full((len(rows), length, len(outputs)), np.nan)

@@ -96,7 +96,7 @@ def sweep(
     Returns
     -------
     xarray.Dataset
-        `poincare` (rpm, period, state), `poincare_deflection`, `final_state`, `delta_*` and
+        `poincare` (speed, period, state), `poincare_deflection`, `final_state`, `delta_*` and
         `force_*` (rms, mean, max, min), impact counts, `diverged`, and attributes with every
         parameter, the case, the input hash, the method and the step rule.
 

@@ -300,9 +300,9 @@ class PartialStore:
                     f"{path} belongs to another sweep (its fingerprint differs from this store's): "
                     f"remove that file to compute its speed again, or delete {self.root} to start afresh"
                 )
-            if result.rpm != float(speeds[key[1]]):
+            if result.speed != float(speeds[key[1]]):
                 warnings.warn(
-                    f"modelgen: {path} is damaged (its speed {result.rpm:g} is not the store's "
+                    f"modelgen: {path} is damaged (its speed {result.speed:g} is not the store's "
                     f"{float(speeds[key[1]]):g}): that speed is computed again",
                     StoreWarning,
                     stacklevel=3,
@@ -366,8 +366,8 @@ class PartialStore:
             fingerprint=self.fingerprint,
             chain=task.chain,
             index=task.index,
-            rpm=r.rpm,
-            torque=r.torque,
+            rpm=r.speed,  # the file's names for the speed and the load (format 1)
+            torque=r.load,
             method=r.method,
             steps_per_period=r.steps_per_period,
             poincare=r.poincare,

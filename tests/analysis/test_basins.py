@@ -88,3 +88,14 @@ def test_the_command_writes_the_map_and_refuses_a_bad_grid(tmp_path, capsys):
         modelgen.basins(spur, 0.85, 0.1, grid={"delta": (1.0, 0.0, 3)})
     with pytest.raises(ParameterError, match="a grid or initial_states"):
         modelgen.basins(spur, 0.85, 0.1)
+
+
+def test_basins_at_a_point_with_a_plan_is_the_keyword_form(spur):
+    from modelgen.analysis.basins import basins_at
+
+    grid = {"delta": (-2.0, 3.0, 4), "delta_dot": (-1.5, 1.5, 3)}
+    by_keyword = modelgen.basins(spur, 0.85, 0.1, grid=grid, workers=1, **RUN)
+    by_point = basins_at(spur.at(0.85, 0.1), modelgen.RunPlan(**RUN), grid=grid, workers=1)
+    xr.testing.assert_identical(by_point, by_keyword)
+    with pytest.raises(ParameterError, match="record_periods = 1 is refused"):
+        basins_at(spur.at(0.85, 0.1), modelgen.RunPlan(record_periods=1), grid=grid, workers=1)

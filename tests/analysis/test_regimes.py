@@ -80,3 +80,16 @@ def test_the_load_coordinate_is_an_attribute_not_shadowed_by_dataset_load(spur):
     with pytest.raises(KeyError):  # the old name fails loudly, never gives something else
         chart["load"]
     assert chart.sel(load_value=0.06)["motion"].shape == (2,)
+
+
+def test_a_chart_of_operating_points_with_a_plan_is_the_keyword_form():
+    from modelgen.analysis.regimes import regime_chart_points
+
+    spur = modelgen.load_model(model="spur")
+    speeds, loads, run = [0.5, 0.9, 1.3], [0.05, 0.1], dict(transient_periods=100, record_periods=8)
+    by_keyword = modelgen.regime_chart(spur, speeds, loads, direction="down", workers=1, **run)
+    rows = [[spur.at(s, q) for s in speeds] for q in loads]
+    by_points = regime_chart_points(rows, modelgen.RunPlan(**run), direction="down", workers=1)
+    xr.testing.assert_identical(by_points, by_keyword)
+    with pytest.raises(ParameterError, match="each row's load and each column's speed"):
+        regime_chart_points([rows[0], rows[1][::-1]], modelgen.RunPlan(**run), workers=1)

@@ -135,3 +135,22 @@ def test_shooting_without_a_compiler_goes_through_cvodes():
     b = shoot(cas, 1.3, 0.1, [1.1, 0.0])
     np.testing.assert_allclose(b.state, a.state, rtol=1e-8)
     np.testing.assert_allclose(np.abs(b.multipliers), np.abs(a.multipliers), rtol=1e-8)
+
+
+def test_the_point_forms_of_the_orbit_family_equal_the_keyword_forms():
+    from modelgen.orbits.continuation import continue_orbit, continue_orbit_at
+    from modelgen.orbits.flow import flow_at
+    from modelgen.orbits.shooting import shoot, shoot_at
+
+    m = modelgen.load_model(model="spur")
+    point, plan = m.at(1.3, 0.1), modelgen.RunPlan(steps=200)
+    a, b = flow(m, 1.3, 0.1, [1.1, 0.0], periods=2, steps=200), flow_at(point, [1.1, 0.0], plan, periods=2)
+    assert np.array_equal(a.state, b.state) and np.array_equal(a.monodromy, b.monodromy)
+    orbit = shoot(m, 1.3, 0.1, [1.1, 0.0])
+    at = shoot_at(point, [1.1, 0.0], modelgen.RunPlan())
+    assert np.array_equal(orbit.state, at.state) and orbit.iterations == at.iterations
+    one = continue_orbit(m, orbit, (1.2, 1.4))
+    other = continue_orbit_at(m, orbit, (1.2, 1.4), modelgen.RunPlan())
+    assert np.array_equal(one.speed, other.speed) and np.array_equal(one.states, other.states)
+    with pytest.raises(ParameterError, match="steps = 1 is refused: a mesh period needs at least 2 steps"):
+        flow(m, 1.3, 0.1, [1.1, 0.0], steps=1)

@@ -16,7 +16,7 @@ import modelgen
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.sweeps import sweep
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
@@ -324,3 +324,50 @@ def test_a_complete_store_is_said_so_and_a_refusal_names_what_differs(tmp_path, 
         sweep(spur, np.linspace(0.5, 1.5, 13), 0.1, store=partial, **run)
     resumed = sweep(spur, many, 0.1, store=partial, **run)  # the same arguments resume
     assert resumed.sizes["speed"] == 12 and sorted(p.name for p in tmp_path.iterdir()) == ["p.nc", "s.nc"]
+
+
+def test_the_point_forms_equal_the_keyword_forms_bit_for_bit(tmp_path):
+    # a sweep over operating points and one run plan is the keyword sweep, fingerprint and all, and
+    # a store written by one form is resumed (read) by the other
+    from modelgen.sweeps import sweep_points, sweep_states_at, sweep_variants_at
+
+    spur = modelgen.load_model(model="spur")
+    speeds, run = [0.8, 0.9, 1.3], dict(transient_periods=50, record_periods=4)
+    plan = modelgen.RunPlan(**run)
+    points = [spur.at(s, 0.1) for s in speeds]
+    for direction in ("independent", "both"):
+        by_keyword = sweep(
+            spur, speeds, 0.1, direction=direction, workers=1, store=tmp_path / f"{direction}.nc", **run
+        )
+        by_points = sweep_points(
+            points[::-1], plan, direction=direction, workers=1, store=tmp_path / f"{direction}.nc"
+        )
+        xr.testing.assert_identical(by_points, by_keyword)
+    states = [[0.0, 0.0], [1.0, 0.0]]
+    for a, b in zip(
+        modelgen.sweep_states(spur, 0.85, 0.1, states, workers=1, **run),
+        sweep_states_at(spur.at(0.85, 0.1), states, plan, workers=1),
+    ):
+        assert np.array_equal(a.poincare, b.poincare) and np.array_equal(a.final_state, b.final_state)
+    variants = [modelgen.load_model(model="spur", overrides={"zeta": z}) for z in (0.02, 0.1)]
+    for a, b in zip(
+        modelgen.sweep_variants(variants, speeds, 0.1, workers=1, **run),
+        sweep_variants_at(variants, [variants[0].at(s, 0.1) for s in speeds], plan, workers=1),
+    ):
+        xr.testing.assert_identical(a, b)
+
+
+def test_sweep_points_refuses_points_of_two_loads_or_models_and_repeated_speeds():
+    from modelgen.sweeps import sweep_points
+
+    spur = modelgen.load_model(model="spur")
+    other = modelgen.load_model(model="spur", overrides={"zeta": 0.1})
+    plan = modelgen.RunPlan(transient_periods=10, record_periods=2)
+    for points, words in (
+        ([spur.at(0.8, 0.1), spur.at(0.9, 0.2)], "one model at one load"),
+        ([spur.at(0.8, 0.1), other.at(0.9, 0.1)], "one model at one load"),
+        ([spur.at(0.8, 0.1), spur.at(0.8, 0.1)], "must be distinct"),
+        ([], "at least one operating point"),
+    ):
+        with pytest.raises(ParameterError, match=words):
+            sweep_points(points, plan, workers=1)
