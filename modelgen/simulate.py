@@ -22,22 +22,19 @@ import casadi
 import numpy as np
 
 from modelgen.drive_names import drive_aliases
-from modelgen.errors import ParameterError
 from modelgen.value_rules import check_integer, check_state
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_steps, count_text
 from modelgen.runtime import CasadiBackend, Model
-from modelgen.runtime.plan import (  # the step rule and the methods live with the run plan
-    DIVERGENCE_BOUND as DIVERGENCE_BOUND,
-    METHODS as METHODS,
-    MIN_STEPS_PER_MESH_PERIOD as MIN_STEPS_PER_MESH_PERIOD,
-    STEPS_PER_INPUT_HARMONIC as STEPS_PER_INPUT_HARMONIC,
-    STEPS_PER_NATURAL_PERIOD as STEPS_PER_NATURAL_PERIOD,
-    resolve_method as resolve_method,
+from modelgen.runtime.plan import (
+    DIVERGENCE_BOUND,
+    MIN_STEPS_PER_MESH_PERIOD,
+    STEPS_PER_INPUT_HARMONIC,
+    STEPS_PER_NATURAL_PERIOD,
+    RunPlan,
     rule_steps,
 )
-from modelgen.runtime.plan import RunPlan
 from modelgen.runtime.point import OperatingPoint
-from modelgen.runtime.point import stage_table as stage_table
+from modelgen.runtime.point import stage_table as stage_table  # re-exported: the benchmarks' name
 
 
 class Statistics(NamedTuple):
@@ -206,28 +203,6 @@ def input_coefficients(model: Model) -> tuple[np.ndarray, int]:
     coef = np.ascontiguousarray(coef)
     coef.flags.writeable = False
     return coef, H
-
-
-def check_run(
-    model: Model,
-    speed,
-    load,
-    transient_periods,
-    record_periods,
-    initial_state,
-    method,
-    *,
-    locate_impacts: bool = False,
-) -> np.ndarray:
-    """Refuse bad run arguments before any work; return the initial state (zeros by default).
-
-    Kept while callers move to `Model.at` and `RunPlan`, which check the same once."""
-    model.at(speed, load)
-    if method not in METHODS:
-        RunPlan(transient_periods, record_periods)
-        raise ParameterError(f"method {method!r} is unknown: choose one of {', '.join(METHODS)}")
-    RunPlan(transient_periods, record_periods, method, locate_impacts)
-    return initial(model, initial_state)
 
 
 def initial(model: Model, state) -> np.ndarray:
