@@ -208,3 +208,24 @@ def test_a_model_has_a_short_informative_repr():
     assert repr(spur) == (
         f"<Model spur, 2 states (delta, delta_dot), the model file's defaults, backend {spur.backend.name}>"
     )
+
+
+def test_the_models_speed_and_load_keep_their_face_gear_aliases():
+    spur = modelgen.load_model(model="spur")
+    X = np.array([1.5, 0.2])
+    assert (
+        spur.rhs(0.0, X, speed=1.0, load=0.1).tolist() == spur.rhs(t=0.0, X=X, rpm=1.0, torque=0.1).tolist()
+    )
+    assert spur.at(rpm=1.3, torque=0.1) == spur.at(1.3, 0.1)
+    assert spur.mesh_frequency(rpm=2.0) == spur.mesh_frequency(2.0)
+    with pytest.raises(TypeError, match="got speed and its alias rpm"):
+        spur.at(speed=1.0, rpm=1.0, load=0.1)
+
+
+def test_a_model_pickles_by_its_recipe():
+    import pickle
+
+    spur = modelgen.load_model(model="spur", overrides={"zeta": 0.07})
+    again = pickle.loads(pickle.dumps(spur))
+    assert again.parameter_vector(0.1).tolist() == spur.parameter_vector(0.1).tolist()
+    assert again.drive == spur.drive
