@@ -572,3 +572,36 @@ def test_a_bar_on_a_terminal_stays_on_stderr(tmp_path, capsys, monkeypatch):
     with cli._busy("a step") as bar:  # the bar of a step without progress of its own
         bar.update(0)
     assert "a step [00:00]" in terminal.getvalue()
+
+
+def test_a_command_that_draws_gets_agg_from_the_command_line_and_one_that_does_not_keeps_the_backend(
+    monkeypatch,
+):
+    import matplotlib
+
+    import modelgen.cli as cli
+    from modelgen.commands import Command
+
+    seen = {}  # the commands that ran, and the backend the command line chose
+
+    def look(name):
+        def run(args):
+            seen[name] = True
+            return 0
+
+        return run
+
+    commands = (
+        Command("quiet", "draws nothing", lambda p: None, look("quiet")),
+        Command("draw", "draws", lambda p: None, look("draw"), draws=True),
+    )
+    monkeypatch.setattr(cli, "registered", lambda: commands)
+    monkeypatch.setattr(matplotlib, "use", lambda name: seen.setdefault("use", name))
+    assert main(["quiet"]) == 0 and "use" not in seen
+    assert main(["draw"]) == 0 and seen["use"] == "Agg" and seen["quiet"] and seen["draw"]
+
+
+def test_the_commands_that_draw_say_so():
+    from modelgen.commands.registry import registered
+
+    assert {c.name for c in registered() if not c.draws} == {"regenerate", "modes", "calibrate"}

@@ -1,16 +1,23 @@
-"""A plain (non-editable) wheel carries the templates and the generated models."""
+"""A plain (non-editable) wheel carries the templates, the generated models and the entry points
+(the commands and the parameter set)."""
 
+import configparser
 import subprocess
 import sys
 import zipfile
 from pathlib import Path
+
+import pytest
 
 import hatchling  # noqa: F401  (a test extra: this test builds with it)
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def test_wheel_contains_templates_and_generated_models(tmp_path):
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory) -> Path:
+    """A plain wheel of this checkout, built once for the module's tests."""
+    folder = tmp_path_factory.mktemp("wheel")
     run = subprocess.run(
         [
             sys.executable,
@@ -20,14 +27,18 @@ def test_wheel_contains_templates_and_generated_models(tmp_path):
             "--no-deps",
             "--no-build-isolation",
             "-w",
-            str(tmp_path),
+            str(folder),
             str(ROOT),
         ],
         capture_output=True,
         text=True,
     )
     assert run.returncode == 0, run.stderr[-2000:]
-    (wheel,) = tmp_path.glob("modelgen-*.whl")
+    (built,) = folder.glob("modelgen-*.whl")
+    return built
+
+
+def test_wheel_contains_templates_and_generated_models(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     assert {
         "modelgen/_templates/model.c.j2",
@@ -41,3 +52,28 @@ def test_wheel_contains_templates_and_generated_models(tmp_path):
             assert f"modelgen/_generated/{model}/{rel}" in names
         assert f"modelgen/models/{model}/model.toml" in names
     assert "modelgen/models/facegear/reference.toml" in names
+    assert "modelgen/models/facegear/calibration.json" in names  # the search reproduce reports
+
+
+def _entry_points(wheel: Path) -> configparser.ConfigParser:
+    archive = zipfile.ZipFile(wheel)
+    (info,) = [n for n in archive.namelist() if n.endswith(".dist-info/entry_points.txt")]
+    points = configparser.ConfigParser(delimiters=("=",))
+    points.optionxform = str  # names as written
+    points.read_string(archive.read(info).decode())
+    return points
+
+
+def test_wheel_registers_every_command_and_the_parameter_set(wheel):
+    points = _entry_points(wheel)
+    commands = dict(points["modelgen.commands"])
+    assert set(commands) == {
+        "regenerate", "modes", "campbell", "sweep", "simulate", "tca", "continue", "chart", "basins", "regimes",
+        "reproduce", "calibrate",
+    }  # fmt: skip
+    wing = {name for name, target in commands.items() if target.startswith("modelgen.models.facegear.")}
+    assert wing == {"tca", "reproduce", "calibrate"}  # the face gear's, in its wing
+    assert all(target.endswith(":COMMAND") for target in commands.values())
+    assert dict(points["modelgen.parameter_sets"]) == {
+        "facegear": "modelgen.models.facegear.parameter_set:PARAMETER_SET"
+    }

@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from modelgen.analysis.dynamic_factor import DynamicFactorMap
 from modelgen.analysis.resonance import Crossing, Mode
 from modelgen.analysis.sources import response_sources
-from modelgen.units import length_scale, quantity, span
+from modelgen.units import length_scale, quantity
 
 WEIGHTLESS = 1e-12  # a crossing of no larger weight is listed in the table only
 
@@ -79,7 +79,7 @@ def _source_hint(source, mesh_unit: str, speed_unit: str) -> str:
 def _marked_lines(model, found: Sequence[Mode], load: float | None, with_sources: bool) -> list[str]:
     if not model.marked_speeds:
         return []
-    unit = model.drive["speed_unit"]
+    unit = model.drive.speed_unit
     lines = [
         "the speeds its source names (marked), with the resonance the in-contact response there meets"
         if with_sources
@@ -138,11 +138,11 @@ def campbell_text(
         Its load (the marked speeds' responses are computed at it).
     """
     drive = model.drive
-    unit = drive["speed_unit"]
+    unit = drive.speed_unit
     orders = max((c.order for c in crossings), default=1)
     case = "" if model.case is None else f", case {model.case}"
     lines = [
-        f"Campbell diagram of {model.name}{case}, {span(drive['speed'], *speed_range, unit)}: {len(crossings)} crossings "
+        f"Campbell diagram of {model.name}{case}, {drive.speed_span(*speed_range)}: {len(crossings)} crossings "
         f"(mesh orders 1..{orders})"
     ]
     lines += _crossing_lines(crossings)

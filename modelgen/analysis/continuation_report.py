@@ -7,7 +7,6 @@ from __future__ import annotations
 import numpy as np
 
 from modelgen.orbits.continuation import section_deflections
-from modelgen.units import setting, span
 
 
 def branches_table(model, traced, load: float) -> tuple[str, list[tuple]]:
@@ -80,10 +79,10 @@ def continuation_text(model, traced, marks: list[tuple[str, float, float]]) -> l
         f"{len(traced.bifurcations)} bifurcation(s):"
     ]
     for kind, speed, _ in marks:
-        lines.append(f"  {kind:16s} at {setting(drive['speed'], speed, drive['speed_unit'], '.6g')}")
+        lines.append(f"  {kind:16s} at {drive.speed_setting(speed, '.6g')}")
     for i, b in enumerate(traced.branches):
         lines.append(
-            f"  branch {i}: period-{b.period}, {span(drive['speed'], b.rpm.min(), b.rpm.max(), drive['speed_unit'], '.6g')}, "
+            f"  branch {i}: period-{b.period}, {drive.speed_span(b.rpm.min(), b.rpm.max(), '.6g')}, "
             f"{int(b.stable.sum())} of "
             f"{len(b.rpm)} orbits stable; {b.stopped}"
         )

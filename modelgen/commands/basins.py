@@ -11,7 +11,7 @@ import numpy as np
 from modelgen.commands import Command
 from modelgen.commands.common import grid_from_text, with_bar
 from modelgen.commands.options import load_option, model_options, period_options, speed_option, workers_option
-from modelgen.units import quantities, quantity, setting
+from modelgen.units import quantities, quantity
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -60,7 +60,7 @@ def run(args: argparse.Namespace) -> int:
     continued = int((ds["transient"].values > ds.attrs["transient_periods"]).sum())
     print(
         f"basins of {model.name}{'' if model.case is None else f', case {model.case}'} at "
-        f"{setting(drive['speed'], args.speed, drive['speed_unit'])}, {setting(drive['load'], args.load, drive['load_unit'])}: "
+        f"{drive.speed_setting(args.speed)}, {drive.load_setting(args.load)}: "
         f"{ds.sizes['attractor']} attractor(s) from {ds['basin'].size} initial states "
         f"({ds.attrs['lanes']} lanes per kernel call)"
         + (f"; {100 * diverged:.1f} % diverged" if diverged else "")

@@ -50,7 +50,7 @@ def _load_of(args: argparse.Namespace, model) -> float | None:
     if args.load is not None:
         return args.load
     operating = model.operating_range
-    declared = next((d for d in model.generated.declared if d.name == model.drive["load"]), None)
+    declared = next((d for d in model.generated.declared if d.name == model.drive.load), None)
     return max(operating.loads) if operating.loads else (None if declared is None else declared.default)
 
 
@@ -88,9 +88,9 @@ def run(args: argparse.Namespace) -> int:
         dynamic_factor=df,
         marks=tuple((m.speed, f"{m.speed:g}") for m in model.marked_speeds),
     )
-    write_atomic(out / "crossings.csv", crossings_table(crossings, drive["speed_unit"]))
+    write_atomic(out / "crossings.csv", crossings_table(crossings, drive.speed_unit))
     if df is not None:
-        write_atomic(out / "dynamic-factor.csv", dynamic_factor_table(df, drive["speed_unit"]))
+        write_atomic(out / "dynamic-factor.csv", dynamic_factor_table(df, drive.speed_unit))
     print("\n".join(campbell_text(model, found, crossings, (lo, hi), df, load)))
     print(
         f"figure -> {png}\ncrossings -> {out / 'crossings.csv'}"

@@ -13,7 +13,6 @@ from modelgen.commands.common import _said, speeds_from_text
 from modelgen.commands.options import model_options, speed_option
 from modelgen.errors import ParameterError
 from modelgen.fileio import write_atomic
-from modelgen.units import span, unit_text
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -106,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
     print(
         f"parametric chart of {model.name}{'' if model.case is None else f', case {model.case}'}{note}: "
         f"{stiffness}'s variation scaled by {variation.min():g}..{variation.max():g} ({len(variation)} factors), "
-        f"{span(drive['speed'], speeds.min(), speeds.max(), drive['speed_unit'])}"
+        f"{drive.speed_span(speeds.min(), speeds.max())}"
     )
     out = Path(args.out)
     lines = ["variation," + ",".join(f"{s:.10g}" for s in speeds)]
@@ -124,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
             spans = [
                 f"{speeds[r[0]]:g}" if len(r) == 1 else f"{speeds[r[0]]:g}-{speeds[r[-1]]:g}" for r in runs
             ]
-            unit = unit_text(drive["speed_unit"])
+            unit = drive.speed_unit_text()
             print(f"  variation {e:g}: unstable at {'; '.join(spans)}{f' {unit}' if unit else ''}")
     print(f"chart -> {png}\nradii -> {out / 'stability-chart.csv'}")
     return 0

@@ -19,7 +19,6 @@ from modelgen.commands.options import (
     workers_option,
 )
 from modelgen.fileio import write_atomic
-from modelgen.units import quantity, setting
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -67,12 +66,8 @@ def run(args: argparse.Namespace) -> int:
     )
     for q, row in zip(loads, ds["impact"].values):
         first = np.nonzero(row != "no impact")[0]
-        where = (
-            f"impacts from {quantity(speeds[first[0]], model.drive['speed_unit'])}"
-            if len(first)
-            else "no impact"
-        )
-        print(f"  {setting(model.drive['load'], q, model.drive['load_unit'])}: {where}")
+        where = f"impacts from {model.drive.speed_quantity(speeds[first[0]])}" if len(first) else "no impact"
+        print(f"  {model.drive.load_setting(q)}: {where}")
     print(f"chart -> {out / 'regimes.nc'}\nmap -> {png}")
     return 0
 

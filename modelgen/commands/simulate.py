@@ -10,7 +10,7 @@ from modelgen.commands import Command
 from modelgen.commands.options import run_options, speed_option
 from modelgen.errors import ModelgenError
 from modelgen.fileio import write_atomic
-from modelgen.units import length_scale, quantity, setting
+from modelgen.units import length_scale, quantity
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -48,12 +48,12 @@ def run(args: argparse.Namespace) -> int:
     out = Path(args.out)
     drive = model.drive
     case = "" if model.case is None else f"-case{model.case}"
-    speed_tag = "rpm" if drive["speed_unit"] == "rpm" else drive["speed"]
-    load_tag = drive["load_unit"].replace(" ", "") if drive["load_unit"] != "1" else drive["load"]
+    speed_tag = drive.speed_tag()
+    load_tag = drive.load_tag()
     stem = f"simulate-{args.speed:g}{speed_tag}-{args.load:g}{load_tag}{case}"
     title = (
         f"{model.name}{'' if model.case is None else f', case {model.case}'}: "
-        f"{setting(drive['speed'], args.speed, drive['speed_unit'])}, {setting(drive['load'], args.load, drive['load_unit'])} "
+        f"{drive.speed_setting(args.speed)}, {drive.load_setting(args.load)} "
         f"({result.method}, {result.steps_per_period} steps per mesh period)"
     )
     png = run_panels(
@@ -81,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
     scale = length_scale(model.generated.mesh_unit, d)
     shown = lambda v: quantity(v, model.generated.mesh_unit, ".4g", scale=scale)  # noqa: E731
     print(
-        f"{setting(drive['speed'], args.speed, drive['speed_unit'])}, {setting(drive['load'], args.load, drive['load_unit'])}"
+        f"{drive.speed_setting(args.speed)}, {drive.load_setting(args.load)}"
         f"{'' if model.case is None else f', case {model.case}'}: {model.generated.mesh_coordinate} rms "
         f"{shown(d.rms)}, mean {shown(d.mean)}, range {shown(d.min)} .. {shown(d.max)}; "
         f"separation in {result.separation_periods} and back-side contact in {result.backside_periods} of {args.record} periods"

@@ -11,7 +11,6 @@ from modelgen.commands import Command
 from modelgen.commands.common import _said, speeds_from_text
 from modelgen.commands.options import run_options, speed_option, workers_option
 from modelgen.errors import Interrupted, PathError
-from modelgen.units import setting
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -52,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     with tqdm(
         total=total,
         unit="speed",
-        desc=f"sweep {setting(model.drive['load'], args.load, model.drive['load_unit'])}",
+        desc=f"sweep {model.drive.load_setting(args.load)}",
         smoothing=0.1,
         disable=None,
     ) as bar:  # None: no bar where stderr is no terminal (a log, a pipe)
