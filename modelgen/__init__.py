@@ -5,7 +5,8 @@ The pipeline (each stage a module, passing frozen data one way):
   -> build (compile, cache) -> runtime (Model) -> simulate (one run) -> sweeps -> plots, cli
 
 The entry points below are imported on first use (PEP 562), so that `import modelgen.derive` (the
-symbolic stages) loads neither CasADi nor xarray: `modelgen.load_model`, `run`, `sweep`, the orbit
+symbolic stages) loads neither CasADi nor xarray: `modelgen.load_model`, a model at an operating
+point (`Model.at` -> `OperatingPoint`) and a run's settings (`RunPlan`), `run`, `sweep`, the orbit
 tools `shoot`, `continue_orbit`, `trace`, and the sweep analyses `up_down_classes`, `period_doublings`,
 `chaos_onsets`, `jump_windows`. Every submodule is an attribute too (`modelgen.analysis`); the flow
 over mesh periods is `modelgen.flow.flow`, as `modelgen.flow` names its module.

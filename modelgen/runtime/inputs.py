@@ -8,6 +8,7 @@ and `drive`.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -15,9 +16,21 @@ from modelgen.drive_names import drive_aliases
 from modelgen.errors import ParameterError
 from modelgen.value_rules import check_positive
 
+if TYPE_CHECKING:
+    from modelgen.fourier import FourierSeries
+    from modelgen.manifest import GeneratedModel
+    from modelgen.runtime.drive import Drive
+
 
 class ModelInputs:
     """The inputs' methods of `Model`: mesh frequency and phase, input values and vectors."""
+
+    # what it reads of the Model it is part of
+    name: str
+    generated: GeneratedModel
+    drive: Drive
+    frequency_per_speed: float
+    _series: dict[str, FourierSeries]
 
     def _speed(self, speed: float) -> float:
         """The speed, refused unless a finite number > 0 (naming the drive's speed and unit)."""

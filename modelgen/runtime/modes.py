@@ -8,16 +8,25 @@ reads the model's `backend`, `state_names`, `mean_input_vector` and `parameter_v
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from modelgen.errors import ModelgenError
 
+if TYPE_CHECKING:
+    from modelgen.backends import CasadiBackend, CBackend
+
 
 class ModelModes:
     """The linearised model's methods of `Model`: matrices, natural frequencies, mesh deflection."""
 
+    # what it reads of the Model it is part of (and the highest natural frequency, once computed)
+    name: str
+    state_names: tuple[str, ...]
+    backend: CBackend | CasadiBackend
     _highest: float | None = None
+    # and its mean_input_vector (ModelInputs) and parameter_vector (Model)
 
     @property
     def highest_natural_frequency(self) -> float:
