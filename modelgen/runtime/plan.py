@@ -157,21 +157,77 @@ class RunPlan:
 
     def resolved(self, model: Model) -> RunPlan:
         """This plan with its method as `model` runs it: None becomes 'rk4' where the compiled C is
-        there, and 'rk4' runs as 'cvodes' without it (said once; no impacts to locate then)."""
+        there, and 'rk4' runs as 'cvodes' without it (said once; no impacts to locate then).
+
+        Parameters
+        ----------
+        model : Model
+            The model the plan's runs are of (`load_model`).
+
+        Returns
+        -------
+        RunPlan
+            This plan where nothing changes, else a copy with the method (and locate_impacts) set.
+
+        Examples
+        --------
+        >>> import modelgen
+        >>> plan = modelgen.RunPlan(locate_impacts=True)
+        >>> plan.resolved(modelgen.load_model(model="spur")).method
+        'rk4'
+        >>> resolved = plan.resolved(modelgen.load_model(model="spur", backend="casadi"))
+        >>> resolved.method, resolved.locate_impacts
+        ('cvodes', False)
+        """
         method, locate = resolve_method(model, self.method, self.locate_impacts)
         if (method, locate) == (self.method, self.locate_impacts):
             return self
         return replace(self, method=method, locate_impacts=locate)
 
     def steps_at(self, point: OperatingPoint) -> int:
-        """The steps per mesh period at `point`: `steps`, or the step rule at its mesh frequency."""
+        """The steps per mesh period at `point`: `steps`, or the step rule at its mesh frequency.
+
+        Parameters
+        ----------
+        point : OperatingPoint
+            Where the run goes (`Model.at`).
+
+        Returns
+        -------
+        int
+            RK4 steps per mesh period (CVODES' samples per period): the most of 32 per period of
+            the highest natural frequency, 160 per period of the highest time-varying input
+            harmonic, and 96.
+
+        Examples
+        --------
+        >>> import modelgen
+        >>> point = modelgen.load_model(model="spur").at(1.0, 0.1)
+        >>> modelgen.RunPlan().steps_at(point), modelgen.RunPlan(steps=64).steps_at(point)
+        (160, 64)
+        """
         if self.steps is not None:
             return self.steps
         return rule_steps(point.model, point.mesh_frequency)
 
     def fingerprint(self) -> dict[str, Any]:
         """What of this plan a sweep's store fingerprint holds (plain JSON values; the limits change
-        no number, so they are not among them). Take it of a `resolved` plan."""
+        no number, so they are not among them). Take it of a `resolved` plan.
+
+        Returns
+        -------
+        dict
+            transient_periods, record_periods, method, locate_impacts, bound, and steps (the step
+            rule's three numbers where `steps` is None).
+
+        Examples
+        --------
+        >>> import modelgen
+        >>> modelgen.RunPlan(record_periods=4, steps=64).fingerprint()["steps"]
+        64
+        >>> modelgen.RunPlan().fingerprint()["steps"]
+        {'per_natural_period': 32, 'per_input_harmonic': 160, 'minimum': 96}
+        """
         return dict(
             transient_periods=self.transient_periods,
             record_periods=self.record_periods,

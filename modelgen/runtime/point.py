@@ -68,6 +68,24 @@ class OperatingPoint:
     inputs: tuple[FourierSeries, ...] = field(compare=False, repr=False)
 
     def input_table(self, steps: int) -> np.ndarray:
-        """The inputs at the 2*steps half-step phases of one mesh period, shape (2*steps, n_inputs)
-        (read-only; one table per model and step count)."""
+        """The inputs at the 2*steps half-step phases of one mesh period (read-only; one table per
+        model and step count: the phases do not depend on the speed).
+
+        Parameters
+        ----------
+        steps : int
+            RK4 steps per mesh period.
+
+        Returns
+        -------
+        ndarray, shape (2 * steps, n_inputs)
+            Row j: the inputs at the mesh phase pi j / steps, in the generated code's input order.
+
+        Examples
+        --------
+        >>> import modelgen
+        >>> point = modelgen.load_model(model="spur").at(1.0, 0.1)
+        >>> (point.input_table(2).round(12) + 0.0).tolist()  # k, e at theta = 0, pi/2, pi, 3 pi/2
+        [[1.0, 1.0], [1.0, 0.0], [1.0, -1.0], [1.0, 0.0]]
+        """
         return stage_table(self.model, steps)
