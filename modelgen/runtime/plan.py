@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -182,7 +182,9 @@ class RunPlan:
         method, locate = resolve_method(model, self.method, self.locate_impacts)
         if (method, locate) == (self.method, self.locate_impacts):
             return self
-        return replace(self, method=method, locate_impacts=locate)
+        resolved = object.__new__(RunPlan)  # its values checked already: nothing new to check
+        resolved.__dict__.update(self.__dict__, method=method, locate_impacts=locate)
+        return resolved
 
     def steps_at(self, point: OperatingPoint) -> int:
         """The steps per mesh period at `point`: `steps`, or the step rule at its mesh frequency.
