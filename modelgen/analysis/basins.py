@@ -33,7 +33,7 @@ from modelgen.analysis.impacts import impact_of
 from modelgen.analysis.motion import Motion, classify_motion, motion_name, periodic_motion, unsettled
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import ParameterError
-from modelgen.lanes import batch_size, lane_width, run_lanes
+from modelgen.lanes import batch_size, lane_width, run_points
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
 from modelgen.runtime import Model
 from modelgen.runtime.plan import RunPlan
@@ -133,20 +133,9 @@ def _reduce(model: Model, part: BasinPart, plan: RunPlan) -> list:
     out: list = [None] * len(part.states)
     todo, starts = np.arange(len(part.states)), np.asarray(part.states)
     done = extra = plan.transient_periods
-    record = plan.record_periods
+    record, point = plan.record_periods, model.at(part.speed, part.load)
     while True:
-        runs = run_lanes(
-            model,
-            [part.speed] * len(todo),
-            part.load,
-            initial_states=starts,
-            transient_periods=extra,
-            record_periods=record,
-            steps=plan.steps,
-            bound=plan.bound,
-            locate_impacts=plan.locate_impacts,
-            limits=plan.limits,
-        )
+        runs = run_points([point] * len(todo), replace(plan, transient_periods=extra), starts)
         for i, r in zip(todo, runs):
             out[i] = (*_verdict(r, part.coordinate), done)
         again = [k for k, i in enumerate(todo) if out[i][0] == "not settled"]
@@ -264,7 +253,7 @@ def basins(
     """
     # every argument is checked before any grid is built or any worker starts
     check_integer("record_periods", record_periods, 2, "(a motion class needs two Poincaré points)")
-    plan = RunPlan(transient_periods, record_periods, "rk4", bound=bound, limits=limits)
+    plan = RunPlan(transient_periods, record_periods, bound=bound, limits=limits)
     return basins_at(
         model.at(speed, load),
         plan,
@@ -291,16 +280,34 @@ def basins_at(
     """`basins` at an operating point (`Model.at`), as `plan` says (its record at least two periods;
     the lane kernel, RK4: its method None or 'rk4').
 
+    Parameters
+    ----------
+    point : OperatingPoint
+        The speed and load.
+    plan : RunPlan
+        The transient, record, bound, steps and limits of every run.
+    grid, initial_states, base, tol, workers, max_transient_periods :
+        As for `basins`.
+
     Returns
     -------
     Dataset
         As `basins` returns it.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.basins import basins_at
+    >>> spur = modelgen.load_model(model="spur")
+    >>> ds = basins_at(spur.at(0.85, 0.1), modelgen.RunPlan(record_periods=16),
+    ...                initial_states=[[0.0, 0.0], [1.0, 0.0]], workers=1)
+    >>> ds["basin"].values.tolist(), float(ds["share"].sum())
+    ([0, 1], 1.0)
     """
     model = point.model
     check_integer("record_periods", plan.record_periods, 2, "(a motion class needs two Poincaré points)")
     if plan.method not in (None, "rk4"):
         raise ParameterError(f"method {plan.method!r} is refused here: basins run in the RK4 lane kernel")
-    plan = replace(plan, method="rk4")
     check_tolerance("tol", tol)
     check_workers(workers)
     longest = LONGEST_TRANSIENT if max_transient_periods is None else max_transient_periods
@@ -440,11 +447,11 @@ def _dataset(point: OperatingPoint, plan: RunPlan, axes, states, reduced, tol, l
         model=model.name,
         case=str(model.case),
         speed=point.speed,
-        speed_parameter=model.drive["speed"],
-        speed_unit=model.drive["speed_unit"],
+        speed_parameter=model.drive.speed,
+        speed_unit=model.drive.speed_unit,
         load=point.load,
-        load_parameter=model.drive["load"],
-        load_unit=model.drive["load_unit"],
+        load_parameter=model.drive.load,
+        load_unit=model.drive.load_unit,
         transient_periods=plan.transient_periods,
         max_transient_periods=int(longest),
         record_periods=plan.record_periods,

@@ -274,7 +274,7 @@ def _static(model: Model, load: float, p: np.ndarray) -> tuple[np.ndarray, float
     delta_static = float(c0 @ X_static + d0)
     if abs(delta_static) - B <= 1e-9 * max(B, abs(delta_static)):
         raise ModelgenError(
-            f"at {model.drive['load']} = {load:g} the static mesh deflection {delta_static:.4g} lies in the "
+            f"at {model.drive.load} = {load:g} the static mesh deflection {delta_static:.4g} lies in the "
             f"backlash (|delta| <= B = {B:.4g}): the teeth are not loaded, so there is no dynamic factor"
         )
     return X_contact, delta_static, float(np.ravel(model.backend("mesh_force", X_static, mean, p))[0])

@@ -15,12 +15,12 @@ import numpy as np
 
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import ModelgenError, ParameterError
-from modelgen.lanes import lane_width, run_lanes, speed_note
+from modelgen.lanes import lane_width, run_points, speed_note
 from modelgen.runtime import Model
 from modelgen.runtime.plan import RunPlan
 from modelgen.runtime.point import OperatingPoint
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_items, check_steps, count_text
-from modelgen.simulate import check_size, run
+from modelgen.simulate import check_size, run, run_point
 from modelgen.value_rules import (
     check_integer,
     check_positive,
@@ -254,7 +254,7 @@ def lyapunov(
         series_stride=1,
         limits=limits,
     )
-    scale = np.max(np.abs(base.series[:, : len(model.state_names)]), axis=0)
+    scale = np.max(np.abs(base.samples[:, : len(model.state_names)]), axis=0)
     scale[scale == 0] = 1.0
     rng = np.random.default_rng(seed)
     direction = rng.normal(size=len(scale))
@@ -335,21 +335,11 @@ def _references(
     """As `lyapunov`: each point's reference after the transient (`steps` per period), its scale,
     and the perturbed state beside it (the pairs of lanes of the estimate)."""
     starts, scales = [], []
+    reference = RunPlan(plan.transient_periods, 1, steps=steps, limits=plan.limits)
     for point, start in zip(chunk, starts_at):
-        model = point.model
-        n = len(model.state_names)
-        base = run(
-            model,
-            point.speed,
-            point.load,
-            transient_periods=plan.transient_periods,
-            record_periods=1,
-            initial_state=start,
-            series_stride=1,
-            steps=steps,
-            limits=plan.limits,
-        )
-        scale = np.max(np.abs(base.series[:, :n]), axis=0)
+        n = len(point.model.state_names)
+        base = run_point(point, reference, start, 1)
+        scale = np.max(np.abs(base.samples[:, :n]), axis=0)
         scale[scale == 0] = 1.0
         direction = np.random.default_rng(seed).normal(size=n)
         a = _final(base, 0)
@@ -370,10 +360,28 @@ def lyapunov_points(
     """`lyapunov_speeds` at operating points of one model (`Model.at`), the plan's transient, steps
     and limits (its record is one period a step of the estimate).
 
+    Parameters
+    ----------
+    points : sequence of OperatingPoint
+        The speeds (and loads).
+    plan : RunPlan
+        The transient, steps and limits.
+    periods, initial_states, separation, seed :
+        As for `lyapunov_speeds`.
+
     Returns
     -------
     list of GearLyapunov
         In the order of `points`.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.lyapunov import lyapunov, lyapunov_points
+    >>> spur = modelgen.load_model(model="spur")
+    >>> (one,) = lyapunov_points([spur.at(1.3, 0.1)], modelgen.RunPlan(transient_periods=50), periods=20)
+    >>> one == lyapunov(spur, 1.3, 0.1, transient_periods=50, periods=20)
+    True
     """
     points = list(points)
     _check_options(periods, separation, seed)
@@ -395,22 +403,14 @@ def lyapunov_points(
     for steps, members in groups.items():
         for first in range(0, len(members), width // 2):
             chunk = members[first : first + width // 2]
-            at = dict(steps=steps, limits=plan.limits)
+            step = RunPlan(0, 1, steps=steps, limits=plan.limits)
             states, scales = _references(
                 [points[k] for k in chunk], plan, steps, starts_at[chunk], separation, seed
             )
             totals = np.zeros(len(chunk))
             lane_points = [points[k] for k in chunk for _ in (0, 1)]
             for period in range(1, periods + 1):
-                ends = run_lanes(
-                    model,
-                    [p.speed for p in lane_points],
-                    [p.load for p in lane_points],
-                    transient_periods=0,
-                    record_periods=1,
-                    initial_states=states,
-                    **at,
-                )
+                ends = run_points(lane_points, step, states)
                 states = np.array([_final(r, period) for r in ends])
                 for j in range(len(chunk)):
                     a, b = states[2 * j], states[2 * j + 1]

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -21,7 +21,7 @@ import xarray as xr
 from modelgen.analysis.impacts import impact_of
 from modelgen.analysis.motion import classify_motion, motion_name
 from modelgen.errors import ParameterError
-from modelgen.lanes import chain_lanes, lane_width, speed_note
+from modelgen.lanes import chain_points, lane_width, speed_note
 from modelgen.runtime import Model
 from modelgen.runtime.plan import RunPlan
 from modelgen.runtime.point import OperatingPoint
@@ -54,18 +54,9 @@ class LoadGroup:
 
 def _chains(model: Model, group: LoadGroup, plan: RunPlan):
     """Worker side: the chains of these loads over the speeds (in order), reduced run by run."""
-    rows = chain_lanes(
-        model,
-        np.array(group.speeds),
-        group.loads,
-        np.repeat(np.asarray(group.start, dtype=float)[None, :], len(group.loads), axis=0),
-        transient_periods=plan.transient_periods,
-        record_periods=plan.record_periods,
-        bound=plan.bound,
-        locate_impacts=plan.locate_impacts,
-        reduce=_reduced,
-        limits=plan.limits,
-    )
+    starts = np.repeat(np.asarray(group.start, dtype=float)[None, :], len(group.loads), axis=0)
+    points = [[model.at(s, float(q)) for q in group.loads] for s in group.speeds]
+    rows = chain_points(points, plan, starts, reduce=_reduced)
     kind, period, impact, rms = (np.array([[run[f] for run in row] for row in rows]) for f in range(4))
     return kind.astype(object), period.astype(np.int32), impact.astype(object), rms.astype(float)
 
@@ -140,7 +131,7 @@ def regime_chart(
         raise ParameterError(f"direction {direction!r} is refused: a regime chart runs chains 'up' or 'down'")
     # every argument is checked before any worker starts (a motion class needs two Poincaré points)
     check_integer("record_periods", record_periods, 2, "(a motion class needs two Poincaré points)")
-    plan = RunPlan(transient_periods, record_periods, "rk4", locate_impacts, bound, limits=limits)
+    plan = RunPlan(transient_periods, record_periods, None, locate_impacts, bound, limits=limits)
     check_workers(workers)
     speeds = np.sort(check_speeds("speeds", speeds, speed_note(model)))
     loads = real_array("loads", loads, "a finite number or a flat sequence of them")
@@ -197,10 +188,29 @@ def regime_chart_points(
     load i and speed j (speeds ascending along each row); the record at least two periods, the
     lane kernel (its method None or 'rk4').
 
+    Parameters
+    ----------
+    rows : sequence of sequence of OperatingPoint
+        One row per load, one point per speed.
+    plan : RunPlan
+        The transient, record, bound, located impacts and limits of every run.
+    direction, initial_state, workers :
+        As for `regime_chart`.
+
     Returns
     -------
     Dataset
         As `regime_chart` returns it.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.analysis.regimes import regime_chart_points
+    >>> spur = modelgen.load_model(model="spur")
+    >>> rows = [[spur.at(s, q) for s in (0.5, 0.9, 1.3)] for q in (0.05, 0.1)]
+    >>> ds = regime_chart_points(rows, modelgen.RunPlan(record_periods=16), workers=1)
+    >>> ds["impact"].values[0].tolist()
+    ['no impact', 'single-sided impact', 'no impact']
     """
     if direction not in DIRECTIONS:
         raise ParameterError(f"direction {direction!r} is refused: a regime chart runs chains 'up' or 'down'")
@@ -209,7 +219,6 @@ def regime_chart_points(
         raise ParameterError(
             f"method {plan.method!r} is refused here: a regime chart runs the RK4 lane kernel"
         )
-    plan = replace(plan, method="rk4")
     check_workers(workers)
     model, speeds, loads = _grid_of(rows)
     _check_work(model, len(speeds), len(loads), plan, plan.steps_at(rows[0][0]))
@@ -245,8 +254,8 @@ def regime_chart_points(
         },
         coords={LOAD: loads, "speed": speeds},
     )
-    ds["speed"].attrs.update(long_name=drive["speed_description"], units=drive["speed_unit"])
-    ds[LOAD].attrs.update(long_name=f"load {drive['load']}", units=drive["load_unit"])
+    ds["speed"].attrs.update(long_name=drive.speed_description, units=drive.speed_unit)
+    ds[LOAD].attrs.update(long_name=f"load {drive.load}", units=drive.load_unit)
     ds["delta_rms"].attrs.update(
         long_name=f"rms of the mesh deflection {model.generated.mesh_coordinate}",
         units=model.generated.mesh_unit,
@@ -260,10 +269,10 @@ def regime_chart_points(
         locate_impacts=int(plan.locate_impacts),
         transient_periods=plan.transient_periods,
         record_periods=plan.record_periods,
-        speed_parameter=drive["speed"],
-        speed_unit=drive["speed_unit"],
-        load_parameter=drive["load"],
-        load_unit=drive["load_unit"],
+        speed_parameter=drive.speed,
+        speed_unit=drive.speed_unit,
+        load_parameter=drive.load,
+        load_unit=drive.load_unit,
         lanes=width,
         model_input_hash=model.generated.input_hash,
     )

@@ -152,7 +152,7 @@ def _reference_load(model: Model) -> float:
     loads = model.operating_range.loads
     if loads:
         return float(max(loads))
-    declared = next((d for d in model.generated.declared if d.name == model.drive["load"]), None)
+    declared = next((d for d in model.generated.declared if d.name == model.drive.load), None)
     return 1.0 if declared is None or declared.default is None else float(declared.default)
 
 

@@ -26,7 +26,7 @@ from modelgen.orbits.flow import flow_at, flow_steps
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, check_steps, count_text
 from modelgen.runtime import Model
 from modelgen.runtime.plan import RunPlan
-from modelgen.simulate import run
+from modelgen.simulate import run_point
 from modelgen.sweeps import sweep
 
 
@@ -282,10 +282,31 @@ def continue_orbit_at(
     period, default the larger of the start orbit's and the step rule's at the range's low end,
     and its limits).
 
+    Parameters
+    ----------
+    model : Model
+    start : PeriodicOrbit
+        From `shoot`, at a speed inside the range (its load is the branch's).
+    speed_range : (low, high)
+        The model's speed range to cover.
+    plan : RunPlan
+        The method, steps and limits of every flow.
+    step, max_step, min_step, max_points, tol, speed_tol, direction :
+        As for `continue_orbit`.
+
     Returns
     -------
     Branch
         As `continue_orbit` returns it.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.orbits.continuation import continue_orbit_at
+    >>> spur = modelgen.load_model(model="spur")
+    >>> start = modelgen.shoot(spur, 1.3, 0.1, [1.1, 0.0])
+    >>> continue_orbit_at(spur, start, (1.2, 1.4), modelgen.RunPlan()).bifurcations
+    ()
     """
     lo, hi = _check_range(speed_range, start)
     speed_tol = check_speed_tol(speed_tol, lo, hi)
@@ -385,19 +406,10 @@ def _halved(problem: _Problem, X: np.ndarray, speed: float) -> bool:
 def orbit_scale(model: Model, orbit: PeriodicOrbit, limits: Limits = DEFAULT_LIMITS) -> np.ndarray:
     """A size per coordinate: its largest |value| over the orbit (never below 1e-3 of the largest
     of its half: displacements, velocities), so that every coordinate counts alike in arclength."""
-    r = run(
-        model,
-        orbit.speed,
-        orbit.load,
-        transient_periods=0,
-        record_periods=orbit.period,
-        initial_state=orbit.state,
-        steps=orbit.steps,
-        series_stride=1,
-        limits=limits,
-    )
+    plan = RunPlan(0, orbit.period, steps=orbit.steps, limits=limits)
+    r = run_point(model.at(orbit.speed, orbit.load), plan, orbit.state, 1)
     n = len(orbit.state)
-    return state_scale(np.max(np.abs(r.series[:, :n]), axis=0))
+    return state_scale(np.max(np.abs(r.samples[:, :n]), axis=0))
 
 
 def _locate(problem: _Problem, a: _Point, b: _Point, speed_tol: float, tol: float) -> list[Bifurcation]:

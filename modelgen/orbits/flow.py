@@ -114,6 +114,14 @@ def flow_at(point: OperatingPoint, X0, plan: RunPlan, *, periods: int = 1) -> Fl
     -------
     Flow
         As `flow` returns it.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.orbits.flow import flow_at
+    >>> spur = modelgen.load_model(model="spur")
+    >>> flow_at(spur.at(1.3, 0.1), [1.1, 0.0], modelgen.RunPlan(steps=200)).monodromy.shape
+    (2, 2)
     """
     model = point.model
     plan = plan.resolved(model)

@@ -138,6 +138,14 @@ def shoot_at(
     -------
     PeriodicOrbit
         As `shoot` returns it.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.orbits.shooting import shoot_at
+    >>> spur = modelgen.load_model(model="spur")
+    >>> shoot_at(spur.at(1.3, 0.1), [1.1, 0.0], modelgen.RunPlan()).stable
+    True
     """
     X = np.asarray(guess, dtype=float).reshape(-1).copy()
     F = flow_at(point, X, plan, periods=period)

@@ -14,11 +14,11 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from modelgen.execute import Executor
-from modelgen.lanes import run_lanes
+from modelgen.lanes import run_points
 from modelgen.runtime import Model
 from modelgen.runtime.plan import RunPlan
 from modelgen.runtime.point import OperatingPoint
-from modelgen.simulate import RunResult, run
+from modelgen.simulate import RunResult, run_point
 
 
 @dataclass(frozen=True)
@@ -35,37 +35,15 @@ class Task:
 
 def _run_task(model: Model, task: Task, plan: RunPlan) -> RunResult:
     """Worker side: one speed of a chain, as the plan says."""
-    return run(
-        model,
-        task.speed,
-        task.load,
-        transient_periods=plan.transient_periods,
-        record_periods=plan.record_periods,
-        initial_state=np.array(task.initial_state),
-        method=plan.method,
-        steps=plan.steps,
-        bound=plan.bound,
-        series_stride=task.series_stride,
-        locate_impacts=plan.locate_impacts,
-        limits=plan.limits,
-    )
+    point = model.at(task.speed, task.load)
+    return run_point(point, plan, np.array(task.initial_state), task.series_stride)
 
 
 def _run_batch(model: Model, tasks: tuple[Task, ...], plan: RunPlan) -> list[RunResult]:
     """Worker side: independent speeds W at a time through the lane kernel, with the plan's one
     step count (`lane_batches`: the largest of their fixed batch's, so that each meets the step rule)."""
-    return run_lanes(
-        model,
-        [t.speed for t in tasks],
-        tasks[0].load,
-        transient_periods=plan.transient_periods,
-        record_periods=plan.record_periods,
-        initial_states=np.array([t.initial_state for t in tasks]),
-        steps=plan.steps,
-        bound=plan.bound,
-        locate_impacts=plan.locate_impacts,
-        limits=plan.limits,
-    )
+    points = [model.at(t.speed, t.load) for t in tasks]
+    return run_points(points, plan, np.array([t.initial_state for t in tasks]))
 
 
 def lane_batches(points: Sequence[OperatingPoint], width: int, plan: RunPlan) -> list[tuple[list[int], int]]:

@@ -51,11 +51,9 @@ def speed_points(model: Model, speed, load, limits: Limits, chains: int = 1) -> 
     """The operating points of a sweep's speeds (distinct; ascending), each checked once by
     `Model.at`; their count checked against `limits` before any is made."""
     drive = model.drive
-    speeds = check_speeds(
-        f"speed {drive['speed']}", speed, f"{drive['speed_description']}, {drive['speed_unit']}"
-    )
+    speeds = check_speeds(f"speed {drive.speed}", speed, f"{drive.speed_description}, {drive.speed_unit}")
     if len(np.unique(speeds)) != len(speeds):
-        raise ParameterError(f"speed {drive['speed']} is refused: the speeds must be distinct")
+        raise ParameterError(f"speed {drive.speed} is refused: the speeds must be distinct")
     check_items(chains * speeds.size, f"a sweep of {chains} x {count_text(speeds.size)} speeds", limits)
     return [model.at(float(s), load) for s in np.sort(speeds)]
 
@@ -79,7 +77,7 @@ def check_sweep(
     if any(p.model is not model or p.load != load for p in points):
         raise ParameterError("a sweep's points must be of one model at one load (Model.at)")
     if any(a.speed == b.speed for a, b in zip(points, points[1:])):
-        raise ParameterError(f"speed {model.drive['speed']} is refused: the speeds must be distinct")
+        raise ParameterError(f"speed {model.drive.speed} is refused: the speeds must be distinct")
     if direction not in DIRECTIONS:
         raise ParameterError(f"direction {direction!r} is unknown: choose one of {', '.join(DIRECTIONS)}")
     check_workers(workers)

@@ -93,11 +93,11 @@ def _section_deflection(point: OperatingPoint, poincare: np.ndarray) -> np.ndarr
 def _series_variables(model: Model, rows: list[RunResult], outputs: Sequence[str]) -> dict:
     """The chosen outputs' time series, (speed, sample, output), NaN-padded where a speed has fewer."""
     columns = [(*model.state_names, "mesh_deflection", "mesh_force").index(o) for o in outputs]
-    length = max((len(r.series) for r in rows if r.series is not None), default=0)
+    length = max((len(r.samples) for r in rows if r.samples is not None), default=0)
     data = np.full((len(rows), length, len(outputs)), np.nan)
     for k, r in enumerate(rows):
-        if r.series is not None and not r.diverged:
-            data[k, : len(r.series)] = r.series[:, columns]
+        if r.samples is not None and not r.diverged:
+            data[k, : len(r.samples)] = r.samples[:, columns]
     return {
         "series": (("speed", "sample", "output"), data),
         "series_dt": ("speed", np.array([r.series_dt for r in rows])),
@@ -137,10 +137,8 @@ def _describe(ds: xr.Dataset, model: Model) -> None:
     ds["backside_periods"].attrs["long_name"] = f"recorded periods with back-side contact ({coordinate} < -B)"
     ds["diverged"].attrs["long_name"] = "the run became non-finite or left the bound"
     drive = model.drive  # the speed coordinate: its name and unit are the model's
-    name = drive["speed_description"] + (
-        "" if drive["speed"] == drive["speed_unit"] else f" ({drive['speed']})"
-    )
-    ds["speed"].attrs.update(long_name=name, units=drive["speed_unit"])
+    name = drive.speed_description + ("" if drive.speed == drive.speed_unit else f" ({drive.speed})")
+    ds["speed"].attrs.update(long_name=name, units=drive.speed_unit)
     if "series" in ds:
         ds["series"].attrs["long_name"] = (
             "sampled outputs over the recorded periods (sample k at k * series_dt)"
@@ -157,10 +155,10 @@ def _attributes(model: Model, X0, plan: RunPlan, settings: SweepSettings, finger
         "model_input_hash": model.generated.input_hash,
         "case": str(model.case),
         "load": settings.load,
-        "load_parameter": model.drive["load"],
-        "load_unit": model.drive["load_unit"],
-        "speed_parameter": model.drive["speed"],
-        "speed_unit": model.drive["speed_unit"],
+        "load_parameter": model.drive.load,
+        "load_unit": model.drive.load_unit,
+        "speed_parameter": model.drive.speed,
+        "speed_unit": model.drive.speed_unit,
         "parameter_set": model.parameter_set.name,
         "direction": settings.direction,
         "method": plan.method,

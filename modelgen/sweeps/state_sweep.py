@@ -88,6 +88,15 @@ def sweep_states_at(
     -------
     list of RunResult
         In the order of `initial_states`.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.sweeps import sweep_states_at
+    >>> spur = modelgen.load_model(model="spur")
+    >>> runs = sweep_states_at(spur.at(0.85, 0.1), [[0.0, 0.0], [1.0, 0.0]], modelgen.RunPlan(), workers=1)
+    >>> [r.separation_periods for r in runs]
+    [100, 0]
     """
     model = point.model
     plan = plan.resolved(model)

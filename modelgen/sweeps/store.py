@@ -348,7 +348,7 @@ class PartialStore:
                     backside_periods=int(data["backside_periods"]),
                     diverged=bool(data["diverged"]),
                     reason=str(data["reason"]),
-                    series=data["series"] if data["series"].size else None,
+                    samples=data["series"] if data["series"].size else None,
                     series_dt=float(data["series_dt"]),
                     locate_impacts=bool(data["locate_impacts"]),
                     split_steps=int(data["split_steps"]),
@@ -378,7 +378,7 @@ class PartialStore:
             backside_periods=r.backside_periods,
             diverged=r.diverged,
             reason=r.reason,
-            series=r.series if r.series is not None else np.empty(0),
+            series=r.samples if r.samples is not None else np.empty(0),  # the file's name for them
             series_dt=r.series_dt,
             locate_impacts=r.locate_impacts,
             split_steps=r.split_steps,

@@ -12,7 +12,7 @@ import xarray as xr
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import ParameterError
 from modelgen.execute import Executor
-from modelgen.lanes import chain_lanes, lane_width, variant_vectors
+from modelgen.lanes import chain_points, lane_width, variant_vectors
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_items, count_text
 from modelgen.runtime import Model
 from modelgen.runtime.plan import RunPlan
@@ -35,19 +35,10 @@ class VariantChain:
 
 
 def _variant_chain(model: Model, chain: VariantChain, plan: RunPlan) -> list[list]:
-    """Worker side: one chain's speeds (in order) for these variants' parameter vectors, as lanes."""
-    return chain_lanes(
-        model,
-        list(chain.speeds),
-        chain.load,
-        chain.starts,
-        parameter_vectors=chain.vectors,
-        transient_periods=plan.transient_periods,
-        record_periods=plan.record_periods,
-        bound=plan.bound,
-        locate_impacts=plan.locate_impacts,
-        limits=plan.limits,
-    )
+    """Worker side: one chain's speeds (in order) for these variants' parameter vectors, as lanes
+    (the plan's method None: the lane kernel where the C is built, as `chain_lanes` runs it)."""
+    rows = [[model.at(s, chain.load)] * len(chain.starts) for s in chain.speeds]
+    return chain_points(rows, replace(plan, method=None), chain.starts, parameter_vectors=chain.vectors)
 
 
 @drive_aliases
@@ -115,10 +106,32 @@ def sweep_variants_at(
     """`sweep_variants` at the operating points of the first variant (`Model.at`), as `plan` says
     (the lane kernel: its method None or 'rk4'); the other variants run at the same speeds and load.
 
+    Parameters
+    ----------
+    models : sequence of Model
+        The variants (as for `sweep_variants`).
+    points : sequence of OperatingPoint
+        The speeds, at one load, of the first variant.
+    plan : RunPlan
+        The periods, bound and limits of every run.
+    direction, initial_state, workers :
+        As for `sweep_variants`.
+
     Returns
     -------
     list of xarray.Dataset
         One per variant, as `sweep_variants` returns them.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> from modelgen.sweeps import sweep_variants_at
+    >>> variants = [modelgen.load_model(model="spur", overrides={"zeta": z}) for z in (0.02, 0.1)]
+    >>> points = [variants[0].at(s, 0.1) for s in (0.8, 0.9, 1.0)]
+    >>> light, damped = sweep_variants_at(
+    ...     variants, points, modelgen.RunPlan(transient_periods=200, record_periods=4), workers=1)
+    >>> damped["separation_periods"].sel(direction="up").values.tolist()
+    [0, 0, 4]
     """
     models = list(models)
     if not models:
