@@ -219,10 +219,10 @@ def basins(
     grid : mapping, optional
         {state name: (low, high, count)} over one or two state coordinates; the other states at
         `base`.
-    base : array, optional
+    base : array_like, shape (n_states,), optional
         The state the grid varies from (zeros by default).
-    initial_states : array, optional
-        (runs, states) instead of a grid.
+    initial_states : array_like, shape (runs, n_states), optional
+        The states to start from instead of a grid.
     tol : float
         Periodic attractors whose points lie within this (relative to the state's size) are one,
         and a period is the minimal one to this.

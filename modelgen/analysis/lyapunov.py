@@ -54,7 +54,7 @@ def lyapunov_exponent(
         The right-hand side: rhs(t, x) -> array.
     jacobian : callable
         Its Jacobian d rhs / dx: jacobian(t, x) -> (n, n) array.
-    x0 : array
+    x0 : array_like, shape (n,)
         The state at `t0`.
     dt : float
         The RK4 step, in the time unit of `rhs`.
@@ -299,7 +299,7 @@ def lyapunov_speeds(
         As for `lyapunov`.
     speeds : sequence of float
         The speeds.
-    initial_states : array, optional
+    initial_states : array_like, shape (len(speeds), n_states), optional
         (speeds, states): where each speed's reference starts (zeros by default).
 
     Returns

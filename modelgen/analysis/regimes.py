@@ -101,7 +101,7 @@ def regime_chart(
         The loads, each a chain in its own lane.
     direction : {'up', 'down'}
         The order of each chain.
-    initial_state : array, optional
+    initial_state : array_like, shape (n_states,), optional
         Where every chain starts (zeros by default).
     workers : int, optional
         Local processes (default all cores): the loads are split between them.

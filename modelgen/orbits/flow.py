@@ -57,7 +57,7 @@ def flow(
     ----------
     model, speed, load :
         As for `run`.
-    X0 : array
+    X0 : array_like, shape (n_states,)
         The state at mesh phase 0.
     periods : int
         Mesh periods to integrate.

@@ -80,7 +80,7 @@ def shoot(
     ----------
     model, speed, load :
         As for `run`.
-    guess : array
+    guess : array_like, shape (n_states,)
         A state near the orbit (a sweep's final state, say).
     period : int
         n of the period-n orbit, in mesh periods.

@@ -69,7 +69,7 @@ def sweep(
     direction : {'independent', 'up', 'down', 'both'}
         Every speed from `initial_state` in parallel, or each from the previous speed's final
         state (Sect. 3.3), or an up and a down chain side by side (a `direction` dimension).
-    initial_state : array, optional
+    initial_state : array_like, shape (n_states,), optional
         Where independent speeds and chains start (zeros by default).
     workers : int, optional
         Local processes (None: all cores); they die with the sweep.

@@ -41,7 +41,7 @@ def sweep_states(
     ----------
     model, speed, load, transient_periods, record_periods, method, bound, locate_impacts :
         As for `run`.
-    initial_states : sequence of array
+    initial_states : array_like, shape (runs, n_states)
         The states to start from, in `model.state_names` order.
     workers, scheduler, limits :
         As for `sweep`.
