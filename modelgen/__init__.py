@@ -9,7 +9,7 @@ symbolic stages) loads neither CasADi nor xarray: `modelgen.load_model`, a model
 point (`Model.at` -> `OperatingPoint`) and a run's settings (`RunPlan`), `run`, `sweep`, the orbit
 tools `shoot`, `continue_orbit`, `trace`, and the sweep analyses `up_down_classes`, `period_doublings`,
 `chaos_onsets`, `jump_windows`. Every submodule is an attribute too (`modelgen.analysis`); the flow
-over mesh periods is `modelgen.flow.flow`, as `modelgen.flow` names its module.
+over mesh periods is `modelgen.orbits.flow.flow`, with the orbit family (`modelgen.orbits`).
 """
 
 from __future__ import annotations
@@ -30,11 +30,11 @@ _LAZY = {  # name -> the module that defines it
     "sweep": "modelgen.sweeps",
     "sweep_states": "modelgen.sweeps",
     "sweep_variants": "modelgen.sweeps",
-    "PeriodicOrbit": "modelgen.analysis.shooting",
-    "shoot": "modelgen.analysis.shooting",
-    "Branch": "modelgen.continuation",
-    "continue_orbit": "modelgen.continuation",
-    "trace": "modelgen.continuation",
+    "PeriodicOrbit": "modelgen.orbits.shooting",
+    "shoot": "modelgen.orbits.shooting",
+    "Branch": "modelgen.orbits.continuation",
+    "continue_orbit": "modelgen.orbits.continuation",
+    "trace": "modelgen.orbits.continuation",
     "PeriodDoubling": "modelgen.analysis.bifurcations",
     "up_down_classes": "modelgen.analysis.bifurcations",
     "period_doublings": "modelgen.analysis.bifurcations",

@@ -3,7 +3,6 @@ statistics, impact counts), built from a kernel's outputs or marked diverged."""
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -93,22 +92,6 @@ class RunResult:
     def torque(self) -> float:
         """`load` under the face gear's name (modelgen.drive_names)."""
         return self.load
-
-
-_dataclass_init = RunResult.__init__
-
-
-@functools.wraps(_dataclass_init)
-def _init(self, *args, series=None, **kwargs) -> None:
-    """The dataclass's __init__, taking `series=` as `samples=` too (its former name)."""
-    if series is not None:
-        if kwargs.get("samples") is not None:
-            raise TypeError("RunResult() got samples and its former name series: give one")
-        kwargs["samples"] = series
-    _dataclass_init(self, *args, **kwargs)
-
-
-RunResult.__init__ = _init  # type: ignore[method-assign]
 
 
 def diverged(speed, load, method, steps, poincare, final, reason, locate_impacts=False) -> RunResult:

@@ -9,7 +9,7 @@ import sympy as sp
 
 import modelgen
 from modelgen.errors import ParameterError
-from modelgen.simulate import RunResult, run, stage_table, steps_per_period
+from modelgen.simulate import run, stage_table, steps_per_period
 from tests.conftest import long_checks
 
 
@@ -167,16 +167,3 @@ def test_samples_keep_their_former_name_series_for_now():
     spur = modelgen.load_model(model="spur")
     r = modelgen.run(spur, 0.9, 0.1, transient_periods=20, record_periods=2, series_stride=4)
     assert r.series is r.samples and r.samples.shape == (80, 4)
-    again = RunResult(
-        **{
-            **{f: getattr(r, f) for f in ("speed", "load", "method", "steps_per_period")},
-            "poincare": r.poincare,
-            "final_state": r.final_state,
-            "delta": r.delta,
-            "force": r.force,
-            "separation_periods": 0,
-            "backside_periods": 0,
-            "series": r.samples,
-        }
-    )
-    assert again.samples is r.samples
