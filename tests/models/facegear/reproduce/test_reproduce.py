@@ -1,13 +1,28 @@
-"""`modelgen reproduce --quick` runs end to end and writes every figure and the report."""
+"""`modelgen reproduce --quick` runs end to end and writes every figure and the report, the same
+report as before the session that moved the reproduction into the face gear's wing (issue 22)."""
 
 import re
+from pathlib import Path
 
 from modelgen.cli import main
+
+# report.md of `modelgen reproduce --quick` at the session's start (commit f68375c), its time and
+# load elided: the tables of every claim, the unloading ratio and the calibration, number for number
+QUICK_REPORT = Path(__file__).with_name("quick_report.md")
+TIMED = re.compile(r" in \d+ s \([^)]*\):")
+
+
+def _untimed(report: str) -> str:
+    return TIMED.sub(" in (time and load elided):", report, count=1)
 
 
 def test_reproduce_quick_writes_every_figure_and_the_report(tmp_path, capsys):
     assert main(["reproduce", "--quick", "--out", str(tmp_path)]) == 0
     report = (tmp_path / "report.md").read_text()
+    assert _untimed(report) == QUICK_REPORT.read_text(), (
+        f"the quick reproduction's report moved from {QUICK_REPORT.name}: every run behind it is meant to stay "
+        "bit for bit (if a change means to move it, write the new report there, its time elided)"
+    )
     figures = sorted(p.name for p in tmp_path.glob("*.png"))
     assert sorted({name[:5] for name in figures if name.startswith("fig")}) == [
         f"fig{k:02d}" for k in range(6, 16)
