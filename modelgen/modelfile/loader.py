@@ -495,31 +495,8 @@ def _drive(data: dict, path: Path, parameters: set[str]) -> Drive:
         raise ModelFileError(
             f"{where} load '{load}' must name one of the [parameters] (a run's load sets it)"
         )
-    frequency = table.get("frequency_per_speed")
-    if frequency is None:
-        if parameter_set is None:
-            raise ModelFileError(
-                f"{where} needs frequency_per_speed (Hz of mesh frequency per unit of speed)"
-            )
-        value = None
-    else:
-        text = str(frequency) if _number(frequency) else frequency
-        if not isinstance(text, str):
-            raise ModelFileError(f"{where} frequency_per_speed must be a number or an expression of numbers")
-        parsed = parse_expression(text, {"pi": sp.pi}, where=f"{where} frequency_per_speed")
-        value = float(parsed) if parsed.is_number and parsed.is_real else math.nan
-        if not (math.isfinite(value) and value > 0):
-            raise ModelFileError(f"{where} frequency_per_speed = {frequency!r} must be a finite number > 0")
-    cases = table.get("cases")
-    if cases is not None:
-        if not (
-            isinstance(cases, list) and cases and all(c in known and not isinstance(c, bool) for c in cases)
-        ):
-            raise ModelFileError(
-                f"{where} cases {cases!r}: a non-empty list of the parameter set's cases "
-                f"({', '.join(map(repr, known)) or 'none without a parameter_set'})"
-            )
-        cases = tuple(cases)
+    value = _frequency_per_speed(table.get("frequency_per_speed"), where, parameter_set)
+    cases = _cases(table.get("cases"), where, known)
     defaults = Drive()
     return Drive(
         cases=cases,
@@ -531,3 +508,34 @@ def _drive(data: dict, path: Path, parameters: set[str]) -> Drive:
         load_unit=strings.get("load_unit", defaults.load_unit),
         parameter_set=parameter_set,
     )
+
+
+def _frequency_per_speed(frequency: Any, where: str, parameter_set: str | None) -> float | None:
+    """[drive] frequency_per_speed: a number > 0 or an expression of numbers (and pi); None only
+    where a parameter set supplies it."""
+    if frequency is None:
+        if parameter_set is None:
+            raise ModelFileError(
+                f"{where} needs frequency_per_speed (Hz of mesh frequency per unit of speed)"
+            )
+        return None
+    text = str(frequency) if _number(frequency) else frequency
+    if not isinstance(text, str):
+        raise ModelFileError(f"{where} frequency_per_speed must be a number or an expression of numbers")
+    parsed = parse_expression(text, {"pi": sp.pi}, where=f"{where} frequency_per_speed")
+    value = float(parsed) if parsed.is_number and parsed.is_real else math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise ModelFileError(f"{where} frequency_per_speed = {frequency!r} must be a finite number > 0")
+    return value
+
+
+def _cases(cases: Any, where: str, known: tuple) -> tuple | None:
+    """[drive] cases: a non-empty list of the parameter set's cases, or None (all of them)."""
+    if cases is None:
+        return None
+    if not (isinstance(cases, list) and cases and all(c in known and not isinstance(c, bool) for c in cases)):
+        raise ModelFileError(
+            f"{where} cases {cases!r}: a non-empty list of the parameter set's cases "
+            f"({', '.join(map(repr, known)) or 'none without a parameter_set'})"
+        )
+    return tuple(cases)
