@@ -40,10 +40,10 @@ def branches_table(model, traced, load: float) -> tuple[str, list[tuple]]:
     drawn = []
     for i, b in enumerate(traced.branches):
         deflection = section_deflections(model, b, load)
-        drawn.append((b.rpm, deflection, b.stable, b.period))
-        for k in range(len(b.rpm)):
+        drawn.append((b.speed, deflection, b.stable, b.period))
+        for k in range(len(b.speed)):
             sections = list(deflection[k]) + [float("nan")] * (width - b.period)
-            head = [str(i), str(b.period), str(k), f"{b.rpm[k]:.10g}", str(int(b.stable[k]))]
+            head = [str(i), str(b.period), str(k), f"{b.speed[k]:.10g}", str(int(b.stable[k]))]
             rows.append(
                 ",".join(
                     head
@@ -64,9 +64,9 @@ def bifurcations_table(model, events, load: float) -> tuple[str, list[tuple[str,
     p = model.parameter_vector(load)
     for e in events:
         d = float(np.ravel(model.backend("mesh_deflection", e.state, u0, p))[0])
-        marks.append((e.kind, e.rpm, d))
+        marks.append((e.kind, e.speed, d))
         mus = " ".join(f"{m.real:.6g}{m.imag:+.6g}j" for m in e.multipliers[:4])
-        lines.append(f"{e.kind},{e.period},{e.rpm:.10g},{abs(e.multipliers[0]):.8g},{mus}")
+        lines.append(f"{e.kind},{e.period},{e.speed:.10g},{abs(e.multipliers[0]):.8g},{mus}")
     return "\n".join(lines) + "\n", marks
 
 
@@ -75,15 +75,15 @@ def continuation_text(model, traced, marks: list[tuple[str, float, float]]) -> l
     bifurcation at its speed, and each branch's period, speeds, stable orbits and why it stopped."""
     drive = model.drive
     lines = [
-        f"{len(traced.branches)} branch(es), {sum(len(b.rpm) for b in traced.branches)} orbits; "
+        f"{len(traced.branches)} branch(es), {sum(len(b.speed) for b in traced.branches)} orbits; "
         f"{len(traced.bifurcations)} bifurcation(s):"
     ]
     for kind, speed, _ in marks:
         lines.append(f"  {kind:16s} at {drive.speed_setting(speed, '.6g')}")
     for i, b in enumerate(traced.branches):
         lines.append(
-            f"  branch {i}: period-{b.period}, {drive.speed_span(b.rpm.min(), b.rpm.max(), '.6g')}, "
+            f"  branch {i}: period-{b.period}, {drive.speed_span(b.speed.min(), b.speed.max(), '.6g')}, "
             f"{int(b.stable.sum())} of "
-            f"{len(b.rpm)} orbits stable; {b.stopped}"
+            f"{len(b.speed)} orbits stable; {b.stopped}"
         )
     return lines

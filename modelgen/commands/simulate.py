@@ -72,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
         + "\n"
         + "\n".join(
             f"{k * result.series_dt:.9e}," + ",".join(f"{v:.9e}" for v in row)
-            for k, row in enumerate(result.series)
+            for k, row in enumerate(result.samples)
         )
     )
     if args.csv:

@@ -266,7 +266,7 @@ def _phenomena(zoom) -> tuple[float, float, float, float]:
     impacts = _graded([] if first_single is None else [first_single], PAPER_JUMP[:1])
     doublings, chaos = [], []
     for motions in up_down_classes(zoom).values():
-        doublings += [p.rpm for p in period_doublings(rpm, motions)]
+        doublings += [p.speed for p in period_doublings(rpm, motions)]
         chaos += chaotic_speeds(rpm, motions)
     at_paper = len(matched(doublings, PAPER_DOUBLINGS, SPEED_TOL))
     doubling = at_paper / len(PAPER_DOUBLINGS) if at_paper else (0.5 if doublings else 0.0)

@@ -76,9 +76,9 @@ def _branch_text(branch: Branch | str | None) -> str:
         return "continuation: not run for this case in this mode"
     if isinstance(branch, str):
         return branch
-    events = ", ".join(f"{e.kind} at {e.rpm:.1f} rpm" for e in branch.bifurcations) or "no bifurcation"
+    events = ", ".join(f"{e.kind} at {e.speed:.1f} rpm" for e in branch.bifurcations) or "no bifurcation"
     return (
-        f"continuation: {len(branch.rpm)} period-1 orbits {branch.rpm.min():.0f}-{branch.rpm.max():.0f} rpm, "
+        f"continuation: {len(branch.speed)} period-1 orbits {branch.speed.min():.0f}-{branch.speed.max():.0f} rpm, "
         f"{int(branch.stable.sum())} stable (largest multiplier modulus {np.max(np.abs(branch.multipliers[:, 0])):.3f}); {events}"
     )
 
@@ -448,7 +448,7 @@ def period_changes(f: ZoomFindings) -> list[PeriodChange]:
         ]
     if isinstance(f.branch, Branch):
         out += [
-            PeriodChange(e.rpm, 1, 2, "continuation")
+            PeriodChange(e.speed, 1, 2, "continuation")
             for e in f.branch.bifurcations
             if e.kind == "period-doubling"
         ]

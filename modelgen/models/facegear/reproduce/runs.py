@@ -191,7 +191,9 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
     impacts = impact_class(zoom)
     classes = up_down_classes(zoom)
     rpm = zoom["speed"].values
-    doublings = [(p.rpm, d, p.text) for d, motions in classes.items() for p in period_doublings(rpm, motions)]
+    doublings = [
+        (p.speed, d, p.text) for d, motions in classes.items() for p in period_doublings(rpm, motions)
+    ]
     chaos = []
     for d, motions in classes.items():
         chaos += [
@@ -376,9 +378,9 @@ def _coexisting(model, searches, per_speed, case_label, path):
                 series_stride=1,
             )
             name = f"{motion_name(attractor.motion)} ({len(attractor.members)} of {starts} starts)"
-            axes[0, col].plot(r.series[:, 4] * 1e6, r.series[:, 9], lw=0.6, color=colour, label=name)
+            axes[0, col].plot(r.samples[:, 4] * 1e6, r.samples[:, 9], lw=0.6, color=colour, label=name)
             axes[0, col].plot(r.poincare[:, 4] * 1e6, r.poincare[:, 9], "o", color=colour, mfc="none", ms=5)
-            orders, amp = spectrum(r.series[:, 4], r.series_dt, per_speed * rpm)
+            orders, amp = spectrum(r.samples[:, 4], r.series_dt, per_speed * rpm)
             axes[1, col].plot(orders, amp * 1e6, lw=0.8, color=colour, label=name)
         axes[0, col].set_title(f"{rpm:g} rpm: {len(found)} attractor(s) found")
         axes[0, col].set_xlabel("δ (µm)")
