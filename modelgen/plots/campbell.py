@@ -4,6 +4,7 @@ dynamic factor by source. Thin layer: modes and crossings in, PNG out."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -11,11 +12,14 @@ import numpy as np
 from modelgen.plots.figure_tools import save_figure
 from modelgen.plots.panels import dynamic_factor_panel, speed_marks
 
+if TYPE_CHECKING:  # annotations only
+    from modelgen.runtime.drive import Drive
+
 
 def campbell_diagram(
     found,
     crossings,
-    drive,
+    drive: Drive,
     frequency_per_speed: float,
     speed_range,
     path: Path,
@@ -38,8 +42,8 @@ def campbell_diagram(
         From `modelgen.analysis.resonance.modes`.
     crossings : tuple of Crossing
         From `modelgen.analysis.resonance.campbell_crossings` over `speed_range`.
-    drive : mapping
-        The model's `drive` (`model.drive`): its `speed_description` and `speed_unit` label the
+    drive : Drive
+        The model's `drive` (`model.drive`): its `speed_axis_label()` and `speed_unit` label the
         axes.
     frequency_per_speed : float
         The mesh frequency per unit of speed (`model.frequency_per_speed`): the slope of the
@@ -93,9 +97,8 @@ def campbell_diagram(
         gridspec_kw={"height_ratios": [3, 2][:rows]},
     )
     ax = axes[0, 0]
-    unit = drive["speed_unit"]
-    speed_label = drive["speed_description"] + ("" if unit == "1" else f" ({unit})")
-    freq_unit = "Hz" if unit != "1" else "per unit time"
+    speed_label = drive.speed_axis_label()
+    freq_unit = "Hz" if drive.speed_unit != "1" else "per unit time"
     per_speed = frequency_per_speed
     top = (
         max(max(c.frequency for c in crossings) if crossings else 0.0, max(m.frequency for m in found)) * 1.08

@@ -4,14 +4,18 @@ variation of the mesh stiffness). Thin layer: a StabilityChart in, PNG out."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
 
 from modelgen.plots.figure_tools import save_figure
 
+if TYPE_CHECKING:  # annotations only
+    from modelgen.runtime.drive import Drive
 
-def stability_chart(chart, drive, path: Path) -> Path:
+
+def stability_chart(chart, drive: Drive, path: Path) -> Path:
     """Spectral radius of the linear time-varying model over (speed, variation).
 
     The unstable region (radius > 1) is shaded, its boundary drawn where the grid has one.
@@ -21,8 +25,8 @@ def stability_chart(chart, drive, path: Path) -> Path:
     chart : StabilityChart
         From `modelgen.analysis.floquet.parametric_chart`: `speeds`, `variation` and `radius`
         over (variation, speed).
-    drive : mapping
-        The model's `drive` (`model.drive`): its `speed_description` and `speed_unit` label the
+    drive : Drive
+        The model's `drive` (`model.drive`): its `speed_axis_label()` labels the
         speed axis.
     path : path
         Where the PNG is written (its folder is created).
@@ -63,8 +67,7 @@ def stability_chart(chart, drive, path: Path) -> Path:
     ):
         ax.contour(chart.speeds, chart.variation, chart.radius, levels=[1.0], colors="w", linewidths=1.2)
     fig.colorbar(mesh, ax=ax, label="log10 spectral radius (> 0: unstable; clipped)", extend="both")
-    unit = drive["speed_unit"]
-    ax.set_xlabel(drive["speed_description"] + ("" if unit == "1" else f" ({unit})"))
+    ax.set_xlabel(drive.speed_axis_label())
     ax.set_ylabel("mesh-stiffness variation (1: the model's)")
     ax.set_title("Parametric instability (Floquet multipliers of the linear time-varying model)")
     fig.tight_layout()
