@@ -75,7 +75,7 @@ def _chart_by_factor(model, speeds: np.ndarray, variation: np.ndarray, stiffness
     """
     from tqdm import tqdm
 
-    from modelgen.analysis.floquet import StabilityChart, parametric_chart
+    from modelgen.orbits.floquet import StabilityChart, parametric_chart
     from modelgen.simulate import steps_per_period
 
     first = parametric_chart(model, speeds, variation[:1], stiffness_input=stiffness)  # refuses first

@@ -24,16 +24,14 @@ from modelgen.analysis.motion import motion_name
 from modelgen.analysis.resonance import modes
 from modelgen.analysis.sources import NEAR_MODE, response_source
 from modelgen.models.facegear.calibration import PAPER_CHAOS, PAPER_DOUBLINGS, PAPER_JUMP, SPEED_TOL
-from modelgen.continuation import Branch
-from modelgen.models.facegear.reproduce.findings import (  # noqa: F401 (reached as claims.NAME)
+from modelgen.models.facegear.reproduce.findings import (
     LOAD,
-    PAPER_ZOOM,
     ZOOM_CASES,
     ZOOM_RPM,
     FullSweeps,
-    Grids,
     ZoomFindings,
 )
+from modelgen.orbits.continuation import Branch
 
 
 def _sub_mesh_share(ds: xr.Dataset, per_speed: float, k: int) -> float:

@@ -12,7 +12,7 @@ import xarray as xr
 
 from modelgen.analysis.dynamic_factor import DynamicFactorMap
 from modelgen.analysis.resonance import Crossing
-from modelgen.continuation import Branch
+from modelgen.orbits.continuation import Branch
 
 ZOOM_RPM = (5000.0, 7500.0)  # the paper's 5500-7500 rpm, widened so that a shifted phenomenon is seen
 PAPER_ZOOM = (5500.0, 7500.0)

@@ -27,8 +27,6 @@ from modelgen.analysis.bifurcations import (
 from modelgen.analysis.dynamic_factor import dynamic_factor_map
 from modelgen.analysis.motion import motion_name
 from modelgen.analysis.resonance import campbell_crossings, modes
-from modelgen.analysis.shooting import shoot
-from modelgen.continuation import Branch, continue_orbit
 from modelgen.errors import ModelgenError
 from modelgen.fileio import write_atomic
 from modelgen.models.facegear.paper import CLAIMED_SPEEDS
@@ -42,6 +40,8 @@ from modelgen.models.facegear.reproduce.findings import (
     ZoomFindings,
 )
 from modelgen.models.facegear.reproduce.report import _report
+from modelgen.orbits.continuation import Branch, continue_orbit
+from modelgen.orbits.shooting import shoot
 from modelgen.plots import bifurcation_map, campbell_diagram, map_with_dynamic_factor, save_figure
 from modelgen.runtime import load_model
 from modelgen.simulate import run
