@@ -26,19 +26,20 @@ def run_panels(
 ) -> Path:
     """Time series, phase portrait (with Poincaré points) and spectrum of the mesh deflection of one run.
 
-    The deflection is the series' mesh-deflection column, so that any model works (a reduced one
+    The deflection is the samples' mesh-deflection column, so that any model works (a reduced one
     has it as a state; one in full coordinates, such as the 8DOF drive, only as an output); its
-    velocity is the state's where there is one, else the series' time derivative.
+    velocity is the state's where there is one, else the samples' time derivative.
 
     Parameters
     ----------
     result : RunResult
-        From `modelgen.run` with a `series_stride` (1: every step), so that it has a `series`.
+        From `modelgen.run` with a `series_stride` (1: every step), so that it has its
+        `samples`, shape (n_samples, n_states + 2): the states, the mesh deflection, the mesh force.
     mesh_frequency : float
         The run's mesh frequency, `model.mesh_frequency(speed)` (Hz, or per unit time): the
         Poincaré sections and the spectrum's mesh orders.
     state_names : tuple of str
-        The model's `state_names`: the series' columns before the mesh deflection.
+        The model's `state_names`: the samples' columns before the mesh deflection.
     path : path
         Where the PNG is written (its folder is created).
     periods_shown : int
@@ -60,7 +61,7 @@ def run_panels(
     Raises
     ------
     ValueError
-        If the run has no series (it was run without `series_stride`).
+        If the run has no samples (it was run without `series_stride`).
 
     Examples
     --------
@@ -76,18 +77,18 @@ def run_panels(
     >>> png.exists(), png.suffix, png.stat().st_size > 10_000
     (True, '.png', True)
     """
-    if result.series is None:
+    if result.samples is None:
         raise ValueError("run_panels needs a run recorded with series_stride")
     n = len(state_names)
     scale, unit = (1e6, "µm") if mesh_unit == "m" else (1.0, mesh_unit)
     rate_unit = "m/s" if mesh_unit == "m" else f"{mesh_unit} per unit time"
     time_scale, time_unit = (1e3, "ms") if mesh_unit == "m" else (1.0, "time")
-    delta = result.series[:, n] * scale
+    delta = result.samples[:, n] * scale
     velocity_name = f"{mesh_coordinate}_dot"
     if velocity_name in state_names:
-        delta_dot = result.series[:, state_names.index(velocity_name)]
+        delta_dot = result.samples[:, state_names.index(velocity_name)]
     else:
-        delta_dot = np.gradient(result.series[:, n], result.series_dt)
+        delta_dot = np.gradient(result.samples[:, n], result.series_dt)
     t = np.arange(len(delta)) * result.series_dt
     per_period = max(1, int(round(1.0 / (mesh_frequency * result.series_dt))))
     sections = np.arange(0, len(delta), per_period)  # the starts of the recorded periods
