@@ -253,7 +253,7 @@ def reduce_to_mesh_coordinate(spec: ModelSpec, full: FullSystem) -> ReducedSyste
     names = [spec.coordinates[i].name for i in eliminated]
     reason = (
         f"The coordinates {', '.join(names)} carry no support stiffness (they are absent from V "
-        f"but for the mesh term), so they enter the equations only through delta: eqs 17-18 replace "
+        f"but for the mesh term), so they enter the equations only through delta: the reduction replaces "
         f"them by delta, and any rigid-body motion that leaves delta unchanged drops out."
     )
     return finish(x, xd, Mr, Kr, psi, col, Fr, [0] * nr + [1], True, reason, names)

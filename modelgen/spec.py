@@ -120,7 +120,7 @@ class ModelSpec:
     parameters: tuple[Quantity, ...]  # order = order of the generated parameter vector p
     inputs: tuple[tuple[sp.Expr, Quantity], ...]  # (input function of time, its plain symbol)
     mesh_coordinate_name: str = "delta"
-    mesh_coordinate_description: str = "displacement along the line of action (eq 4)"
+    mesh_coordinate_description: str = "displacement along the line of action"
     mesh_coordinate_unit: str = "m"
     drive: Drive = Drive()
 
