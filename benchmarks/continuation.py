@@ -15,8 +15,8 @@ from timing import best  # noqa: E402
 
 import modelgen  # noqa: E402
 from modelgen.analysis import jump_windows  # noqa: E402
-from modelgen.analysis.shooting import shoot  # noqa: E402
-from modelgen.continuation import continue_orbit  # noqa: E402
+from modelgen.orbits.shooting import shoot  # noqa: E402
+from modelgen.orbits.continuation import continue_orbit  # noqa: E402
 
 
 def spur() -> None:

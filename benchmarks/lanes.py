@@ -172,7 +172,7 @@ def main() -> None:
     )
 
     if args.calibrate:
-        from modelgen.calibration import REFERENCE, score_many
+        from modelgen.models.facegear.calibration import REFERENCE, score_many
 
         choices = [dict(REFERENCE, half_backlash=b) for b in (20e-6, 50e-6, 100e-6)]
         options = dict(speeds=51, transient=1000, record=100)

@@ -117,7 +117,7 @@ def _reproduction(out: Path) -> None:
     """The quick report, its figure links made images (the site shows them; the report links them)."""
     report = out / "reproduce" / "report.md"
     if not (report.exists() and os.environ.get("MODELGEN_DOCS_REUSE") == "1"):
-        from modelgen.reproduce import reproduce
+        from modelgen.models.facegear.reproduce import reproduce
 
         reproduce(out / "reproduce", quick=True, log=lambda _: None)
     text = re.sub(r"\[([^\]]+\.png)\]\(([^)]+\.png)\)", r"\n\n![\1](\2)\n", report.read_text())

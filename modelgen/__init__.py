@@ -1,7 +1,7 @@
 """modelgen: energy expressions of a gear drive -> verified nonlinear dynamic model.
 
 The pipeline (each stage a module, passing frozen data one way):
-  spec (modelgen.spec, modelgen.models)   -> derive (sympy)  -> docs, emit (C, CasADi)
+  spec (modelgen.spec, modelgen.models)   -> derive (sympy)  -> derivation_page, emit (C, CasADi)
   -> build (compile, cache) -> runtime (Model) -> simulate (one run) -> sweeps -> plots, cli
 
 The entry points below are imported on first use (PEP 562), so that `import modelgen.derive` (the

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import modelgen
-from modelgen import calibration
+from modelgen.models.facegear import calibration
 from modelgen.analysis import basins as basins_module
 from modelgen.analysis import classify_motion, coexisting_attractors, lyapunov_exponent
 from modelgen.analysis import regimes as regimes_module

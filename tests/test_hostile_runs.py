@@ -13,9 +13,9 @@ import pytest
 
 import modelgen
 from modelgen.analysis.dynamic_factor import dynamic_factor_map
-from modelgen.analysis.floquet import parametric_chart
-from modelgen.continuation import continue_orbit, trace
-from modelgen.analysis.shooting import shoot
+from modelgen.orbits.floquet import parametric_chart
+from modelgen.orbits.continuation import continue_orbit, trace
+from modelgen.orbits.shooting import shoot
 from modelgen.errors import GeneratedFilesError, ParameterError, PathError, ResourceLimitError
 from modelgen.limits import Limits
 from modelgen.simulate import run

@@ -11,7 +11,7 @@ def test_import_of_derive_leaves_casadi_and_xarray_unloaded_and_the_entry_points
         "import sys, modelgen.derive; heavy = sorted({'casadi', 'xarray'} & set(sys.modules)); "
         "assert not heavy, heavy; import modelgen; "
         "assert all(callable(getattr(modelgen, n)) for n in ('load_model', 'sweep', 'run', 'shoot', 'continue_orbit', 'trace')); "
-        "assert modelgen.analysis.classify_motion and callable(modelgen.flow.flow)"
+        "assert modelgen.analysis.classify_motion and callable(modelgen.orbits.flow.flow)"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
@@ -19,7 +19,7 @@ def test_import_of_derive_leaves_casadi_and_xarray_unloaded_and_the_entry_points
 
 def test_the_lazy_names_are_the_defining_modules_objects_and_unknown_names_are_refused():
     from modelgen.analysis.bifurcations import period_doublings
-    from modelgen.continuation import continue_orbit
+    from modelgen.orbits.continuation import continue_orbit
     from modelgen.runtime import load_model
 
     assert modelgen.load_model is load_model and modelgen.continue_orbit is continue_orbit

@@ -8,7 +8,7 @@ import pytest
 import modelgen
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.simulate import run, steps_per_period
-from modelgen.sweeps import _fingerprint, sweep
+from modelgen.sweeps import sweep, sweep_fingerprint as _fingerprint
 
 
 def change(P: np.ndarray, Q: np.ndarray) -> float:

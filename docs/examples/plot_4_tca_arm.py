@@ -11,9 +11,9 @@ the dynamic model take as their time-varying input (as a Fourier series).
 import matplotlib.pyplot as plt
 import numpy as np
 
-from modelgen.geometry.arm import fit_arm
-from modelgen.geometry.limits import checked_design
-from modelgen.geometry.tca import tooth_contact_analysis
+from modelgen.models.facegear.geometry.arm import fit_arm
+from modelgen.models.facegear.geometry.radial_limits import checked_design
+from modelgen.models.facegear.geometry.tca import tooth_contact_analysis
 from modelgen.parameter_sets import find
 
 params = find("facegear").resolve(None, None)

@@ -34,7 +34,7 @@ def spectrum(signal: np.ndarray, dt: float, mesh_frequency: float) -> tuple[np.n
     >>> from modelgen.analysis import spectrum
     >>> spur = modelgen.load_model(model="spur")  # in mesh at Omega = 1.3: one harmonic
     >>> r = modelgen.run(spur, 1.3, 0.1, transient_periods=200, record_periods=16, series_stride=1)
-    >>> orders, amplitude = spectrum(r.series[:, 2], r.series_dt, spur.mesh_frequency(1.3))
+    >>> orders, amplitude = spectrum(r.samples[:, 2], r.sample_interval, spur.mesh_frequency(1.3))
     >>> float(orders[1]), float(orders[np.argmax(amplitude)]), round(float(amplitude.max()), 4)
     (0.0625, 1.0, 0.0285)
     """
@@ -64,7 +64,7 @@ def mesh_harmonics(signal: np.ndarray, dt: float, mesh_frequency: float, orders=
     >>> from modelgen.analysis import mesh_harmonics
     >>> spur = modelgen.load_model(model="spur")  # at Omega = 1.0 the teeth separate every period
     >>> r = modelgen.run(spur, 1.0, 0.1, transient_periods=300, record_periods=16, series_stride=1)
-    >>> amplitudes = mesh_harmonics(r.series[:, 2], r.series_dt, spur.mesh_frequency(1.0), range(1, 5))
+    >>> amplitudes = mesh_harmonics(r.samples[:, 2], r.sample_interval, spur.mesh_frequency(1.0), range(1, 5))
     >>> r.separation_periods, amplitudes.round(3).tolist()  # so the higher harmonics are not zero
     (16, [0.139, 0.004, 0.001, 0.0])
     """

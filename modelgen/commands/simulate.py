@@ -71,7 +71,7 @@ def run(args: argparse.Namespace) -> int:
         + ",".join(names)
         + "\n"
         + "\n".join(
-            f"{k * result.series_dt:.9e}," + ",".join(f"{v:.9e}" for v in row)
+            f"{k * result.sample_interval:.9e}," + ",".join(f"{v:.9e}" for v in row)
             for k, row in enumerate(result.samples)
         )
     )

@@ -203,7 +203,7 @@ def continuation_map(
     branches : list of (array, array, array, int)
         Per continued branch (`modelgen.continue_orbit`): its speeds (`Branch.rpm`), the mesh
         deflection at each orbit's n Poincaré points, shape (points, n)
-        (`modelgen.continuation.section_deflections`), whether each orbit is stable
+        (`modelgen.orbits.continuation.section_deflections`), whether each orbit is stable
         (`Branch.stable`), and its period n.
     bifurcations : list of (str, float, float)
         (kind, speed, mesh deflection) of each point marked; kind one of 'fold',
@@ -223,7 +223,7 @@ def continuation_map(
     >>> import matplotlib; matplotlib.use("Agg")
     >>> import tempfile, modelgen
     >>> from pathlib import Path
-    >>> from modelgen.continuation import section_deflections
+    >>> from modelgen.orbits.continuation import section_deflections
     >>> from modelgen.plots import continuation_map
     >>> spur = modelgen.load_model(model="spur")  # its softening jump: the in-mesh branch folds back
     >>> ds = modelgen.sweep(spur, [0.8, 0.9, 1.0], 0.1, transient_periods=200, record_periods=4, workers=1)

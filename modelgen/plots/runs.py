@@ -88,9 +88,9 @@ def run_panels(
     if velocity_name in state_names:
         delta_dot = result.samples[:, state_names.index(velocity_name)]
     else:
-        delta_dot = np.gradient(result.samples[:, n], result.series_dt)
-    t = np.arange(len(delta)) * result.series_dt
-    per_period = max(1, int(round(1.0 / (mesh_frequency * result.series_dt))))
+        delta_dot = np.gradient(result.samples[:, n], result.sample_interval)
+    t = np.arange(len(delta)) * result.sample_interval
+    per_period = max(1, int(round(1.0 / (mesh_frequency * result.sample_interval))))
     sections = np.arange(0, len(delta), per_period)  # the starts of the recorded periods
     shown = slice(max(0, len(delta) - periods_shown * per_period), len(delta))
     symbol = "δ" if mesh_coordinate == "delta" else mesh_coordinate
@@ -107,7 +107,7 @@ def run_panels(
     axes[1].set_ylabel(f"d{symbol}/dt ({rate_unit})")
     axes[1].set_title("phase portrait")
     axes[1].legend(loc="best")
-    orders, amplitude = spectrum(delta, result.series_dt, mesh_frequency)
+    orders, amplitude = spectrum(delta, result.sample_interval, mesh_frequency)
     keep = orders <= 8.5
     axes[2].plot(orders[keep], amplitude[keep], "k-", lw=0.8)
     axes[2].set_xlabel("frequency (mesh orders, f / f_m)")

@@ -23,7 +23,7 @@ def stability_chart(chart, drive: Drive, path: Path) -> Path:
     Parameters
     ----------
     chart : StabilityChart
-        From `modelgen.analysis.floquet.parametric_chart`: `speeds`, `variation` and `radius`
+        From `modelgen.orbits.floquet.parametric_chart`: `speeds`, `variation` and `radius`
         over (variation, speed).
     drive : Drive
         The model's `drive` (`model.drive`): its `speed_axis_label()` labels the
@@ -44,7 +44,7 @@ def stability_chart(chart, drive: Drive, path: Path) -> Path:
     >>> import matplotlib; matplotlib.use("Agg")
     >>> import tempfile, modelgen
     >>> from pathlib import Path
-    >>> from modelgen.analysis.floquet import parametric_chart
+    >>> from modelgen.orbits.floquet import parametric_chart
     >>> from modelgen.plots import stability_chart
     >>> model = modelgen.load_model(case="unmodified")
     >>> chart = parametric_chart(model, [5000.0, 6000.0, 7000.0], [0.0, 1.0, 2.0])

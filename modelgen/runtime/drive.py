@@ -18,7 +18,7 @@ from modelgen.units import quantity, setting, span, unit_text
 class Drive:
     """How a run's speed and load enter a model, and how they are written.
 
-    Attributes
+    Parameters
     ----------
     speed : str
         The speed's name ('rpm' for the face gear, 'Omega' for the spur pair).
@@ -125,18 +125,3 @@ class Drive:
             load_parameter=self.load,
             load_unit=self.load_unit,
         )
-
-    # ---- the former Mapping access (kept while callers move to the attributes) ----------------
-
-    def __getitem__(self, key: str) -> Any:
-        """`drive["speed_unit"]` as `drive.speed_unit` (the former Mapping's access)."""
-        if key not in {f.name for f in fields(self)}:
-            raise KeyError(key)
-        return getattr(self, key)
-
-    def get(self, key: str, default: Any = None) -> Any:
-        """`drive.get("parameter_set")` as the former Mapping's."""
-        try:
-            return self[key]
-        except KeyError:
-            return default

@@ -35,7 +35,7 @@ class OperatingPoint:
 
     Made by `Model.at`; equal points have the same model, speed and load.
 
-    Attributes
+    Parameters
     ----------
     model : Model
         The model (`load_model`).

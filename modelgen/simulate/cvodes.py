@@ -117,5 +117,5 @@ def run_cvodes(
         per_period(np.abs(d) <= B),
         per_period(d < -B),
         samples=np.c_[starts.T, d, F][::stride] if stride else None,
-        series_dt=stride / (samples * point.mesh_frequency) if stride else 0.0,
+        sample_interval=stride / (samples * point.mesh_frequency) if stride else 0.0,
     )

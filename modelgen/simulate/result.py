@@ -49,7 +49,7 @@ class RunResult:
     diverged: bool = False
     reason: str = ""
     samples: np.ndarray | None = field(default=None, repr=False)  # (n_samples, n_states + 2)
-    series_dt: float = 0.0  # the time between two samples
+    sample_interval: float = 0.0  # the time between two samples (s)
     locate_impacts: bool = False  # steps were split at the crossings of +-B
     split_steps: int = 0  # crossings of +-B located in the recorded periods (locate_impacts only)
 
@@ -77,11 +77,6 @@ class RunResult:
             f"RunResult(speed={self.speed:g}, load={self.load:g}, {how}, {figures}, "
             f"diverged={self.diverged}, {arrays})"
         )
-
-    @property
-    def series(self) -> np.ndarray | None:
-        """`samples` under its former name (kept while callers move to `samples`)."""
-        return self.samples
 
     @property
     def rpm(self):

@@ -75,7 +75,7 @@ def run_rk4(point: OperatingPoint, plan: RunPlan, X0: np.ndarray, steps: int, st
         n_record,
         plan.bound,
         samples=samples if stride else None,
-        series_dt=h * stride if stride else 0.0,
+        sample_interval=h * stride if stride else 0.0,
         locate_impacts=plan.locate_impacts,
         split_steps=int(counts[3]),
     )

@@ -38,8 +38,6 @@ from modelgen.sweeps.state_sweep import sweep_states, sweep_states_at
 from modelgen.sweeps.store import sweep_fingerprint
 from modelgen.sweeps.variant_sweep import sweep_variants, sweep_variants_at
 
-_fingerprint = sweep_fingerprint  # the name tests/test_located.py imports
-
 __all__ = [
     "DIRECTIONS",
     "FIGURES",

@@ -100,7 +100,7 @@ def _series_variables(model: Model, rows: list[RunResult], outputs: Sequence[str
             data[k, : len(r.samples)] = r.samples[:, columns]
     return {
         "series": (("speed", "sample", "output"), data),
-        "series_dt": ("speed", np.array([r.series_dt for r in rows])),
+        "series_dt": ("speed", np.array([r.sample_interval for r in rows])),
     }
 
 

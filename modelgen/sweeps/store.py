@@ -349,7 +349,7 @@ class PartialStore:
                     diverged=bool(data["diverged"]),
                     reason=str(data["reason"]),
                     samples=data["series"] if data["series"].size else None,
-                    series_dt=float(data["series_dt"]),
+                    sample_interval=float(data["series_dt"]),
                     locate_impacts=bool(data["locate_impacts"]),
                     split_steps=int(data["split_steps"]),
                 )
@@ -379,7 +379,7 @@ class PartialStore:
             diverged=r.diverged,
             reason=r.reason,
             series=r.samples if r.samples is not None else np.empty(0),  # the file's name for them
-            series_dt=r.series_dt,
+            series_dt=r.sample_interval,
             locate_impacts=r.locate_impacts,
             split_steps=r.split_steps,
         )

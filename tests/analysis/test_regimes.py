@@ -74,7 +74,7 @@ def test_the_command_writes_the_chart_and_refuses_what_it_cannot_do(spur, tmp_pa
 def test_the_load_coordinate_is_an_attribute_not_shadowed_by_dataset_load(spur):
     chart = modelgen.regime_chart(spur, [0.6, 0.9], LOADS, workers=1, **RUN)
     assert chart.load_value.values.tolist() == LOADS  # an attribute: xarray's Dataset.load is a method
-    assert chart["load_value"].attrs["units"] == spur.drive["load_unit"]
+    assert chart["load_value"].attrs["units"] == spur.drive.load_unit
     assert "F_m" in chart.load_value.attrs["long_name"]
     assert callable(chart.load)  # the method, as xarray has it
     with pytest.raises(KeyError):  # the old name fails loudly, never gives something else

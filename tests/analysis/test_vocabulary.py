@@ -17,7 +17,7 @@ from modelgen.analysis.motion import NAMES, motion_name
 from modelgen.cli import main
 from modelgen.errors import ModelgenError
 from modelgen.plots import REGIMES, regime_labels
-from modelgen.reproduce import _describe_classes
+from modelgen.models.facegear.reproduce.claims import _describe_classes
 
 WORD = re.compile(r"^(period-[1-9][0-9]*|" + "|".join(NAMES) + ")$")
 

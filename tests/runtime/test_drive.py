@@ -46,10 +46,3 @@ def test_the_drive_writes_speeds_and_loads_as_the_cli_and_figures_did(face, spur
     assert face.attributes() == dict(
         speed_parameter="rpm", speed_unit="rpm", load_parameter="T_1", load_unit="N m"
     )
-
-
-def test_the_former_mapping_access_still_answers(face):
-    assert face["speed_unit"] == "rpm" and face.get("parameter_set") == "facegear"
-    assert face.get("no such key", 1) == 1
-    with pytest.raises(KeyError):
-        face["no such key"]

@@ -237,9 +237,9 @@ def test_time_series_of_chosen_outputs_on_request(model, tmp_path):
         stride = steps_per_period(model, rpm) // 16
         r = run(model, rpm, 600.0, transient_periods=10, record_periods=3, series_stride=stride)
         got = ds["series"].isel(speed=k).values
-        assert np.array_equal(got[: len(r.series)], r.series[:, [4, 11]])
-        assert np.isnan(got[len(r.series) :]).all()
-        assert ds["series_dt"].values[k] == pytest.approx(r.series_dt)
+        assert np.array_equal(got[: len(r.samples)], r.samples[:, [4, 11]])
+        assert np.isnan(got[len(r.samples) :]).all()
+        assert ds["series_dt"].values[k] == pytest.approx(r.sample_interval)
     with pytest.raises(ParameterError, match="series output 'torque' is unknown"):
         sweep(model, speeds, 600.0, series=("torque",))
 

@@ -380,7 +380,7 @@ def _coexisting(model, searches, per_speed, case_label, path):
             name = f"{motion_name(attractor.motion)} ({len(attractor.members)} of {starts} starts)"
             axes[0, col].plot(r.samples[:, 4] * 1e6, r.samples[:, 9], lw=0.6, color=colour, label=name)
             axes[0, col].plot(r.poincare[:, 4] * 1e6, r.poincare[:, 9], "o", color=colour, mfc="none", ms=5)
-            orders, amp = spectrum(r.samples[:, 4], r.series_dt, per_speed * rpm)
+            orders, amp = spectrum(r.samples[:, 4], r.sample_interval, per_speed * rpm)
             axes[1, col].plot(orders, amp * 1e6, lw=0.8, color=colour, label=name)
         axes[0, col].set_title(f"{rpm:g} rpm: {len(found)} attractor(s) found")
         axes[0, col].set_xlabel("δ (µm)")

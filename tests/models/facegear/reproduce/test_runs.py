@@ -2,6 +2,7 @@
 report as before the session that moved the reproduction into the face gear's wing (issue 22); the
 figures' own choices (Fig 14's title and colours)."""
 
+import os
 import re
 from pathlib import Path
 
@@ -17,8 +18,19 @@ def _untimed(report: str) -> str:
     return TIMED.sub(" in (time and load elided):", report, count=1)
 
 
-def test_reproduce_quick_writes_every_figure_and_the_report(tmp_path, capsys):
+def _quick_reproduction(tmp_path: Path) -> Path:
+    """The folder of a `modelgen reproduce --quick`: run here, or (MODELGEN_REPRODUCE_QUICK, set by
+    .ci/run) the one the docs build of this same checkout has just written, so CI runs it once."""
+    given = os.environ.get("MODELGEN_REPRODUCE_QUICK")
+    if given:
+        assert (Path(given) / "report.md").exists(), f"MODELGEN_REPRODUCE_QUICK={given} holds no report.md"
+        return Path(given)
     assert main(["reproduce", "--quick", "--out", str(tmp_path)]) == 0
+    return tmp_path
+
+
+def test_reproduce_quick_writes_every_figure_and_the_report(tmp_path, capsys):
+    tmp_path = _quick_reproduction(tmp_path)
     report = (tmp_path / "report.md").read_text()
     assert _untimed(report) == QUICK_REPORT.read_text(), (
         f"the quick reproduction's report moved from {QUICK_REPORT.name}: every run behind it is meant to stay "

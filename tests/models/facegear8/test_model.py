@@ -58,7 +58,7 @@ def test_stiff_shafts_give_the_6dof_frequencies_plus_two_shaft_modes(models):
 
 def test_the_8dof_drive_runs_like_any_model():
     import modelgen
-    from modelgen.analysis.shooting import shoot
+    from modelgen.orbits.shooting import shoot
 
     model = modelgen.load_model(
         model="facegear8", case="unmodified", overrides={"J_1": 4e-4, "half_backlash": 60e-6}
