@@ -8,7 +8,19 @@ import tempfile
 
 import pytest
 
-_SESSION_CACHE = tempfile.mkdtemp(prefix="modelgen-test-cache-")
+
+def _session_cache() -> str:
+    """One compile cache per test run, shared by its pytest-xdist workers (the build's lock lets
+    processes build into one folder at once), so each model compiles once per run, not per worker."""
+    run = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    if run is None:
+        return tempfile.mkdtemp(prefix="modelgen-test-cache-")
+    path = os.path.join(tempfile.gettempdir(), f"modelgen-test-cache-{run}")
+    os.makedirs(path, exist_ok=True)
+    return path
+
+
+_SESSION_CACHE = _session_cache()
 os.environ["MODELGEN_CACHE_DIR"] = _SESSION_CACHE
 
 

@@ -81,3 +81,48 @@ def test_no_function_of_the_package_is_over_100_lines_besides_its_docstring():
             if length > MAX_FUNCTION_LINES:
                 long.append(f"{path.relative_to(PACKAGE.parent)}:{line} {name} ({length})")
     assert not long, f"functions over {MAX_FUNCTION_LINES} lines besides the docstring: " + ", ".join(long)
+
+
+# ---- the test tree mirrors the package --------------------------------------------------------
+
+TESTS = Path(__file__).resolve().parent
+
+# Test modules that check a part of the package as a whole rather than one module of it, with why
+WHOLE = {
+    "test_docstrings.py": "the API page's every entry point: sections and running examples",
+    "test_layers.py": "the import contracts over every module",
+    "test_lazy_import.py": "the package root's lazy names",
+    "test_packaging.py": "the wheel and a plain install",
+    "test_rooms.py": "these size and tree rules",
+    "test_style.py": "ruff over the tree",
+    "test_located.py": "located impacts through runs, lanes and sweeps together",
+    "test_hostile_*.py": "bad input by class (issue 20's classes), across the package",
+    "analysis/test_analysis.py": "the analyses together on systems whose answers are known",
+    "analysis/test_settling.py": "unsettled runs and minimal periods across motion, basins, regimes",
+    "analysis/test_vocabulary.py": "one motion vocabulary in every analysis' output",
+    "emit/test_agreement.py": "C, CasADi and numpy of the same expressions against each other",
+    "emit/test_numbers.py": "the compiled kernels' arithmetic against recorded digests",
+    "modelfile/test_hostile_modelfiles.py": "bad model files by class",
+    "modelfile/test_modelfile_property.py": "a property over every model file",
+    "models/*/test_model.py": "a shipped model (its folder's model file) end to end",
+    "plots/test_package.py": "the figures' package: backend, exports, no model's figures",
+    "docs/*": "the documentation site (docs/), not a module",
+}
+
+
+def _whole(rel: Path) -> bool:
+    return any(rel.match(pattern) and len(rel.parts) == len(Path(pattern).parts) for pattern in WHOLE)
+
+
+def test_the_test_tree_mirrors_the_package():
+    """tests/A/test_B.py tests modelgen/A/B.py (or the package modelgen/A/B/); what checks a part
+    as a whole is listed above with its reason."""
+    strays = []
+    for path in sorted(TESTS.rglob("test_*.py")):
+        rel = path.relative_to(TESTS)
+        target = PACKAGE / rel.parent / rel.name[len("test_") : -len(".py")]
+        if not (_whole(rel) or target.with_suffix(".py").exists() or target.is_dir()):
+            strays.append(str(rel))
+    assert not strays, f"test modules that mirror no module of modelgen/ (and are not in WHOLE): {strays}"
+    listed = [p for p in WHOLE if not any(TESTS.glob(p))]
+    assert not listed, f"WHOLE lists test modules that do not exist: {listed}"

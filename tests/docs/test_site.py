@@ -17,7 +17,7 @@ from urllib.parse import unquote, urlsplit
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-pytestmark = pytest.mark.browser
+pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("site")]
 REQUIRED = os.environ.get("MODELGEN_BROWSER") == "1"  # .ci/run: a missing browser fails, never skips
 # the site's build command, as .ci/run and the README give it: warnings are errors
 SPHINX_BUILD = ("-E", "-W", "--keep-going", "-q", "-b", "html", "docs")
