@@ -57,3 +57,17 @@ def test_entry_point_is_documented_and_its_example_runs(function):
     for test in tests:
         runner.run(test)
     assert runner.failures == 0, f"{runner.failures} example(s) of {function.__name__} failed"
+
+
+def test_every_array_in_a_numpydoc_section_says_its_shape():
+    """`y0 : array_like, shape (n,)`, as SciPy writes them: an array parameter or return without its
+    shape leaves the reader guessing the axes."""
+    package = Path(__file__).resolve().parents[1] / "modelgen"
+    typed = re.compile(r"^\s+[A-Za-z_][\w, ]* : (array|ndarray|array_like)\b(.*)$")
+    missing = [
+        f"{path.relative_to(package.parent)}:{number}"
+        for path in sorted(package.rglob("*.py"))
+        for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
+        if (found := typed.match(line)) and "shape" not in found.group(2)
+    ]
+    assert not missing, f"array types without a shape: {missing}"

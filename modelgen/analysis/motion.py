@@ -533,8 +533,8 @@ def classify_motion(
 
     Parameters
     ----------
-    samples : array
-        Poincaré points, (points,) or (points, coordinates).
+    samples : array_like, shape (points,) or (points, coordinates)
+        Poincaré points.
     tol, max_period, chaos_rate :
         As above.
 

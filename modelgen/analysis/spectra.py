@@ -14,8 +14,8 @@ def spectrum(signal: np.ndarray, dt: float, mesh_frequency: float) -> tuple[np.n
 
     Parameters
     ----------
-    signal : array
-        Samples at the constant step `dt` (a run's `series` column, say).
+    signal : array_like, shape (n,)
+        Samples at the constant step `dt` (a run's `samples` column, say).
     dt : float
         The time between samples.
     mesh_frequency : float
@@ -23,9 +23,9 @@ def spectrum(signal: np.ndarray, dt: float, mesh_frequency: float) -> tuple[np.n
 
     Returns
     -------
-    orders : ndarray
+    orders : ndarray, shape (n // 2 + 1,)
         The frequencies f / f_m, from 0.
-    amplitude : ndarray
+    amplitude : ndarray, shape (n // 2 + 1,)
         The amplitude at each.
 
     Examples

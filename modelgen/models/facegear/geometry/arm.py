@@ -43,9 +43,9 @@ def arm_cycle(result: TCAResult, contact_ratio: float, samples: int = 720) -> tu
 
     Returns
     -------
-    theta : ndarray
+    theta : ndarray, shape (samples,)
         The mesh phases, rad.
-    r_m : ndarray
+    r_m : ndarray, shape (samples,)
         The arm of meshing force at each, mm.
 
     Examples
