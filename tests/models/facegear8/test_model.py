@@ -11,7 +11,7 @@ from modelgen.derive import derive
 from modelgen.modelfile.loader import load_model_file
 from modelgen.models.facegear.parameter_file import load_parameters, symbol_values
 
-ROOT = Path(__file__).resolve().parent.parent / "modelgen" / "models"
+ROOT = Path(__file__).resolve().parents[3] / "modelgen" / "models"
 
 
 def _frequencies(model, values, u):
