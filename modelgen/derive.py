@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import sys
 from dataclasses import dataclass
+from functools import lru_cache
 
 import sympy as sp
 from sympy.matrices.exceptions import NonInvertibleMatrixError
@@ -338,12 +339,21 @@ def _check_constants(spec: ModelSpec, state: StateEquation, red: ReducedSystem) 
                 )
 
 
-def derive(spec: ModelSpec) -> DerivedModel:
-    """ModelSpec -> DerivedModel, through the four stages above."""
+@lru_cache(maxsize=16)
+def _stages(spec: ModelSpec) -> tuple[FullSystem, ReducedSystem, StateEquation]:
+    """The four stages of one spec, kept for the process: an equal spec (frozen, compared by its
+    sympy expressions) derives the same equations, so `regenerate --check`, a test session or a
+    notebook that derives a model again pays sympy's seconds once."""
     full = lagrange(spec)  # energies -> eqs 8-16
     red = reduce_to_mesh_coordinate(spec, full)  # eqs 8-16 -> eqs 19-25
     state = state_equation(spec, full, red)  # eqs 19-25 -> eqs 26-28
     _check_constants(spec, state, red)
+    return full, red, state
+
+
+def derive(spec: ModelSpec) -> DerivedModel:
+    """ModelSpec -> DerivedModel, through the four stages above."""
+    full, red, state = _stages(spec)
     described = {c.name: (c.description, c.unit) for c in spec.coordinates}
     described[spec.mesh_coordinate_name] = (spec.mesh_coordinate_description, spec.mesh_coordinate_unit)
     rows = []
