@@ -56,6 +56,8 @@ sphinx_gallery_conf = {
     "remove_config_comments": True,
     "abort_on_example_error": True,
     "within_subsection_order": "FileNameSortKey",
+    # the examples run two at a time (joblib): the gallery is most of the site's build time
+    "parallel": 2,
 }
 
 
