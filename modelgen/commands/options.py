@@ -6,12 +6,18 @@ from __future__ import annotations
 
 import argparse
 
-from modelgen.resources import DEFAULT_MODEL
+from modelgen.resources import DEFAULT_MODEL, generated_dir
 
-MODEL_HELP = (
-    "a shipped model (facegear, facegear8, spur) or the folder of a generated model "
-    "(what `modelgen regenerate --model FILE --out DIR` writes as DIR/NAME)"
-)
+
+def model_help() -> str:
+    """--model's help, naming the shipped models as generated/ holds them (the CLI names none)."""
+    shipped = sorted(p.parent.name for p in generated_dir().glob("*/model.json"))
+    return (
+        f"a shipped model ({', '.join(shipped)}) or the folder of a generated model "
+        "(what `modelgen regenerate --model FILE --out DIR` writes as DIR/NAME)"
+    )
+
+
 CASE_HELP = "the parameter set's case (the face gear's: 1 (default), 2, 3 or unmodified)"
 
 
@@ -30,7 +36,7 @@ class Said(argparse.Action):
 
 def model_options(p: argparse.ArgumentParser, case_help: str = CASE_HELP) -> None:
     """--model, --case, --params: which generated model, its case and its parameter file."""
-    p.add_argument("--model", default=DEFAULT_MODEL, help=MODEL_HELP)
+    p.add_argument("--model", default=DEFAULT_MODEL, help=model_help())
     p.add_argument("--case", type=_case, help=case_help)
     p.add_argument("--params", help="parameter TOML file (default: the reference set)")
 
