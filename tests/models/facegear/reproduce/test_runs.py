@@ -18,6 +18,26 @@ def _untimed(report: str) -> str:
     return TIMED.sub(" in (time and load elided):", report, count=1)
 
 
+# The reference was written on an x86-64 machine with AVX2 and FMA3 and without AVX-512: numpy picks
+# its sin/cos kernels (which tabulate the inputs) by these, so on another CPU the inputs may differ in
+# their last bits, and a chaotic run then in its printed digits; there only the verdicts are compared.
+RECORDED_ON = {"AVX2": True, "FMA3": True, "AVX512F": False}
+
+
+def _same_cpu_kind() -> bool:
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__ as features
+    except ImportError:  # numpy < 2
+        from numpy.core._multiarray_umath import __cpu_features__ as features
+    return all(bool(features.get(name)) == value for name, value in RECORDED_ON.items())
+
+
+def _verdicts(report: str) -> list[str]:
+    """The claims table's verdict column."""
+    claims = report.split("## What unloads the mesh")[0]
+    return [line.rsplit(" | ", 1)[-1] for line in claims.splitlines() if line.startswith("| ")]
+
+
 def _quick_reproduction(tmp_path: Path) -> Path:
     """The folder of a `modelgen reproduce --quick`: run here, or (MODELGEN_REPRODUCE_QUICK, set by
     .ci/run) the one the docs build of this same checkout has just written, so CI runs it once."""
@@ -32,10 +52,13 @@ def _quick_reproduction(tmp_path: Path) -> Path:
 def test_reproduce_quick_writes_every_figure_and_the_report(tmp_path, capsys):
     tmp_path = _quick_reproduction(tmp_path)
     report = (tmp_path / "report.md").read_text()
-    assert _untimed(report) == QUICK_REPORT.read_text(), (
-        f"the quick reproduction's report moved from {QUICK_REPORT.name}: every run behind it is meant to stay "
-        "bit for bit (if a change means to move it, write the new report there, its time elided)"
-    )
+    if _same_cpu_kind():
+        assert _untimed(report) == QUICK_REPORT.read_text(), (
+            f"the quick reproduction's report moved from {QUICK_REPORT.name}: every run behind it is meant to "
+            "stay bit for bit (if a change means to move it, write the new report there, its time elided)"
+        )
+    else:
+        assert _verdicts(report) == _verdicts(QUICK_REPORT.read_text())
     figures = sorted(p.name for p in tmp_path.glob("*.png"))
     assert sorted({name[:5] for name in figures if name.startswith("fig")}) == [
         f"fig{k:02d}" for k in range(6, 16)
