@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from modelgen.analysis.dynamic_factor import DynamicFactorMap
+from modelgen.analysis.dynamic_factor import ALL, DynamicFactorMap
 from modelgen.analysis.resonance import Crossing, Mode
 from modelgen.analysis.sources import response_sources
 from modelgen.units import length_scale, quantity
@@ -31,7 +31,17 @@ def crossings_table(crossings: Sequence[Crossing], speed_unit: str) -> str:
 
 def dynamic_factor_table(df: DynamicFactorMap, speed_unit: str) -> str:
     """dynamic-factor.csv: per speed and source the unloading ratio DF, the spectral radius and the
-    rating factor (max dynamic / static mesh force, ISO 6336-1 K_v)."""
+    rating factor (max dynamic / static mesh force, ISO 6336-1 K_v); with several meshes a row per
+    speed and source, a DF and a rating column per mesh."""
+    if len(df.meshes) > 1:
+        head = ",".join([*(f"DF_{m}" for m in df.meshes), *(f"rating_{m}" for m in df.meshes)])
+        rows = [
+            f"{s:.8g},{source},{df.radius[k, j]:.8g},"
+            + ",".join(f"{v:.6g}" for v in (*df.mesh_factor[:, k, j], *df.mesh_rating[:, k, j]))
+            for j, s in enumerate(df.speeds)
+            for k, source in enumerate(df.sources)
+        ]
+        return f"speed_{_unit_tag(speed_unit)},source,radius,{head}\n" + "\n".join(rows) + "\n"
     head = ",".join(f"DF_{s},radius_{s},rating_{s}" for s in df.sources)
     rows = [
         f"{s:.8g},"
@@ -97,19 +107,48 @@ def _marked_lines(model, found: Sequence[Mode], load: float | None, with_sources
 
 
 def _reaching_lines(df: DynamicFactorMap, speed_unit: str) -> list[str]:
+    """Where DF reaches separation and back-side contact: by source; with several meshes by mesh
+    (all inputs), then by source on any mesh."""
+    if len(df.meshes) > 1:
+        return _mesh_reaching_lines(df, speed_unit)
     lines = []
     for level, what in ((df.separation_level, "teeth separate"), (df.backside_level, "back-side contact")):
         for source in df.sources:
-            speeds = df.reaching(level, source)
             lines.append(
-                f"unloading ratio DF of {source if source != 'all' else 'all inputs'} reaches {level:.3g} ({what}) at: "
-                + (
-                    ", ".join(f"{s:.5g}" for s in speeds) + f" {speed_unit}"
-                    if len(speeds)
-                    else "no speed in the range"
+                _reaching_line(
+                    f"of {_source_text(source)}", level, what, df.reaching(level, source), speed_unit
                 )
             )
     return lines
+
+
+def _mesh_reaching_lines(df: DynamicFactorMap, speed_unit: str) -> list[str]:
+    lines = []
+    for what in ("teeth separate", "back-side contact"):
+        for mesh in df.meshes:
+            one = df.of_mesh(mesh)
+            level = one.separation_level if what == "teeth separate" else one.backside_level
+            lines.append(
+                _reaching_line(f"of all inputs on {mesh}", level, what, one.reaching(level, ALL), speed_unit)
+            )
+    for source in df.sources:
+        if source == ALL:
+            continue
+        reached = sorted({float(s) for mesh in df.meshes for s in df.of_mesh(mesh).reaching(1.0, source)})
+        lines.append(
+            _reaching_line(f"of {source} alone on any mesh", 1.0, "teeth separate", reached, speed_unit)
+        )
+    return lines
+
+
+def _source_text(source: str) -> str:
+    return "all inputs" if source == ALL else source
+
+
+def _reaching_line(whose: str, level: float, what: str, speeds, speed_unit: str) -> str:
+    return f"unloading ratio DF {whose} reaches {level:.3g} ({what}) at: " + (
+        ", ".join(f"{s:.5g}" for s in speeds) + f" {speed_unit}" if len(speeds) else "no speed in the range"
+    )
 
 
 def campbell_text(

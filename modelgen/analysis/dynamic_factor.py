@@ -25,10 +25,11 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import xarray as xr
 
 from modelgen.orbits.floquet import linear_rk4_period
 from modelgen.drive_names import drive_aliases
-from modelgen.analysis.resonance import contact_state, contact_system, half_backlash
+from modelgen.analysis.resonance import contact_state, contact_system
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, check_steps, count_text
 from modelgen.runtime import Model
@@ -40,11 +41,14 @@ ALL = "all"
 @dataclass(frozen=True)
 class DynamicFactorMap:
     """The linear steady state's unloading ratio, rating dynamic factor and spectral radius over
-    (source, speed).
+    (source, speed), for each mesh.
 
     `factor` (alias `unloading`) is the unloading (separation) ratio
     (delta_static - min delta) / (delta_static - B): 1 where the teeth separate. `rating` is the
-    dynamic factor of gear rating (ISO 6336-1 K_v, AGMA): max dynamic mesh force / static force."""
+    dynamic factor of gear rating (ISO 6336-1 K_v, AGMA): max dynamic mesh force / static force.
+    Both, the static deflection, force and half backlash are the first mesh's; `mesh_factor`,
+    `mesh_rating` (meshes, sources, speeds) and the `mesh_static_*` arrays hold every mesh's, and
+    `of_mesh(name)` is one mesh's map. `radius` is the whole system's."""
 
     speeds: np.ndarray
     sources: tuple[str, ...]  # "all", then each time-varying input alone
@@ -56,6 +60,12 @@ class DynamicFactorMap:
     # state over the static mesh force, (sources, speeds); None for a map built without it
     rating: np.ndarray | None = None
     static_force: float = math.nan  # mesh force at rest under the mean load (N, or the model's unit)
+    meshes: tuple[str, ...] = ()  # the meshes' names, in the model's order (the first is the above)
+    mesh_factor: np.ndarray | None = None  # (meshes, sources, speeds)
+    mesh_rating: np.ndarray | None = None  # (meshes, sources, speeds)
+    mesh_static_deflection: np.ndarray | None = None  # (meshes,)
+    mesh_static_force: np.ndarray | None = None  # (meshes,)
+    mesh_half_backlash: np.ndarray | None = None  # (meshes,)
 
     @property
     def unloading(self) -> np.ndarray:
@@ -70,6 +80,29 @@ class DynamicFactorMap:
     def backside_level(self) -> float:
         """DF at which the mesh reaches the back flank: 1 + 2B / (|delta_static| - B)."""
         return 1.0 + 2.0 * self.half_backlash / (abs(self.static_deflection) - self.half_backlash)
+
+    def of_mesh(self, mesh: str | int) -> DynamicFactorMap:
+        """The map of one mesh (by name or index): its factor, rating and static values up front."""
+        i = (self.meshes.index(mesh) if mesh in self.meshes else -1) if isinstance(mesh, str) else int(mesh)
+        if not 0 <= i < len(self.meshes):
+            raise ParameterError(f"mesh {mesh!r} is not one of the map's meshes: {', '.join(self.meshes)}")
+        take = lambda a: None if a is None else a[i : i + 1]  # noqa: E731 (one mesh kept as a mesh axis)
+        return DynamicFactorMap(
+            self.speeds,
+            self.sources,
+            self.mesh_factor[i],
+            self.radius,
+            float(self.mesh_static_deflection[i]),
+            float(self.mesh_half_backlash[i]),
+            None if self.mesh_rating is None else self.mesh_rating[i],
+            float(self.mesh_static_force[i]),
+            (self.meshes[i],),
+            take(self.mesh_factor),
+            take(self.mesh_rating),
+            take(self.mesh_static_deflection),
+            take(self.mesh_static_force),
+            take(self.mesh_half_backlash),
+        )
 
     def reaching(self, level: float, source: str = ALL) -> np.ndarray:
         """Speeds where DF of `source` rises through `level` with speed (linear between grid
@@ -100,51 +133,59 @@ def _batch_rk4(table: np.ndarray, omega: np.ndarray, steps: int, Y: np.ndarray, 
 
 
 def _deflection_rows(model: Model, U: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(c, d) at each row of U; computed once if no input moves the deflection's coefficients."""
+    """(G, d) of every mesh's delta = G X + d at each row of U, shapes (rows, meshes, states) and
+    (rows, meshes); computed once if no input moves the deflections' coefficients."""
     mean = U.mean(axis=0)
-    c0, d0 = model.mesh_deflection_coefficients(mean, p)
+    G0, d0 = model.mesh_deflection_rows(mean, p)
     moved = False
     for i in range(U.shape[1]):
         v = mean.copy()
         v[i] = v[i] * 1.01 if v[i] else 0.01
-        c, d = model.mesh_deflection_coefficients(v, p)
-        moved |= not (np.allclose(c, c0, rtol=1e-13, atol=0) and d == d0)
+        G, d = model.mesh_deflection_rows(v, p)
+        moved |= not (np.allclose(G, G0, rtol=1e-13, atol=0) and np.array_equal(d, d0))
     if not moved:
-        return np.broadcast_to(c0, (len(U), len(c0))), np.full(len(U), d0)
-    rows = [model.mesh_deflection_coefficients(u, p) for u in U]
+        return np.broadcast_to(G0, (len(U), *G0.shape)), np.broadcast_to(d0, (len(U), len(d0)))
+    rows = [model.mesh_deflection_rows(u, p) for u in U]
     return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
 
 
 def _force_rows(
-    model: Model, U: np.ndarray, p: np.ndarray, X_contact: np.ndarray, c: np.ndarray, d: np.ndarray
+    model: Model, U: np.ndarray, p: np.ndarray, X_contact: np.ndarray, G: np.ndarray, d: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(f, G) with mesh force F = f + G X in contact at each row of U: k f(delta) + c delta_dot is
-    affine in the state there, so a difference per coordinate (each kept in contact) gives it
-    exactly; only the coordinates it depends on (found at a few rows) are differenced at every row.
-    (c, d): the deflection's coefficients at each row (`_deflection_rows`)."""
+    """(f, S) with each mesh's force F_m = f_m + S_m X in contact at each row of U, shapes
+    (rows, meshes) and (rows, meshes, states): k f(delta) + c delta_dot is affine in the state there,
+    so a difference per coordinate (every mesh kept in contact) gives it exactly; only the
+    coordinates some force depends on (found at a few rows) are differenced at every row.
+    (G, d): the deflections' coefficients at each row (`_deflection_rows`)."""
     n = len(model.state_names)
-    B = half_backlash(model, p)
+    meshes = G.shape[1]
+    B = np.ravel(model.backend("half_backlash", p)).astype(float)
 
     def force(X, u):
-        return float(np.ravel(model.backend("mesh_force", X, u, p))[0])
+        return np.ravel(model.backend("mesh_force", X, u, p)).astype(float)
 
     def steps(r):
-        room = 0.25 * abs(float(c[r] @ X_contact + d[r]) - B) or 1.0  # how far delta may move, in contact
-        return np.where(c[r] != 0, room / np.where(c[r] != 0, np.abs(c[r]), 1.0), 1.0)
+        h = np.full(n, np.inf)
+        for m in range(meshes):  # how far each delta may move, in contact; the tightest mesh decides
+            room = 0.25 * abs(float(G[r, m] @ X_contact + d[r, m]) - B[m]) or 1.0
+            c = G[r, m]
+            h = np.minimum(h, np.where(c != 0, room / np.where(c != 0, np.abs(c), 1.0), np.inf))
+        return np.where(np.isfinite(h), h, 1.0)
 
     used = np.zeros(n, dtype=bool)
     for r in range(0, len(U), max(1, len(U) // 4)):
         u, h = U[r], steps(r)
         F0 = force(X_contact, u)
-        used |= np.array([force(X_contact + h[i] * e, u) != F0 for i, e in enumerate(np.eye(n))])
-    offsets, slopes = np.zeros(len(U)), np.zeros((len(U), n))
+        used |= np.array([np.any(force(X_contact + h[i] * e, u) != F0) for i, e in enumerate(np.eye(n))])
+    offsets, slopes = np.zeros((len(U), meshes)), np.zeros((len(U), meshes, n))
     for r, u in enumerate(U):
         h, F0 = steps(r), force(X_contact, u)
         for i in np.nonzero(used)[0]:
             X = X_contact.copy()
             X[i] += h[i]
-            slopes[r, i] = (force(X, u) - F0) / h[i]
-        offsets[r] = F0 - slopes[r] @ X_contact
+            slopes[r, :, i] = (force(X, u) - F0) / h[i]
+        for m in range(meshes):
+            offsets[r, m] = F0[m] - slopes[r, m] @ X_contact
     return offsets, slopes
 
 
@@ -157,8 +198,10 @@ def _periodic_steady_state(
     X_contact: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """For a batch of speeds (mesh angular frequencies omega) sharing the inputs U at the 2 steps
-    half-step phases: the spectral radius of the linear system's monodromy, and the mesh deflection
-    and mesh force of its periodic solution at the step starts, (speeds, steps) each."""
+    half-step phases: the spectral radius of the linear system's monodromy, and every mesh's
+    deflection and force of its periodic solution at the step starts, (speeds, meshes, steps) each.
+    A free rigid-body rotation (`Model.neutral_directions`) is deflated from the monodromy, as the
+    flow does: its multiplier 1 is no instability, and the periodic solution is the one without it."""
     n = len(model.state_names)
     table = np.zeros((len(U), n + 1, n + 1))  # the affine system as a linear one in (X, 1)
     for r, u in enumerate(U):
@@ -166,17 +209,22 @@ def _periodic_steady_state(
         table[r, :n, :n], table[r, :n, n] = A, b
     Y = _batch_rk4(table, omega, steps, np.broadcast_to(np.eye(n + 1), (len(omega), n + 1, n + 1)).copy())
     Phi, g = Y[:, :n, :n], Y[:, :n, n]
+    neutral = model.neutral_directions()
+    if neutral.shape[1]:  # Phi R = R along a free rotation: deflated to Phi - R R^T, multiplier 1 -> 0
+        Phi = Phi - neutral @ neutral.T
     radius = np.max(np.abs(np.linalg.eigvals(Phi)), axis=-1)
     X0 = np.linalg.solve(np.eye(n)[None] - Phi, g[..., None])[..., 0]  # the periodic solution's start
-    c, d = _deflection_rows(model, U[::2], p)
-    f, G = _force_rows(model, U[::2], p, X_contact, c, d)
-    delta = np.zeros((len(omega), steps))
-    force = np.zeros((len(omega), steps))
+    G, d = _deflection_rows(model, U[::2], p)
+    f, S = _force_rows(model, U[::2], p, X_contact, G, d)
+    meshes = G.shape[1]
+    delta = np.zeros((len(omega), meshes, steps))
+    force = np.zeros((len(omega), meshes, steps))
 
     def record(j, Yv):
         X = Yv[:, :n, 0]
-        delta[:, j] = np.einsum("i,si->s", c[j], X) + d[j]
-        force[:, j] = np.einsum("i,si->s", G[j], X) + f[j]
+        for m in range(meshes):
+            delta[:, m, j] = np.einsum("i,si->s", G[j, m], X) + d[j, m]
+            force[:, m, j] = np.einsum("i,si->s", S[j, m], X) + f[j, m]
 
     _batch_rk4(table, omega, steps, np.concatenate([X0, np.ones((len(omega), 1))], axis=1)[..., None], record)
     return radius, delta, force
@@ -226,23 +274,33 @@ def dynamic_factor_map(
     [1.266, 3.01]
     """
     setup = _setup(model, speed, load, sources, limits, "a dynamic-factor map")
+    meshes = len(setup.meshes)
     shape = (len(setup.sources), len(setup.speeds))
-    factor, radius, rating = np.full(shape, np.nan), np.full(shape, np.nan), np.full(shape, np.nan)
+    radius = np.full(shape, np.nan)
+    factor, rating = np.full((meshes, *shape), np.nan), np.full((meshes, *shape), np.nan)
     for k, where, rho, delta, force in _solutions(model, setup):
         radius[k, where] = rho
-        factor[k, where] = (
-            setup.sign * setup.delta_static - np.min(setup.sign * delta, axis=1)
-        ) / setup.elastic
-        rating[k, where] = np.max(setup.sign * force, axis=1) / (setup.sign * setup.force_static)
+        for m in range(meshes):
+            sign = setup.sign[m]
+            factor[m, k, where] = (
+                sign * setup.delta_static[m] - np.min(sign * delta[:, m], axis=1)
+            ) / setup.elastic[m]
+            rating[m, k, where] = np.max(sign * force[:, m], axis=1) / (sign * setup.force_static[m])
     return DynamicFactorMap(
         setup.speeds,
         setup.sources,
-        factor,
+        factor[0],
         radius,
-        setup.delta_static,
-        setup.half_backlash,
+        float(setup.delta_static[0]),
+        float(setup.half_backlash[0]),
+        rating[0],
+        float(setup.force_static[0]),
+        setup.meshes,
+        factor,
         rating,
+        setup.delta_static,
         setup.force_static,
+        setup.half_backlash,
     )
 
 
@@ -253,45 +311,51 @@ class _Setup:
     p: np.ndarray
     mean: np.ndarray
     X_contact: np.ndarray
-    delta_static: float
-    force_static: float
-    half_backlash: float
-    sign: float
-    elastic: float  # sign * delta_static - B
+    meshes: tuple[str, ...]
+    delta_static: np.ndarray  # (meshes,)
+    force_static: np.ndarray  # (meshes,)
+    half_backlash: np.ndarray  # (meshes,)
+    sign: np.ndarray  # (meshes,): the side each mesh is loaded on
+    elastic: np.ndarray  # (meshes,): sign * delta_static - B
     buckets: np.ndarray  # RK4 steps per period of each speed
     frequencies: np.ndarray  # the mesh frequency at each speed (its operating point's)
 
 
-def _static(model: Model, load: float, p: np.ndarray) -> tuple[np.ndarray, float, float]:
-    """(a state in contact, the static mesh deflection, the static mesh force) under the mean load,
-    `p` the parameter vector at `load`."""
-    B = half_backlash(model, p)
+def _static(model: Model, load: float, p: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(a state in contact, every mesh's static deflection, every mesh's static force) under the
+    mean load, `p` the parameter vector at `load`; refused where a mesh is not loaded."""
+    B = np.ravel(model.backend("half_backlash", p)).astype(float)
     mean = model.mean_input_vector()
     X_contact = contact_state(model, mean, p, depth=3.0)
     A0, b0 = contact_system(model, mean, p, X_contact)
     X_static = np.linalg.lstsq(A0, -b0, rcond=None)[0]  # a rigid-body mode (if any) leaves delta alone
-    c0, d0 = model.mesh_deflection_coefficients(mean, p)
-    delta_static = float(c0 @ X_static + d0)
-    if abs(delta_static) - B <= 1e-9 * max(B, abs(delta_static)):
-        raise ModelgenError(
-            f"at {model.drive.load} = {load:g} the static mesh deflection {delta_static:.4g} lies in the "
-            f"backlash (|delta| <= B = {B:.4g}): the teeth are not loaded, so there is no dynamic factor"
-        )
-    return X_contact, delta_static, float(np.ravel(model.backend("mesh_force", X_static, mean, p))[0])
+    G0, d0 = model.mesh_deflection_rows(mean, p)
+    delta = np.array([float(G0[m] @ X_static + d0[m]) for m in range(len(B))])
+    names = [m.name for m in model.generated.meshes]
+    for m, (value, b) in enumerate(zip(delta, B)):
+        if abs(value) - b <= 1e-9 * max(b, abs(value)):
+            which = f"mesh {names[m]!r}'s" if len(B) > 1 else "the"
+            raise ModelgenError(
+                f"at {model.drive.load} = {load:g} {which} static mesh deflection {value:.4g} lies in the "
+                f"backlash (|delta| <= B = {b:.4g}): the teeth are not loaded, so there is no dynamic factor"
+            )
+    return X_contact, delta, np.ravel(model.backend("mesh_force", X_static, mean, p)).astype(float)
 
 
 @drive_aliases
-def static_mesh_force(model: Model, load: float) -> float:
+def static_mesh_force(model: Model, load: float, *, per_mesh: bool = False):
     """The mesh force at rest under the mean load: the denominator of the rating dynamic factor.
 
     Parameters
     ----------
     model, load :
         As for `run`.
+    per_mesh : bool
+        Every mesh's, in the model's order, rather than the first mesh's.
 
     Returns
     -------
-    float
+    float, or ndarray of shape (meshes,) with per_mesh
         k f(delta_static) at the inputs' means (N, or the model's unit).
 
     Examples
@@ -301,25 +365,27 @@ def static_mesh_force(model: Model, load: float) -> float:
     >>> round(static_mesh_force(modelgen.load_model(model="spur"), 0.1), 6)
     0.1
     """
-    return _static(model, load, model.parameter_vector(load))[2]
+    forces = _static(model, load, model.parameter_vector(load))[2]
+    return forces if per_mesh else float(forces[0])
 
 
 def rating_factor(ds, model: Model):
     """The rating dynamic factor of a sweep (ISO 6336-1 K_v, AGMA): its largest dynamic mesh force
     over the static mesh force at its load; unlike the unloading ratio it goes on past separation
-    (impacts raise the force).
+    (impacts raise the force). A sweep of several meshes gives every mesh's (a `mesh` dimension).
 
     Parameters
     ----------
     ds : xarray.Dataset
-        A sweep (`modelgen.sweep`): its `force_max` and its `load` attribute.
+        A sweep (`modelgen.sweep`): its `force_max` (`mesh_force_max` with several meshes) and its
+        `load` attribute.
     model : Model
         The model it swept.
 
     Returns
     -------
     xarray.DataArray
-        force_max / static mesh force, over the sweep's dimensions.
+        force_max / static mesh force, over the sweep's dimensions (and `mesh`).
 
     Examples
     --------
@@ -330,7 +396,12 @@ def rating_factor(ds, model: Model):
     >>> round(float(rating_factor(ds, spur)[0]), 2)
     1.27
     """
-    out = ds["force_max"] / static_mesh_force(model, float(ds.attrs["load"]))
+    load = float(ds.attrs["load"])
+    if "mesh_force_max" in ds:
+        static = xr.DataArray(static_mesh_force(model, load, per_mesh=True), dims="mesh")
+        out = ds["mesh_force_max"] / static
+    else:
+        out = ds["force_max"] / static_mesh_force(model, load)
     out.attrs = {
         "long_name": "rating dynamic factor: largest dynamic mesh force / static mesh force",
         "units": "1",
@@ -356,10 +427,10 @@ def _setup(model: Model, speed, load: float, sources, limits: Limits, what: str)
                 f"source {s!r} is not a time-varying input of model '{model.name}': "
                 f"choose from {', '.join((ALL, *varying))}"
             )
-    B = half_backlash(model, p)
+    B = np.ravel(model.backend("half_backlash", p)).astype(float)
     mean = model.mean_input_vector()
     X_contact, delta_static, force_static = _static(model, load, p)
-    sign = 1.0 if delta_static > 0 else -1.0
+    sign = np.where(delta_static > 0, 1.0, -1.0)
     slowest = steps_per_period(model, float(np.min(speeds)))  # the most steps: refused before any table
     check_steps(slowest, f"one mesh period of {what} at its lowest speed {np.min(speeds):.4g}", limits)
     rule = np.array([steps_per_period(model, float(s)) for s in speeds])
@@ -378,6 +449,7 @@ def _setup(model: Model, speed, load: float, sources, limits: Limits, what: str)
         p,
         mean,
         X_contact,
+        tuple(m.name for m in model.generated.meshes),
         delta_static,
         force_static,
         B,
@@ -419,6 +491,9 @@ class SteadyState:
     static_deflection: float
     static_force: float
     radius: float  # spectral radius of its monodromy: >= 1, no such steady state is approached
+    # every mesh's deflection and force, (meshes, phases); the above are the first mesh's
+    mesh_deflection: np.ndarray | None = None
+    mesh_force: np.ndarray | None = None
 
     def harmonics(self, orders: int = 12) -> np.ndarray:
         """Amplitudes of mesh orders 1 .. `orders` of the deflection (its Fourier series)."""
@@ -465,15 +540,17 @@ def steady_state(
     setup = _setup(model, speed, load, (source,), limits, "a steady state")
     out: list = [None] * len(setup.speeds)
     for _, where, rho, delta, force in _solutions(model, setup):
-        steps = delta.shape[1]
+        steps = delta.shape[2]
         for row, j in enumerate(where):
             out[j] = SteadyState(
                 float(setup.speeds[j]),
                 2.0 * np.pi * np.arange(steps) / steps,
+                delta[row, 0].copy(),
+                force[row, 0].copy(),
+                float(setup.delta_static[0]),
+                float(setup.force_static[0]),
+                float(rho[row]),
                 delta[row].copy(),
                 force[row].copy(),
-                setup.delta_static,
-                setup.force_static,
-                float(rho[row]),
             )
     return tuple(out)

@@ -9,6 +9,8 @@ import numpy as np
 # the unstable ticks' (black)
 SOURCE_COLOURS = ("tab:blue", "tab:green", "tab:brown", "tab:cyan", "tab:olive", "tab:pink")
 MARK_COLOUR = "0.45"
+# the meshes' colours (several meshes' panel): tab10 without the levels' red and purple and the grey
+MESH_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
 
 
 def dynamic_factor_panel(bx, df, *, log: bool) -> None:
@@ -25,6 +27,9 @@ def dynamic_factor_panel(bx, df, *, log: bool) -> None:
     log : bool
         A logarithmic DF axis (floored at 1e-3), as beneath the Campbell diagram.
     """
+    if len(getattr(df, "meshes", ())) > 1:
+        _meshes_panel(bx, df, log=log)
+        return
     floor = 1e-3
     others = iter(SOURCE_COLOURS * (1 + len(df.sources) // len(SOURCE_COLOURS)))
     for k, source in enumerate(df.sources):
@@ -66,6 +71,57 @@ def dynamic_factor_panel(bx, df, *, log: bool) -> None:
         bx.set_yscale("log")
         top = max(float(np.nanmax(df.factor)), float(np.nanmax(df.rating)) if df.rating is not None else 0.0)
         bx.set_ylim(floor, max(10.0, 1.5 * top))
+    bx.set_ylabel("unloading ratio DF, rating factor (1)")
+    bx.legend(fontsize=7, ncol=3, loc="best")
+
+
+def _meshes_panel(bx, df, *, log: bool) -> None:
+    """Several meshes: each mesh's unloading ratio of all inputs, the largest rating factor over the
+    meshes, unstable speeds ticked, separation and the lowest back-side level of the meshes."""
+    floor = 1e-3
+    k = df.sources.index("all") if "all" in df.sources else 0
+    for i, mesh in enumerate(df.meshes):  # a colour each, then the colours again dash-dotted
+        values = df.mesh_factor[i, k]
+        bx.plot(
+            df.speeds,
+            np.maximum(values, floor) if log else values,
+            ls="-" if i < len(MESH_COLOURS) else "-.",
+            lw=0.9,
+            color=MESH_COLOURS[i % len(MESH_COLOURS)],
+            label=f"unloading ratio, {mesh}",
+        )
+    unstable = df.radius[k] >= 1.0
+    if unstable.any():
+        bx.plot(
+            df.speeds[unstable],
+            np.full(unstable.sum(), 1.5 * floor if log else 0.0),
+            "|",
+            color="k",
+            label="linear system unstable",
+        )
+    rating = np.nanmax(df.mesh_rating[:, k], axis=0)
+    bx.plot(
+        df.speeds,
+        rating,
+        "--",
+        color="k",
+        lw=1.0,
+        label="rating dynamic factor F_max / F_static (K_v), largest over the meshes",
+    )
+    backside = min(df.of_mesh(i).backside_level for i in range(len(df.meshes)))
+    bx.axhline(df.separation_level, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
+    bx.axhline(
+        backside,
+        color="tab:purple",
+        ls=":",
+        lw=1,
+        label=f"back-side contact (DF = {backside:.2f}, lowest mesh)",
+    )
+    if log:
+        bx.set_yscale("log")
+        bx.set_ylim(
+            floor, max(10.0, 1.5 * float(np.nanmax([np.nanmax(df.mesh_factor[:, k]), np.nanmax(rating)])))
+        )
     bx.set_ylabel("unloading ratio DF, rating factor (1)")
     bx.legend(fontsize=7, ncol=3, loc="best")
 

@@ -113,3 +113,37 @@ def test_steady_state_is_the_maps_solution_and_carries_the_stiffness_products():
     assert state.force.max() / state.static_force == pytest.approx(df.rating[0, 0], rel=1e-12)
     h = state.harmonics(12)
     assert h[5] > 10 * h[3]  # order 6 (near f_5), not 4, carries the response at 5300 rpm
+
+
+@pytest.fixture(scope="module")
+def idler():
+    return modelgen.load_model(model="idler")
+
+
+def test_every_mesh_has_its_unloading_and_rating_factor_the_nonlinear_run_confirms(idler):
+    """The idler train, in contact at these speeds: each mesh's DF and rating factor of the linear
+    steady state (numpy's RK4 of the contact system) against the generated kernel's run."""
+    speeds = np.array([2000.0, 5000.0, 8000.0])
+    df = dynamic_factor_map(idler, speeds, 20.0, sources=("all",))
+    assert df.meshes == ("mesh_12", "mesh_23") and df.mesh_factor.shape == (2, 1, 3)
+    np.testing.assert_array_equal(df.factor, df.mesh_factor[0])  # the map's own figures: the first mesh's
+    second = df.of_mesh("mesh_23")
+    np.testing.assert_array_equal(second.factor, df.mesh_factor[1])
+    assert second.static_force == df.mesh_static_force[1]
+    # the idler's torque balance: one force through both meshes, T_1 / r_1 at rest
+    np.testing.assert_allclose(df.mesh_static_force, 20.0 / 0.025, rtol=1e-9)
+    assert not np.allclose(df.mesh_factor[0], df.mesh_factor[1], rtol=1e-2)  # the meshes differ
+    for j, speed in enumerate(speeds):
+        r = modelgen.run(idler, speed, 20.0, transient_periods=2000, record_periods=50)
+        for i, mesh in enumerate(r.meshes):
+            assert mesh.separation_periods == 0
+            static = df.mesh_static_deflection[i]
+            unloading = (static - mesh.delta.min) / (static - df.mesh_half_backlash[i])
+            assert unloading == pytest.approx(df.mesh_factor[i, 0, j], rel=2e-4)
+            assert mesh.force.max / df.mesh_static_force[i] == pytest.approx(
+                df.mesh_rating[i, 0, j], rel=2e-4
+            )
+    with pytest.raises(
+        ParameterError, match="mesh 'mesh_9' is not one of the map's meshes: mesh_12, mesh_23"
+    ):
+        df.of_mesh("mesh_9")

@@ -40,3 +40,17 @@ def test_a_crawling_speed_range_of_the_campbell_diagram_is_refused_by_its_steps(
     err = capsys.readouterr().err.strip()
     assert "RK4 steps" in err and "\n" not in err and "Traceback" not in err
     assert len(err) < 400  # counts are printed in short form, not with hundreds of digits
+
+
+def test_campbell_of_several_meshes_reports_the_dynamic_factor_of_each(tmp_path, capsys):
+    """The idler train: a DF and a rating column per mesh in the table, a line per mesh in the text."""
+    assert main(["campbell", "--model", "idler", "--points", "6", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    rows = (tmp_path / "dynamic-factor.csv").read_text().splitlines()
+    assert rows[0] == "speed_rpm,source,radius,DF_mesh_12,DF_mesh_23,rating_mesh_12,rating_mesh_23"
+    assert len(rows) == 1 + 6 * 3  # a row per speed and source: all inputs, k_12 alone, k_23 alone
+    assert [r.split(",")[1] for r in rows[1:4]] == ["all", "k_12", "k_23"]
+    for mesh in ("mesh_12", "mesh_23"):
+        assert f"DF of all inputs on {mesh} reaches 1 (teeth separate)" in out
+    assert "DF of k_23 alone on any mesh reaches 1" in out
+    assert (tmp_path / "campbell.png").stat().st_size > 10_000

@@ -67,3 +67,24 @@ def test_located_impacts_are_counted_on_each_mesh(planetary4):
     assert all(c > 0 for c in crossings), crossings
     assert run.split_steps == sum(crossings)
     assert [m.name for m in run.meshes][:2] == ["sun_1", "sun_2"]
+
+
+def test_every_mesh_has_its_dynamic_factor_and_the_free_rotation_is_no_instability(planetary4, sweep):
+    from modelgen.analysis.dynamic_factor import dynamic_factor_map, rating_factor
+
+    df = dynamic_factor_map(planetary4, [2000.0, 17000.0], 50.0, sources=("all",))
+    # at rest each planet carries a quarter of the sun's torque through its sun and its ring mesh:
+    # T_s / (N r_s) on all eight
+    np.testing.assert_allclose(df.mesh_static_force, 50.0 / (4 * 0.0387), rtol=1e-9)
+    # the sun and carrier's free rotation (multiplier exactly 1) is deflated, as the flow does
+    assert np.all(df.radius < 1.0 - 1e-6), df.radius
+    sun, ring = df.mesh_factor[:4, 0], df.mesh_factor[4:, 0]
+    np.testing.assert_allclose(sun, sun[:1].repeat(4, axis=0), rtol=1e-9)  # equally spaced: alike
+    np.testing.assert_allclose(ring, ring[:1].repeat(4, axis=0), rtol=1e-9)
+    assert np.all(df.mesh_factor[:, 0, 0] < 1.0) and np.all(df.mesh_factor[:, 0, 1] > 1.0)
+    # the rating factor of the sweep, every mesh's
+    rated = rating_factor(sweep, planetary4)
+    assert rated.dims == ("direction", "speed", "mesh")
+    np.testing.assert_allclose(
+        rated.values, sweep["mesh_force_max"].values / (50.0 / (4 * 0.0387)), rtol=1e-9
+    )
