@@ -67,7 +67,11 @@ def run(args: argparse.Namespace) -> int:
         mesh_unit=model.generated.mesh_unit,
         title=title,
     )
-    names = [*model.state_names, "mesh_deflection", "mesh_force"]
+    meshes = [m.name for m in model.generated.meshes]
+    if len(meshes) > 1:  # the samples hold every mesh's deflection, then every mesh's force
+        names = [*model.state_names, *(f"deflection_{m}" for m in meshes), *(f"force_{m}" for m in meshes)]
+    else:
+        names = [*model.state_names, "mesh_deflection", "mesh_force"]
     table = (
         "time_s,"
         + ",".join(names)
@@ -79,17 +83,48 @@ def run(args: argparse.Namespace) -> int:
     )
     if args.csv:
         write_atomic(out / f"{stem}.csv", table + "\n")
-    d = result.delta
-    scale = length_scale(model.generated.mesh_unit, d)
-    shown = lambda v: quantity(v, model.generated.mesh_unit, ".4g", scale=scale)  # noqa: E731
-    print(
+    setting = (
         f"{drive.speed_setting(args.speed)}, {drive.load_setting(args.load)}"
-        f"{'' if model.case is None else f', case {model.case}'}: {model.generated.mesh_coordinate} rms "
-        f"{shown(d.rms)}, mean {shown(d.mean)}, range {shown(d.min)} .. {shown(d.max)}; "
-        f"separation in {result.separation_periods} and back-side contact in {result.backside_periods} of {args.record} periods"
+        f"{'' if model.case is None else f', case {model.case}'}"
     )
+    if len(meshes) > 1:
+        print(f"{setting}, {len(meshes)} meshes:")
+        for mesh in result.meshes:
+            print(
+                "  "
+                + _mesh_line(
+                    model.generated.mesh_unit,
+                    mesh.name,
+                    mesh.delta,
+                    mesh.separation_periods,
+                    mesh.backside_periods,
+                    args.record,
+                )
+            )
+    else:
+        print(
+            f"{setting}: "
+            + _mesh_line(
+                model.generated.mesh_unit,
+                model.generated.mesh_coordinate,
+                result.delta,
+                result.separation_periods,
+                result.backside_periods,
+                args.record,
+            )
+        )
     print(f"panels -> {png}" + (f"\ntime series -> {out / (stem + '.csv')}" if args.csv else ""))
     return 0
+
+
+def _mesh_line(unit: str, name: str, d, separated: int, backside: int, periods: int) -> str:
+    """One mesh's deflection (rms, mean, range) and its periods of separation and back-side contact."""
+    scale = length_scale(unit, d)
+    shown = lambda v: quantity(v, unit, ".4g", scale=scale)  # noqa: E731
+    return (
+        f"{name} rms {shown(d.rms)}, mean {shown(d.mean)}, range {shown(d.min)} .. {shown(d.max)}; "
+        f"separation in {separated} and back-side contact in {backside} of {periods} periods"
+    )
 
 
 COMMAND = Command(

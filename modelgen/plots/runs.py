@@ -34,7 +34,8 @@ def run_panels(
     ----------
     result : RunResult
         From `modelgen.run` with a `series_stride` (1: every step), so that it has its
-        `samples`, shape (n_samples, n_states + 2): the states, the mesh deflection, the mesh force.
+        `samples`, shape (n_samples, n_states + 2 meshes): the states, the (first) mesh deflection, then
+        the other meshes' and the mesh forces.
     mesh_frequency : float
         The run's mesh frequency, `model.mesh_frequency(speed)` (Hz, or per unit time): the
         Poincaré sections and the spectrum's mesh orders.

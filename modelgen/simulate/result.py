@@ -63,7 +63,7 @@ class RunResult:
     backside_periods: int  # recorded periods with a sample in delta < -B
     diverged: bool = False
     reason: str = ""
-    samples: np.ndarray | None = field(default=None, repr=False)  # (n_samples, n_states + 2)
+    samples: np.ndarray | None = field(default=None, repr=False)  # (n_samples, n_states + 2 meshes)
     sample_interval: float = 0.0  # the time between two samples (s)
     locate_impacts: bool = False  # steps were split at the crossings of +-B
     split_steps: int = 0  # crossings of +-B located in the recorded periods (locate_impacts only)
