@@ -12,7 +12,7 @@ import numpy as np
 from modelgen.runtime import CasadiBackend, Model
 from modelgen.runtime.plan import RunPlan
 from modelgen.runtime.point import OperatingPoint
-from modelgen.simulate.result import RunResult, diverged
+from modelgen.simulate.result import RunResult, diverged, mesh_results
 
 
 def phase_dae(model: Model) -> dict:
@@ -88,9 +88,10 @@ def run_cvodes(
     theta = 2.0 * math.pi * np.arange(n_record * samples) / samples
     U = model.inputs_at_phase(theta).T
     Pm = np.repeat(p[:, None], n_record * samples, axis=1)
-    d = np.asarray(deflection(starts, U, Pm)).reshape(-1)
-    F = np.asarray(force(starts, U, Pm)).reshape(-1)
-    B = float(np.asarray(half_backlash(p)).reshape(-1)[0])
+    meshes = tuple(m.name for m in model.generated.meshes)
+    d = np.asarray(deflection(starts, U, Pm)).reshape(len(meshes), -1)  # (meshes, samples)
+    F = np.asarray(force(starts, U, Pm)).reshape(len(meshes), -1)
+    B = np.asarray(half_backlash(p)).reshape(-1)
     poincare = grid[:, samples - 1 :: samples].T.copy()
     final = grid[:, -1].copy()
     if not np.all(np.isfinite(grid)) or np.max(np.abs(grid)) > bound:
@@ -103,8 +104,13 @@ def run_cvodes(
             final,
             f"|state| exceeded {bound:g} or became non-finite",
         )
-    per_period = lambda mask: int(np.sum(np.any(mask.reshape(n_record, samples), axis=1)))  # noqa: E731
-    stat = lambda v: (float(np.sqrt(np.mean(v * v))), float(np.mean(v)), float(np.max(v)), float(np.min(v)))  # noqa: E731
+    per_period = lambda mask: np.sum(np.any(mask.reshape(len(meshes), n_record, samples), axis=2), axis=1)  # noqa: E731
+    sums = lambda v: np.stack([v.sum(axis=1), (v * v).sum(axis=1), v.max(axis=1), v.min(axis=1)], axis=1)  # noqa: E731
+    # the RK4 kernels' layout: eight sums per mesh; separation per mesh, back side per mesh, periods
+    stats = np.concatenate([sums(d), sums(F)], axis=1).reshape(-1)
+    counts = np.concatenate([per_period(np.abs(d) <= B[:, None]), per_period(d < -B[:, None]), [n_record]])
+    each = mesh_results(meshes, stats, counts, n_record * samples, located=False)
+    extra = {"meshes": each} if len(meshes) > 1 else {}
     return RunResult(
         speed,
         load,
@@ -112,10 +118,11 @@ def run_cvodes(
         samples,
         poincare,
         final,
-        stat(d),
-        stat(F),
-        per_period(np.abs(d) <= B),
-        per_period(d < -B),
-        samples=np.c_[starts.T, d, F][::stride] if stride else None,
+        each[0].delta,
+        each[0].force,
+        each[0].separation_periods,
+        each[0].backside_periods,
+        samples=np.c_[starts.T, d.T, F.T][::stride] if stride else None,
         sample_interval=stride / (samples * point.mesh_frequency) if stride else 0.0,
+        **extra,
     )
