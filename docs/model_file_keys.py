@@ -20,6 +20,9 @@ SECTION_DOCS = {
     "damping": "Proportional damping (optional).",
     "time": "Nondimensional time (optional).",
     "drive": "What a run's speed and load are, and where the values come from (required).",
+    "reference": "Published natural frequencies of the file's default values, which `modelgen modes` prints "
+    "beside the model's, with each mode's relative error, while no value but the load differs from its "
+    "default (optional; the planetary sets carry Lin & Parker's).",
 }
 
 KEY_DOCS = {
@@ -54,6 +57,13 @@ KEY_DOCS = {
     "a number, an expression of numbers and `pi`, or (without a parameter_set) of parameters but the load",
     ("drive", "speed_range"): "[low, high], 0 < low < high: the operating range a sweep covers when no "
     "speeds are given (`--points N`)",
+    (
+        "reference",
+        "label",
+    ): "the table's name, heading its column (a non-empty text of at most 40 characters)",
+    ("reference", "note"): "where the values come from (a text)",
+    ("reference", "natural_frequencies_hz"): "the frequencies (Hz), ascending, one per mode (a repeated "
+    "frequency once per mode; 0 for a rigid-body mode), at most one per coordinate",
     ("drive", "load"): "the parameter that is a run's load (required)",
     ("drive", "load_unit"): "its unit",
     (

@@ -6,6 +6,7 @@ import argparse
 import contextlib
 import json
 import logging
+import os
 import re
 import sys
 import time
@@ -209,6 +210,10 @@ def _run(args: argparse.Namespace) -> int:
     except KeyboardInterrupt as exc:
         print(_interrupted(args, exc), file=sys.stderr)
         return INTERRUPTED
+    except BrokenPipeError:  # the reader went away (`modelgen modes | head`): no traceback
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so that the interpreter's final flush is quiet too
+        return 1
 
 
 def regenerate_main(argv: list[str] | None = None) -> int:

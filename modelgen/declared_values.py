@@ -16,7 +16,7 @@ import numpy as np
 
 from modelgen.errors import ParameterError
 from modelgen.fileio import read_toml
-from modelgen.parameter_sets import Inputs, ModelParameters, OperatingRange, ParameterSet
+from modelgen.parameter_sets import Inputs, ModelParameters, OperatingRange, ParameterSet, Reference
 from modelgen.value_rules import SIGNS, Rule, between, check
 from modelgen.fourier import MAX_HARMONICS, FourierSeries, rectangular_wave
 from modelgen.parameter_expressions import evaluate
@@ -245,6 +245,8 @@ class DeclaredValues(ParameterSet):
         series: Mapping[str, Any],
         frequency_per_speed: float | Mapping[str, Any],
         speed_range: tuple[float, float] | None = None,
+        reference: Mapping[str, Any] | None = None,
+        load: str | None = None,
     ):
         self.model = model
         self.declared = declared
@@ -252,6 +254,8 @@ class DeclaredValues(ParameterSet):
         self.frequency_per_speed = frequency_per_speed
         self.supplies = tuple(d.name for d in declared)
         self.speed_range = speed_range
+        self.published = reference
+        self.load = load
 
     def check_case(self, case: object) -> object:
         if case is not None:
@@ -266,6 +270,25 @@ class DeclaredValues(ParameterSet):
 
     def model_values(self, params: ModelParameters) -> Mapping[str, float]:
         return dict(params.values)
+
+    def reference(self, params: ModelParameters) -> Reference | None:
+        """The model file's [reference] (published frequencies of its defaults), while every value but
+        the load is its default: another value makes another drive, which the table does not hold."""
+        if self.published is None:
+            return None
+        changed = [
+            d.name
+            for d in self.declared
+            if d.name != self.load and params.values.get(d.name, d.default) != d.default
+        ]
+        if changed:
+            return None
+        table = self.published
+        return Reference(
+            str(table["label"]),
+            tuple(float(v) for v in table["natural_frequencies_hz"]),
+            str(table.get("note", "")),
+        )
 
     def operating_range(self, params: ModelParameters) -> OperatingRange:
         """The model file's [drive] speed_range (None where it declares none); no loads of its own."""

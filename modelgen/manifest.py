@@ -68,6 +68,8 @@ class GeneratedModel:
     drive: Mapping[str, Any] = field(default_factory=dict)
     input_signs: Mapping[str, str] = field(default_factory=dict)  # name -> sign, as the model file declares
     meshes: tuple[GeneratedMesh, ...] = ()  # every mesh (one: the mesh coordinate's)
+    # the model file's [reference]: {label, note, natural_frequencies_hz}, or None
+    reference: Mapping[str, Any] | None = None
 
     @property
     def n_meshes(self) -> int:
@@ -149,4 +151,5 @@ class GeneratedModel:
                 GeneratedMesh(m["name"], m["description"], m["unit"], m["stiffness"], bool(m["backlash"]))
                 for m in info.get("meshes", ())
             ),
+            reference=None if info.get("reference") is None else frozen(info["reference"]),
         )

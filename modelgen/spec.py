@@ -94,6 +94,17 @@ class Drive:
 
 
 @dataclass(frozen=True)
+class PublishedFrequencies:
+    """A model file's [reference]: published natural frequencies of its default values, mode by
+    mode in ascending order (Lin & Parker's table for the planetary sets), which `modes` prints
+    beside the model's while no value but the load differs from its default."""
+
+    label: str  # the column's name: "Lin & Parker 1999"
+    natural_frequencies_hz: tuple[float, ...]
+    note: str = ""  # where they come from
+
+
+@dataclass(frozen=True)
 class Coordinate:
     """A generalised coordinate q_i(t) with its meaning and unit."""
 
@@ -178,6 +189,7 @@ class ModelSpec:
     parameters: tuple[Quantity, ...]  # order = order of the generated parameter vector p
     inputs: tuple[tuple[sp.Expr, Quantity], ...]  # (input function of time, its plain symbol)
     drive: Drive = Drive()
+    reference: PublishedFrequencies | None = None
 
     # the first mesh, by the names of the one-mesh model (the paper's eqs speak of one mesh)
     @property
@@ -229,5 +241,6 @@ class ModelSpec:
             *(q.text() for q in self.parameters),
             *(sp.srepr(f) + q.text() for f, q in self.inputs),
             repr(self.drive),
+            *(() if self.reference is None else (repr(self.reference),)),
         ]
         return "\n".join(parts)

@@ -24,7 +24,8 @@ def mode_rows(model, found: Sequence[Mode]) -> list[dict]:
                 "mode": m.number,
                 "frequency_hz": float(m.frequency),
                 "reference_hz": ref,
-                "relative_error": None if ref is None else float((m.frequency - ref) / ref),
+                # none against a published 0 Hz (a rigid-body mode): it has no relative error
+                "relative_error": None if not ref else float((m.frequency - ref) / ref),
                 "mesh_participation": None if np.isnan(m.mesh_participation) else float(m.mesh_participation),
                 "damping_ratio": None if np.isnan(m.damping_ratio) else float(m.damping_ratio),
                 **(
@@ -55,13 +56,14 @@ def modes_document(model, rows: list[dict]) -> dict:
     }
 
 
-def _row_line(row: dict, physical: bool, with_reference: bool) -> str:
+def _row_line(row: dict, physical: bool, reference_width: int) -> str:
+    """One mode's line; `reference_width` the reference column's (0: no reference)."""
     value = f"{row['frequency_hz']:11.1f}" if physical else f"{row['frequency_hz']:11.5g}"
     ref = ""
-    if with_reference:
-        ref = "" if row["reference_hz"] is None else f"{row['reference_hz']:12.0f}"
+    if reference_width:
+        ref = "" if row["reference_hz"] is None else f"{row['reference_hz']:g}"
         err = "" if row["relative_error"] is None else f"{100 * row['relative_error']:+9.3f}%"
-        ref = f"  {ref:>12}  {err:>10}"
+        ref = f"  {ref:>{reference_width}}  {err:>10}"
     share = row["mesh_participation"]
     if share is None:  # a rigid-body mode has no strain; otherwise the share could not be measured
         share = "rigid" if row["frequency_hz"] == 0 else "n/a"
@@ -80,7 +82,8 @@ def modes_table(model, rows: list[dict]) -> list[str]:
     reference = model.reference
     with_reference = bool(reference and list(reference.natural_frequencies_hz))
     physical = model.generated.mesh_unit == "m"
-    ref_head = f"  {reference.label + ' (Hz)':>12}  {'rel. error':>10}" if with_reference else ""
+    width = max(12, len(reference.label) + 5) if with_reference else 0
+    ref_head = f"  {reference.label + ' (Hz)':>{width}}  {'rel. error':>10}" if with_reference else ""
     lines = [
         f"Natural frequencies of {model.name} (linearised in mesh contact at the inputs' means; backend {model.backend.name})",
         f"{'mode':>4}  {'model (Hz)' if physical else 'frequency':>11}{ref_head}  {'mesh strain':>11}  {'damping':>8}"
@@ -91,7 +94,7 @@ def modes_table(model, rows: list[dict]) -> list[str]:
         )
         + ("" if physical else "   (nondimensional: per unit time)"),
     ]
-    lines += [_row_line(row, physical, with_reference) for row in rows]
+    lines += [_row_line(row, physical, width) for row in rows]
     if with_reference:
         worst = max(abs(r["relative_error"]) for r in rows if r["relative_error"] is not None)
         lines.append(f"largest deviation from {reference.label}: {100 * worst:.3f} %")

@@ -269,6 +269,7 @@ def manifest(
             for m in spec.meshes
         ],
         "drive": dataclasses.asdict(spec.drive),
+        **({} if spec.reference is None else {"reference": dataclasses.asdict(spec.reference)}),
         "c_source": f"{spec.name}.c",
         "c_header": f"{spec.name}.h",
         "functions": [

@@ -35,6 +35,7 @@ from modelgen.modelfile.terms import parse_series as _series
 from modelgen.modelfile.wellposed import check_well_posed
 from modelgen.value_rules import SIGNS
 from modelgen.modelfile.families import expand_families
+from modelgen.modelfile.reference import KEYS as REFERENCE_KEYS, read_reference
 from modelgen.spec import Backlash, Coordinate, Drive, Mesh, ModelSpec, Quantity
 from modelgen.texts import MAX_TEXT, MAX_UNIT, text_problem
 
@@ -58,6 +59,7 @@ SECTIONS = {
     "forces": {"virtual_work"},
     "damping": {"rayleigh"},
     "time": {"nondimensional_frequency"},
+    "reference": REFERENCE_KEYS,
     "drive": {
         "speed",
         "speed_unit",
@@ -147,7 +149,7 @@ def load_model_file(path: str | Path) -> ModelSpec:
 
     Section by section, in this order: the sections and keys, [model], the texts, [coordinates],
     [parameters], [drive], [inputs], the names, then the expressions of [energy], [mesh], [forces],
-    [damping] and [time]; the spec is then checked to be well posed."""
+    [damping] and [time], and [reference]; the spec is then checked to be well posed."""
     path = Path(path)
     data = expand_families(read_toml(path, "model file", ModelFileError), path)
     _check_sections(data, path)
@@ -191,6 +193,7 @@ def load_model_file(path: str | Path) -> ModelSpec:
         parameters=tuple(parameters),
         inputs=tuple(inputs),
         drive=drive,
+        reference=read_reference(data, path, len(coordinates)),
     )
     check_well_posed(spec, f"model file {path}")
     return spec

@@ -109,6 +109,8 @@ def _parameter_set(generated: GeneratedModel, drive: Drive) -> ParameterSet:
             generated.input_series,
             drive.frequency_per_speed,
             drive.speed_range,
+            generated.reference,
+            drive.load,
         )
     return parameter_sets.find(drive.parameter_set)
 

@@ -48,3 +48,41 @@ def test_a_model_without_a_dead_zone_reports_its_mesh_strain(tmp_path, capsys):
     assert main(["modes", "--model", str(tmp_path / "gen" / "spurlinear")]) == 0
     out = capsys.readouterr().out
     assert "rigid" not in out and "100.00%" in out, out  # the one mode is all mesh spring
+
+
+def test_modes_prints_lin_and_parkers_frequencies_beside_a_planetary_set(tmp_path, capsys):
+    """The model file's [reference]: while only the load differs from Table 1's set it applies."""
+    assert main(["modes", "--model", "planetary4", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["reference"] == "Lin & Parker 1999"
+    errors = [abs(m["relative_error"]) for m in data["modes"] if m["relative_error"] is not None]
+    assert len(errors) == 20 and max(errors) < 1e-3  # every mode but the rigid one, within 0.1 %
+    assert data["modes"][0]["reference_hz"] == 0.0 and data["modes"][0]["relative_error"] is None
+    load_only = tmp_path / "load.toml"
+    load_only.write_text("T_s = 80.0\n")
+    assert main(["modes", "--model", "planetary4", "--params", str(load_only)]) == 0
+    out = capsys.readouterr().out
+    assert "Lin & Parker 1999 (Hz)" in out and "largest deviation from Lin & Parker 1999: 0.037 %" in out
+    stiffer = tmp_path / "stiffer.toml"
+    stiffer.write_text("k_sp = 6.0e8\n")
+    assert main(["modes", "--model", "planetary4", "--params", str(stiffer)]) == 0
+    assert "Lin & Parker" not in capsys.readouterr().out  # another drive: the table does not hold
+
+
+def test_a_closed_pipe_ends_a_command_without_a_traceback():
+    """`modelgen modes | head -0`: the reader is gone before the command prints; it exits 1, silently."""
+    import subprocess
+    import sys
+
+    child = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "import sys; from modelgen.cli import main; sys.exit(main(['modes', '--model', 'spur']))",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    child.stdout.close()  # long before the model is loaded and its table printed
+    err = child.stderr.read().decode()
+    assert child.wait(timeout=120) == 1 and "Traceback" not in err, err

@@ -185,7 +185,14 @@ def test_the_three_model_files_differ_only_in_their_count_and_name():
     """planetary3/4/5 are one model file with three planet counts: any other difference is drift."""
     from modelgen.regenerate import MODELS_DIR
 
-    own = ("# A planetary gear set with ", "name = ", "title = ", "count = ")  # the lines that may differ
+    own = (
+        "# A planetary gear set with ",
+        "name = ",
+        "title = ",
+        "count = ",
+        "note = ",
+        "natural_frequencies_hz = ",
+    )
     texts = {n: (MODELS_DIR / f"planetary{n}" / "model.toml").read_text().splitlines() for n in PLANETS}
     for n in PLANETS:
         assert [line for line in texts[n] if not line.startswith(own)] == [
