@@ -88,3 +88,21 @@ def test_every_mesh_has_its_dynamic_factor_and_the_free_rotation_is_no_instabili
     np.testing.assert_allclose(
         rated.values, sweep["mesh_force_max"].values / (50.0 / (4 * 0.0387)), rtol=1e-9
     )
+
+
+def test_periodic_orbits_of_the_planetary_set_are_isolated_and_continue(planetary4):
+    """Shooting, Floquet and continuation on 42 states with a free rotation: the rotation's neutral
+    multiplier is deflated to 0 (`Model.neutral_directions`), the others are the orbit's own."""
+    from modelgen.orbits.continuation import continue_orbit
+    from modelgen.orbits.shooting import shoot
+
+    start = modelgen.run(planetary4, 10000.0, 50.0, transient_periods=300, record_periods=2)
+    orbit = shoot(planetary4, 10000.0, 50.0, start.final_state, steps=400)  # 400: a short check
+    mu = np.sort(np.abs(orbit.multipliers))
+    assert orbit.residual < 1e-8
+    assert mu[0] < 1e-12 and 0.9 < mu[-1] < 1.0  # the free rotation's, then lightly damped modes
+    assert start.separation_periods == 0  # stable in contact, as the run says
+    branch = continue_orbit(
+        planetary4, orbit, (9900.0, 10100.0), max_points=4, step=0.05, max_step=0.2, steps=400
+    )
+    assert len(branch.speed) == 4 and all(branch.stable) and branch.speed[-1] > 10020.0
