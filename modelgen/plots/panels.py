@@ -27,10 +27,10 @@ def dynamic_factor_panel(bx, df, *, log: bool) -> None:
     log : bool
         A logarithmic DF axis (floored at 1e-3), as beneath the Campbell diagram.
     """
-    if len(getattr(df, "meshes", ())) > 1:
-        _meshes_panel(bx, df, log=log)
-        return
     floor = 1e-3
+    if len(getattr(df, "meshes", ())) > 1:
+        _meshes_lines(bx, df, log=log, floor=floor)
+        return
     others = iter(SOURCE_COLOURS * (1 + len(df.sources) // len(SOURCE_COLOURS)))
     for k, source in enumerate(df.sources):
         values = np.maximum(df.factor[k], floor) if log else df.factor[k]
@@ -41,44 +41,18 @@ def dynamic_factor_panel(bx, df, *, log: bool) -> None:
             color="k" if source == "all" else next(others),
             label="unloading ratio, all inputs" if source == "all" else f"{source} alone",
         )
-        unstable = df.radius[k] >= 1.0
-        if unstable.any():
-            bx.plot(
-                df.speeds[unstable],
-                np.full(unstable.sum(), 1.5 * floor if log else 0.0),
-                "|",
-                color="k",
-                label="linear system unstable" if k == 0 else None,
-            )
-    if getattr(df, "rating", None) is not None:
-        bx.plot(
-            df.speeds,
-            df.rating[0],
-            "--",
-            color="k",
-            lw=1.0,
-            label="rating dynamic factor F_max / F_static (K_v), all inputs",
+        _unstable_ticks(
+            bx, df.speeds, df.radius[k] >= 1.0, log, floor, "linear system unstable" if k == 0 else None
         )
-    bx.axhline(df.separation_level, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
-    bx.axhline(
-        df.backside_level,
-        color="tab:purple",
-        ls=":",
-        lw=1,
-        label=f"back-side contact (DF = {df.backside_level:.2f})",
-    )
-    if log:
-        bx.set_yscale("log")
-        top = max(float(np.nanmax(df.factor)), float(np.nanmax(df.rating)) if df.rating is not None else 0.0)
-        bx.set_ylim(floor, max(10.0, 1.5 * top))
-    bx.set_ylabel("unloading ratio DF, rating factor (1)")
-    bx.legend(fontsize=7, ncol=3, loc="best")
+    if getattr(df, "rating", None) is not None:
+        _rating_line(bx, df.speeds, df.rating[0], "all inputs")
+    top = max(float(np.nanmax(df.factor)), float(np.nanmax(df.rating)) if df.rating is not None else 0.0)
+    _levels(bx, df.separation_level, df.backside_level, f"DF = {df.backside_level:.2f}", top, log, floor)
 
 
-def _meshes_panel(bx, df, *, log: bool) -> None:
+def _meshes_lines(bx, df, *, log: bool, floor: float) -> None:
     """Several meshes: each mesh's unloading ratio of all inputs, the largest rating factor over the
     meshes, unstable speeds ticked, separation and the lowest back-side level of the meshes."""
-    floor = 1e-3
     k = df.sources.index("all") if "all" in df.sources else 0
     for i, mesh in enumerate(df.meshes):  # a colour each, then the colours again dash-dotted
         values = df.mesh_factor[i, k]
@@ -90,38 +64,45 @@ def _meshes_panel(bx, df, *, log: bool) -> None:
             color=MESH_COLOURS[i % len(MESH_COLOURS)],
             label=f"unloading ratio, {mesh}",
         )
-    unstable = df.radius[k] >= 1.0
+    _unstable_ticks(bx, df.speeds, df.radius[k] >= 1.0, log, floor, "linear system unstable")
+    rating = np.nanmax(df.mesh_rating[:, k], axis=0)
+    _rating_line(bx, df.speeds, rating, "largest over the meshes")
+    backside = min(df.of_mesh(i).backside_level for i in range(len(df.meshes)))
+    top = max(float(np.nanmax(df.mesh_factor[:, k])), float(np.nanmax(rating)))
+    _levels(bx, df.separation_level, backside, f"DF = {backside:.2f}, lowest mesh", top, log, floor)
+
+
+def _unstable_ticks(bx, speeds, unstable, log: bool, floor: float, label: str | None) -> None:
     if unstable.any():
         bx.plot(
-            df.speeds[unstable],
+            speeds[unstable],
             np.full(unstable.sum(), 1.5 * floor if log else 0.0),
             "|",
             color="k",
-            label="linear system unstable",
+            label=label,
         )
-    rating = np.nanmax(df.mesh_rating[:, k], axis=0)
+
+
+def _rating_line(bx, speeds, rating, whose: str) -> None:
     bx.plot(
-        df.speeds,
+        speeds,
         rating,
         "--",
         color="k",
         lw=1.0,
-        label="rating dynamic factor F_max / F_static (K_v), largest over the meshes",
+        label=f"rating dynamic factor F_max / F_static (K_v), {whose}",
     )
-    backside = min(df.of_mesh(i).backside_level for i in range(len(df.meshes)))
-    bx.axhline(df.separation_level, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
-    bx.axhline(
-        backside,
-        color="tab:purple",
-        ls=":",
-        lw=1,
-        label=f"back-side contact (DF = {backside:.2f}, lowest mesh)",
-    )
+
+
+def _levels(
+    bx, separation: float, backside: float, backside_text: str, top: float, log: bool, floor: float
+) -> None:
+    """The separation and back-side levels, the axis's scale and limits, its label and legend."""
+    bx.axhline(separation, color="tab:red", ls="--", lw=1, label="teeth separate (DF = 1)")
+    bx.axhline(backside, color="tab:purple", ls=":", lw=1, label=f"back-side contact ({backside_text})")
     if log:
         bx.set_yscale("log")
-        bx.set_ylim(
-            floor, max(10.0, 1.5 * float(np.nanmax([np.nanmax(df.mesh_factor[:, k]), np.nanmax(rating)])))
-        )
+        bx.set_ylim(floor, max(10.0, 1.5 * top))
     bx.set_ylabel("unloading ratio DF, rating factor (1)")
     bx.legend(fontsize=7, ncol=3, loc="best")
 
