@@ -26,6 +26,7 @@ class ModelModes:
     state_names: tuple[str, ...]
     backend: CBackend | CasadiBackend
     _highest: float | None = None
+    _neutral: np.ndarray | None = None  # the rigid-body directions, once computed
     # and its mean_input_vector (ModelInputs) and parameter_vector (Model)
 
     @property
@@ -114,7 +115,7 @@ class ModelModes:
         ndarray, shape (n_states, k)
             Orthonormal columns, k the number of rigid-body modes (0 for most models).
         """
-        if getattr(self, "_neutral", None) is None:
+        if self._neutral is None:
             M, K, _ = self.linear_matrices()
             n = M.shape[0]
             lam, phi = np.linalg.eig(np.linalg.solve(M, K))
