@@ -22,7 +22,7 @@ import time
 import numpy as np
 
 import modelgen
-from timing import best  # benchmarks/timing.py, beside this script
+from timing import paired  # benchmarks/timing.py, beside this script
 from modelgen.lanes import lane_width, run_lanes
 
 
@@ -58,12 +58,15 @@ def kernels(model, speeds: np.ndarray, steps: int, periods: int) -> None:
                 locate_impacts=located,
             )
 
-        t_scalar = best(scalar) / (width * 2 * periods * steps)
-        t_lanes = best(lanes) / (len(speeds) * 2 * periods * steps)
+        a, b, ratio = paired(scalar, lanes)  # in turn: the ratio of neighbouring calls
+        t_scalar = a / (width * 2 * periods * steps)
+        t_lanes = b / (len(speeds) * 2 * periods * steps)
+        per_step = ratio * len(speeds) / width  # the calls' ratio, per (trajectory-)step
         kind = "located" if located else "plain  "
         print(
-            f"  {kind}: scalar {t_scalar * 1e9:7.1f} ns/step, lanes {t_lanes * 1e9:7.1f} ns/trajectory-step, "
-            f"lanes {t_scalar / t_lanes:4.2f}x the scalar kernel (goal >= 4x)"
+            f"  {kind}: scalar {t_scalar * 1e9:7.1f} ns/step, lanes {t_lanes * 1e9:7.1f} ns/trajectory-step "
+            f"(best of 5 each); lanes {per_step:4.2f}x the scalar kernel, median of 5 calls in turn "
+            f"(goal >= 4x; {width} lanes: {width}x is every lane's instruction doing a whole step's work)"
         )
 
 

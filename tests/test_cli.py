@@ -144,6 +144,16 @@ def test_version_names_the_package_and_the_sympy_that_wrote_generated(capsys):
     assert (f"sympy {sympy.__version__} is installed" in out) == (sympy.__version__ != recorded)
 
 
+def test_python_dash_m_modelgen_is_the_command():
+    import subprocess
+    import sys
+
+    done = subprocess.run(
+        [sys.executable, "-m", "modelgen", "--version"], capture_output=True, text=True, timeout=120
+    )
+    assert done.returncode == 0 and done.stdout.startswith("modelgen "), done.stderr
+
+
 CHART = ["chart", "--case", "unmodified", "--rpm", "5900,6000", "--variation", "0,1,2"]
 
 
