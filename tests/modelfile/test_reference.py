@@ -1,6 +1,7 @@
 """A model file's [reference] (modelgen.modelfile.reference): published natural frequencies of its
 defaults, each refusal naming the key and the rule."""
 
+import tomllib
 from pathlib import Path
 
 import pytest
@@ -19,13 +20,14 @@ def _load(tmp_path, table: str):
 
 
 def test_the_planetary_files_carry_lin_and_parkers_table():
+    """planetary4 read whole; planetary3 and 5 (the same file but for the count and the table, as
+    test_planetary_models checks) by their [reference] alone."""
+    ref = load_model_file(MODELS / "planetary4" / "model.toml").reference
+    assert ref.label == "Lin & Parker 1999" and len(ref.natural_frequencies_hz) == 21
     for n in (3, 4, 5):
-        spec = load_model_file(MODELS / f"planetary{n}" / "model.toml")
-        ref = spec.reference
-        assert ref.label == "Lin & Parker 1999" and len(ref.natural_frequencies_hz) == 3 * (n + 3)
-        assert ref.natural_frequencies_hz[0] == 0.0 and list(ref.natural_frequencies_hz) == sorted(
-            ref.natural_frequencies_hz
-        )
+        table = tomllib.loads((MODELS / f"planetary{n}" / "model.toml").read_text())["reference"]
+        values = table["natural_frequencies_hz"]
+        assert len(values) == 3 * (n + 3) and values[0] == 0.0 and values == sorted(values)
     assert load_model_file(MODELS / "spur" / "model.toml").reference is None
 
 
