@@ -276,12 +276,9 @@ class DeclaredValues(ParameterSet):
         the load is its default: another value makes another drive, which the table does not hold."""
         if self.published is None:
             return None
-        changed = [
-            d.name
-            for d in self.declared
-            if d.name != self.load and params.values.get(d.name, d.default) != d.default
-        ]
-        if changed:
+        if any(
+            d.name != self.load and params.values.get(d.name, d.default) != d.default for d in self.declared
+        ):
             return None
         table = self.published
         return Reference(
