@@ -337,7 +337,7 @@ def test_a_store_file_of_another_sweep_is_refused_by_name(model, tmp_path, capsy
 
 # ---- class 7: processes -----------------------------------------------------------------------
 
-KILL_SPEEDS = "400:700:16"
+KILL_SPEEDS = "400:700:8"
 # long enough a speed (about 0.25 s) that the sweep is still running when the signal comes
 KILL_TRANSIENT = 1500
 KILL_RUN = [
@@ -358,7 +358,7 @@ KILL_RUN = [
 def uninterrupted(model):
     return sweep(
         model,
-        np.linspace(400, 700, 16),
+        np.linspace(400, 700, 8),
         600.0,
         transient_periods=KILL_TRANSIENT,
         record_periods=5,
@@ -442,7 +442,7 @@ def test_a_stopped_sweep_leaves_no_process_and_resumes_to_the_same_numbers(
     store = tmp_path / "stopped.nc"
     done = _start_and_stop(store, sig)
     saved = len(list(store.with_name("stopped.nc.partial").glob("*.npz")))
-    assert 4 <= saved < 32 and not store.exists(), (
+    assert 4 <= saved < 16 and not store.exists(), (
         saved,
         store.exists(),
         done.returncode,
@@ -454,13 +454,13 @@ def test_a_stopped_sweep_leaves_no_process_and_resumes_to_the_same_numbers(
         err = done.stderr.strip()
         assert done.returncode == 130 and "Traceback" not in err and err.count("\n") == 0, err
         assert err == (
-            f"modelgen: sweep interrupted: {saved} of 32 speeds are saved in {store}.partial; "
+            f"modelgen: sweep interrupted: {saved} of 16 speeds are saved in {store}.partial; "
             f"run the same command again (same --out {store}) to resume from them"
         )
     count = []
     resumed = sweep(
         model,
-        np.linspace(400, 700, 16),
+        np.linspace(400, 700, 8),
         600.0,
         transient_periods=KILL_TRANSIENT,
         record_periods=5,

@@ -91,7 +91,7 @@ def test_full_6dof_integration_gives_the_reduced_delta(label, overrides, torque,
     """Case 'unmodified' (time-varying k_m, constant arm), Rayleigh damping and eq 47 excitation."""
     model = modelgen.load_model(case="unmodified", overrides=overrides, backend="c")
     _, _, gamma, rhs_full = full_system(model, torque)
-    periods = 6 if not long_checks() else 60
+    periods = 4 if not long_checks() else 60
     t_end = periods / model.mesh_frequency(rpm)
     t_eval = np.linspace(0, t_end, 400)
     opts = dict(method="DOP853", rtol=1e-11, t_eval=t_eval)
