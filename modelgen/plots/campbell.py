@@ -117,7 +117,8 @@ def campbell_diagram(
     axes[-1, 0].set_xlabel(speed_label)
     fig.tight_layout()
     speed_marks(list(axes[:, 0]), marks, lo, hi)
-    ax.legend(loc="upper left", fontsize=8, bbox_to_anchor=(0.0, 0.80))
+    if ax.get_legend_handles_labels()[0]:  # a range without crossings or marks has nothing to name
+        ax.legend(loc="upper left", fontsize=8, bbox_to_anchor=(0.0, 0.80))
     if dynamic_factor is not None:
         dynamic_factor_panel(axes[1, 0], dynamic_factor, log=True)
     fig.tight_layout()
@@ -148,25 +149,61 @@ def _order_lines(ax, orders: int, per_speed: float, speed_range: tuple[float, fl
 
 
 def _mode_lines(ax, found, speed_range: tuple[float, float], top: float, freq_unit: str) -> None:
-    """The natural frequencies, wide by mesh participation, each labelled on the left (or on the
-    right, where the label below would be too close)."""
+    """The natural frequencies, wide by mesh participation; a repeated frequency (a planetary set's
+    translational pair) labelled once with its modes' numbers, each label on the left, else on the
+    right, where the label below would be too close; one that fits neither is left out and named in
+    a note (`modelgen modes` lists every mode)."""
     lo, hi = speed_range
     label_gap = 0.035 * top  # two mode labels closer than this (about a line of 7-pt text) would overlap
-    left_last = -np.inf
-    for m in found:
+    last = {"left": -np.inf, "right": -np.inf}
+    left_out = []
+    for group in _repeated(found):
+        for m in group:
+            share = 0.0 if np.isnan(m.mesh_participation) else max(m.mesh_participation, 0.0)
+            ax.axhline(m.frequency, color="tab:blue", lw=0.6 + 3.0 * share, alpha=0.35 + 0.65 * share)
+        m = group[0]
+        side = next((s for s in ("left", "right") if m.frequency - last[s] >= label_gap), None)
+        if side is None:
+            left_out += [g.number for g in group]
+            continue
+        last[side] = m.frequency
         share = 0.0 if np.isnan(m.mesh_participation) else max(m.mesh_participation, 0.0)
-        ax.axhline(m.frequency, color="tab:blue", lw=0.6 + 3.0 * share, alpha=0.35 + 0.65 * share)
-        on_left = m.frequency - left_last >= label_gap  # else at the right end, clear of its neighbour
-        left_last = m.frequency if on_left else left_last
+        numbers = ", ".join(str(g.number) for g in group)
+        what = (
+            "rigid body (a free rotation)"
+            if m.frequency == 0
+            else f"mesh {100 * share:.1f} %, ζ {100 * m.damping_ratio:.2f} %"
+        )
         ax.annotate(
-            f"mode {m.number}: {m.frequency:.4g} {freq_unit}, mesh {100 * share:.1f} %, ζ {100 * m.damping_ratio:.2f} %",
-            (lo if on_left else hi, m.frequency),
+            f"mode{'s' if len(group) > 1 else ''} {numbers}: {m.frequency:.4g} {freq_unit}, {what}",
+            (lo if side == "left" else hi, m.frequency),
             fontsize=7,
             color="tab:blue",
-            xytext=(2, 2) if on_left else (-2, 2),
+            xytext=(2, 2) if side == "left" else (-2, 2),
             textcoords="offset points",
-            ha="left" if on_left else "right",
+            ha="left" if side == "left" else "right",
         )
+    if left_out:
+        ax.annotate(
+            f"(modes {', '.join(map(str, left_out))}: not labelled, too close to others; `modelgen modes` lists them)",
+            (0.99, 0.01),
+            xycoords="axes fraction",
+            fontsize=6,
+            color="tab:blue",
+            ha="right",
+            va="bottom",
+        )
+
+
+def _repeated(found) -> list[list]:
+    """The modes in groups of one frequency (equal to 1e-6: a repeated eigenvalue), in order."""
+    groups: list[list] = []
+    for m in found:
+        if groups and abs(m.frequency - groups[-1][0].frequency) <= 1e-6 * max(abs(m.frequency), 1e-300):
+            groups[-1].append(m)
+        else:
+            groups.append([m])
+    return groups
 
 
 def _crossing_markers(ax, crossings) -> None:

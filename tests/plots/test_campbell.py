@@ -86,3 +86,35 @@ def test_order_and_mode_labels_overlap_neither_each_other_nor_the_speed_labels(d
     for group in (order_boxes, mode_boxes):
         assert not any(a.overlaps(b) for i, a in enumerate(group) for b in group[i + 1 :])
     assert not any(a.overlaps(b) for a in order_boxes for b in speed_boxes)
+
+
+def test_a_planetary_sets_mode_labels_are_grouped_and_never_overlap():
+    """planetary4's 21 modes, 7 of them in translational pairs and 12 below 2.7 kHz on a 27 kHz axis:
+    a pair is labelled once with both numbers, no two labels overlap, and those left out are named."""
+    model = modelgen.load_model(model="planetary4", backend="casadi")
+    found = modes(model)
+    kept = {}
+    original = campbell_figure.save_figure
+    campbell_figure.save_figure = lambda fig, path: kept.setdefault("fig", fig)
+    try:
+        plots.campbell_diagram(
+            found, (), model.drive, model.frequency_per_speed, (2000, 26000), None, orders=3
+        )
+    finally:
+        campbell_figure.save_figure = original
+    fig = kept["fig"]
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    labels = [t for t in fig.axes[0].texts if t.get_text().startswith("mode")]
+    boxes = [t.get_window_extent(renderer) for t in labels]
+    assert not any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1 :])
+    texts = [t.get_text() for t in labels]
+    assert any(t.startswith("modes 2, 3: 727.3 Hz") for t in texts), texts  # the lowest pair, once
+    assert any(t.startswith("mode 1: 0 Hz, rigid body") for t in texts), texts
+    named = set()
+    for t in texts:
+        named |= {int(n) for n in t.split(":")[0].replace("modes", "").replace("mode", "").split(",")}
+    note = [t.get_text() for t in fig.axes[0].texts if t.get_text().startswith("(modes")]
+    if note:
+        named |= {int(n) for n in note[0][len("(modes ") :].split(":")[0].split(",")}
+    assert named == set(range(1, 22))  # every mode labelled or named as left out
