@@ -449,7 +449,7 @@ def _setup(model: Model, speed, load: float, sources, limits: Limits, what: str)
         p,
         mean,
         X_contact,
-        tuple(m.name for m in model.generated.meshes),
+        tuple(m.name for m in model.generated.meshes) or (model.generated.mesh_coordinate,),
         delta_static,
         force_static,
         B,
