@@ -102,10 +102,14 @@ def lane_width() -> int:
 MESHES_CFLAGS = ("-fno-trapping-math",)
 
 
+def _meshes_flags(meshes: int) -> tuple[str, ...]:
+    return MESHES_CFLAGS if meshes > 1 else ()
+
+
 def scalar_flags(meshes: int = 1) -> tuple[str, ...]:
     """The scalar build's flags for a model of `meshes` meshes (its dead zones as selects, not
     branches, where there are several: the same rounding)."""
-    return (*CFLAGS, *(MESHES_CFLAGS if meshes > 1 else ()))
+    return (*CFLAGS, *_meshes_flags(meshes))
 
 
 def vector_flags(name: str, width: int, meshes: int = 1) -> tuple[str, ...]:
@@ -114,7 +118,7 @@ def vector_flags(name: str, width: int, meshes: int = 1) -> tuple[str, ...]:
     lanes = f"-D{name.upper()}_LANES={width}"
     if width == 1:
         return (*scalar_flags(meshes), lanes)
-    return (*VECTOR_CFLAGS, *(MESHES_CFLAGS if meshes > 1 else ()), lanes)
+    return (*VECTOR_CFLAGS, *_meshes_flags(meshes), lanes)
 
 
 def cache_dir() -> Path:

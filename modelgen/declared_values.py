@@ -254,7 +254,15 @@ class DeclaredValues(ParameterSet):
         self.frequency_per_speed = frequency_per_speed
         self.supplies = tuple(d.name for d in declared)
         self.speed_range = speed_range
-        self.published = reference
+        self.published = (
+            None
+            if reference is None
+            else Reference(
+                str(reference["label"]),
+                tuple(float(v) for v in reference["natural_frequencies_hz"]),
+                str(reference.get("note", "")),
+            )
+        )
         self.load = load
 
     def check_case(self, case: object) -> object:
@@ -280,12 +288,7 @@ class DeclaredValues(ParameterSet):
             d.name != self.load and params.values.get(d.name, d.default) != d.default for d in self.declared
         ):
             return None
-        table = self.published
-        return Reference(
-            str(table["label"]),
-            tuple(float(v) for v in table["natural_frequencies_hz"]),
-            str(table.get("note", "")),
-        )
+        return self.published
 
     def operating_range(self, params: ModelParameters) -> OperatingRange:
         """The model file's [drive] speed_range (None where it declares none); no loads of its own."""

@@ -308,7 +308,7 @@ def _call(kernel, width, table, steps, points, P, X0, plan: RunPlan, series) -> 
             stats[:, lane],
             n_record,
             plan.bound,
-            meshes=tuple(mesh.name for mesh in model.generated.meshes) if meshes > 1 else (),
+            meshes=model.generated.mesh_names,
             **({} if series is None else dict(locate_impacts=True, split_steps=int(counts[3, lane]))),
         )
         for lane in range(width)

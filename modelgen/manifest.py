@@ -75,6 +75,12 @@ class GeneratedModel:
     def n_meshes(self) -> int:
         return max(len(self.meshes), 1)
 
+    @property
+    def mesh_names(self) -> tuple[str, ...]:
+        """The meshes' names in the kernels' order (a model.json from before the list of meshes:
+        its one mesh, by its coordinate's name)."""
+        return tuple(m.name for m in self.meshes) or (self.mesh_coordinate,)
+
     @staticmethod
     def read(name: str | Path, root: Path | None = None) -> "GeneratedModel":
         """A shipped model by name (in generated/, or `root`), or any generated model by its folder

@@ -331,7 +331,7 @@ def _static(model: Model, load: float, p: np.ndarray) -> tuple[np.ndarray, np.nd
     X_static = np.linalg.lstsq(A0, -b0, rcond=None)[0]  # a rigid-body mode (if any) leaves delta alone
     G0, d0 = model.mesh_deflection_rows(mean, p)
     delta = np.array([float(G0[m] @ X_static + d0[m]) for m in range(len(B))])
-    names = [m.name for m in model.generated.meshes]
+    names = model.generated.mesh_names
     for m, (value, b) in enumerate(zip(delta, B)):
         if abs(value) - b <= 1e-9 * max(b, abs(value)):
             which = f"mesh {names[m]!r}'s" if len(B) > 1 else "the"
@@ -449,7 +449,7 @@ def _setup(model: Model, speed, load: float, sources, limits: Limits, what: str)
         p,
         mean,
         X_contact,
-        tuple(m.name for m in model.generated.meshes) or (model.generated.mesh_coordinate,),
+        model.generated.mesh_names,
         delta_static,
         force_static,
         B,

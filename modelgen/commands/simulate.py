@@ -67,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
         mesh_unit=model.generated.mesh_unit,
         title=title,
     )
-    meshes = [m.name for m in model.generated.meshes]
+    meshes = model.generated.mesh_names
     if len(meshes) > 1:  # the samples hold every mesh's deflection, then every mesh's force
         names = [*model.state_names, *(f"deflection_{m}" for m in meshes), *(f"force_{m}" for m in meshes)]
     else:

@@ -159,7 +159,7 @@ def _mode_lines(ax, found, speed_range: tuple[float, float], top: float, freq_un
     left_out = []
     for group in _repeated(found):
         for m in group:
-            share = 0.0 if np.isnan(m.mesh_participation) else max(m.mesh_participation, 0.0)
+            share = _share(m)
             ax.axhline(m.frequency, color="tab:blue", lw=0.6 + 3.0 * share, alpha=0.35 + 0.65 * share)
         m = group[0]
         side = next((s for s in ("left", "right") if m.frequency - last[s] >= label_gap), None)
@@ -167,7 +167,7 @@ def _mode_lines(ax, found, speed_range: tuple[float, float], top: float, freq_un
             left_out += [g.number for g in group]
             continue
         last[side] = m.frequency
-        share = 0.0 if np.isnan(m.mesh_participation) else max(m.mesh_participation, 0.0)
+        share = _share(m)
         numbers = ", ".join(str(g.number) for g in group)
         what = (
             "rigid body (a free rotation)"
@@ -193,6 +193,11 @@ def _mode_lines(ax, found, speed_range: tuple[float, float], top: float, freq_un
             ha="right",
             va="bottom",
         )
+
+
+def _share(mode) -> float:
+    """A mode's mesh participation, 0 where it has none (a rigid-body mode) or it is negative."""
+    return 0.0 if np.isnan(mode.mesh_participation) else max(mode.mesh_participation, 0.0)
 
 
 def _repeated(found) -> list[list]:

@@ -88,7 +88,7 @@ def run_cvodes(
     theta = 2.0 * math.pi * np.arange(n_record * samples) / samples
     U = model.inputs_at_phase(theta).T
     Pm = np.repeat(p[:, None], n_record * samples, axis=1)
-    meshes = tuple(m.name for m in model.generated.meshes) or ("",)  # a model.json of before meshes: one
+    meshes = model.generated.mesh_names
     d = np.asarray(deflection(starts, U, Pm)).reshape(len(meshes), -1)  # (meshes, samples)
     F = np.asarray(force(starts, U, Pm)).reshape(len(meshes), -1)
     B = np.asarray(half_backlash(p)).reshape(-1)

@@ -159,21 +159,22 @@ def kernel_result(
     stats,
     n_record,
     bound,
-    meshes: tuple[str, ...] = (),
+    meshes: tuple[str, ...],
     **extra,
 ) -> RunResult:
     """The RunResult of a generated RK4 kernel's outputs (one run, or one lane): its return code,
     counts (separated periods, back-side periods per mesh, periods completed, located crossings per
-    mesh), Poincare points, final state and the statistics' eight sums per mesh; with several
-    `meshes` (their names) every mesh's figures in `meshes`, the first's up front."""
-    m = max(len(meshes), 1)
+    mesh), Poincare points, final state and the statistics' eight sums per mesh, for the `meshes`
+    named (`GeneratedModel.mesh_names`); with several, every mesh's figures in `meshes`, the first's
+    up front."""
+    m = len(meshes)
     located = bool(extra.get("locate_impacts", False))
     if code:
         what = "state became non-finite" if code == 1 else f"|state| exceeded {bound:g}"
         return diverged(
             speed, load, "rk4", steps, poincare, final, f"{what} in mesh period {int(counts[2 * m])}", located
         )
-    each = mesh_results(meshes or ("",), stats, counts, n_record * steps, located)
+    each = mesh_results(meshes, stats, counts, n_record * steps, located)
     if len(meshes) > 1:
         extra = dict(extra, meshes=each, split_steps=sum(r.crossings for r in each))
     first = each[0]

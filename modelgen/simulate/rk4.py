@@ -79,5 +79,5 @@ def run_rk4(point: OperatingPoint, plan: RunPlan, X0: np.ndarray, steps: int, st
         sample_interval=h * stride if stride else 0.0,
         locate_impacts=plan.locate_impacts,
         split_steps=int(counts[3]),
-        meshes=tuple(mesh.name for mesh in model.generated.meshes) if meshes > 1 else (),
+        meshes=model.generated.mesh_names,
     )

@@ -70,9 +70,7 @@ def build_dataset(
                 "state": names,
                 "state_unit": ("state", list(model.generated.state_units)),
                 **({"output": list(settings.series)} if settings.series else {}),
-                **(
-                    {"mesh": [m.name for m in model.generated.meshes]} if model.generated.n_meshes > 1 else {}
-                ),
+                **({"mesh": list(model.generated.mesh_names)} if model.generated.n_meshes > 1 else {}),
             },
         )
         blocks.append(block)
