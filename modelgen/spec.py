@@ -105,6 +105,20 @@ class PublishedFrequencies:
 
 
 @dataclass(frozen=True)
+class Family:
+    """Members written once in a model file ([families.NAME]): for each repeated key of a section,
+    its members' names in order (planet 1 .. N's zeta, eta, u; psi; k_s, k_r; the sun and ring
+    meshes). What their equations share is for the emission to find (`modelgen.emit.families`)."""
+
+    name: str
+    count: int
+    coordinates: tuple[tuple[str, ...], ...] = ()
+    parameters: tuple[tuple[str, ...], ...] = ()
+    inputs: tuple[tuple[str, ...], ...] = ()
+    meshes: tuple[tuple[str, ...], ...] = ()
+
+
+@dataclass(frozen=True)
 class Coordinate:
     """A generalised coordinate q_i(t) with its meaning and unit."""
 
@@ -190,6 +204,7 @@ class ModelSpec:
     inputs: tuple[tuple[sp.Expr, Quantity], ...]  # (input function of time, its plain symbol)
     drive: Drive = Drive()
     reference: PublishedFrequencies | None = None
+    families: tuple[Family, ...] = ()
 
     # the first mesh, by the names of the one-mesh model (the paper's eqs speak of one mesh)
     @property
@@ -242,5 +257,6 @@ class ModelSpec:
             *(sp.srepr(f) + q.text() for f, q in self.inputs),
             repr(self.drive),
             *(() if self.reference is None else (repr(self.reference),)),
+            *map(repr, self.families),
         ]
         return "\n".join(parts)

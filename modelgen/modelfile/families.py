@@ -120,3 +120,26 @@ def _refuse_placeholders(value: Any, path: Path, indices: dict[str, int], where:
                 else f"'{{{name}}}' is no family's placeholder ([families.NAME] index)"
             )
             raise ModelFileError(f"model file {path}: [{where or 'file'}] is refused: {why}")
+
+
+def family_members(data: dict) -> tuple[dict, ...]:
+    """Each family's members by section, read from the file before `expand_families`: for each
+    family {"name", "index", "count", SECTION: ((member names of one repeated key), ...)} for the
+    sections whose repeated keys name things (coordinates, parameters, inputs, meshes). The
+    generated code may evaluate a family's members in a loop where their equations are alike."""
+    families = data.get("families")
+    if not isinstance(families, dict):
+        return ()
+    out = []
+    for name, family in families.items():
+        index, count = family["index"], family["count"]
+        token = "{" + index + "}"
+        members: dict = {"name": name, "index": index, "count": count}
+        for section in ("coordinates", "parameters", "inputs", "meshes"):
+            table = data.get(section)
+            keys = [k for k in table if token in k] if isinstance(table, dict) else []
+            members[section] = tuple(
+                tuple(_substitute(k, index, m, count) for m in range(1, count + 1)) for k in keys
+            )
+        out.append(members)
+    return tuple(out)

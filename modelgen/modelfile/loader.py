@@ -34,9 +34,9 @@ from modelgen.modelfile.terms import parse_frequency_per_speed as _frequency_per
 from modelgen.modelfile.terms import parse_series as _series
 from modelgen.modelfile.wellposed import check_well_posed
 from modelgen.value_rules import SIGNS
-from modelgen.modelfile.families import expand_families
+from modelgen.modelfile.families import expand_families, family_members
 from modelgen.modelfile.reference import KEYS as REFERENCE_KEYS, read_reference
-from modelgen.spec import Backlash, Coordinate, Drive, Mesh, ModelSpec, Quantity
+from modelgen.spec import Backlash, Coordinate, Drive, Family, Mesh, ModelSpec, Quantity
 from modelgen.texts import MAX_TEXT, MAX_UNIT, text_problem
 
 SECTIONS = {
@@ -151,7 +151,8 @@ def load_model_file(path: str | Path) -> ModelSpec:
     [parameters], [drive], [inputs], the names, then the expressions of [energy], [mesh], [forces],
     [damping] and [time], and [reference]; the spec is then checked to be well posed."""
     path = Path(path)
-    data = expand_families(read_toml(path, "model file", ModelFileError), path)
+    raw = read_toml(path, "model file", ModelFileError)
+    data = expand_families(raw, path)
     _check_sections(data, path)
     model = _model_table(data, path)
     _check_texts(data, path)
@@ -194,6 +195,10 @@ def load_model_file(path: str | Path) -> ModelSpec:
         inputs=tuple(inputs),
         drive=drive,
         reference=read_reference(data, path, len(coordinates)),
+        families=tuple(
+            Family(f["name"], f["count"], f["coordinates"], f["parameters"], f["inputs"], f["meshes"])
+            for f in family_members(raw)
+        ),
     )
     check_well_posed(spec, f"model file {path}")
     return spec
