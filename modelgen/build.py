@@ -98,8 +98,12 @@ def lane_width() -> int:
 # A model of several meshes: its plain lanes evaluate every mesh's dead zone by nested conditionals,
 # which gcc vectorises only where it may evaluate both branches (no floating-point traps to keep:
 # it changes no rounding, so the lanes stay equal to the scalar kernel bit for bit). Measured on
-# planetary4: the plain lanes from about 900 to about 280 ns per lane-step.
+# planetary4: the plain lanes from about 900 to about 280 ns per lane-step. Its scalar build is
+# for this CPU too (its selects as blends; without contraction into FMA, so the same rounding as a
+# baseline build and as the lanes): planetary4's sweeps 1.2-1.5x faster, to the bit the same
+# (measured 2026-12-17; the face gear's are not faster, so the one-mesh build stays baseline).
 MESHES_CFLAGS = ("-fno-trapping-math",)
+MESHES_SCALAR_CFLAGS = ("-march=native", "-ffp-contract=off")
 
 
 def _meshes_flags(meshes: int) -> tuple[str, ...]:
@@ -107,9 +111,9 @@ def _meshes_flags(meshes: int) -> tuple[str, ...]:
 
 
 def scalar_flags(meshes: int = 1) -> tuple[str, ...]:
-    """The scalar build's flags for a model of `meshes` meshes (its dead zones as selects, not
-    branches, where there are several: the same rounding)."""
-    return (*CFLAGS, *_meshes_flags(meshes))
+    """The scalar build's flags for a model of `meshes` meshes (where there are several: its dead
+    zones as selects, not branches, built for this CPU; the same rounding)."""
+    return (*CFLAGS, *(MESHES_CFLAGS + MESHES_SCALAR_CFLAGS if meshes > 1 else ()))
 
 
 def vector_flags(name: str, width: int, meshes: int = 1) -> tuple[str, ...]:

@@ -16,6 +16,8 @@ import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
 from modelgen.derive import DerivedModel
+from modelgen.emit.family_c import family_bodies
+from modelgen.emit.family_loops import FamilyPlan, plan_expressions, plan_family, with_expressions
 from modelgen.kernel_interface import KernelInterface
 from modelgen.resources import templates_dir
 from modelgen.texts import c_comment
@@ -76,6 +78,35 @@ def hoist_parameter_constants(
     return constants, transformed
 
 
+# f(delta) of a backlash (eq 14) as the C helper dead_zone(delta, B): delta is computed once, where
+# sympy's Piecewise would print the second comparison against -delta expanded anew (8 meshes: some
+# 70 flops of planetary4's 517 per right-hand side)
+DeadZone = sp.Function("dead_zone", real=True)
+
+
+def _dead_zone_of(expr) -> tuple[sp.Expr, sp.Expr] | None:
+    """(delta, B) if expr is Backlash's Piecewise((delta - B, B < delta), (delta + B, B < -delta), (0, True))."""
+    if not isinstance(expr, sp.Piecewise) or len(expr.args) != 3 or expr.args[2] != (0, True):
+        return None
+    (above, first), (below, second) = expr.args[0], expr.args[1]
+    if not (isinstance(first, sp.StrictLessThan) and isinstance(second, sp.StrictLessThan)):
+        return None
+    B, delta = first.lhs, first.rhs
+    alike = (
+        second.lhs == B
+        and sp.expand(second.rhs + delta) == 0
+        and sp.expand(above - (delta - B)) == 0
+        and sp.expand(below - (delta + B)) == 0
+    )
+    return (delta, B) if alike else None
+
+
+def dead_zones(matrix: sp.ImmutableMatrix) -> sp.ImmutableMatrix:
+    """The matrix with every backlash's Piecewise as dead_zone(delta, B) (the same value, rounding
+    included: only the comparison with -B is made on -delta rather than on its expansion)."""
+    return matrix.replace(lambda e: _dead_zone_of(e) is not None, lambda e: DeadZone(*_dead_zone_of(e)))
+
+
 class ModelCPrinter(C99CodePrinter):
     """C99 with small integer powers as products and one-line ternaries for Piecewise; integers
     beyond 64 bits and the constants pi, e, sqrt(2), ... as double literals or calls (C99 has no M_PI)."""
@@ -133,6 +164,11 @@ class ModelCPrinter(C99CodePrinter):
                 head = f"({head} - {tail[1:]})" if tail.startswith("-") else f"({head} + {tail})"
             return head
         return join(terms)
+
+    def _print_Function(self, expr):
+        if expr.func == DeadZone:
+            return f"dead_zone({self._print(expr.args[0])}, {self._print(expr.args[1])})"
+        return super()._print_Function(expr)
 
     def _print_Piecewise(self, expr):
         if expr.args[-1].cond != True:  # noqa: E712 (sympy's true)
@@ -251,6 +287,29 @@ def short_expression(expr: sp.Expr, limit: int = 60) -> str:
     return c_comment(text if len(text) <= limit else text[: limit - 3] + "...")
 
 
+def _rhs_plan(model: DerivedModel, rhs: MatrixFunction) -> FamilyPlan | None:
+    """The right-hand side as a loop over the first of the model's families that is one (none: flat)."""
+    states = tuple(model.state.state)
+    inputs = tuple(q.symbol for q in model.inputs)
+    parameters = tuple(q.symbol for q in model.parameters)
+    for family in model.spec.families:
+        plan = plan_family(dead_zones(rhs.matrix), states, inputs, parameters, family)
+        if plan:
+            return plan
+    return None
+
+
+def _with_constants(plan: FamilyPlan, constants: list[tuple[sp.Symbol, sp.Expr]]) -> FamilyPlan:
+    """The plan's member-dependent constants appended to `constants` (each block's members side by
+    side: c[K + n] is member n's), its placeholders replaced by c[K + n]."""
+    placeholders = {}
+    for symbol, values in plan.blocks:
+        base = len(constants)
+        constants += [(sp.Symbol(f"c[{base + n}]", real=True), value) for n, value in enumerate(values)]
+        placeholders[symbol] = sp.Symbol(f"c[{base} + n]", real=True)
+    return with_expressions(plan, [e.xreplace(placeholders) for e in plan_expressions(plan)])
+
+
 def _named_constants(body: dict, constants: list[tuple[sp.Symbol, sp.Expr]]) -> dict:
     """The constants' body with each c[k] = ... followed by a comment naming what it is."""
     return dict(
@@ -275,9 +334,16 @@ def c_context(
             names[n] = (array, i, f"{d} [{u}]")
     printer = ModelCPrinter()
     hoisted = [fn for fn in functions if fn.hoisted]
+    spec = model.spec
+    several = len(spec.meshes) > 1
+    plan = _rhs_plan(model, next(fn for fn in hoisted if fn.name == "rhs")) if several else None
+    extra = [sp.ImmutableMatrix(plan_expressions(plan))] if plan else []
     constants, matrices = hoist_parameter_constants(
-        [fn.matrix for fn in hoisted], {q.symbol for q in model.parameters}
+        [dead_zones(fn.matrix) if several else fn.matrix for fn in hoisted] + extra,
+        {q.symbol for q in model.parameters},
     )
+    if plan:
+        plan = _with_constants(with_expressions(plan, list(matrices.pop())), constants)
     constants_fn = MatrixFunction(
         "constants",
         "the parameter-only subexpressions of the state functions, computed once per parameter set",
@@ -288,13 +354,17 @@ def c_context(
     fast = {
         fn.name: _body(fn, names, printer, matrix, tuple("c" if a == "p" else a for a in fn.arguments), "_c")
         for fn, matrix in zip(hoisted, matrices)
+        if not (plan and fn.name == "rhs")
     }
-    spec = model.spec
-    several = len(spec.meshes) > 1
+    lane_bodies = dict(fast)
+    if plan:
+        rhs = next(fn for fn in hoisted if fn.name == "rhs")
+        common = dict(name="rhs_c", doc=rhs.doc, arguments=("X", "u", "c"), output=rhs.output)
+        fast["rhs"], lane_bodies["rhs"] = family_bodies(plan, names, printer, common, rhs.matrix.shape[0])
     sides = list(spec.nonlinearity.SIDES) if spec.nonlinearity and not several else []
     # the located lane kernel also takes each side's right-hand side (several meshes: the forced one)
     located = ("rhs_forced",) if several else tuple(f"rhs_{side}" for side in sides)
-    lane_functions = [_lanes(fast[n]) for n in LANE_FUNCTIONS + located]
+    lane_functions = [_lanes(lane_bodies[n]) for n in LANE_FUNCTIONS + located]
     return dict(
         name=spec.name,
         title=c_comment(spec.title),
@@ -321,6 +391,7 @@ def c_context(
         ],
         sides=sides,
         n_meshes=len(spec.meshes),
+        dead_zone=several,
         meshes=[
             {
                 "index": i,

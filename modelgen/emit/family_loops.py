@@ -1,0 +1,254 @@
+"""A family's members as one loop: the right-hand side of a planetary set with its planets evaluated
+in a loop over n, their constants (cos(alpha_r + psi_n), ...) as arrays, so that the compiler
+vectorises across the members (planetary4: 4 planets, 4 doubles of AVX2).
+
+`plan_family` finds the structure at the sympy level, before the constants are hoisted: the rows
+of each repeated coordinate (member n's row is the first member's renamed, `alike_rows`), the rows
+of the other coordinates as coefficient * (own terms + the sum over n of member n's terms, each the
+first member's renamed), and the rest. Where any of that does not hold, there is no plan and the
+function is emitted flat, as before.
+
+The loop (the scalar build) and its unrolled text (the lane build, which vectorises across lanes
+instead) are printed from the same text, so that they make the same operations in the same order:
+every lane stays equal to the scalar kernel bit for bit. A row's sum over the members is a balanced
+tree over n in both.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import sympy as sp
+
+from modelgen.emit.families import alike_rows, renaming
+from modelgen.spec import Family
+
+
+@dataclass(frozen=True)
+class MemberLocal:
+    """A member's value read in the loop: `symbol` (zeta_n) is array[start + n]; `names` are the
+    members' own names (zeta_1 .. zeta_N)."""
+
+    symbol: sp.Symbol
+    array: str  # "X" or "u"
+    start: int
+    names: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Central:
+    """A row of another coordinate: coefficient * (own + sum over n of part(n))."""
+
+    row: int
+    coefficient: sp.Expr
+    own: sp.Expr
+    part: sp.Expr  # the members' terms, in the loop's symbols
+
+
+@dataclass(frozen=True)
+class FamilyPlan:
+    """A right-hand side's rows as a loop over a family's members (sympy expressions, unhoisted)."""
+
+    family: Family
+    locals: tuple[MemberLocal, ...]
+    member_rows: tuple[tuple[int, sp.Expr], ...]  # (first member's row, the row in the loop's symbols)
+    central: tuple[Central, ...]
+    flat: tuple[tuple[int, sp.Expr], ...]
+    # each member-dependent parameter expression of the loop: its placeholder and its N values
+    blocks: tuple[tuple[sp.Symbol, tuple[sp.Expr, ...]], ...]
+
+
+def _stem(names: tuple[str, ...]) -> str:
+    """zeta_1, zeta_2 .. -> zeta_n; k_s1, k_s2 .. -> k_sn; otherwise the first name + _n."""
+    suffixes = [str(i + 1) for i in range(len(names))]
+    if all(n.endswith(s) for n, s in zip(names, suffixes)):
+        stems = {n[: -len(s)] for n, s in zip(names, suffixes)}
+        if len(stems) == 1:
+            return f"{stems.pop()}n"
+    return f"{names[0]}_n"
+
+
+def _locals(family: Family, states: list[str], inputs: list[str], taken: set[str]):
+    """The loop's reads: each repeated coordinate, its rate and each repeated input, at evenly
+    spaced slots (None if some are not, or a loop name is taken)."""
+    groups = []
+    for group in family.coordinates:
+        groups += [tuple(group), tuple(f"{g}_dot" for g in group)]
+    groups += [tuple(g) for g in family.inputs]
+    out = []
+    for names in groups:
+        array, slots = ("X", states) if names[0] in states else ("u", inputs)
+        if not all(n in slots for n in names):
+            return None
+        start = slots.index(names[0])
+        if [slots.index(n) for n in names] != list(range(start, start + len(names))):
+            return None
+        if names[0].endswith("_dot"):  # a rate: the coordinate's loop name with _dot
+            stem = f"{_stem(tuple(n[: -len('_dot')] for n in names))}_dot"
+        else:
+            stem = _stem(names)
+        if stem in taken:
+            return None
+        out.append((stem, array, start, names))
+    return out
+
+
+def _member(expr: sp.Expr, members: list[set]) -> int | None:
+    """The one member whose symbols `expr` reads; None for none, -1 for several."""
+    found = [n for n, symbols in enumerate(members) if expr.free_symbols & symbols]
+    return None if not found else found[0] if len(found) == 1 else -1
+
+
+def _split(expr: sp.Expr, members: list[set], renamings: list[dict]):
+    """(coefficient, own, member 0's part) of a row, if it is coefficient * (own + sum of parts)
+    with every member's part the first's renamed; None for a row without members; False if not."""
+    if _member(expr, members) is None:
+        return None
+    coefficient = sp.Integer(1)
+    if isinstance(expr, sp.Mul):
+        inner = [a for a in expr.args if _member(a, members) is not None]
+        if len(inner) != 1 or not isinstance(inner[0], sp.Add):
+            return False
+        coefficient = sp.Mul(*(a for a in expr.args if a is not inner[0]))
+        expr = inner[0]
+    if not isinstance(expr, sp.Add):
+        return False
+    own, parts = [], [[] for _ in members]
+    for term in expr.args:
+        m = _member(term, members)
+        if m is None:
+            own.append(term)
+        elif m < 0:
+            return False
+        else:
+            parts[m].append(term)
+    first = sp.Add(*parts[0])
+    if any(sp.Add(*parts[n]) != first.xreplace(renamings[n]) for n in range(1, len(members))):
+        return False
+    return coefficient, sp.Add(*own), first
+
+
+def _blockify(expr, parameters: set, member_parameters: set, renamings: list[dict], memo: dict, blocks: list):
+    """expr with each parameter-only subexpression that reads a member's parameter (psi_1) replaced
+    by a placeholder whose N values are the members' (renamed)."""
+
+    def block(e):
+        if e not in memo:
+            memo[e] = sp.Symbol(f"_block{len(blocks)}", real=True)
+            blocks.append((memo[e], tuple(e.xreplace(r) for r in renamings)))
+        return memo[e]
+
+    def of_parameters(e) -> bool:
+        return isinstance(e, sp.Expr) and bool(e.free_symbols) and e.free_symbols <= parameters
+
+    def walk(e):
+        if not isinstance(e, sp.Basic) or e.is_Atom:
+            return block(e) if e in member_parameters else e
+        if of_parameters(e):
+            return block(e) if e.free_symbols & member_parameters else e
+        if isinstance(e, (sp.Add, sp.Mul)):
+            fixed = [a for a in e.args if of_parameters(a)]
+            if any(a.free_symbols & member_parameters for a in fixed):
+                rest = [walk(a) for a in e.args if not of_parameters(a)]
+                return e.func(block(e.func(*fixed)), *rest)
+        return e.func(*(walk(a) for a in e.args))
+
+    return walk(expr)
+
+
+def plan_family(
+    matrix: sp.ImmutableMatrix,
+    states: tuple[sp.Symbol, ...],
+    inputs: tuple[sp.Symbol, ...],
+    parameters: tuple[sp.Symbol, ...],
+    family: Family,
+) -> FamilyPlan | None:
+    """The loop over `family`'s members of a right-hand side `matrix` (a column over `states`), or
+    None where its rows are not alike under renaming or its members' slots are not evenly spaced."""
+    state_names, input_names = [s.name for s in states], [s.name for s in inputs]
+    everything = matrix.free_symbols | set(states) | set(inputs) | set(parameters)
+    symbols = {s.name: s for s in everything}
+    local_names = _locals(family, state_names, input_names, set(symbols))
+    if local_names is None or family.count < 2:
+        return None
+    renamings = [renaming(family, n, symbols, {}) for n in range(family.count)]
+    # a term is a member's by its coordinates, rates and inputs; a parameter-only coefficient that
+    # sums over the members (the carrier's k_p sum_n sin(psi_n)) is the row's own
+    dynamic = set(states) | set(inputs)
+    members = [set(r.values()) & dynamic for r in renamings]
+    to_loop, member_locals = {}, []
+    for stem, array, start, names in local_names:
+        symbol = sp.Symbol(stem, real=True)
+        if names[0] in symbols:
+            to_loop[symbols[names[0]]] = symbol
+        member_locals.append(MemberLocal(symbol, array, start, names))
+    member_parameters = {symbols[g[0]] for g in family.parameters if g[0] in symbols}
+    alike = alike_rows(matrix, states, family)
+    in_family = {row for a in alike for row in a.rows}
+    memo, blocks = {}, []
+
+    def loop_form(e: sp.Expr) -> sp.Expr:
+        e = _blockify(e, set(parameters), member_parameters, renamings, memo, blocks)
+        return e.xreplace(to_loop)
+
+    member_rows = []
+    for a in alike:
+        if list(a.rows) != list(range(a.rows[0], a.rows[0] + family.count)):
+            return None
+        member_rows.append((a.rows[0], loop_form(matrix[a.rows[0]])))
+    central, flat = [], []
+    for row in range(matrix.shape[0]):
+        if row in in_family:
+            continue
+        split = _split(matrix[row], members, renamings)
+        if split is False:
+            return None
+        if split is None:
+            flat.append((row, matrix[row]))
+        else:
+            coefficient, own, part = split
+            central.append(Central(row, coefficient, own, loop_form(part)))
+    if not central and not member_rows:
+        return None
+    return FamilyPlan(
+        family, tuple(member_locals), tuple(member_rows), tuple(central), tuple(flat), tuple(blocks)
+    )
+
+
+def balanced_sum(terms: list[str]) -> str:
+    """((t0 + t1) + (t2 + t3)): the members' parts added in a tree over n, the same in both forms."""
+    if len(terms) == 1:
+        return terms[0]
+    half = len(terms) // 2
+    return f"({balanced_sum(terms[:half])} + {balanced_sum(terms[half:])})"
+
+
+def unrolled(code: str, member: int, replacements: dict[str, str]) -> str:
+    """The loop's text for member `member`: each loop name (word) replaced by member's own (a
+    name ending in [n] by its index), c[K + n] by c[K + member]."""
+    code = re.sub(r"\bc\[(\d+) \+ n\]", lambda m: f"c[{int(m.group(1)) + member}]", code)
+    if not replacements:
+        return code
+    pattern = re.compile(
+        r"\b(" + "|".join(re.escape(k) for k in sorted(replacements, key=len, reverse=True)) + r")\b"
+    )
+    return pattern.sub(lambda m: replacements[m.group(1)], code)
+
+
+def plan_expressions(plan: FamilyPlan) -> list[sp.Expr]:
+    """The plan's expressions in one list (for the constants' hoisting): the member rows, each
+    central row's coefficient, own terms and part, the flat rows."""
+    out = [e for _, e in plan.member_rows]
+    for c in plan.central:
+        out += [c.coefficient, c.own, c.part]
+    return out + [e for _, e in plan.flat]
+
+
+def with_expressions(plan: FamilyPlan, expressions: list[sp.Expr]) -> FamilyPlan:
+    """The plan with its expressions replaced, in `plan_expressions`' order."""
+    it = iter(expressions)
+    member_rows = tuple((row, next(it)) for row, _ in plan.member_rows)
+    central = tuple(Central(c.row, next(it), next(it), next(it)) for c in plan.central)
+    flat = tuple((row, next(it)) for row, _ in plan.flat)
+    return FamilyPlan(plan.family, plan.locals, member_rows, central, flat, plan.blocks)
