@@ -287,26 +287,42 @@ def short_expression(expr: sp.Expr, limit: int = 60) -> str:
     return c_comment(text if len(text) <= limit else text[: limit - 3] + "...")
 
 
-def _rhs_plan(model: DerivedModel, rhs: MatrixFunction) -> FamilyPlan | None:
-    """The right-hand side as a loop over the first of the model's families that is one (none: flat)."""
+# the functions emitted as a loop over a family's members where their equations allow
+FAMILY_FUNCTIONS = ("rhs", "rhs_forced")
+
+
+def _family_plans(model: DerivedModel, functions: list[MatrixFunction]) -> dict[str, FamilyPlan]:
+    """Each of FAMILY_FUNCTIONS as a loop over the first of the model's families that is one (a
+    function without a plan is emitted flat)."""
     states = tuple(model.state.state)
     inputs = tuple(q.symbol for q in model.inputs)
     parameters = tuple(q.symbol for q in model.parameters)
-    for family in model.spec.families:
-        plan = plan_family(dead_zones(rhs.matrix), states, inputs, parameters, family)
-        if plan:
-            return plan
-    return None
+    mesh_names = tuple(m.name for m in model.spec.meshes)
+    plans = {}
+    for fn in functions:
+        if fn.name not in FAMILY_FUNCTIONS:
+            continue
+        weights = tuple(model.state.weights) if "w" in fn.arguments else ()
+        for family in model.spec.families:
+            plan = plan_family(dead_zones(fn.matrix), states, inputs, parameters, family, mesh_names, weights)
+            if plan:
+                plans[fn.name] = plan
+                break
+    return plans
 
 
-def _with_constants(plan: FamilyPlan, constants: list[tuple[sp.Symbol, sp.Expr]]) -> FamilyPlan:
+def _with_constants(
+    plan: FamilyPlan, constants: list[tuple[sp.Symbol, sp.Expr]], laid: dict[tuple, int]
+) -> FamilyPlan:
     """The plan's member-dependent constants appended to `constants` (each block's members side by
-    side: c[K + n] is member n's), its placeholders replaced by c[K + n]."""
+    side: c[K + n] is member n's; a block another plan laid out already, `laid`, is shared), its
+    placeholders replaced by c[K + n]."""
     placeholders = {}
     for symbol, values in plan.blocks:
-        base = len(constants)
-        constants += [(sp.Symbol(f"c[{base + n}]", real=True), value) for n, value in enumerate(values)]
-        placeholders[symbol] = sp.Symbol(f"c[{base} + n]", real=True)
+        if values not in laid:
+            laid[values] = len(constants)
+            constants += [(sp.Symbol(f"c[{laid[values] + n}]", real=True), v) for n, v in enumerate(values)]
+        placeholders[symbol] = sp.Symbol(f"c[{laid[values]} + n]", real=True)
     return with_expressions(plan, [e.xreplace(placeholders) for e in plan_expressions(plan)])
 
 
@@ -336,14 +352,18 @@ def c_context(
     hoisted = [fn for fn in functions if fn.hoisted]
     spec = model.spec
     several = len(spec.meshes) > 1
-    plan = _rhs_plan(model, next(fn for fn in hoisted if fn.name == "rhs")) if several else None
-    extra = [sp.ImmutableMatrix(plan_expressions(plan))] if plan else []
+    plans = _family_plans(model, hoisted) if several else {}
+    extra = [sp.ImmutableMatrix(plan_expressions(plan)) for plan in plans.values()]
     constants, matrices = hoist_parameter_constants(
         [dead_zones(fn.matrix) if several else fn.matrix for fn in hoisted] + extra,
         {q.symbol for q in model.parameters},
     )
-    if plan:
-        plan = _with_constants(with_expressions(plan, list(matrices.pop())), constants)
+    planned = matrices[len(hoisted) :]
+    laid: dict[tuple, int] = {}
+    plans = {
+        name: _with_constants(with_expressions(plan, list(m)), constants, laid)
+        for (name, plan), m in zip(plans.items(), planned)
+    }
     constants_fn = MatrixFunction(
         "constants",
         "the parameter-only subexpressions of the state functions, computed once per parameter set",
@@ -354,13 +374,16 @@ def c_context(
     fast = {
         fn.name: _body(fn, names, printer, matrix, tuple("c" if a == "p" else a for a in fn.arguments), "_c")
         for fn, matrix in zip(hoisted, matrices)
-        if not (plan and fn.name == "rhs")
+        if fn.name not in plans
     }
     lane_bodies = dict(fast)
-    if plan:
-        rhs = next(fn for fn in hoisted if fn.name == "rhs")
-        common = dict(name="rhs_c", doc=rhs.doc, arguments=("X", "u", "c"), output=rhs.output)
-        fast["rhs"], lane_bodies["rhs"] = family_bodies(plan, names, printer, common, rhs.matrix.shape[0])
+    for fn in hoisted:
+        if fn.name in plans:
+            arguments = tuple("c" if a == "p" else a for a in fn.arguments)
+            common = dict(name=f"{fn.name}_c", doc=fn.doc, arguments=arguments, output=fn.output)
+            fast[fn.name], lane_bodies[fn.name] = family_bodies(
+                plans[fn.name], names, printer, common, fn.matrix.shape[0]
+            )
     sides = list(spec.nonlinearity.SIDES) if spec.nonlinearity and not several else []
     # the located lane kernel also takes each side's right-hand side (several meshes: the forced one)
     located = ("rhs_forced",) if several else tuple(f"rhs_{side}" for side in sides)

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from modelgen.emit.families import alike_rows, renaming
+from modelgen.emit.families import alike_rows, mesh_weights, renaming
 from modelgen.spec import Family
 
 
@@ -69,26 +69,27 @@ def _stem(names: tuple[str, ...]) -> str:
     return f"{names[0]}_n"
 
 
-def _locals(family: Family, states: list[str], inputs: list[str], taken: set[str]):
-    """The loop's reads: each repeated coordinate, its rate and each repeated input, at evenly
-    spaced slots (None if some are not, or a loop name is taken)."""
+def _locals(family: Family, slots: dict[str, list[str]], weights: dict, taken: set[str]):
+    """The loop's reads: each repeated coordinate, its rate, each repeated input and each repeated
+    mesh's side weights (w_i, o_i), at evenly spaced slots of X, u, w (None if some are not, or a
+    loop name is taken)."""
     groups = []
     for group in family.coordinates:
-        groups += [tuple(group), tuple(f"{g}_dot" for g in group)]
-    groups += [tuple(g) for g in family.inputs]
+        stem = _stem(tuple(group))
+        groups += [(tuple(group), stem), (tuple(f"{g}_dot" for g in group), f"{stem}_dot")]
+    groups += [(tuple(g), _stem(tuple(g))) for g in family.inputs]
+    for group in family.meshes:
+        if all(m in weights for m in group):
+            stem = _stem(tuple(group))
+            for i, letter in enumerate(("w", "o")):
+                groups.append((tuple(weights[m][i].name for m in group), f"{letter}_{stem}"))
     out = []
-    for names in groups:
-        array, slots = ("X", states) if names[0] in states else ("u", inputs)
-        if not all(n in slots for n in names):
+    for names, stem in groups:
+        array = next((a for a, listed in slots.items() if names[0] in listed), None)
+        if array is None or not all(n in slots[array] for n in names) or stem in taken:
             return None
-        start = slots.index(names[0])
-        if [slots.index(n) for n in names] != list(range(start, start + len(names))):
-            return None
-        if names[0].endswith("_dot"):  # a rate: the coordinate's loop name with _dot
-            stem = f"{_stem(tuple(n[: -len('_dot')] for n in names))}_dot"
-        else:
-            stem = _stem(names)
-        if stem in taken:
+        start = slots[array].index(names[0])
+        if [slots[array].index(n) for n in names] != list(range(start, start + len(names))):
             return None
         out.append((stem, array, start, names))
     return out
@@ -163,19 +164,28 @@ def plan_family(
     inputs: tuple[sp.Symbol, ...],
     parameters: tuple[sp.Symbol, ...],
     family: Family,
+    mesh_names: tuple[str, ...] = (),
+    weight_symbols: tuple[sp.Symbol, ...] = (),
 ) -> FamilyPlan | None:
     """The loop over `family`'s members of a right-hand side `matrix` (a column over `states`), or
-    None where its rows are not alike under renaming or its members' slots are not evenly spaced."""
-    state_names, input_names = [s.name for s in states], [s.name for s in inputs]
-    everything = matrix.free_symbols | set(states) | set(inputs) | set(parameters)
+    None where its rows are not alike under renaming or its members' slots are not evenly spaced.
+    `weight_symbols`: the forced right-hand side's side weights (w_1 .. w_M, o_1 .. o_M) of the
+    meshes `mesh_names`."""
+    weights = mesh_weights(mesh_names, weight_symbols) if weight_symbols else {}
+    slots = {
+        "X": [s.name for s in states],
+        "u": [s.name for s in inputs],
+        "w": [s.name for s in weight_symbols],
+    }
+    everything = matrix.free_symbols | set(states) | set(inputs) | set(parameters) | set(weight_symbols)
     symbols = {s.name: s for s in everything}
-    local_names = _locals(family, state_names, input_names, set(symbols))
+    local_names = _locals(family, slots, weights, set(symbols))
     if local_names is None or family.count < 2:
         return None
-    renamings = [renaming(family, n, symbols, {}) for n in range(family.count)]
-    # a term is a member's by its coordinates, rates and inputs; a parameter-only coefficient that
-    # sums over the members (the carrier's k_p sum_n sin(psi_n)) is the row's own
-    dynamic = set(states) | set(inputs)
+    renamings = [renaming(family, n, symbols, weights) for n in range(family.count)]
+    # a term is a member's by its coordinates, rates, inputs and side weights; a parameter-only
+    # coefficient that sums over the members (the carrier's k_p sum_n sin(psi_n)) is the row's own
+    dynamic = set(states) | set(inputs) | set(weight_symbols)
     members = [set(r.values()) & dynamic for r in renamings]
     to_loop, member_locals = {}, []
     for stem, array, start, names in local_names:
@@ -184,7 +194,7 @@ def plan_family(
             to_loop[symbols[names[0]]] = symbol
         member_locals.append(MemberLocal(symbol, array, start, names))
     member_parameters = {symbols[g[0]] for g in family.parameters if g[0] in symbols}
-    alike = alike_rows(matrix, states, family)
+    alike = alike_rows(matrix, states, family, weights)
     in_family = {row for a in alike for row in a.rows}
     memo, blocks = {}, []
 

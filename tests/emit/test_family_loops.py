@@ -94,6 +94,15 @@ def test_the_planetary_sets_rhs_is_a_loop_and_the_one_mesh_models_are_flat():
         source = (generated_dir() / name / f"{name}.c").read_text()
         rhs = source.split(f"static void {name}_rhs_c(")[1].split("\n}\n")[0]
         assert f"for (int n = 0; n < {count}; ++n)" in rhs
+        # the located steps' forced right-hand side too, each planet's meshes' side weights read
+        # at w[start + n]: the sun meshes' w_i first, their o_i after all 2N meshes' w_i
+        forced = source.split(f"static void {name}_rhs_forced_c(")[1].split("\n}\n")[0]
+        assert f"for (int n = 0; n < {count}; ++n)" in forced
+        assert "const double w_sun_n = w[0 + n];" in forced
+        assert f"const double o_sun_n = w[{2 * count} + n];" in forced
+        # the jacobian stays flat
+        jacobian = source.split(f"static void {name}_jacobian_c(")[1].split("\n}\n")[0]
+        assert "for (int n" not in jacobian
     for name in ("facegear", "spur", "idler"):
         source = (generated_dir() / name / f"{name}.c").read_text()
         rhs = source.split(f"static void {name}_rhs_c(")[1].split("\n}\n")[0]

@@ -418,25 +418,30 @@ def test_planetary4_builds_and_its_plain_run_is_its_series(planetary):
 def test_planetary4_located_run_converges_and_counts_planets_in_phase_alike(planetary):
     """From rest (every mesh in its gap) into contact: the located run's error falls as RK4's, and
     planets 1 and 3 (2 and 4), in phase, move alike (to round-off: their constants differ in the
-    last bits) and their meshes count their crossings alike. At 256 steps a mesh that only grazes
-    B may count one pair of crossings more than its twin, as round-off tips it (seen when the
-    emission's association changed, 2026-12-17): the coarse run is allowed that pair."""
+    last bits), so their meshes' deflections agree to 1e-9 of B and their crossings count alike but
+    for grazing pairs. At 4000 rpm the sun meshes graze B: the deflection stays within 3e-6 B of B
+    for several steps, and whether it dips across and back inside a step is round-off's choice
+    (seen as the emission's association changed, 2026-12-17: 11 or 15 crossings at 2048 steps). So
+    the twins' counts may differ by whole in-and-out pairs, at most two, never by one crossing."""
     omega = 2 * math.pi * 4000.0 * 26 * 94 / 120 / 60
     runs = {
-        steps: run(planetary, np.zeros(42), planetary.p, omega, steps, 0, 3, located=True, series=False)
+        steps: run(planetary, np.zeros(42), planetary.p, omega, steps, 0, 3, located=True)
         for steps in (256, 512, 2048)
     }
     ref = runs[2048]["X_final"]
     coarse, fine = (np.abs(runs[s]["X_final"] - ref).max() for s in (256, 512))
     assert coarse > 8 * fine and fine < 1e-5 * np.abs(ref).max()
-    for steps, out in runs.items():
-        crossings, X = out["counts"][17:], out["X_final"]
+    B = 10e-6  # the model's half backlash, sun and ring meshes alike
+    for out in runs.values():
+        crossings, X, series = out["counts"][17:], out["X_final"], out["series"]
         assert (crossings > 0).all()
         planets13 = np.abs(X[[9, 13, 17, 30, 34, 38]] - X[[11, 15, 19, 32, 36, 40]]).max()
         assert planets13 < 1e-9 * np.abs(X[9:21]).max()
-        allowed = 2 if steps == 256 else 0
-        assert np.abs(crossings[[0, 1, 4, 5]] - crossings[[2, 3, 6, 7]]).max() <= allowed
-    assert np.array_equal(runs[512]["counts"], runs[2048]["counts"])
+        deflections = series[:, 42:50]
+        assert np.abs(deflections[:, [0, 1, 4, 5]] - deflections[:, [2, 3, 6, 7]]).max() < 1e-9 * B
+        differ = crossings[[0, 1, 4, 5]] - crossings[[2, 3, 6, 7]]
+        assert (differ % 2 == 0).all() and np.abs(differ).max() <= 4
+    assert np.array_equal(runs[512]["counts"][21:], runs[2048]["counts"][21:])  # the ring meshes
 
 
 @pytest.mark.skipif(
