@@ -444,28 +444,47 @@ def test_planetary4_located_run_converges_and_counts_planets_in_phase_alike(plan
     assert np.array_equal(runs[512]["counts"][21:], runs[2048]["counts"][21:])  # the ring meshes
 
 
-@pytest.mark.skipif(
-    not long_checks(),
-    reason="long check (MODELGEN_LONG=1): compiling planetary4's lane library; CI's short version is "
-    "test_every_lane_equals_its_scalar_run_bit_for_bit on the two-mesh idler",
-)
-@pytest.mark.parametrize("located", [False, True])
-def test_planetary4_lanes_equal_the_scalar_runs_bit_for_bit(planetary, located):
-    L, steps = planetary.width, 64
+def _lanes_equal_scalar_runs(built: Built, located: bool, periods: tuple[int, int]) -> None:
+    """Every lane of a planetary set (its planets a loop in the scalar build, the same text unrolled
+    in the lanes) equals its scalar run bit for bit, plain and located, each lane its own speed and
+    sun torque."""
+    L, steps, n, m = built.width, 64, built.n, built.m
     rpm = np.linspace(2000.0, 9000.0, L)
     omegas = 2 * math.pi * rpm * 26 * 94 / 120 / 60
-    X0s = np.zeros((L, 42))
-    ps = np.tile(planetary.p, (L, 1))
+    X0s = np.zeros((L, n))
+    ps = np.tile(built.p, (L, 1))
     ps[:, -1] = np.linspace(5.0, 80.0, L)  # T_s, each lane's own
-    together = run_lanes(planetary, X0s, ps, omegas, steps, 4, 3, located=located)
+    together = run_lanes(built, X0s, ps, omegas, steps, *periods, located=located)
     crossings = 0
     for x, q, w, lane in zip(X0s, ps, omegas, together):
-        alone = run(planetary, x, q, w, steps, 4, 3, located=located, series=False)
+        alone = run(built, x, q, w, steps, *periods, located=located, series=False)
         assert lane["code"] == alone["code"] == 0
         for key in ("X_final", "poincare", "stats", "counts"):
             assert np.array_equal(lane[key], alone[key]), key
-        crossings += alone["counts"][17:].sum() if located else 0
+        crossings += alone["counts"][2 * m + 1 :].sum() if located else 0
     assert not located or crossings > 0
+
+
+@pytest.mark.skipif(
+    not long_checks(),
+    reason="long check (MODELGEN_LONG=1): compiling planetary4's lane library; CI's short version is "
+    "test_planetary3_lanes_equal_the_scalar_runs_bit_for_bit",
+)
+@pytest.mark.parametrize("located", [False, True])
+def test_planetary4_lanes_equal_the_scalar_runs_bit_for_bit(planetary, located):
+    _lanes_equal_scalar_runs(planetary, located, (4, 3))
+
+
+@pytest.fixture(scope="module")
+def planetary3_lanes() -> Built:
+    folder = generated_dir() / "planetary3"
+    return _built("planetary3", {f.name: f.read_bytes() for f in folder.iterdir() if f.is_file()})
+
+
+@pytest.mark.parametrize("located", [False, True])
+def test_planetary3_lanes_equal_the_scalar_runs_bit_for_bit(planetary3_lanes, located):
+    """The short version of the planetary4 check: 3 planets (its lane library compiles in ~6 s)."""
+    _lanes_equal_scalar_runs(planetary3_lanes, located, (2, 2))
 
 
 @pytest.mark.parametrize("name", ["spur", "facegear", "facegear8"])
