@@ -92,6 +92,7 @@ def reproduce(
         cases[case] = sweep(load_model(case=case), grids.full_rpm, 600.0, **common)
     findings = {case: _zoom_findings(case, grids, workers, log) for case in ZOOM_CASES}
 
+    log("figures 6-15 and the Campbell diagrams")
     figures = {}
     figures["fig06"] = bifurcation_map(light, out / "fig06-bifurcation-10Nm.png")
     figures["fig07"] = map_with_dynamic_factor(
@@ -130,6 +131,7 @@ def reproduce(
             marks=_marks(),
         )
 
+    log("the claims and the report")
     seconds = time.perf_counter() - t0
     machine = (
         f"{os.cpu_count()} cores, {workers or os.cpu_count()} workers, load average {load_at_start:.1f} at the "
