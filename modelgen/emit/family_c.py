@@ -33,7 +33,7 @@ class PrintedPlan:
 def print_plan(plan: FamilyPlan, printer) -> PrintedPlan:
     """CSE the loop's expressions and the others apart, and print both."""
     loop_exprs = [e for _, e in plan.member_rows] + [c.part for c in plan.central]
-    loop_repl, loop_reduced = sp.cse(loop_exprs, symbols=sp.numbered_symbols("m"), order="canonical")
+    loop_repl, loop_reduced = sp.cse(loop_exprs, symbols=sp.numbered_symbols("mcse"), order="canonical")
     flat_exprs = [e for c in plan.central for e in (c.coefficient, c.own)] + [e for _, e in plan.flat]
     flat_repl, flat_reduced = sp.cse(flat_exprs, symbols=sp.numbered_symbols("cse"), order="canonical")
     inner = printer.for_subexpressions(s for s, _ in loop_repl)
@@ -56,7 +56,7 @@ def print_plan(plan: FamilyPlan, printer) -> PrintedPlan:
             for (row, _), e in zip(plan.member_rows, loop_reduced[:rows])
         ),
         parts=tuple(
-            {"name": f"part{j}", "code": inner.doprint(e)} for j, e in enumerate(loop_reduced[rows:])
+            {"name": f"msum{j}", "code": inner.doprint(e)} for j, e in enumerate(loop_reduced[rows:])
         ),
         flat_cse=tuple({"name": s.name, "code": outer.doprint(e)} for s, e in flat_repl),
         central=tuple(central),
@@ -75,7 +75,7 @@ def outer_entries(printed: PrintedPlan, member_parts) -> list[dict]:
     members' texts of part `name`), and the flat rows; in row order."""
     out = []
     for j, (row, coefficient, own) in enumerate(printed.central):
-        total = balanced_sum(member_parts(f"part{j}"))
+        total = balanced_sum(member_parts(f"msum{j}"))
         inner = f"{own} + {total}" if own else total
         out.append(_entry(row, f"{coefficient}*({inner})" if coefficient else inner))
     out += [_entry(row, code) for row, code in printed.flat]

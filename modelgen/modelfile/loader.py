@@ -121,7 +121,7 @@ def _table(data: dict, section: str, path: Path) -> dict:
 def _entries(data: dict, section: str, path: Path, *, sign_default: str | None) -> list[tuple[str, dict]]:
     out = []
     for name, entry in _table(data, section, path).items():
-        why = refusal(name)
+        why = refusal(name, state=section in ("coordinates", "inputs"))
         if why is not None:
             raise ModelFileError(f"model file {path}: [{section}] name '{name}' is refused: {why}")
         allowed = ENTRY_KEYS[section]
@@ -454,7 +454,7 @@ def _mesh_coordinate_name(
     why = (
         "it must be a name"
         if not isinstance(coordinate_name, str)
-        else (None if coordinate_name == MESH_COORDINATE else refusal(coordinate_name))
+        else (None if coordinate_name == MESH_COORDINATE else refusal(coordinate_name, state=True))
     )
     if why is None:
         taken = declared | set(derived_names(coordinates)) | {varpi_name}

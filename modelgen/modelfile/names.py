@@ -40,6 +40,13 @@ C_STANDARD = frozenset(
 # the zeroing loop's i.
 GENERATOR_NAMES = frozenset({"X", "u", "p", "c", "w", "dX", "J", "M", "K", "C", "out", "i"})
 _CSE = re.compile(r"cse\d+")  # sympy's numbered common subexpressions (modelgen.emit.c_code)
+# What else the functions that unpack the states and inputs use (not the parameters: those read
+# them from c): the lane kernels' lane loop (l over L lanes, the constants' layout cs, ls), a family
+# loop's member counter n, its subexpressions and sums over the members (mcse0, msum0, mcse0_1 ..,
+# modelgen.emit.family_c) and the dead zone helper of several meshes. A state or input of such a
+# name would shadow it: the generated C fails to build, or reads the wrong value.
+STATE_GENERATOR_NAMES = frozenset({"L", "l", "cs", "ls", "n", "dead_zone"})
+_MEMBER_CSE = re.compile(r"(mcse|msum)\d+(_\d+)?")
 _IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 
 CONSTANTS = {"pi": "3.14159... (pi)"}  # names with a fixed meaning in the model file's number expressions
@@ -47,8 +54,10 @@ MESH_COORDINATE = "delta"  # the derivation's symbol for the mesh coordinate; th
 TIME = "t"
 
 
-def refusal(name: str) -> str | None:
-    """Why `name` may not be declared whatever the model (None if it may)."""
+def refusal(name: str, state: bool = False) -> str | None:
+    """Why `name` may not be declared whatever the model (None if it may); `state`: a coordinate's
+    or an input's name (a state or input of the generated C), which the kernels' own loop variables
+    refuse too."""
     if not _IDENTIFIER.fullmatch(name):
         return "names are ASCII identifiers starting with a letter (A-Z, a-z, then digits and _)"
     if name in C_KEYWORDS:
@@ -59,6 +68,11 @@ def refusal(name: str) -> str | None:
         )
     if name in GENERATOR_NAMES or _CSE.fullmatch(name):
         return f"the generated C uses '{name}' for its own variables ({', '.join(sorted(GENERATOR_NAMES))}, cse0, cse1, ...)"
+    if state and (name in STATE_GENERATOR_NAMES or _MEMBER_CSE.fullmatch(name)):
+        return (
+            f"the generated kernels use '{name}' for their own variables beside the states and inputs "
+            f"({', '.join(sorted(STATE_GENERATOR_NAMES))}, mcse0, msum0, ...)"
+        )
     if name == TIME:
         return "'t' is the time of the derivation"
     if name in CONSTANTS:

@@ -321,3 +321,31 @@ def test_a_flat_sum_is_one_level_deep_not_one_per_term(tmp_path):
     )
     with pytest.raises(ExpressionError, match="nested deeper than 40"):
         load_model_file(deep)
+
+
+@pytest.mark.parametrize("name", ["l", "L", "cs", "ls", "n", "dead_zone", "mcse0", "msum3", "mcse12_2"])
+def test_class2_a_state_or_input_named_as_a_kernel_variable_is_refused(tmp_path, name):
+    """The lane kernels' lane loop (l, L, cs, ls), a family loop's counter and subexpressions (n,
+    mcse<N>, msum<N>) and the dead zone helper share the functions that unpack the states and
+    inputs: an input named l built a lane library that failed to compile (2026-12-17: the models
+    then ran through CasADi). Refused for inputs and coordinates alike, naming the rule."""
+    as_input = _spur(
+        tmp_path, ("k = {", f"{name} = {{"), ('stiffness = "k"', f'stiffness = "{name}"'), name="i.toml"
+    )
+    with pytest.raises(ModelFileError) as refused:
+        load_model_file(as_input)
+    assert f"[inputs] name '{name}'" in str(refused.value) and "kernels use" in str(refused.value)
+    as_coordinate = _spur(
+        tmp_path, ("x = {", f"{name} = {{"), ('"1/2*dot(x)**2"', f'"1/2*dot({name})**2"'), name="c.toml"
+    )
+    with pytest.raises(ModelFileError) as refused:
+        load_model_file(as_coordinate)
+    assert f"[coordinates] name '{name}'" in str(refused.value) and "kernels use" in str(refused.value)
+
+
+@pytest.mark.parametrize("name", ["L", "l", "n", "dead_zone", "msum0"])
+def test_class2_a_parameter_may_have_a_kernel_variables_name(tmp_path, name):
+    """Parameters are read from the constants c in the kernels, never unpacked beside their loop
+    variables: a face width L or a tooth count n stays a parameter's name."""
+    spec = load_model_file(_spur(tmp_path, _parameter(name), USE))
+    assert name in [q.name for q in spec.parameters]
