@@ -109,6 +109,8 @@ def main() -> None:
                 stats=stats,
                 counts=counts,
                 codes=codes,
+                series=None,
+                stride=1,
             )
 
     trajectory_steps = len(speeds) * steps * periods

@@ -24,7 +24,7 @@ from modelgen.runtime import CBackend, Model
 from modelgen.runtime.plan import DIVERGENCE_BOUND, RunPlan
 from modelgen.runtime.point import OperatingPoint, stage_table
 from modelgen.simulate import RunResult, check_size, input_coefficients, kernel_result, run_point
-from modelgen.value_rules import check_loads, check_speeds, check_states
+from modelgen.value_rules import check_integer, check_loads, check_speeds, check_states
 
 
 def lane_width(model: Model) -> int:
@@ -108,6 +108,7 @@ def run_lanes(
     locate_impacts: bool = False,
     parameter_vectors=None,
     limits: Limits = DEFAULT_LIMITS,
+    series_stride: int | None = None,
 ) -> list[RunResult]:
     """One RunResult per speed (each with its load and initial state), computed W lanes at a time.
 
@@ -134,6 +135,9 @@ def run_lanes(
         Each run's own parameter vector, in place of the model's at its load:
         `Model.parameter_vector` of a variant of this model (other values, the same generated code
         and inputs, as `variant_vectors` checks).
+    series_stride : int, optional
+        Keep every n-th recorded sample of each run as its series (`RunResult.samples`), as `run`
+        does; None keeps none.
 
     Returns
     -------
@@ -157,7 +161,9 @@ def run_lanes(
     check_items(count, f"{count_text(count)} runs", limits)  # each is checked in Python below
     loads = _broadcast(loads, count, "loads")
     points = [model.at(s, q) for s, q in zip(speeds, loads)]
-    return run_points(points, plan, initial_states, parameter_vectors=parameter_vectors)
+    return run_points(
+        points, plan, initial_states, parameter_vectors=parameter_vectors, series_stride=series_stride
+    )
 
 
 def _one_model(points, what: str) -> Model:
@@ -180,6 +186,7 @@ def run_points(
     initial_states=None,
     *,
     parameter_vectors=None,
+    series_stride: int | None = None,
 ) -> list[RunResult]:
     """One RunResult per operating point, W lanes a kernel call: what `run_lanes` does, from
     checked records.
@@ -195,6 +202,8 @@ def run_points(
         Each run's initial state; zeros by default.
     parameter_vectors : array_like, shape (n_points, n_parameters), optional
         Each run's own parameter vector (a variant's, `variant_vectors`), at its point's load.
+    series_stride : int, optional
+        Keep every n-th recorded sample of each run as its series; None keeps none.
 
     Returns
     -------
@@ -225,24 +234,38 @@ def run_points(
     else:
         P = _check_vectors(model, parameter_vectors, loads)
     steps = plan.steps if plan.steps is not None else max(plan.steps_at(p) for p in points)
-    return _run_points(points, plan.resolved(model), steps, X0, P, parameter_vectors is not None)
+    if series_stride is not None:
+        check_integer("series_stride", series_stride, 1)
+    return _run_points(
+        points, plan.resolved(model), steps, X0, P, parameter_vectors is not None, series_stride
+    )
 
 
-def _run_points(points, plan: RunPlan, steps: int, X0, P, variants: bool) -> list[RunResult]:
+def _run_points(
+    points, plan: RunPlan, steps: int, X0, P, variants: bool, stride: int | None = None
+) -> list[RunResult]:
     """`run_points` after its checks: `plan` resolved, one step count, states and vectors (n_points, .)."""
     model = points[0].model
     count, n = X0.shape
-    check_size(model, steps, plan.transient_periods, plan.record_periods, 0, plan.limits)
+    check_size(model, steps, plan.transient_periods, plan.record_periods, stride or 0, plan.limits)
     check_array(
         count * (plan.record_periods + 2) * n, 8, f"{count_text(count)} runs' Poincaré points", plan.limits
     )
+    if stride:
+        rows = -(-plan.record_periods * steps // stride)
+        check_array(
+            count * rows * (n + 2 * model.generated.n_meshes),
+            8,
+            f"{count_text(count)} runs' series",
+            plan.limits,
+        )
     if plan.method != "rk4" and variants:
         raise ParameterError(
             "parameter_vectors needs the generated C (a compiler): run each variant with `run`"
         )
     if plan.method != "rk4":  # no compiler: the runs one by one, through CasADi
         one = replace(plan, steps=steps)
-        return [run_point(p, one, x) for p, x in zip(points, X0)]
+        return [run_point(p, one, x, stride) for p, x in zip(points, X0)]
     width, kernel = model.backend.lane_kernel(plan.locate_impacts)
     table = stage_table(model, steps)
     series = input_coefficients(model) if plan.locate_impacts else None
@@ -260,12 +283,14 @@ def _run_points(points, plan: RunPlan, steps: int, X0, P, variants: bool) -> lis
             X0[lanes],
             plan,
             series,
+            stride,
         )[: len(batch)]
     return results
 
 
-def _call(kernel, width, table, steps, points, P, X0, plan: RunPlan, series) -> list[RunResult]:
-    """One lane-kernel call; `series` is the inputs' (coef, H) for the located kernel, else None."""
+def _call(kernel, width, table, steps, points, P, X0, plan: RunPlan, series, stride=None) -> list[RunResult]:
+    """One lane-kernel call; `series` is the inputs' (coef, H) for the located kernel, else None;
+    `stride`: every stride-th recorded sample kept as each lane's series (None: none)."""
     n_record = plan.record_periods
     n = X0.shape[1]
     p = P.T  # [parameter, lane]
@@ -277,6 +302,8 @@ def _call(kernel, width, table, steps, points, P, X0, plan: RunPlan, series) -> 
     stats = np.zeros((8 * meshes, width))
     counts = np.zeros(((2 if series is None else 3) * meshes + 1, width), dtype=np.int64)
     codes = np.zeros(width, dtype=np.int64)
+    rows = (n_record * steps + stride - 1) // stride if stride else 0
+    samples = np.full((rows, n + 2 * meshes, width), np.nan) if stride else None
     status = kernel(
         X0=np.ascontiguousarray(X0.T),
         u_table=table,
@@ -292,6 +319,8 @@ def _call(kernel, width, table, steps, points, P, X0, plan: RunPlan, series) -> 
         stats=stats,
         counts=counts,
         codes=codes,
+        series=samples,
+        stride=stride or 1,
         **({} if series is None else dict(coef=series[0], H=series[1])),
     )
     if status != 0:
@@ -309,6 +338,8 @@ def _call(kernel, width, table, steps, points, P, X0, plan: RunPlan, series) -> 
             n_record,
             plan.bound,
             meshes=model.generated.mesh_names,
+            samples=None if samples is None else np.ascontiguousarray(samples[:, :, lane]),
+            sample_interval=float(h[lane]) * stride if stride else 0.0,
             **({} if series is None else dict(locate_impacts=True, split_steps=int(counts[3, lane]))),
         )
         for lane in range(width)

@@ -355,3 +355,44 @@ def test_the_point_forms_refuse_points_of_other_models_or_none(unmodified):
         run_points([], plan)
     with pytest.raises(modelgen.errors.ParameterError, match=r"rows\[0\] holds 1 points for 2 chains"):
         chain_points([[spur.at(1.0, 0.1)]], plan, np.zeros((2, 2)))
+
+
+def test_run_lanes_keeps_each_runs_series_as_run_does(unmodified):
+    for located in (False, True):
+        together = run_lanes(
+            unmodified, SPEEDS[:5], 600.0, transient_periods=20, record_periods=3, steps=128,
+            series_stride=5, locate_impacts=located,
+        )  # fmt: skip
+        for speed, lane in zip(SPEEDS[:5], together):
+            alone = modelgen.run(
+                unmodified, speed, 600.0, transient_periods=20, record_periods=3, steps=128,
+                series_stride=5, locate_impacts=located,
+            )  # fmt: skip
+            assert lane.samples.shape == alone.samples.shape == (-(-3 * 128 // 5), 12)
+            assert (
+                np.array_equal(lane.samples, alone.samples) and lane.sample_interval == alone.sample_interval
+            )
+
+
+def test_a_sweep_with_series_runs_neighbours_of_one_step_count_as_lanes_and_equals_speed_by_speed(unmodified):
+    """A sweep that keeps series (the reproduction's maps, for their harmonics) runs in lanes only
+    neighbours that share the step rule's count, so every speed keeps its own count: the Dataset
+    equals the speed-by-speed sweep's bit for bit. 600 and 700 rpm have counts of their own; from
+    8000 rpm up the step rule's floor (800) is every speed's."""
+    from modelgen.runtime.plan import RunPlan
+    from modelgen.sweeps.chains import lane_batches
+
+    speeds = np.concatenate([[600.0, 700.0], np.linspace(8000.0, 10000.0, 9)])
+    steps = [modelgen.simulate.steps_per_period(unmodified, s) for s in speeds]
+    assert steps[0] != steps[1] != steps[2] and len(set(steps[2:])) == 1
+    width = lane_width(unmodified)
+    batches = lane_batches([unmodified.at(s, 600.0) for s in speeds], width, RunPlan(), equal_steps=True)
+    assert [indices for indices, _ in batches][:2] == [[0], [1]]
+    for indices, count in batches:  # each batch: neighbours of one count, at most a call's lanes
+        assert {steps[i] for i in indices} == {count} and len(indices) <= width
+    common = dict(transient_periods=20, record_periods=4, series=("delta",), samples_per_period=16, workers=1)
+    laned = modelgen.sweep(unmodified, speeds, 600.0, **common)
+    plain = modelgen.sweep(unmodified, speeds, 600.0, lanes=False, **common)
+    assert laned.attrs["lanes"] == width and plain.attrs["lanes"] == 1
+    for name in ("poincare", "final_state", "steps_per_period", "delta_rms", "series", "series_dt"):
+        assert np.array_equal(laned[name].values, plain[name].values, equal_nan=True), name

@@ -185,6 +185,16 @@ def _lanes(model: str, sizes: Sizes, located: bool) -> KernelInterface:
             "lanes",
             c_type="long *",
         ),
+        replace(
+            _out(
+                "series",
+                f"{scalar}'s series per lane, [(row * {n + 2 * m} + value) * LANES + lane] (a lane that stops "
+                "writes no more rows)",
+            ),
+            shape=None,
+            optional=True,
+        ),
+        _scalar("stride", "long", "samples between two rows of series (>= 1)"),
     )
     what = f"{scalar} for LANES trajectories at once, arrays laid out [i * LANES + l]; codes per lane" + (
         " (a lane whose step crosses +-B takes the scalar split step)" if located else ""

@@ -41,18 +41,36 @@ def _run_task(model: Model, task: Task, plan: RunPlan) -> RunResult:
 
 def _run_batch(model: Model, tasks: tuple[Task, ...], plan: RunPlan) -> list[RunResult]:
     """Worker side: independent speeds W at a time through the lane kernel, with the plan's one
-    step count (`lane_batches`: the largest of their fixed batch's, so that each meets the step rule)."""
+    step count (`lane_batches`) and the tasks' one series stride."""
     points = [model.at(t.speed, t.load) for t in tasks]
-    return run_points(points, plan, np.array([t.initial_state for t in tasks]))
+    return run_points(
+        points, plan, np.array([t.initial_state for t in tasks]), series_stride=tasks[0].series_stride
+    )
 
 
-def lane_batches(points: Sequence[OperatingPoint], width: int, plan: RunPlan) -> list[tuple[list[int], int]]:
-    """The independent speeds (ascending) cut into fixed batches of `width` neighbours, each with its
-    step count: fixed by index, so that a resumed sweep runs every speed with the same steps."""
+def lane_batches(
+    points: Sequence[OperatingPoint], width: int, plan: RunPlan, equal_steps: bool = False
+) -> list[tuple[list[int], int]]:
+    """The independent speeds (ascending) cut into fixed batches of up to `width` neighbours, each
+    with its step count: fixed by index, so that a resumed sweep runs every speed with the same
+    steps. Without `equal_steps`, batches of `width` take the largest step count of their speeds
+    (so that each still meets the step rule); with it (a sweep that keeps series), a batch holds
+    neighbours of one step count only, so that every speed runs with its own count, and its series
+    and figures equal a speed-by-speed sweep's bit for bit."""
+    steps = [plan.steps_at(p) for p in points]
     out = []
-    for first in range(0, len(points), width):
-        indices = list(range(first, min(first + width, len(points))))
-        out.append((indices, max(plan.steps_at(points[i]) for i in indices)))
+    if not equal_steps:
+        for first in range(0, len(points), width):
+            indices = list(range(first, min(first + width, len(points))))
+            out.append((indices, max(steps[i] for i in indices)))
+        return out
+    first = 0
+    while first < len(points):
+        last = first
+        while last + 1 < len(points) and steps[last + 1] == steps[first] and last + 1 - first < width:
+            last += 1
+        out.append((list(range(first, last + 1)), steps[first]))
+        first = last + 1
     return out
 
 
@@ -120,9 +138,12 @@ def run_chains(
         pending = pending_tasks(name)
         if lanes > 1 and name == "independent":
             by_index = {t.index: t for t in pending}
-            for indices, steps in lane_batches(points, lanes, plan):
+            series = any(t.series_stride is not None for t in pending)
+            for indices, steps in lane_batches(points, lanes, plan, equal_steps=series):
                 batch = tuple(by_index[i] for i in indices if i in by_index)
-                if batch:
+                if series and len(batch) == 1:  # a speed whose step count no neighbour shares
+                    in_flight[executor.submit(_run_task, (batch[0], plan))] = batch[0]
+                elif batch:
                     in_flight[executor.submit(_run_batch, (batch, replace(plan, steps=steps)))] = batch
             continue
         for t in pending:

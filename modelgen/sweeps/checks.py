@@ -106,14 +106,14 @@ def initial_state_of(model: Model, state) -> np.ndarray:
     return check_state("initial_state", state, model.state_names)
 
 
-def lane_choice(model: Model, lanes: bool | None, direction: str, plan: RunPlan, outputs=()) -> int:
+def lane_choice(model: Model, lanes: bool | None, direction: str, plan: RunPlan) -> int:
     """The lane width the sweep's independent speeds run with (1: one by one). Lanes serve RK4 runs
-    (plain or located) without series; None chooses them wherever they serve."""
-    serves = direction == "independent" and plan.method == "rk4" and not outputs
+    (plain or located, with series or without); None chooses them wherever they serve."""
+    serves = direction == "independent" and plan.method == "rk4"
     if lanes and not serves:
         raise ParameterError(
             "lanes=True is refused here: lanes run independent speeds (direction='independent') with the "
-            "RK4 kernels (method='rk4', no series)"
+            "RK4 kernels (method='rk4')"
         )
     if lanes is False or not serves:
         return 1

@@ -82,9 +82,10 @@ def sweep(
         "tcp://host:port" of a Dask scheduler to run the speeds on instead.
     lanes : bool, optional
         Independent speeds W neighbours at a time through the lane kernel (`modelgen.lanes`),
-        each batch with the largest step count of its speeds; None (default) wherever it serves
-        (direction 'independent', RK4 plain or located, no series), False speed by speed. The width used is
-        the Dataset's attribute `lanes`.
+        each batch with the largest step count of its speeds (with series: only neighbours of one
+        step count, so every speed keeps its own); None (default) wherever it serves (direction
+        'independent', RK4 plain or located), False speed by speed. The width used is the
+        Dataset's attribute `lanes`.
     series, samples_per_period :
         Outputs to keep as time series (state names, "mesh_deflection", "mesh_force"), about
         `samples_per_period` samples per mesh period.
@@ -174,7 +175,7 @@ def sweep_points(
         direction,
         outputs,
         int(samples_per_period) if outputs else 0,
-        lane_choice(model, lanes, direction, plan, outputs),
+        lane_choice(model, lanes, direction, plan),
     )
     _log.info(
         "sweep: %d speeds %s, %s, %s",

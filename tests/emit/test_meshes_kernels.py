@@ -168,9 +168,11 @@ def run(b: Built, X0, p, omega, steps, n_transient, n_record, located=False, str
     return out
 
 
-def run_lanes(b: Built, X0s, ps, omegas, steps, n_transient, n_record, located=False):
-    """The lane run of b.width lanes: X0s (lanes, n), ps (lanes, n_parameters), omegas (lanes,)."""
+def run_lanes(b: Built, X0s, ps, omegas, steps, n_transient, n_record, located=False, stride=3):
+    """The lane run of b.width lanes: X0s (lanes, n), ps (lanes, n_parameters), omegas (lanes,);
+    every stride-th recorded sample kept as each lane's series (None: none)."""
     L, n, m = b.width, b.n, b.m
+    series = np.zeros((-(-n_record * steps // stride), n + 2 * m, L)) if stride else None
     h = 2 * math.pi / np.asarray(omegas, dtype=float) / steps
     X_final, poincare = np.zeros((n, L)), np.zeros((n_record, n, L))
     stats, counts = np.zeros((8 * m, L)), np.zeros(((3 if located else 2) * m + 1, L), dtype=np.int64)
@@ -197,6 +199,8 @@ def run_lanes(b: Built, X0s, ps, omegas, steps, n_transient, n_record, located=F
         stats,
         counts,
         codes,
+        series,
+        stride or 1,
     )
     assert code == 0
     return [
@@ -206,6 +210,7 @@ def run_lanes(b: Built, X0s, ps, omegas, steps, n_transient, n_record, located=F
             stats=stats[:, k],
             counts=counts[:, k],
             code=codes[k],
+            series=None if series is None else series[:, :, k],
         )
         for k in range(L)
     ]
@@ -372,10 +377,13 @@ def test_every_lane_equals_its_scalar_run_bit_for_bit(which, located, shared, re
     together = run_lanes(idler, X0s, ps, omegas, steps, 12, 6, located=located)
     crossings = 0
     for x, q, w, lane in zip(X0s, ps, omegas, together):
-        alone = run(idler, x, q, w, steps, 12, 6, located=located, series=False)
+        alone = run(idler, x, q, w, steps, 12, 6, located=located, stride=3)
         assert lane["code"] == alone["code"]
         assert np.array_equal(lane["counts"], alone["counts"])
         assert np.array_equal(lane["X_final"], alone["X_final"])
+        # the series: every row the scalar run wrote (one that left the bound wrote those of its
+        # first period, the lane the same; the rest stay as they were)
+        assert np.array_equal(lane["series"], alone["series"])
         if alone["code"] == 0:
             assert np.array_equal(lane["poincare"], alone["poincare"])
             assert np.array_equal(lane["stats"], alone["stats"])
@@ -457,9 +465,9 @@ def _lanes_equal_scalar_runs(built: Built, located: bool, periods: tuple[int, in
     together = run_lanes(built, X0s, ps, omegas, steps, *periods, located=located)
     crossings = 0
     for x, q, w, lane in zip(X0s, ps, omegas, together):
-        alone = run(built, x, q, w, steps, *periods, located=located, series=False)
+        alone = run(built, x, q, w, steps, *periods, located=located, stride=3)
         assert lane["code"] == alone["code"] == 0
-        for key in ("X_final", "poincare", "stats", "counts"):
+        for key in ("X_final", "poincare", "stats", "counts", "series"):
             assert np.array_equal(lane[key], alone[key]), key
         crossings += alone["counts"][2 * m + 1 :].sum() if located else 0
     assert not located or crossings > 0

@@ -83,7 +83,7 @@ def _lanes(name, backend, n, inp, out, located):
         status = kernel(
             X0=np.ascontiguousarray(np.tile(inp[f"{name}_X"][0][:, None], (1, width)) * np.resize(SCALES, width)),
             u_table=table, p=np.ascontiguousarray(P), h=np.resize(inp[f"{name}_h"], width), lanes=width,
-            steps=int(inp[f"{name}_steps"]), n_transient=20, n_record=12, bound=1e3,
+            steps=int(inp[f"{name}_steps"]), n_transient=20, n_record=12, bound=1e3, series=None, stride=1,
             **(dict(coef=coef, H=H) if located else {}), **res,
         )  # fmt: skip
         for k, v in res.items():
