@@ -5,7 +5,10 @@ continuation, the figures, the claims and the report), with its share of the who
 load at the start and the end. Issue 24's goals: the full reproduction <= 2 min, --quick <= 15 s on
 2 cores.
 
-Asserts nothing. Run: python benchmarks/reproduce.py [--full] [--workers N]
+With --maps, one of the full run's maps with lanes and speed by speed (the lanes' gain on the
+reproduction's largest stage, measured in one run).
+
+Asserts nothing. Run: python benchmarks/reproduce.py [--full] [--maps] [--workers N]
 """
 
 from __future__ import annotations
@@ -48,12 +51,54 @@ def timed(quick: bool, workers: int | None) -> None:
         print(f"  {following - at:8.1f}  {100 * (following - at) / total:5.1f} %  {message}")
 
 
+def maps(workers: int | None) -> None:
+    """One of the full reproduction's maps (unmodified, 600 N m, 991 speeds, 2000 + 100 periods,
+    the delta series kept) with lanes and speed by speed, one after the other, and equal."""
+    import numpy as np
+
+    from modelgen.models.facegear.reproduce.findings import Grids
+    from modelgen.runtime import load_model
+    from modelgen.sweeps import sweep
+
+    grids = Grids.paper()
+    model = load_model(case="unmodified")
+    common = dict(
+        transient_periods=grids.transient,
+        record_periods=grids.record,
+        workers=workers,
+        series=("delta",),
+        samples_per_period=grids.samples_per_period,
+    )
+    seconds = {}
+    out = {}
+    for lanes in (None, False):
+        t0 = time.perf_counter()
+        out[lanes] = sweep(model, grids.full_rpm, 600.0, lanes=lanes, **common)
+        seconds[lanes] = time.perf_counter() - t0
+    same = all(
+        np.array_equal(out[None][k].values, out[False][k].values, equal_nan=True)
+        for k in ("poincare", "series", "delta_rms")
+    )
+    print(
+        f"== a full map (991 speeds x 2100 periods, series kept), {os.cpu_count()} cores: lanes "
+        f"({out[None].attrs['lanes']} wide, neighbours of one step count) {seconds[None]:.1f} s, speed by speed "
+        f"{seconds[False]:.1f} s: {seconds[False] / seconds[None]:.2f}x; the two Datasets equal bit for bit: {same}"
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--full", action="store_true", help="also the full reproduction (about 8 min on 2 cores)")
+    ap.add_argument(
+        "--full", action="store_true", help="also the full reproduction (about 11 min on 2 cores)"
+    )
+    ap.add_argument(
+        "--maps", action="store_true", help="also one full map with lanes and without (about 3 min)"
+    )
     ap.add_argument("--workers", type=int, default=None)
     args = ap.parse_args()
     timed(True, args.workers)
+    if args.maps:
+        maps(args.workers)
     if args.full:
         timed(False, args.workers)
 
