@@ -17,7 +17,7 @@ from sympy.printing.c import C99CodePrinter
 
 from modelgen.derive import DerivedModel
 from modelgen.emit.family_c import family_bodies
-from modelgen.emit.family_loops import FamilyPlan, plan_expressions, plan_family, with_expressions
+from modelgen.emit.family_loops import FAMILY_FUNCTIONS, family_plans, lay_out_constants, plan_expressions
 from modelgen.kernel_interface import KernelInterface
 from modelgen.resources import templates_dir
 from modelgen.texts import c_comment
@@ -287,45 +287,6 @@ def short_expression(expr: sp.Expr, limit: int = 60) -> str:
     return c_comment(text if len(text) <= limit else text[: limit - 3] + "...")
 
 
-# the functions emitted as a loop over a family's members where their equations allow
-FAMILY_FUNCTIONS = ("rhs", "rhs_forced")
-
-
-def _family_plans(model: DerivedModel, functions: list[MatrixFunction]) -> dict[str, FamilyPlan]:
-    """Each of FAMILY_FUNCTIONS as a loop over the first of the model's families that is one (a
-    function without a plan is emitted flat)."""
-    states = tuple(model.state.state)
-    inputs = tuple(q.symbol for q in model.inputs)
-    parameters = tuple(q.symbol for q in model.parameters)
-    mesh_names = tuple(m.name for m in model.spec.meshes)
-    plans = {}
-    for fn in functions:
-        if fn.name not in FAMILY_FUNCTIONS:
-            continue
-        weights = tuple(model.state.weights) if "w" in fn.arguments else ()
-        for family in model.spec.families:
-            plan = plan_family(dead_zones(fn.matrix), states, inputs, parameters, family, mesh_names, weights)
-            if plan:
-                plans[fn.name] = plan
-                break
-    return plans
-
-
-def _with_constants(
-    plan: FamilyPlan, constants: list[tuple[sp.Symbol, sp.Expr]], laid: dict[tuple, int]
-) -> FamilyPlan:
-    """The plan's member-dependent constants appended to `constants` (each block's members side by
-    side: c[K + n] is member n's; a block another plan laid out already, `laid`, is shared), its
-    placeholders replaced by c[K + n]."""
-    placeholders = {}
-    for symbol, values in plan.blocks:
-        if values not in laid:
-            laid[values] = len(constants)
-            constants += [(sp.Symbol(f"c[{laid[values] + n}]", real=True), v) for n, v in enumerate(values)]
-        placeholders[symbol] = sp.Symbol(f"c[{laid[values]} + n]", real=True)
-    return with_expressions(plan, [e.xreplace(placeholders) for e in plan_expressions(plan)])
-
-
 def _named_constants(body: dict, constants: list[tuple[sp.Symbol, sp.Expr]]) -> dict:
     """The constants' body with each c[k] = ... followed by a comment naming what it is."""
     return dict(
@@ -352,7 +313,10 @@ def c_context(
     hoisted = [fn for fn in functions if fn.hoisted]
     spec = model.spec
     several = len(spec.meshes) > 1
-    plans = _family_plans(model, hoisted) if several else {}
+    planned_functions = [
+        (fn.name, fn.arguments, dead_zones(fn.matrix)) for fn in hoisted if fn.name in FAMILY_FUNCTIONS
+    ]
+    plans = family_plans(model, planned_functions) if several else {}
     extra = [sp.ImmutableMatrix(plan_expressions(plan)) for plan in plans.values()]
     constants, matrices = hoist_parameter_constants(
         [dead_zones(fn.matrix) if several else fn.matrix for fn in hoisted] + extra,
@@ -361,7 +325,7 @@ def c_context(
     planned = matrices[len(hoisted) :]
     laid: dict[tuple, int] = {}
     plans = {
-        name: _with_constants(with_expressions(plan, list(m)), constants, laid)
+        name: lay_out_constants(plan, list(m), constants, laid)
         for (name, plan), m in zip(plans.items(), planned)
     }
     constants_fn = MatrixFunction(

@@ -21,8 +21,12 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from modelgen.derive import DerivedModel
 from modelgen.emit.families import alike_rows, mesh_weights, renaming
 from modelgen.spec import Family
+
+# the functions emitted as a loop over a family's members where their equations allow
+FAMILY_FUNCTIONS = ("rhs", "rhs_forced")
 
 
 @dataclass(frozen=True)
@@ -262,3 +266,44 @@ def with_expressions(plan: FamilyPlan, expressions: list[sp.Expr]) -> FamilyPlan
     central = tuple(Central(c.row, next(it), next(it), next(it)) for c in plan.central)
     flat = tuple((row, next(it)) for row, _ in plan.flat)
     return FamilyPlan(plan.family, plan.locals, member_rows, central, flat, plan.blocks)
+
+
+def family_plans(
+    model: DerivedModel, functions: list[tuple[str, tuple[str, ...], sp.ImmutableMatrix]]
+) -> dict[str, FamilyPlan]:
+    """Each function (name, arguments, matrix with its dead zones as `c_code.dead_zones` writes
+    them) as a loop over the first of the model's families that is one; a function without a plan
+    is emitted flat. The forced right-hand side (argument w) renames its meshes' side weights too."""
+    states = tuple(model.state.state)
+    inputs = tuple(q.symbol for q in model.inputs)
+    parameters = tuple(q.symbol for q in model.parameters)
+    mesh_names = tuple(m.name for m in model.spec.meshes)
+    plans = {}
+    for name, arguments, matrix in functions:
+        weights = tuple(model.state.weights) if "w" in arguments else ()
+        for family in model.spec.families:
+            plan = plan_family(matrix, states, inputs, parameters, family, mesh_names, weights)
+            if plan:
+                plans[name] = plan
+                break
+    return plans
+
+
+def lay_out_constants(
+    plan: FamilyPlan,
+    hoisted: list[sp.Expr],
+    constants: list[tuple[sp.Symbol, sp.Expr]],
+    laid: dict[tuple, int],
+) -> FamilyPlan:
+    """The plan with its expressions `hoisted` (in `plan_expressions`' order, the parameter-only
+    parts as constants c[k]) and its member-dependent constants appended to `constants`, each
+    block's members side by side (c[K + n] is member n's; a block another plan laid out already,
+    `laid`, is shared), its placeholders replaced by c[K + n]."""
+    plan = with_expressions(plan, hoisted)
+    placeholders = {}
+    for symbol, values in plan.blocks:
+        if values not in laid:
+            laid[values] = len(constants)
+            constants += [(sp.Symbol(f"c[{laid[values] + n}]", real=True), v) for n, v in enumerate(values)]
+        placeholders[symbol] = sp.Symbol(f"c[{laid[values]} + n]", real=True)
+    return with_expressions(plan, [e.xreplace(placeholders) for e in plan_expressions(plan)])
