@@ -7,7 +7,6 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from modelgen.derive import derive
 from modelgen.emit.families import alike_rows, mesh_weights
 from modelgen.modelfile.loader import load_model_file
 from modelgen.spec import Family
@@ -15,10 +14,12 @@ from modelgen.spec import Family
 MODELS = Path(__file__).resolve().parents[2] / "modelgen" / "models"
 
 
+pytestmark = pytest.mark.xdist_group("planetary3-derivation")
+
+
 @pytest.fixture(scope="module")
-def planetary3():
-    spec = load_model_file(MODELS / "planetary3" / "model.toml")
-    return spec, derive(spec)
+def planetary3(planetary3_derived):
+    return planetary3_derived
 
 
 def test_the_model_file_names_each_members_coordinates_inputs_and_meshes(planetary3):

@@ -8,20 +8,20 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from modelgen.derive import derive
 from modelgen.emit.c_code import dead_zones
 from modelgen.emit.family_loops import balanced_sum, plan_family, unrolled
-from modelgen.modelfile.loader import load_model_file
 from modelgen.resources import generated_dir
 from modelgen.spec import Family
 
 MODELS = Path(__file__).resolve().parents[2] / "modelgen" / "models"
 
 
+pytestmark = pytest.mark.xdist_group("planetary3-derivation")
+
+
 @pytest.fixture(scope="module")
-def planetary3():
-    spec = load_model_file(MODELS / "planetary3" / "model.toml")
-    derived = derive(spec)
+def planetary3(planetary3_derived):
+    spec, derived = planetary3_derived
     state = derived.state
     plan = plan_family(
         dead_zones(state.rhs),
