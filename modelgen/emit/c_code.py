@@ -313,15 +313,15 @@ def c_context(
     hoisted = [fn for fn in functions if fn.hoisted]
     spec = model.spec
     several = len(spec.meshes) > 1
+    # several meshes: each dead zone as dead_zone(delta, B), once per function for both the family
+    # plans and the hoisting (one mesh: the matrices as they are, its C unchanged)
+    matrices = [dead_zones(fn.matrix) if several else fn.matrix for fn in hoisted]
     planned_functions = [
-        (fn.name, fn.arguments, dead_zones(fn.matrix)) for fn in hoisted if fn.name in FAMILY_FUNCTIONS
+        (fn.name, fn.arguments, m) for fn, m in zip(hoisted, matrices) if fn.name in FAMILY_FUNCTIONS
     ]
     plans = family_plans(model, planned_functions) if several else {}
     extra = [sp.ImmutableMatrix(plan_expressions(plan)) for plan in plans.values()]
-    constants, matrices = hoist_parameter_constants(
-        [dead_zones(fn.matrix) if several else fn.matrix for fn in hoisted] + extra,
-        {q.symbol for q in model.parameters},
-    )
+    constants, matrices = hoist_parameter_constants(matrices + extra, {q.symbol for q in model.parameters})
     planned = matrices[len(hoisted) :]
     laid: dict[tuple, int] = {}
     plans = {

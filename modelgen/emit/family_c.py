@@ -106,7 +106,7 @@ def scalar_body(plan: FamilyPlan, printed: PrintedPlan, names, common: dict) -> 
             "name": v.symbol.name,
             "array": v.array,
             "start": v.start,
-            "comment": f"{v.names[0]} .. {v.names[-1]}",
+            "comment": c_comment(f"{v.names[0]} .. {v.names[-1]}"),
         }
         for v in plan.locals
         if v.symbol.name in used
