@@ -21,7 +21,7 @@ import os
 import numpy as np
 
 import modelgen
-from timing import best  # benchmarks/timing.py, beside this script
+from timing import best, two_process_scaling  # benchmarks/timing.py, beside this script
 from modelgen import build
 from modelgen.lanes import lane_width, run_lanes
 from modelgen.simulate import stage_table, steps_per_period
@@ -58,6 +58,9 @@ def main() -> None:
     p = model.parameter_vector(600.0)
     print(
         f"facegear (unmodified), 600 N m, {args.runs} speeds 2000-9000 rpm, {steps} steps x {periods} periods"
+    )
+    print(
+        f"this machine: two processes do {two_process_scaling():.2f}x the work of one (2.00 on two whole cores)"
     )
     print(
         f"lane width {width} (host: {build.host_cpu().split('|')[0].strip()}); "
@@ -161,6 +164,13 @@ def main() -> None:
     print(
         f"located (steps split at +-B): run one by one {l_scalar * 1e3:7.1f} ms, run_lanes {l_lanes * 1e3:7.1f} ms: "
         f"{l_scalar / l_lanes:.2f}x"
+    )
+    # what locating costs the lanes: the most that locating crossings inside the lanes could save
+    split = sum(r.split_steps for r in api_located(True)())
+    print(
+        f"located lanes take {l_lanes / a_lanes:.2f}x the time of plain lanes on the same speeds; "
+        f"{split} crossings located in {len(speeds) * steps} recorded trajectory-steps "
+        f"({100 * split / (len(speeds) * steps):.2f} %), each a scalar split step"
     )
 
     from modelgen.analysis.lyapunov import lyapunov, lyapunov_speeds

@@ -24,6 +24,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 from modelgen.models.facegear.reproduce.runs import reproduce  # noqa: E402
+from timing import two_process_scaling  # noqa: E402 (benchmarks/timing.py, beside this script)
 
 
 def timed(quick: bool, workers: int | None) -> None:
@@ -96,6 +97,9 @@ def main() -> None:
     )
     ap.add_argument("--workers", type=int, default=None)
     args = ap.parse_args()
+    print(
+        f"this machine: two processes do {two_process_scaling():.2f}x the work of one (2.00 on two whole cores)"
+    )
     timed(True, args.workers)
     if args.maps:
         maps(args.workers)

@@ -30,3 +30,22 @@ def paired(a, b, repeat: int = 5) -> tuple[float, float, float]:
         tb.append(t2 - t1)
         ratios.append((t1 - t0) / (t2 - t1))
     return min(ta), min(tb), sorted(ratios)[len(ratios) // 2]
+
+
+def _spin(n: int) -> int:
+    total = 0
+    for i in range(n):
+        total += i * i
+    return total
+
+
+def two_process_scaling(n: int = 4_000_000) -> float:
+    """How much more work two processes do at once than one (2.0 on two whole cores): a VM's
+    cores may share one physical core's units, and every "on 2 cores" figure is bounded by this."""
+    import multiprocessing  # noqa: PLC0415 (only this measurement needs it)
+
+    one = best(lambda: _spin(n))
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        pool.map(_spin, [1000, 1000])  # the workers started before the timing
+        two = best(lambda: pool.map(_spin, [n, n]))
+    return 2.0 * one / two

@@ -49,11 +49,17 @@ CFLAGS = ("-O2", "-fno-tree-slp-vectorize", "-std=c99", "-fPIC", "-shared", "-Wa
 # The lane build (NAME_run_rk4_lanes, `vector_flags`): the whole straight-line step vectorised
 # across lanes for this CPU; no contraction into FMA, so that every lane's arithmetic is the scalar
 # build's operation for operation (the scalar build targets baseline x86-64, which has no FMA).
+# The plain lanes evaluate each mesh's dead zone by nested conditionals, which gcc vectorises only
+# where it may evaluate both branches: no floating-point traps to keep (-fno-trapping-math; it
+# changes no rounding, so the lanes stay equal to the scalar kernel bit for bit). Measured: the
+# face gear's plain lanes from 43-46 to 20-30 ns per trajectory-step on AVX2 (its right-hand side
+# had stayed a scalar loop over the lanes), planetary4's from about 900 to about 280 ns.
 VECTOR_CFLAGS = (
     "-O3",
     "-march=native",
     "-mprefer-vector-width=512",
     "-ffp-contract=off",
+    "-fno-trapping-math",
     "-fopenmp-simd",
     "-DMODELGEN_SIMD",
     "-std=c99",
@@ -95,25 +101,17 @@ def lane_width() -> int:
     return 8 if "avx512f" in flags else 4 if "avx2" in flags else 1
 
 
-# A model of several meshes: its plain lanes evaluate every mesh's dead zone by nested conditionals,
-# which gcc vectorises only where it may evaluate both branches (no floating-point traps to keep:
-# it changes no rounding, so the lanes stay equal to the scalar kernel bit for bit). Measured on
-# planetary4: the plain lanes from about 900 to about 280 ns per lane-step. Its scalar build is
-# for this CPU too (its selects as blends; without contraction into FMA, so the same rounding as a
-# baseline build and as the lanes): planetary4's sweeps 1.2-1.5x faster, to the bit the same
-# (measured 2026-12-17; the face gear's are not faster, so the one-mesh build stays baseline).
-MESHES_CFLAGS = ("-fno-trapping-math",)
-MESHES_SCALAR_CFLAGS = ("-march=native", "-ffp-contract=off")
-
-
-def _meshes_flags(meshes: int) -> tuple[str, ...]:
-    return MESHES_CFLAGS if meshes > 1 else ()
+# A model of several meshes: its scalar build is for this CPU too, its dead zones as selects
+# (blends, as in the lanes), without contraction into FMA (so the same rounding as a baseline build
+# and as the lanes): planetary4's sweeps 1.2-1.5x faster, to the bit the same (measured 2026-12-17;
+# the face gear's are not faster, so the one-mesh build stays baseline).
+MESHES_SCALAR_CFLAGS = ("-fno-trapping-math", "-march=native", "-ffp-contract=off")
 
 
 def scalar_flags(meshes: int = 1) -> tuple[str, ...]:
     """The scalar build's flags for a model of `meshes` meshes (where there are several: its dead
     zones as selects, not branches, built for this CPU; the same rounding)."""
-    return (*CFLAGS, *(MESHES_CFLAGS + MESHES_SCALAR_CFLAGS if meshes > 1 else ()))
+    return (*CFLAGS, *(MESHES_SCALAR_CFLAGS if meshes > 1 else ()))
 
 
 def vector_flags(name: str, width: int, meshes: int = 1) -> tuple[str, ...]:
@@ -122,7 +120,7 @@ def vector_flags(name: str, width: int, meshes: int = 1) -> tuple[str, ...]:
     lanes = f"-D{name.upper()}_LANES={width}"
     if width == 1:
         return (*scalar_flags(meshes), lanes)
-    return (*VECTOR_CFLAGS, *_meshes_flags(meshes), lanes)
+    return (*VECTOR_CFLAGS, lanes)
 
 
 def cache_dir() -> Path:
