@@ -27,6 +27,13 @@ _SESSION_CACHE = os.environ.get("MODELGEN_TEST_CACHE") or _session_cache()
 os.environ["MODELGEN_CACHE_DIR"] = _SESSION_CACHE
 
 
+def pytest_xdist_auto_num_workers(config) -> int:
+    """`-n auto`: one worker more than the cores, at most 4. Much of the suite waits on a compiler
+    or a child process, so a third worker fills the gaps: measured on the 2-core VM, 251 s with
+    two workers against 237 s with three."""
+    return min(4, (os.cpu_count() or 1) + 1)
+
+
 def long_checks() -> bool:
     """MODELGEN_LONG=1 runs the long version of tests marked slow; CI runs the short one."""
     return os.environ.get("MODELGEN_LONG") == "1"
