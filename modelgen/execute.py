@@ -121,6 +121,14 @@ class Executor:
         return False
 
 
+def check_scheduler(scheduler: str | None) -> str | None:
+    """`scheduler` as given (None: local processes), refused in one line if it is not an address
+    (`scheduler_address`): what every fanning-out entry point checks before any work."""
+    if scheduler is not None:
+        scheduler_address(scheduler)
+    return scheduler
+
+
 def scheduler_address(address) -> tuple[str, str, int]:
     """(protocol, host, port) of 'tcp://host:port' (or 'host:port'), else refused."""
     rule = "give the address of a Dask scheduler as tcp://host:port"

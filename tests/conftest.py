@@ -27,6 +27,7 @@ _SESSION_CACHE = os.environ.get("MODELGEN_TEST_CACHE") or _session_cache()
 os.environ["MODELGEN_CACHE_DIR"] = _SESSION_CACHE
 
 
+@pytest.hookimpl(optionalhook=True)  # known only where pytest-xdist is loaded
 def pytest_xdist_auto_num_workers(config) -> int:
     """`-n auto`: one worker more than the cores, at most 4. Much of the suite waits on a compiler
     or a child process, so a third worker fills the gaps: measured on the 2-core VM, 251 s with

@@ -17,3 +17,11 @@ def one_line(code: int, stderr: str, *words: str) -> str:
 def captured(capsys, code: int, *words: str) -> str:
     """`one_line` of what a `main([...])` call in this process wrote to stderr."""
     return one_line(code, capsys.readouterr().err, *words)
+
+
+def exit_code(main, argv: list[str]) -> int:
+    """What `main(argv)` returns, or the code it exits with (a refusal by the argument parser)."""
+    try:
+        return main(argv)
+    except SystemExit as exc:
+        return exc.code

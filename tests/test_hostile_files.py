@@ -24,7 +24,7 @@ from modelgen.cli import main
 from modelgen.errors import BuildError, Interrupted, StoreError, StoreWarning
 from modelgen.resources import generated_dir
 from modelgen.sweeps import sweep
-from tests.refusals import captured
+from tests.refusals import captured, exit_code
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -139,7 +139,7 @@ def test_unusable_paths_are_refused_before_any_work(case, tmp_path, read_only, c
         monkeypatch.setenv("MODELGEN_CACHE_DIR", str(file))
     if case == "cache-dir-read-only":
         monkeypatch.setenv("MODELGEN_CACHE_DIR", str(read_only / "cache"))
-    _one_line_error(capsys, main(argv), *words)
+    _one_line_error(capsys, exit_code(main, argv), *words)
     assert not store.exists() and not Path(str(store) + ".partial").exists()  # nothing was run
 
 

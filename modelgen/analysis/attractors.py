@@ -59,6 +59,7 @@ def coexisting_attractors(
     workers: int | None = None,
     locate_impacts: bool = False,
     limits: Limits = DEFAULT_LIMITS,
+    scheduler: str | None = None,
 ) -> list[Attractor]:
     """Distinct attractors reached from `initial_states` (a grid or random set), most shared first;
     locate_impacts: runs split their steps at the crossings of +-B (accurate through impacts).
@@ -73,6 +74,9 @@ def coexisting_attractors(
         Poincaré points closer than this (relative to the state's size) are one attractor.
     workers : int, optional
         Local processes (default all cores).
+    scheduler : str, optional
+        "tcp://host:port" of a Dask scheduler to run on instead of local processes (the same
+        tasks, each a whole lane batch; the same numbers bit for bit).
 
     Returns
     -------
@@ -103,6 +107,7 @@ def coexisting_attractors(
         workers=workers,
         locate_impacts=locate_impacts,
         limits=limits,
+        scheduler=scheduler,
     )
     finished = [(i, r) for i, r in enumerate(results) if not r.diverged]
     if not finished:

@@ -39,7 +39,7 @@ from modelgen.runtime import Model
 from modelgen.runtime.plan import RunPlan
 from modelgen.runtime.point import OperatingPoint
 from modelgen.simulate import DIVERGENCE_BOUND, check_size
-from modelgen.execute import Executor
+from modelgen.execute import Executor, check_scheduler
 from modelgen.value_rules import check_integer, check_state, check_states, check_tolerance, check_workers
 
 MAX_PERIOD = 16  # periods sought per run (longer ones count as non-periodic)
@@ -209,6 +209,7 @@ def basins(
     bound: float = DIVERGENCE_BOUND,
     max_transient_periods: int | None = None,
     limits: Limits = DEFAULT_LIMITS,
+    scheduler: str | None = None,
 ) -> xr.Dataset:
     """The attractor each initial state reaches at one speed, and the distinct attractors.
 
@@ -231,6 +232,9 @@ def basins(
     max_transient_periods : int, optional
         The longest transient a run not yet settled is continued to (default 2000, or
         `transient_periods` if longer); one still unsettled there is labelled "not settled".
+    scheduler : str, optional
+        "tcp://host:port" of a Dask scheduler to run on instead of local processes (the same
+        tasks, each a whole lane batch; the same numbers bit for bit).
 
     Returns
     -------
@@ -263,6 +267,7 @@ def basins(
         tol=tol,
         workers=workers,
         max_transient_periods=max_transient_periods,
+        scheduler=scheduler,
     )
 
 
@@ -276,6 +281,7 @@ def basins_at(
     tol: float = 1e-3,
     workers: int | None = None,
     max_transient_periods: int | None = None,
+    scheduler: str | None = None,
 ) -> xr.Dataset:
     """`basins` at an operating point (`Model.at`), as `plan` says (its record at least two periods;
     the lane kernel, RK4: its method None or 'rk4').
@@ -286,7 +292,7 @@ def basins_at(
         The speed and load.
     plan : RunPlan
         The transient, record, bound, steps and limits of every run.
-    grid, initial_states, base, tol, workers, max_transient_periods :
+    grid, initial_states, base, tol, workers, max_transient_periods, scheduler :
         As for `basins`.
 
     Returns
@@ -310,6 +316,7 @@ def basins_at(
         raise ParameterError(f"method {plan.method!r} is refused here: basins run in the RK4 lane kernel")
     check_tolerance("tol", tol)
     check_workers(workers)
+    check_scheduler(scheduler)
     longest = LONGEST_TRANSIENT if max_transient_periods is None else max_transient_periods
     longest = max(
         check_integer("max_transient_periods", longest, 0, "(periods before the record)"),
@@ -329,7 +336,7 @@ def basins_at(
     chunk = batch_size(len(states), lane_width(model), workers)
     parts = [slice(k, min(k + chunk, len(states))) for k in range(0, len(states), chunk)]
     tasks = [(BasinPart(point.speed, point.load, states[s], coordinate, longest), plan) for s in parts]
-    with Executor(model, workers, None) as executor:
+    with Executor(model, workers, scheduler) as executor:
         done = executor.gather(_reduce, tasks)
     reduced = [run for runs in done for run in runs]  # the parts are consecutive, in order
     return _dataset(point, plan, axes, states, reduced, tol, longest)

@@ -15,6 +15,7 @@ import numpy as np
 
 from modelgen.drive_names import drive_aliases
 from modelgen.errors import ModelgenError, ParameterError
+from modelgen.execute import Executor, check_scheduler
 from modelgen.lanes import lane_width, run_points, speed_note
 from modelgen.runtime import Model
 from modelgen.runtime.plan import RunPlan
@@ -26,6 +27,7 @@ from modelgen.value_rules import (
     check_positive,
     check_speeds,
     check_states,
+    check_workers,
     is_number,
     real_array,
 )
@@ -288,10 +290,13 @@ def lyapunov_speeds(
     separation: float = 1e-8,
     seed: int = 0,
     limits: Limits = DEFAULT_LIMITS,
+    workers: int | None = 1,
+    scheduler: str | None = None,
 ) -> list[GearLyapunov]:
     """`lyapunov` at several speeds, the reference and the perturbed trajectory of each a pair of
     lanes (`modelgen.lanes`): speeds with the same steps per mesh period share kernel calls, W/2
-    speeds a call, so each estimate equals `lyapunov` at its speed bit for bit (tested).
+    speeds a call, so each estimate equals `lyapunov` at its speed bit for bit (tested). Each call's
+    speeds are one task, run here, in local processes or on a Dask cluster.
 
     Parameters
     ----------
@@ -301,6 +306,11 @@ def lyapunov_speeds(
         The speeds.
     initial_states : array_like, shape (len(speeds), n_states), optional
         (speeds, states): where each speed's reference starts (zeros by default).
+    workers : int, optional
+        Local processes for the tasks (default 1: this process; None: all cores).
+    scheduler : str, optional
+        "tcp://host:port" of a Dask scheduler to run the tasks on instead (the same numbers bit
+        for bit).
 
     Returns
     -------
@@ -326,6 +336,8 @@ def lyapunov_speeds(
         initial_states=initial_states,
         separation=separation,
         seed=seed,
+        workers=workers,
+        scheduler=scheduler,
     )
 
 
@@ -356,6 +368,8 @@ def lyapunov_points(
     initial_states=None,
     separation: float = 1e-8,
     seed: int = 0,
+    workers: int | None = 1,
+    scheduler: str | None = None,
 ) -> list[GearLyapunov]:
     """`lyapunov_speeds` at operating points of one model (`Model.at`), the plan's transient, steps
     and limits (its record is one period a step of the estimate).
@@ -366,7 +380,7 @@ def lyapunov_points(
         The speeds (and loads).
     plan : RunPlan
         The transient, steps and limits.
-    periods, initial_states, separation, seed :
+    periods, initial_states, separation, seed, workers, scheduler :
         As for `lyapunov_speeds`.
 
     Returns
@@ -395,29 +409,67 @@ def lyapunov_points(
         else check_states("initial_states", initial_states, model.state_names, len(points))
     )
     _check_work(points, plan, periods)
+    check_workers(workers)
+    check_scheduler(scheduler)
     width = max(2, lane_width(model) // 2 * 2)
     groups: dict[int, list[int]] = {}
     for k, point in enumerate(points):
         groups.setdefault(plan.steps_at(point), []).append(k)
-    out: dict[int, GearLyapunov] = {}
-    for steps, members in groups.items():
-        for first in range(0, len(members), width // 2):
-            chunk = members[first : first + width // 2]
-            step = RunPlan(0, 1, steps=steps, limits=plan.limits)
-            states, scales = _references(
-                [points[k] for k in chunk], plan, steps, starts_at[chunk], separation, seed
-            )
-            totals = np.zeros(len(chunk))
-            lane_points = [points[k] for k in chunk for _ in (0, 1)]
-            for period in range(1, periods + 1):
-                ends = run_points(lane_points, step, states)
-                states = np.array([_final(r, period) for r in ends])
-                for j in range(len(chunk)):
-                    a, b = states[2 * j], states[2 * j + 1]
-                    d = _distance(a, b, scales[j], points[chunk[j]].speed, period)
-                    totals[j] += math.log(d / separation)
-                    states[2 * j + 1] = a + (b - a) * (separation / d)
-            for j, k in enumerate(chunk):
-                per_period = totals[j] / periods
-                out[k] = GearLyapunov(per_period * points[k].mesh_frequency, per_period, periods)
+    chunks = [
+        members[first : first + width // 2]
+        for members in groups.values()
+        for first in range(0, len(members), width // 2)
+    ]
+    tasks = [
+        (
+            LyapunovChunk(
+                tuple(points[k].speed for k in chunk),
+                tuple(points[k].load for k in chunk),
+                starts_at[chunk],
+                plan.steps_at(points[chunk[0]]),
+            ),
+            plan,
+            periods,
+            separation,
+            seed,
+        )
+        for chunk in chunks
+    ]
+    with Executor(model, workers, scheduler) as executor:
+        done = executor.gather(_chunk_exponents, tasks)
+    out = {k: found for chunk, estimates in zip(chunks, done) for k, found in zip(chunk, estimates)}
     return [out[k] for k in range(len(points))]
+
+
+@dataclass(frozen=True)
+class LyapunovChunk:
+    """One task of `lyapunov_points`: speeds of one step count, a lane pair each, and their starts."""
+
+    speeds: tuple[float, ...]
+    loads: tuple[float, ...]
+    starts: np.ndarray  # (speeds, states)
+    steps: int
+
+
+def _chunk_exponents(
+    model: Model, chunk: LyapunovChunk, plan: RunPlan, periods: int, separation: float, seed: int
+) -> list[GearLyapunov]:
+    """The exponents of one chunk, where the executor runs it (`model` is the executor's): each
+    reference and its perturbed twin side by side, renormalised every period."""
+    points = [model.at(s, q) for s, q in zip(chunk.speeds, chunk.loads)]
+    step = RunPlan(0, 1, steps=chunk.steps, limits=plan.limits)
+    states, scales = _references(points, plan, chunk.steps, chunk.starts, separation, seed)
+    totals = np.zeros(len(points))
+    lane_points = [point for point in points for _ in (0, 1)]
+    for period in range(1, periods + 1):
+        ends = run_points(lane_points, step, states)
+        states = np.array([_final(r, period) for r in ends])
+        for j, point in enumerate(points):
+            a, b = states[2 * j], states[2 * j + 1]
+            d = _distance(a, b, scales[j], point.speed, period)
+            totals[j] += math.log(d / separation)
+            states[2 * j + 1] = a + (b - a) * (separation / d)
+    return [
+        GearLyapunov(totals[j] / periods * point.mesh_frequency, totals[j] / periods, periods)
+        for j, point in enumerate(points)
+    ]

@@ -27,7 +27,7 @@ from modelgen.runtime.plan import RunPlan
 from modelgen.runtime.point import OperatingPoint
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, count_text
 from modelgen.simulate import DIVERGENCE_BOUND, check_size
-from modelgen.execute import Executor
+from modelgen.execute import Executor, check_scheduler
 from modelgen.value_rules import check_integer, check_speeds, check_state, check_workers, real_array
 
 DIRECTIONS = ("up", "down")
@@ -88,6 +88,7 @@ def regime_chart(
     bound: float = DIVERGENCE_BOUND,
     locate_impacts: bool = False,
     limits: Limits = DEFAULT_LIMITS,
+    scheduler: str | None = None,
 ) -> xr.Dataset:
     """Motion class, impact class and rms of the mesh deflection over (load, speed).
 
@@ -107,6 +108,9 @@ def regime_chart(
         Local processes (default all cores): the loads are split between them.
     locate_impacts : bool
         Split the steps that cross +-B, as `run(..., locate_impacts=True)` (the located lane kernel).
+    scheduler : str, optional
+        "tcp://host:port" of a Dask scheduler to run on instead of local processes (the same
+        tasks, each a whole lane batch; the same numbers bit for bit).
 
     Returns
     -------
@@ -133,6 +137,7 @@ def regime_chart(
     check_integer("record_periods", record_periods, 2, "(a motion class needs two Poincaré points)")
     plan = RunPlan(transient_periods, record_periods, None, locate_impacts, bound, limits=limits)
     check_workers(workers)
+    check_scheduler(scheduler)
     speeds = np.sort(check_speeds("speeds", speeds, speed_note(model)))
     loads = real_array("loads", loads, "a finite number or a flat sequence of them")
     if loads.ndim > 1 or loads.size < 1:
@@ -146,7 +151,9 @@ def regime_chart(
     if len(np.unique(loads)) != len(loads):
         raise ParameterError("loads are refused: they must be distinct (each is a row of the chart)")
     rows = [[model.at(float(s), float(q)) for s in speeds] for q in loads]
-    return regime_chart_points(rows, plan, direction=direction, initial_state=initial_state, workers=workers)
+    return regime_chart_points(
+        rows, plan, direction=direction, initial_state=initial_state, workers=workers, scheduler=scheduler
+    )
 
 
 def _grid_of(rows: Sequence[Sequence[OperatingPoint]]) -> tuple[Model, np.ndarray, np.ndarray]:
@@ -183,6 +190,7 @@ def regime_chart_points(
     direction: str = "up",
     initial_state=None,
     workers: int | None = None,
+    scheduler: str | None = None,
 ) -> xr.Dataset:
     """`regime_chart` over a grid of operating points (`Model.at`), as `plan` says: `rows[i][j]` at
     load i and speed j (speeds ascending along each row); the record at least two periods, the
@@ -194,7 +202,7 @@ def regime_chart_points(
         One row per load, one point per speed.
     plan : RunPlan
         The transient, record, bound, located impacts and limits of every run.
-    direction, initial_state, workers :
+    direction, initial_state, workers, scheduler :
         As for `regime_chart`.
 
     Returns
@@ -220,6 +228,7 @@ def regime_chart_points(
             f"method {plan.method!r} is refused here: a regime chart runs the RK4 lane kernel"
         )
     check_workers(workers)
+    check_scheduler(scheduler)
     model, speeds, loads = _grid_of(rows)
     _check_work(model, len(speeds), len(loads), plan, plan.steps_at(rows[0][0]))
     start = (
@@ -238,7 +247,7 @@ def regime_chart_points(
     impact = np.empty((len(loads), len(speeds)), dtype=object)
     rms = np.full((len(loads), len(speeds)), np.nan)
     tasks = [(LoadGroup(tuple(order.tolist()), loads[g], start), plan) for g in groups]
-    with Executor(model, workers, None) as executor:
+    with Executor(model, workers, scheduler) as executor:
         done = executor.gather(_chains, tasks)
     for g, (k, p, i, r) in zip(groups, done):
         if direction == "down":  # back to ascending speeds

@@ -50,6 +50,7 @@ def run(args: argparse.Namespace) -> int:
         transient_periods=args.transient,
         record_periods=args.record,
         workers=args.workers,
+        scheduler=args.scheduler,
     )
     out = Path(args.out)
     write(out / "basins.nc", ds.to_netcdf(None, engine="scipy"))

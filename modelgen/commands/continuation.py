@@ -9,7 +9,7 @@ from types import MappingProxyType
 
 from modelgen.commands import Command
 from modelgen.commands.common import _said, _speed_range
-from modelgen.commands.options import load_option, model_options, speed_option
+from modelgen.commands.options import load_option, model_options, speed_option, workers_option
 from modelgen.fileio import write_atomic
 
 
@@ -34,7 +34,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         type=float,
         help="tolerance of the located bifurcation speeds (default 1e-4 of the range)",
     )
-    p.add_argument("--workers", type=int, help="local processes for the sweeps (default: all cores)")
+    workers_option(p, " for the sweeps")
     p.add_argument("--out", default="results/continue", help="output folder (default results/continue)")
 
 
@@ -63,6 +63,7 @@ def run(args: argparse.Namespace) -> int:
             record_periods=args.record,
             speed_tol=args.speed_tol,
             workers=args.workers,
+            scheduler=args.scheduler,
             progress=bar.update,
         )
     branches, drawn = branches_table(model, traced, args.load)

@@ -67,9 +67,27 @@ def period_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--record", type=int, default=100, help="recorded mesh periods")
 
 
-def workers_option(p: argparse.ArgumentParser) -> None:
-    """--workers: the local processes."""
-    p.add_argument("--workers", type=int, help="local processes (default: all cores)")
+def _scheduler(text: str) -> str:
+    """--scheduler's value: an address of a Dask scheduler, refused at the command line otherwise."""
+    from modelgen.errors import ClusterError  # noqa: PLC0415 (the parser stays light)
+    from modelgen.execute import scheduler_address  # noqa: PLC0415
+
+    try:
+        scheduler_address(text)
+    except ClusterError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return text
+
+
+def workers_option(p: argparse.ArgumentParser, what: str = "") -> None:
+    """--workers and --scheduler: where the runs run, local processes or a Dask cluster."""
+    p.add_argument("--workers", type=int, help=f"local processes{what} (default: all cores)")
+    p.add_argument(
+        "--scheduler",
+        type=_scheduler,
+        metavar="ADDRESS",
+        help=f"a Dask scheduler (tcp://host:port) to run{what or ' the runs'} on instead of local processes",
+    )
 
 
 def run_options(p: argparse.ArgumentParser) -> None:

@@ -53,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
         transient_periods=args.transient,
         record_periods=args.record,
         workers=args.workers,
+        scheduler=args.scheduler,
         locate_impacts=args.locate_impacts,
     )
     out = Path(args.out)

@@ -30,7 +30,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--direction", default="independent", help="independent, up, down or both")
     p.add_argument("--out", required=True, help="NetCDF file; an interrupted sweep resumes from it")
     workers_option(p)
-    p.add_argument("--scheduler", help="address of a Dask scheduler (tcp://host:port) to run on")
     p.add_argument("--plot", help="write the bifurcation map to this PNG")
     p.add_argument(
         "--no-lanes",
@@ -46,12 +45,10 @@ def run(args: argparse.Namespace) -> int:
 
     from modelgen.plots import bifurcation_map
     from modelgen.runtime import load_model
-    from modelgen.sweeps import scheduler_address, sweep
+    from modelgen.sweeps import sweep
 
     if args.speed is not None:
         speeds_from_text(args.speed, _said(args, "speed"))  # refused before the model is loaded
-    if args.scheduler is not None:
-        scheduler_address(args.scheduler)
     model = load_model(args.params, model=args.model, case=args.case)
     speeds = sweep_speeds(args, model)
     args.load = run_load(args, model)

@@ -529,6 +529,7 @@ def trace(
     workers: int | None = None,
     progress=None,
     limits: Limits = DEFAULT_LIMITS,
+    scheduler: str | None = None,
 ) -> Traced:
     """Sweep the range up and down, and continue the periodic orbits found across it.
 
@@ -550,7 +551,7 @@ def trace(
         Bifurcations are located to this (default 1e-4 of the range).
     max_points : int
         At most this many orbits per branch (`continue_orbit`).
-    workers, progress, limits :
+    workers, progress, limits, scheduler :
         As for `sweep` (the limits hold for the sweep and every branch).
 
     Returns
@@ -585,6 +586,7 @@ def trace(
         transient_periods=transient_periods,
         record_periods=record_periods,
         workers=workers,
+        scheduler=scheduler,
         progress=progress,
         limits=limits,
     )

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from modelgen.errors import ParameterError
-from modelgen.execute import scheduler_address
+from modelgen.execute import check_scheduler
 from modelgen.fileio import check_output_file
 from modelgen.lanes import lane_width
 from modelgen.limits import Limits, check_array, check_items, count_text
@@ -81,8 +81,7 @@ def check_sweep(
     if direction not in DIRECTIONS:
         raise ParameterError(f"direction {direction!r} is unknown: choose one of {', '.join(DIRECTIONS)}")
     check_workers(workers)
-    if scheduler is not None:
-        scheduler_address(scheduler)
+    check_scheduler(scheduler)
     if store is not None:
         check_output_file(store, "store")
     X0 = initial_state_of(model, initial_state)

@@ -55,6 +55,7 @@ def sweep_variants(
     locate_impacts: bool = False,
     bound: float = DIVERGENCE_BOUND,
     limits: Limits = DEFAULT_LIMITS,
+    scheduler: str | None = None,
 ) -> list[xr.Dataset]:
     """Up/down sweeps of variants of one model (other parameter values: backlash, damping), a lane
     per variant: at each speed of a chain the variants run side by side in one lane-kernel call.
@@ -66,7 +67,7 @@ def sweep_variants(
         frequency (`lanes.variant_vectors` refuses others; load_model with other `overrides`).
     direction : {'up', 'down', 'both'}
         The chains (independent speeds already run in lanes in `sweep`).
-    speed, load, transient_periods, record_periods, initial_state, workers, locate_impacts, bound, limits :
+    speed, load, transient_periods, record_periods, initial_state, workers, locate_impacts, bound, limits, scheduler :
         As for `sweep`.
 
     Returns
@@ -90,7 +91,13 @@ def sweep_variants(
     plan = RunPlan(transient_periods, record_periods, "rk4", locate_impacts, bound, limits=limits)
     points = speed_points(models[0], speed, load, limits, 2 if direction == "both" else 1)
     return sweep_variants_at(
-        models, points, plan, direction=direction, initial_state=initial_state, workers=workers
+        models,
+        points,
+        plan,
+        direction=direction,
+        initial_state=initial_state,
+        workers=workers,
+        scheduler=scheduler,
     )
 
 
@@ -102,6 +109,7 @@ def sweep_variants_at(
     direction: str = "both",
     initial_state=None,
     workers: int | None = None,
+    scheduler: str | None = None,
 ) -> list[xr.Dataset]:
     """`sweep_variants` at the operating points of the first variant (`Model.at`), as `plan` says
     (the lane kernel: its method None or 'rk4'); the other variants run at the same speeds and load.
@@ -114,7 +122,7 @@ def sweep_variants_at(
         The speeds, at one load, of the first variant.
     plan : RunPlan
         The periods, bound and limits of every run.
-    direction, initial_state, workers :
+    direction, initial_state, workers, scheduler :
         As for `sweep_variants`.
 
     Returns
@@ -145,7 +153,7 @@ def sweep_variants_at(
         raise ParameterError(f"method {plan.method!r} is refused here: variants run in the RK4 lane kernel")
     plan = replace(plan, method="rk4")
     model = models[0]
-    points, X0 = check_sweep(points, plan, direction, initial_state, workers)
+    points, X0 = check_sweep(points, plan, direction, initial_state, workers, scheduler)
     if points[0].model is not model:
         raise ParameterError("sweep_variants_at's points must be of its first variant (Model.at)")
     speeds, load = np.array([p.speed for p in points]), points[0].load
@@ -173,7 +181,7 @@ def sweep_variants_at(
         )
         for name, g in tasks
     ]
-    with Executor(model, workers, None) as executor:
+    with Executor(model, workers, scheduler) as executor:
         done = executor.gather(_variant_chain, arguments)
     results: list[dict] = [{} for _ in models]
     for (name, g), rows in zip(tasks, done):

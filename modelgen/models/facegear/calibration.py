@@ -43,6 +43,7 @@ from modelgen.fileio import write_atomic
 from modelgen.runtime import load_model
 from modelgen.lanes import lane_key
 from modelgen.sweeps import sweep, sweep_variants
+from modelgen.execute import check_scheduler
 from modelgen.value_rules import check_integer, check_workers, is_number
 
 # Plausible ranges (gear-dynamics literature: mesh damping ratios of 1-10 %, backlash of tens of
@@ -136,12 +137,15 @@ def screen(choice: dict, *, points: int = 51) -> float:
 SWEEP_OPTIONS = ("speeds", "transient", "record", "lanes")  # what calibrate passes on to score_many
 
 
-def _check_sweeps(speeds, transient, record, workers, lanes: bool = True) -> None:
+def _check_sweeps(
+    speeds, transient, record, workers, lanes: bool = True, scheduler: str | None = None
+) -> None:
     """Refuse the diagnostic sweeps' settings before any sweep (a motion class needs two points)."""
     check_integer("speeds", speeds, 2, "(speeds of each diagnostic sweep)")
     check_integer("transient", transient, 0, "(transient mesh periods)")
     check_integer("record", record, 2, "(recorded mesh periods: a motion class needs two)")
     check_workers(workers)
+    check_scheduler(scheduler)
     if not isinstance(lanes, (bool, np.bool_)):
         raise ParameterError(f"lanes = {lanes!r} is refused: it must be True or False")
 
@@ -190,10 +194,17 @@ def score(
     record: int = 100,
     workers: int | None = None,
     screened: float = math.nan,
+    scheduler: str | None = None,
 ) -> Candidate:
     """The phenomena a parameter choice shows at the paper's speeds, from diagnostic sweeps."""
     return score_many(
-        [choice], speeds=speeds, transient=transient, record=record, workers=workers, screened=[screened]
+        [choice],
+        speeds=speeds,
+        transient=transient,
+        record=record,
+        workers=workers,
+        screened=[screened],
+        scheduler=scheduler,
     )[0]
 
 
@@ -215,18 +226,26 @@ def score_many(
     workers: int | None = None,
     screened=None,
     lanes: bool = True,
+    scheduler: str | None = None,
 ) -> list[Candidate]:
     """`score` of each choice. Choices that differ only in values the lanes may vary (backlash,
     Rayleigh and mesh damping: the same inputs) run their up and down sweeps side by side, a lane per
     choice (`sweep_variants`), which gives each the numbers of its own sweep bit for bit;
-    lanes=False sweeps them one by one."""
-    _check_sweeps(speeds, transient, record, workers, lanes)
+    lanes=False sweeps them one by one. scheduler: a Dask scheduler's address ("tcp://host:port")
+    to run every sweep's tasks on instead of local processes (the same scores)."""
+    _check_sweeps(speeds, transient, record, workers, lanes, scheduler)
     reference = load_model().params
     screened = [math.nan] * len(choices) if screened is None else list(screened)
     overrides = [_overrides(reference, c) for c in choices]
     models = [load_model(case=c["case"], overrides=o) for c, o in zip(choices, overrides)]
     grid = np.linspace(*RANGE, speeds)
-    options = dict(direction="both", transient_periods=transient, record_periods=record, workers=workers)
+    options = dict(
+        direction="both",
+        transient_periods=transient,
+        record_periods=record,
+        workers=workers,
+        scheduler=scheduler,
+    )
     zooms: dict[int, object] = {}
     for group in _lane_groups(models) if lanes else [[k] for k in range(len(models))]:
         if lanes:
@@ -244,6 +263,7 @@ def score_many(
             transient_periods=transient,
             record_periods=record,
             workers=workers,
+            scheduler=scheduler,
         )
         periodic_low = all(m.kind == "period-n" for m in motion_classes(low))
         shown = (1.0 if periodic_low else 0.0, *_phenomena(zooms[k]))
@@ -306,6 +326,7 @@ def calibrate(
     confirm_transient: int = 2000,
     workers: int | None = None,
     log: Callable[[str], None] = lambda _: None,
+    scheduler: str | None = None,
     **options,
 ) -> list[Candidate]:
     """Screen every combination; sweep the `top` screened ones with every backlash, and the
@@ -332,6 +353,7 @@ def calibrate(
         options.get("record", 100),
         workers,
         options.get("lanes", True),
+        scheduler,
     )
     _check_space(space, backlash)
     combos = combinations(space)
@@ -345,7 +367,11 @@ def calibrate(
             chosen.append((ref_screen, baseline))
     log(f"scoring {len(chosen)} candidates by up and down sweeps")
     candidates = score_many(
-        [c for _, c in chosen], workers=workers, screened=[s for s, _ in chosen], **options
+        [c for _, c in chosen],
+        workers=workers,
+        screened=[s for s, _ in chosen],
+        scheduler=scheduler,
+        **options,
     )
     for c in candidates:
         log(f"  {c.score:.2f}: {c.values}")
@@ -366,6 +392,7 @@ def calibrate(
     confirmed = score_many(
         [c.values for c in again],
         workers=workers,
+        scheduler=scheduler,
         screened=[c.screen for c in again],
         speeds=confirm_speeds,
         transient=confirm_transient,

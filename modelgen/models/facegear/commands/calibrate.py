@@ -44,7 +44,12 @@ def run(args: argparse.Namespace) -> int:
     )
 
     candidates = calibrate(
-        top=args.top, confirm=args.confirm, transient=args.transient, workers=args.workers, log=print
+        top=args.top,
+        confirm=args.confirm,
+        transient=args.transient,
+        workers=args.workers,
+        log=print,
+        scheduler=args.scheduler,
     )
     best = candidates[0]
     print(

@@ -31,7 +31,9 @@ def run(args: argparse.Namespace) -> int:
             bar.set_description_str(f"reproduce, stage {bar.n + 1}: {message[:50]}")
             bar.update(1)
 
-        report = reproduce(Path(args.out), quick=args.quick, workers=args.workers, log=log)
+        report = reproduce(
+            Path(args.out), quick=args.quick, workers=args.workers, log=log, scheduler=args.scheduler
+        )
     print(f"report -> {report}")
     return 0
 

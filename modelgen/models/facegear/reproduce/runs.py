@@ -28,6 +28,7 @@ from modelgen.analysis.dynamic_factor import dynamic_factor_map
 from modelgen.analysis.motion import motion_name
 from modelgen.analysis.resonance import campbell_crossings, modes
 from modelgen.errors import ModelgenError
+from modelgen.execute import check_scheduler
 from modelgen.fileio import write_atomic
 from modelgen.models.facegear.paper import CLAIMED_SPEEDS
 from modelgen.models.facegear.reproduce.claims import _confirm_chaos, _label, claims
@@ -46,6 +47,7 @@ from modelgen.plots import bifurcation_map, campbell_diagram, map_with_dynamic_f
 from modelgen.runtime import load_model
 from modelgen.simulate import run
 from modelgen.sweeps import sweep
+from modelgen.value_rules import check_workers
 
 
 def _harmonics(ds: xr.Dataset, per_speed: float) -> np.ndarray:
@@ -67,9 +69,19 @@ def _tag(case) -> str:
 
 
 def reproduce(
-    out: Path, *, quick: bool = False, workers: int | None = None, log: Callable[[str], None] = print
+    out: Path,
+    *,
+    quick: bool = False,
+    workers: int | None = None,
+    log: Callable[[str], None] = print,
+    scheduler: str | None = None,
 ) -> Path:
-    """Run the sweeps, write Figs 6-15 analogs and report.md into `out`; return the report's path."""
+    """Run the sweeps, write Figs 6-15 analogs and report.md into `out`; return the report's path.
+    The sweeps and searches run in `workers` local processes, or on the Dask scheduler at
+    `scheduler` ("tcp://host:port"), with the same numbers."""
+    check_workers(workers)
+    check_scheduler(scheduler)
+    where = dict(workers=workers, scheduler=scheduler)
     grids = Grids.quick() if quick else Grids.paper()
     out = Path(out)
     t0 = time.perf_counter()
@@ -79,9 +91,9 @@ def reproduce(
     common = dict(
         transient_periods=grids.transient,
         record_periods=grids.record,
-        workers=workers,
         series=("delta",),
         samples_per_period=grids.samples_per_period,
+        **where,
     )
     log(f"sweeps 100..10000 rpm ({len(grids.full_rpm)} speeds), unmodified, 10 and 600 N m")
     light = sweep(unmodified, grids.full_rpm, 10.0, **common)
@@ -90,7 +102,7 @@ def reproduce(
     for case in (1, 2, 3):
         log(f"sweep 100..10000 rpm, case {case}, 600 N m")
         cases[case] = sweep(load_model(case=case), grids.full_rpm, 600.0, **common)
-    findings = {case: _zoom_findings(case, grids, workers, log) for case in ZOOM_CASES}
+    findings = {case: _zoom_findings(case, grids, where, log) for case in ZOOM_CASES}
 
     log("figures 6-15 and the Campbell diagrams")
     figures = {}
@@ -134,7 +146,9 @@ def reproduce(
     log("the claims and the report")
     seconds = time.perf_counter() - t0
     machine = (
-        f"{os.cpu_count()} cores, {workers or os.cpu_count()} workers, load average {load_at_start:.1f} at the "
+        f"{os.cpu_count()} cores, "
+        f"{f'Dask scheduler {scheduler}' if scheduler else f'{workers or os.cpu_count()} workers'}, "
+        f"load average {load_at_start:.1f} at the "
         f"start and {os.getloadavg()[0]:.1f} at the end"
     )
     report = _report(
@@ -167,7 +181,7 @@ def _marks() -> tuple[tuple[float, str], ...]:
     return tuple((c.rpm, f"{c.rpm:g}") for c in CLAIMED_SPEEDS)
 
 
-def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
+def _zoom_findings(case, grids: Grids, where: dict, log) -> ZoomFindings:
     """Up and down sweeps 5000-7500 rpm at 600 N m, the dynamic factor and Campbell crossings,
     period doublings, chaos confirmed by the Lyapunov exponent, coexisting-attractor searches at
     the paper's speeds and where the sweeps disagree, and the period-1 branch's continuation."""
@@ -182,8 +196,8 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
         direction="both",
         transient_periods=grids.transient,
         record_periods=grids.record,
-        workers=workers,
         locate_impacts=True,
+        **where,
     )
     log(f"dynamic factor and Campbell crossings, {_label(case)}")
     df = dynamic_factor_map(model, grids.df_rpm, 600.0)
@@ -227,8 +241,8 @@ def _zoom_findings(case, grids: Grids, workers, log) -> ZoomFindings:
             starts,
             transient_periods=grids.search_transient,
             record_periods=grids.record,
-            workers=workers,
             locate_impacts=True,
+            **where,
         )
     branch = None
     if case in grids.continuation:

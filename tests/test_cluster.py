@@ -1,0 +1,95 @@
+"""Every ensemble analysis on a Dask cluster: a LocalCluster of two worker processes gives the
+numbers of the local run bit for bit (basins, regime charts, variants, Lyapunov exponents,
+calibrate's scoring), and every command with --workers takes --scheduler, refused when it is not
+an address."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import modelgen
+from modelgen.analysis.lyapunov import lyapunov_speeds
+from modelgen.cli import main
+from tests.refusals import captured, exit_code
+
+distributed = pytest.importorskip("distributed")  # a test extra
+
+pytestmark = pytest.mark.xdist_group("local-cluster")
+
+
+@pytest.fixture(scope="module")
+def scheduler():
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
+        yield cluster.scheduler_address
+
+
+@pytest.fixture(scope="module")
+def spur():
+    return modelgen.load_model(model="spur")
+
+
+def test_basins_on_a_cluster_equal_the_local_map(spur, scheduler):
+    options = dict(grid={"delta": (-2.0, 3.0, 5), "delta_dot": (-1.5, 1.5, 4)}, record_periods=16)
+    local = modelgen.basins(spur, 0.85, 0.1, workers=1, **options)
+    remote = modelgen.basins(spur, 0.85, 0.1, scheduler=scheduler, **options)
+    xr.testing.assert_identical(local, remote)
+
+
+def test_a_regime_chart_on_a_cluster_equals_the_local_chart(spur, scheduler):
+    options = dict(record_periods=16, transient_periods=100)
+    local = modelgen.regime_chart(spur, [0.5, 0.9, 1.3], [0.05, 0.1], workers=1, **options)
+    remote = modelgen.regime_chart(spur, [0.5, 0.9, 1.3], [0.05, 0.1], scheduler=scheduler, **options)
+    xr.testing.assert_identical(local, remote)
+
+
+def test_variants_on_a_cluster_equal_the_local_sweeps(scheduler):
+    variants = [modelgen.load_model(model="spur", overrides={"zeta": z}) for z in (0.02, 0.1)]
+    options = dict(transient_periods=100, record_periods=4)
+    local = modelgen.sweep_variants(variants, [0.8, 0.9, 1.0], 0.1, workers=1, **options)
+    remote = modelgen.sweep_variants(variants, [0.8, 0.9, 1.0], 0.1, scheduler=scheduler, **options)
+    for a, b in zip(local, remote):
+        xr.testing.assert_identical(a, b)
+
+
+def test_lyapunov_exponents_on_a_cluster_equal_the_local_ones(spur, scheduler):
+    options = dict(transient_periods=50, periods=20)
+    local = lyapunov_speeds(spur, [0.5, 0.9, 1.3], 0.1, **options)
+    remote = lyapunov_speeds(spur, [0.5, 0.9, 1.3], 0.1, scheduler=scheduler, **options)
+    assert remote == local
+
+
+def test_calibrates_scoring_on_a_cluster_equals_the_local_scores(scheduler):
+    from modelgen.models.facegear.calibration import REFERENCE, score_many
+
+    choices = [dict(REFERENCE, half_backlash=20e-6)]
+    options = dict(speeds=2, transient=10, record=2)
+    local = score_many(choices, workers=1, **options)
+    remote = score_many(choices, scheduler=scheduler, **options)
+    assert [c.shown for c in remote] == [c.shown for c in local]
+    assert [c.score for c in remote] == [c.score for c in local]
+
+
+@pytest.mark.parametrize("command", ["sweep", "basins", "regimes", "continue", "calibrate", "reproduce"])
+def test_every_command_with_workers_takes_a_scheduler_and_refuses_a_bad_one(command, capsys):
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    assert "--scheduler ADDRESS" in capsys.readouterr().out
+    code = exit_code(main, [command, "--scheduler", "bogus"])
+    captured(capsys, code, "--scheduler", "scheduler 'bogus' is refused", "tcp://host:port")
+
+
+def test_a_bad_scheduler_is_refused_before_any_work(spur):
+    from modelgen.errors import ClusterError
+
+    for call in (
+        lambda: modelgen.basins(spur, 0.85, 0.1, grid={"delta": (0.0, 1.0, 2)}, scheduler="bogus"),
+        lambda: modelgen.regime_chart(spur, [0.9], [0.1], scheduler="host-without-port"),
+        lambda: lyapunov_speeds(spur, [0.9], 0.1, scheduler="tcp://h:0"),
+    ):
+        with pytest.raises(ClusterError, match="is refused"):
+            call()
+    assert np.isfinite(spur.params["zeta"])
