@@ -72,7 +72,12 @@ class Executor:
                     "scheduler= needs dask.distributed: pip install 'modelgen[cluster]'"
                 ) from None
             self._client = _connect(Client, self.scheduler)
-            self._model_future = self._client.scatter(self.model, broadcast=True)
+            try:
+                self._model_future = self._client.scatter(self.model, broadcast=True)
+                _check_workers(self._client, self._model_future, self.model, self.scheduler)
+            except BaseException:
+                self._client.close()
+                raise
         else:
             n = self.workers or os.cpu_count() or 1
             if n > 1:
@@ -161,6 +166,55 @@ def _connect(client_type, address: str):
             f"scheduler {address} does not answer as a Dask scheduler within {CONNECT_TIMEOUT:g} s "
             f"({str(exc).splitlines()[0] if str(exc) else type(exc).__name__})"
         ) from None
+
+
+def identity(model: Model) -> dict[str, object]:
+    """What decides a run's numbers besides its inputs: the versions of modelgen, sympy (which
+    derived the generated files) and numpy (the input tables), the generated model's input hash
+    and the backend that runs it (the C, or CasADi where no compiler works). The lane width is
+    not among them: every lane equals the scalar run bit for bit, on any CPU."""
+    from importlib.metadata import PackageNotFoundError, version  # noqa: PLC0415
+
+    def of(package: str) -> str:
+        try:
+            return version(package)
+        except PackageNotFoundError:
+            return "not installed"
+
+    return {
+        "modelgen": of("modelgen"),
+        "sympy": of("sympy"),
+        "numpy": of("numpy"),
+        "model": f"{model.name} {model.generated.input_hash}",
+        "backend": "CasADi (no C compiler)"
+        if getattr(model.backend, "fallback", False)
+        else model.backend.name,
+    }
+
+
+def _identity_there(model: Model) -> dict[str, object]:
+    return identity(model)  # by name: the worker's own modelgen answers
+
+
+def _check_workers(client, model_future, model: Model, address: str) -> None:
+    """Refuse, naming the worker, a cluster where a worker would compute other numbers than here."""
+    here = identity(model)
+    workers = sorted(client.scheduler_info().get("workers", {}))
+    if not workers:
+        raise ClusterError(f"scheduler {address} has no workers: start some (dask worker {address})")
+    futures = [
+        client.submit(_call, _identity_there, (), model=model_future, workers=[w], pure=False)
+        for w in workers
+    ]
+    for worker, future in zip(workers, futures):
+        there = future.result()
+        differ = [
+            f"{k} {there.get(k)} where this process has {v}" for k, v in here.items() if there.get(k) != v
+        ]
+        if differ:
+            raise ClusterError(
+                f"worker {worker} is refused: it would compute other numbers ({'; '.join(differ)})"
+            )
 
 
 class _Done:

@@ -5,6 +5,8 @@ an address."""
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -93,3 +95,56 @@ def test_a_bad_scheduler_is_refused_before_any_work(spur):
         with pytest.raises(ClusterError, match="is refused"):
             call()
     assert np.isfinite(spur.params["zeta"])
+
+
+def test_a_worker_elsewhere_runs_a_users_model_folder_it_cannot_see(tmp_path):
+    """A worker in another working directory, with another compile cache, and no access to the
+    client's model folder (moved away once the client loaded it) runs that model from the folder
+    the recipe carries, built through its own cache: the sweep equals the local one bit for bit."""
+    import shutil
+    import subprocess
+    import sys
+
+    from modelgen.resources import generated_dir
+
+    folder = tmp_path / "mine" / "spur"
+    shutil.copytree(generated_dir() / "spur", folder)
+    model = modelgen.load_model(model=str(folder))
+    options = dict(transient_periods=100, record_periods=4)
+    local = modelgen.sweep(model, [0.8, 0.9, 1.0], 0.1, workers=1, **options)
+    folder.rename(tmp_path / "mine" / "hidden")  # the worker cannot see it now
+    elsewhere, cache = tmp_path / "elsewhere", tmp_path / "worker-cache"
+    elsewhere.mkdir()
+    with distributed.LocalCluster(n_workers=0, dashboard_address=None) as cluster:
+        env = {**os.environ, "MODELGEN_CACHE_DIR": str(cache)}
+        worker = subprocess.Popen(
+            [sys.executable, "-m", "distributed.cli.dask_worker", cluster.scheduler_address,
+             "--nthreads", "1", "--no-dashboard"],
+            cwd=elsewhere, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        )  # fmt: skip
+        try:
+            with distributed.Client(cluster.scheduler_address) as client:
+                client.wait_for_workers(1, timeout=60)
+            remote = modelgen.sweep(
+                model, [0.8, 0.9, 1.0], 0.1, scheduler=cluster.scheduler_address, **options
+            )
+        finally:
+            worker.terminate()
+            worker.wait(timeout=30)
+    xr.testing.assert_identical(local, remote)
+    built = list((cache / "models").glob("spur-*/spur/model.json"))
+    assert len(built) == 1 and list(cache.glob("spur-*.so")), (
+        "the worker built the carried model in its own cache"
+    )
+
+
+def test_a_worker_that_would_compute_other_numbers_is_refused_by_name(spur, scheduler, monkeypatch):
+    from modelgen import execute
+    from modelgen.errors import ClusterError
+
+    real = execute.identity
+    monkeypatch.setattr(execute, "identity", lambda model: {**real(model), "sympy": "0.0-this-process"})
+    with pytest.raises(
+        ClusterError, match=r"worker tcp://[^ ]+ is refused: it would compute other numbers \(sympy "
+    ):
+        modelgen.basins(spur, 0.85, 0.1, grid={"delta": (0.0, 1.0, 2)}, record_periods=4, scheduler=scheduler)

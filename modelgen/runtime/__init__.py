@@ -3,9 +3,10 @@ point (`Model.at` -> `OperatingPoint`), run as a plan says (`RunPlan`). Reads ge
 generated model's folder); never imports sympy.
 
 Its rooms: this one (loading: `load_model`, the `Recipe` a worker rebuilds a model from, the
-backend's choice), `model` (`Model`: rhs, Jacobian, parameters), `inputs` and `modes` (its inputs
-and its linearisation), `point` (`OperatingPoint`), `plan` (`RunPlan`, the step rule, the method's
-choice) and `drive` (`Drive`: the speed's and the load's names and units).
+backend's choice), `carried` (a user's generated folder carried to a worker that cannot see it),
+`model` (`Model`: rhs, Jacobian, parameters), `inputs` and `modes` (its inputs and its
+linearisation), `point` (`OperatingPoint`), `plan` (`RunPlan`, the step rule, the method's choice)
+and `drive` (`Drive`: the speed's and the load's names and units).
 
 Where a model's values come from is what its model.json says: the parameter set its model file
 names (a plugin, `modelgen.parameter_sets`: values, provenance and the inputs of each case), or the
@@ -23,6 +24,7 @@ from typing import Any
 
 from modelgen import parameter_sets
 from modelgen.backends import CasadiBackend, CBackend
+from modelgen.runtime.carried import Files, folder_files, holds, materialize
 from modelgen.declared_values import (
     DeclaredValues,
     check_input_signs,
@@ -92,12 +94,17 @@ class Recipe:
     case: object
     own: dict  # overrides of the model file's own parameters (those the parameter set does not supply)
     backend: str
+    # a user's generated folder, file by file as it was loaded, for a worker that cannot see it
+    # (a shipped model is every worker's own)
+    files: Files = ()
 
     def rebuild(self) -> Model:
-        """The model again (in a worker process): `load_model` of these values."""
-        return load_model(
-            self.params, model=self.model, case=self.case, overrides=self.own, backend=self.backend
-        )
+        """The model again (in a worker process): `load_model` of these values, from the carried
+        folder written into this machine's cache where the client's folder is not here."""
+        model = self.model
+        if self.files and not holds(Path(model), self.files):
+            model = str(materialize(Path(model).name, self.files))
+        return load_model(self.params, model=model, case=self.case, overrides=self.own, backend=self.backend)
 
 
 def _parameter_set(generated: GeneratedModel, drive: Drive) -> ParameterSet:
@@ -220,5 +227,12 @@ def load_model(
         backend,
     )
     shipped = isinstance(model, str) and model == generated.name
-    recipe = Recipe(model if shipped else str(generated.root.resolve()), resolved, case, own, backend)
+    recipe = Recipe(
+        model if shipped else str(generated.root.resolve()),
+        resolved,
+        case,
+        own,
+        backend,
+        () if shipped else folder_files(generated.root),
+    )
     return Model(generated, _backend(generated, backend), chosen, resolved, case, inputs, base, recipe)

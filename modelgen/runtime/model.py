@@ -333,5 +333,6 @@ class Model(ModelInputs, ModelModes):
         )
 
     def __reduce__(self):
-        """Rebuild in another process (workers, Dask) from the parameter values and the case."""
+        """Rebuild in another process (workers, Dask) from the parameter values and the case (and a
+        user's generated folder, carried for a worker that cannot see it)."""
         return (self._recipe.rebuild, ())
