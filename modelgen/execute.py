@@ -103,8 +103,22 @@ class Executor:
         out: list = [None] * len(arguments)
         while futures:
             for future in self.wait(list(futures)):
-                out[futures.pop(future)] = future.result()
+                k = futures.pop(future)
+                out[k] = self._result(future, k, len(arguments))
         return out
+
+    def _result(self, future, k: int, n: int):
+        """A task's result; on a cluster, a task whose workers kept dying is named (Dask runs a lost
+        worker's tasks again elsewhere, up to distributed.scheduler.allowed-failures times)."""
+        try:
+            return future.result()
+        except Exception as exc:
+            if self._client is None or type(exc).__name__ != "KilledWorker":
+                raise
+            raise ClusterError(
+                f"task {k + 1} of {n} failed on {self.scheduler}: every worker it ran on died "
+                f"({str(exc).splitlines()[0]}); what a resumable store holds is kept"
+            ) from None
 
     def wait(self, futures):
         if self._client is not None:

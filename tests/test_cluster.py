@@ -148,3 +148,39 @@ def test_a_worker_that_would_compute_other_numbers_is_refused_by_name(spur, sche
         ClusterError, match=r"worker tcp://[^ ]+ is refused: it would compute other numbers \(sympy "
     ):
         modelgen.basins(spur, 0.85, 0.1, grid={"delta": (0.0, 1.0, 2)}, record_periods=4, scheduler=scheduler)
+
+
+def _dies_once(model, k: int, marker: str) -> tuple[int, str]:
+    """The first call ends its worker's process (as a machine lost mid-run); every other returns."""
+    if k == 2 and not os.path.exists(marker):
+        open(marker, "w").close()
+        os._exit(1)
+    return k, model.name
+
+
+def test_a_worker_lost_mid_run_costs_its_task_not_the_run(spur, scheduler, tmp_path):
+    from modelgen.execute import Executor
+
+    with Executor(spur, None, scheduler) as executor:
+        done = executor.gather(_dies_once, [(k, str(tmp_path / "died")) for k in range(6)])
+    assert (tmp_path / "died").exists()  # a worker did die
+    assert done == [(k, "spur") for k in range(6)]  # its task ran again elsewhere
+
+
+def _always_dies(model, k: int) -> int:
+    os._exit(1)
+
+
+def test_a_task_whose_workers_keep_dying_is_named(spur):
+    import dask
+
+    from modelgen.errors import ClusterError
+    from modelgen.execute import Executor
+
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        with distributed.LocalCluster(n_workers=1, threads_per_worker=1, dashboard_address=None) as cluster:
+            with pytest.raises(
+                ClusterError, match=r"task 1 of 1 failed on tcp://.*every worker it ran on died"
+            ):
+                with Executor(spur, None, cluster.scheduler_address) as executor:
+                    executor.gather(_always_dies, [(0,)])
