@@ -74,7 +74,8 @@ class Executor:
             self._client = _connect(Client, self.scheduler)
             try:
                 self._model_future = self._client.scatter(self.model, broadcast=True)
-                _check_workers(self._client, self._model_future, self.model, self.scheduler)
+                self._identity = identity(self.model)
+                _check_workers(self._client, self._model_future, self._identity)
             except BaseException:
                 self._client.close()
                 raise
@@ -92,7 +93,9 @@ class Executor:
     def submit(self, function: Callable, args: tuple):
         """A future of function(model, *args), run where the runs are (a worker, the cluster, this process)."""
         if self._client is not None:
-            return self._client.submit(_call, function, args, model=self._model_future, pure=False)
+            return self._client.submit(
+                _call_checked, function, args, self._identity, model=self._model_future, pure=False
+            )
         if self._pool is not None:
             return self._pool.submit(_call, function, args)
         return _Done(_call(function, args, model=self.model))
@@ -206,29 +209,47 @@ def identity(model: Model) -> dict[str, object]:
     }
 
 
-def _identity_there(model: Model) -> dict[str, object]:
-    return identity(model)  # by name: the worker's own modelgen answers
+_checked: set[tuple] = set()  # on a worker: the identities it was found to share
 
 
-def _check_workers(client, model_future, model: Model, address: str) -> None:
-    """Refuse, naming the worker, a cluster where a worker would compute other numbers than here."""
-    here = identity(model)
+def _call_checked(function, args: tuple, expected: dict, model: Model):
+    """`_call` on a Dask worker, once it is known to compute the client's numbers: a worker that
+    joined after the run began is checked at its first task."""
+    key = tuple(sorted(expected.items()))
+    if key not in _checked:
+        _refuse_other_numbers(_worker_address(), identity(model), expected)
+        _checked.add(key)
+    return _call(function, args, model)
+
+
+def _worker_address() -> str:
+    from distributed import get_worker  # noqa: PLC0415 (runs on a Dask worker)
+
+    return get_worker().address
+
+
+def _identity_there(model: Model) -> tuple[str, dict[str, object]]:
+    return _worker_address(), identity(model)  # by name: the worker's own modelgen answers
+
+
+def _refuse_other_numbers(worker: str, there: dict, here: dict) -> None:
+    differ = [f"{k} {there.get(k)} where this process has {v}" for k, v in here.items() if there.get(k) != v]
+    if differ:
+        raise ClusterError(
+            f"worker {worker} is refused: it would compute other numbers ({'; '.join(differ)})"
+        )
+
+
+def _check_workers(client, model_future, here: dict) -> None:
+    """Refuse, naming it, a worker of the cluster that would compute other numbers than here (a
+    worker that joins later is checked at its first task)."""
     workers = sorted(client.scheduler_info().get("workers", {}))
-    if not workers:
-        raise ClusterError(f"scheduler {address} has no workers: start some (dask worker {address})")
     futures = [
         client.submit(_call, _identity_there, (), model=model_future, workers=[w], pure=False)
         for w in workers
     ]
-    for worker, future in zip(workers, futures):
-        there = future.result()
-        differ = [
-            f"{k} {there.get(k)} where this process has {v}" for k, v in here.items() if there.get(k) != v
-        ]
-        if differ:
-            raise ClusterError(
-                f"worker {worker} is refused: it would compute other numbers ({'; '.join(differ)})"
-            )
+    for future in futures:
+        _refuse_other_numbers(*future.result(), here)
 
 
 class _Done:

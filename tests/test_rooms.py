@@ -101,6 +101,7 @@ WHOLE = {
     "test_rooms.py": "these size and tree rules",
     "test_style.py": "ruff over the tree",
     "test_located.py": "located impacts through runs, lanes and sweeps together",
+    "test_cluster.py": "every ensemble analysis and command on a Dask cluster (execute, analyses, commands together)",
     "test_hostile_*.py": "bad input by class (issue 20's classes), across the package",
     "analysis/test_analysis.py": "the analyses together on systems whose answers are known",
     "analysis/test_settling.py": "unsettled runs and minimal periods across motion, basins, regimes",

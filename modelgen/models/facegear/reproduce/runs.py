@@ -145,12 +145,7 @@ def reproduce(
 
     log("the claims and the report")
     seconds = time.perf_counter() - t0
-    machine = (
-        f"{os.cpu_count()} cores, "
-        f"{f'Dask scheduler {scheduler}' if scheduler else f'{workers or os.cpu_count()} workers'}, "
-        f"load average {load_at_start:.1f} at the "
-        f"start and {os.getloadavg()[0]:.1f} at the end"
-    )
+    machine = _machine(workers, scheduler, load_at_start)
     report = _report(
         grids,
         claims(
@@ -175,6 +170,15 @@ def reproduce(
     path = out / "report.md"
     write_atomic(path, report)
     return path
+
+
+def _machine(workers: int | None, scheduler: str | None, load_at_start: float) -> str:
+    """Where the report's time was taken: the cores, the workers (or the cluster) and the load."""
+    where = f"Dask scheduler {scheduler}" if scheduler else f"{workers or os.cpu_count()} workers"
+    return (
+        f"{os.cpu_count()} cores, {where}, load average {load_at_start:.1f} at the start and "
+        f"{os.getloadavg()[0]:.1f} at the end"
+    )
 
 
 def _marks() -> tuple[tuple[float, str], ...]:

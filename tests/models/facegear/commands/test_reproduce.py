@@ -8,7 +8,7 @@ from modelgen.cli import main
 def test_reproduce_prints_its_stages_and_a_bar_counts_them(tmp_path, capsys, monkeypatch):
     import modelgen.models.facegear.reproduce
 
-    def fake(out, *, quick=False, workers=None, log=print):
+    def fake(out, *, quick=False, workers=None, log=print, scheduler=None):
         for stage in ("sweeps 100..10000 rpm", "basins", "report"):
             log(stage)
         return Path(out) / "report.md"
