@@ -11,9 +11,7 @@ from __future__ import annotations
 
 import os
 import re
-import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
@@ -117,45 +115,22 @@ def _model_file_table(out: Path) -> None:
     _write(out / "model-file-keys.md", "\n".join(lines) + "\n")
 
 
-_REPRODUCTION: dict = {}  # the quick reproduction's process, while the gallery runs beside it
-
-
-def _start_reproduction(app) -> None:
-    """Start the quick report in a process of its own before the gallery runs its examples: the two
-    share the cores (the reproduction's single-process stages leave one idle), and the report is
-    awaited before any page is read (`_reproduction`)."""
-    out = DOCS / "_generated" / "reproduce"
-    report = out / "report.md"
-    if not (report.exists() and os.environ.get("MODELGEN_DOCS_REUSE") == "1"):
-        env = {**os.environ, "MPLBACKEND": "Agg"}
-        command = [sys.executable, "-m", "modelgen", "reproduce", "--quick", "--out", str(out)]
-        log = tempfile.TemporaryFile()
-        _REPRODUCTION["process"] = subprocess.Popen(command, env=env, stdout=log, stderr=subprocess.STDOUT)
-        _REPRODUCTION["log"] = log
-    # the page the report is shown on exists when Sphinx lists its sources; its text comes later
-    if not (out / "report-site.md").exists():
-        _write(out / "report-site.md", "(the quick reproduction is running)\n")
-
-
-def _reproduction(app, env, docnames) -> None:
+def _reproduction(out: Path) -> None:
     """The quick report, its figure links made images (the site shows them; the report links them)."""
-    out = DOCS / "_generated" / "reproduce"
-    process = _REPRODUCTION.pop("process", None)
-    if process is not None:
-        log = _REPRODUCTION.pop("log")
-        if process.wait() != 0:
-            log.seek(0)
-            raise RuntimeError(
-                f"modelgen reproduce --quick failed:\n{log.read().decode(errors='replace')[-4000:]}"
-            )
-    text = re.sub(r"\[([^\]]+\.png)\]\(([^)]+\.png)\)", r"\n\n![\1](\2)\n", (out / "report.md").read_text())
-    _write(out / "report-site.md", text)
+    report = out / "reproduce" / "report.md"
+    if not (report.exists() and os.environ.get("MODELGEN_DOCS_REUSE") == "1"):
+        from modelgen.models.facegear.reproduce import reproduce
+
+        reproduce(out / "reproduce", quick=True, log=lambda _: None)
+    text = re.sub(r"\[([^\]]+\.png)\]\(([^)]+\.png)\)", r"\n\n![\1](\2)\n", report.read_text())
+    _write(out / "reproduce" / "report-site.md", text)
 
 
 def _generate(app) -> None:
     out = DOCS / "_generated"
     _model_pages(out)
     _model_file_table(out)
+    _reproduction(out)
 
 
 def _unsplit_math(app, doctree) -> None:
@@ -172,7 +147,5 @@ def _unsplit_math(app, doctree) -> None:
 
 
 def setup(app):
-    app.connect("builder-inited", _start_reproduction, priority=100)  # before the gallery's examples
     app.connect("builder-inited", _generate)
-    app.connect("env-before-read-docs", _reproduction)
     app.connect("doctree-read", _unsplit_math)
