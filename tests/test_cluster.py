@@ -184,3 +184,32 @@ def test_a_task_whose_workers_keep_dying_is_named(spur):
             ):
                 with Executor(spur, None, cluster.scheduler_address) as executor:
                     executor.gather(_always_dies, [(0,)])
+
+
+class _Stop(Exception):
+    pass
+
+
+def test_a_sweep_stopped_on_a_cluster_resumes_from_its_store(spur, scheduler, tmp_path):
+    store = tmp_path / "sweep.nc"
+    speeds = np.linspace(0.5, 1.5, 24)
+    options = dict(transient_periods=50, record_periods=4, lanes=False)
+    seen = []
+
+    def stop(count: int) -> None:
+        seen.append(count)
+        if sum(seen) >= 6:
+            raise _Stop  # as a client that dies mid-run: the finished speeds are in the store
+
+    with pytest.raises(_Stop):
+        modelgen.sweep(spur, speeds, 0.1, scheduler=scheduler, store=store, progress=stop, **options)
+    finished = len(list((tmp_path / "sweep.nc.partial").glob("*.npz")))
+    assert 6 <= finished < 24 and not store.exists()
+    count = []
+    resumed = modelgen.sweep(
+        spur, speeds, 0.1, scheduler=scheduler, store=store, progress=count.append, **options
+    )
+    assert count[0] == finished  # the stored speeds were not run again
+    whole = modelgen.sweep(spur, speeds, 0.1, workers=1, **options)
+    for name in ("poincare", "final_state", "delta_rms", "force_max", "separation_periods"):
+        assert np.array_equal(resumed[name].values, whole[name].values), name
