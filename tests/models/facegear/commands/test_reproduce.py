@@ -23,3 +23,27 @@ def test_reproduce_prints_its_stages_and_a_bar_counts_them(tmp_path, capsys, mon
         f"report -> {tmp_path / 'report.md'}",
     ]
     assert printed.err == ""
+
+
+def test_reproduce_passes_its_workers_and_scheduler_on(tmp_path, monkeypatch):
+    import modelgen.models.facegear.reproduce
+
+    seen = {}
+
+    def fake(out, *, quick=False, workers=None, log=print, scheduler=None):
+        seen.update(quick=quick, workers=workers, scheduler=scheduler)
+        return Path(out) / "report.md"
+
+    monkeypatch.setattr(modelgen.models.facegear.reproduce, "reproduce", fake)
+    argv = [
+        "reproduce",
+        "--quick",
+        "--out",
+        str(tmp_path),
+        "--workers",
+        "3",
+        "--scheduler",
+        "tcp://127.0.0.1:8786",
+    ]
+    assert main(argv) == 0
+    assert seen == {"quick": True, "workers": 3, "scheduler": "tcp://127.0.0.1:8786"}
