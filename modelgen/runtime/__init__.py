@@ -233,6 +233,6 @@ def load_model(
         case,
         own,
         backend,
-        () if shipped else folder_files(generated.root),
+        () if shipped else folder_files(generated),
     )
     return Model(generated, _backend(generated, backend), chosen, resolved, case, inputs, base, recipe)

@@ -14,23 +14,25 @@ from pathlib import Path, PurePosixPath
 
 from modelgen import build
 from modelgen.errors import GeneratedFilesError
+from modelgen.manifest import GeneratedModel
 
 MAX_CARRIED_BYTES = 256 * 2**20  # a generated folder is a few MB (planetary5's CasADi files the most)
 
 Files = tuple[tuple[str, bytes], ...]
 
 
-def folder_files(root: Path) -> Files:
-    """Every file under `root` as (its path relative to root, its bytes), in sorted order."""
-    files = tuple(
-        (path.relative_to(root).as_posix(), path.read_bytes())
-        for path in sorted(root.rglob("*"))
-        if path.is_file() and "__pycache__" not in path.parts
-    )
+def folder_files(generated: GeneratedModel) -> Files:
+    """The files of a generated folder that the runtime reads (model.json, the C source and
+    header, each function's CasADi file), as (path relative to the folder, bytes): whatever else
+    a user keeps beside them stays at home."""
+    root = generated.root
+    names = ["model.json", generated.c_source, generated.c_header]
+    names += sorted({fn.casadi_file for fn in generated.functions.values()})
+    files = tuple((name, (root / name).read_bytes()) for name in dict.fromkeys(names))
     size = sum(len(data) for _, data in files)
     if size > MAX_CARRIED_BYTES:
         raise GeneratedFilesError(
-            f"model folder {root} is refused for a cluster: its {size} bytes exceed the "
+            f"model folder {root} is refused: its {size} bytes of generated files exceed the "
             f"{MAX_CARRIED_BYTES} a worker is sent"
         )
     return files

@@ -16,8 +16,8 @@ from modelgen.runtime.carried import folder_files, holds, materialize
 
 def test_a_carried_folder_is_written_once_and_loads_as_the_original(tmp_path, monkeypatch):
     monkeypatch.setenv("MODELGEN_CACHE_DIR", str(tmp_path / "cache"))
-    files = folder_files(generated_dir() / "spur")
-    assert "model.json" in dict(files) and "spur.c" in dict(files)
+    files = folder_files(modelgen.load_model(model="spur").generated)
+    assert {"model.json", "spur.c", "spur.h"} <= set(dict(files)) and "derivation.md" not in dict(files)
     first = materialize("spur", files)
     assert holds(first, files) and first.name == "spur"
     assert materialize("spur", files) == first  # reused, not written again
