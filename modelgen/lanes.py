@@ -24,6 +24,7 @@ from modelgen.runtime import CBackend, Model
 from modelgen.runtime.plan import DIVERGENCE_BOUND, RunPlan
 from modelgen.runtime.point import OperatingPoint, stage_table
 from modelgen.simulate import RunResult, check_size, input_coefficients, kernel_result, run_point
+from modelgen.simulate.rk4 import series_rows
 from modelgen.value_rules import check_integer, check_loads, check_speeds, check_states
 
 
@@ -252,7 +253,7 @@ def _run_points(
         count * (plan.record_periods + 2) * n, 8, f"{count_text(count)} runs' Poincaré points", plan.limits
     )
     if stride:
-        rows = -(-plan.record_periods * steps // stride)
+        rows = series_rows(plan.record_periods, steps, stride)
         check_array(
             count * rows * (n + 2 * model.generated.n_meshes),
             8,
@@ -268,7 +269,7 @@ def _run_points(
         return [run_point(p, one, x, stride) for p, x in zip(points, X0)]
     width, kernel = model.backend.lane_kernel(plan.locate_impacts)
     table = stage_table(model, steps)
-    series = input_coefficients(model) if plan.locate_impacts else None
+    coefficients = input_coefficients(model) if plan.locate_impacts else None
     results: list[RunResult] = []
     for first in range(0, count, width):
         batch = list(range(first, min(first + width, count)))
@@ -282,14 +283,16 @@ def _run_points(
             P[lanes],
             X0[lanes],
             plan,
-            series,
+            coefficients,
             stride,
         )[: len(batch)]
     return results
 
 
-def _call(kernel, width, table, steps, points, P, X0, plan: RunPlan, series, stride=None) -> list[RunResult]:
-    """One lane-kernel call; `series` is the inputs' (coef, H) for the located kernel, else None;
+def _call(
+    kernel, width, table, steps, points, P, X0, plan: RunPlan, coefficients, stride=None
+) -> list[RunResult]:
+    """One lane-kernel call; `coefficients` are the inputs' (coef, H) for the located kernel, else None;
     `stride`: every stride-th recorded sample kept as each lane's series (None: none)."""
     n_record = plan.record_periods
     n = X0.shape[1]
@@ -300,9 +303,9 @@ def _call(kernel, width, table, steps, points, P, X0, plan: RunPlan, series, str
     model = points[0].model
     meshes = model.generated.n_meshes
     stats = np.zeros((8 * meshes, width))
-    counts = np.zeros(((2 if series is None else 3) * meshes + 1, width), dtype=np.int64)
+    counts = np.zeros(((2 if coefficients is None else 3) * meshes + 1, width), dtype=np.int64)
     codes = np.zeros(width, dtype=np.int64)
-    rows = (n_record * steps + stride - 1) // stride if stride else 0
+    rows = series_rows(n_record, steps, stride) if stride else 0
     samples = np.full((rows, n + 2 * meshes, width), np.nan) if stride else None
     status = kernel(
         X0=np.ascontiguousarray(X0.T),
@@ -321,7 +324,7 @@ def _call(kernel, width, table, steps, points, P, X0, plan: RunPlan, series, str
         codes=codes,
         series=samples,
         stride=stride or 1,
-        **({} if series is None else dict(coef=series[0], H=series[1])),
+        **({} if coefficients is None else dict(coef=coefficients[0], H=coefficients[1])),
     )
     if status != 0:
         raise ParameterError(f"the lane kernel refused the call (code {status}): lanes {width}")
@@ -340,7 +343,7 @@ def _call(kernel, width, table, steps, points, P, X0, plan: RunPlan, series, str
             meshes=model.generated.mesh_names,
             samples=None if samples is None else np.ascontiguousarray(samples[:, :, lane]),
             sample_interval=float(h[lane]) * stride if stride else 0.0,
-            **({} if series is None else dict(locate_impacts=True, split_steps=int(counts[3, lane]))),
+            **({} if coefficients is None else dict(locate_impacts=True, split_steps=int(counts[3, lane]))),
         )
         for lane in range(width)
     ]

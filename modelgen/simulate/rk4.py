@@ -31,6 +31,11 @@ def input_coefficients(model: Model) -> tuple[np.ndarray, int]:
     return coef, H
 
 
+def series_rows(record_periods: int, steps: int, stride: int) -> int:
+    """Rows of a run's series: every stride-th of its record's steps, the first included."""
+    return (record_periods * steps + stride - 1) // stride
+
+
 def run_rk4(point: OperatingPoint, plan: RunPlan, X0: np.ndarray, steps: int, stride: int) -> RunResult:
     """One call of the generated RK4 kernel (located where the plan says)."""
     model = point.model
@@ -42,7 +47,7 @@ def run_rk4(point: OperatingPoint, plan: RunPlan, X0: np.ndarray, steps: int, st
     meshes = model.generated.n_meshes
     stats = np.empty(8 * meshes)
     counts = np.zeros(3 * meshes + 1, dtype=np.int64)  # the plain kernel fills the first 2 meshes + 1
-    samples = np.full(((n_record * steps + stride - 1) // stride if stride else 1, n + 2 * meshes), np.nan)
+    samples = np.full((series_rows(n_record, steps, stride) if stride else 1, n + 2 * meshes), np.nan)
     arguments = dict(
         X0=X0,
         u_table=point.input_table(steps),

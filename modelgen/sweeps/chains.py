@@ -8,6 +8,8 @@ sweep's `RunPlan`, nothing else.
 
 from __future__ import annotations
 
+import itertools
+
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
@@ -64,13 +66,9 @@ def lane_batches(
             indices = list(range(first, min(first + width, len(points))))
             out.append((indices, max(steps[i] for i in indices)))
         return out
-    first = 0
-    while first < len(points):
-        last = first
-        while last + 1 < len(points) and steps[last + 1] == steps[first] and last + 1 - first < width:
-            last += 1
-        out.append((list(range(first, last + 1)), steps[first]))
-        first = last + 1
+    for count, run in itertools.groupby(range(len(points)), key=steps.__getitem__):
+        run = list(run)  # neighbours of one step count, cut into batches of up to `width`
+        out += [(run[k : k + width], count) for k in range(0, len(run), width)]
     return out
 
 
