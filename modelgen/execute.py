@@ -73,7 +73,9 @@ class Executor:
                 ) from None
             self._client = _connect(Client, self.scheduler)
             try:
-                self._model_future = self._client.scatter(self.model, broadcast=True)
+                # a key of its own (hash=False): a client that closed a moment ago, on the same
+                # model, may still be releasing the content-hashed key when this one replicates it
+                self._model_future = self._client.scatter(self.model, broadcast=True, hash=False)
                 self._identity = identity(self.model)
                 _check_workers(self._client, self._model_future, self._identity)
             except BaseException:
@@ -244,8 +246,12 @@ def _check_workers(client, model_future, here: dict) -> None:
     """Refuse, naming it, a worker of the cluster that would compute other numbers than here (a
     worker that joins later is checked at its first task)."""
     workers = sorted(client.scheduler_info().get("workers", {}))
+    # loosely bound (allow_other_workers): a worker that leaves meanwhile leaves its check to
+    # another rather than waiting for it forever; a worker's first task checks it in any case
     futures = [
-        client.submit(_call, _identity_there, (), model=model_future, workers=[w], pure=False)
+        client.submit(
+            _call, _identity_there, (), model=model_future, workers=[w], allow_other_workers=True, pure=False
+        )
         for w in workers
     ]
     for future in futures:
