@@ -77,14 +77,11 @@ class StateEquation:
     jacobian: Matrix
     A_tau: Matrix
     B_tau: Matrix
-    # (rhs, jacobian) with f(delta) forced to each branch of the backlash (Backlash.SIDES), for
-    # integrators that locate the crossings of |delta| = B; empty without a nonlinearity or with
-    # several meshes
-    sides: tuple[tuple[Matrix, Matrix], ...] = ()
     mesh_forces: tuple[sp.Expr, ...] = ()  # per mesh, in the state's coordinates
-    # several meshes: (rhs, jacobian) with each mesh's f(delta_i) forced to w_i (delta_i - o_i B_i),
+    # with a backlash: (rhs, jacobian) with each mesh's f(delta_i) forced to w_i (delta_i - o_i B_i),
     # w_i = 1, o_i = +-1 in contact above or below, w_i = 0 in the gap: one function for every
-    # combination of sides (3^n of them), its weights (w_1 .. w_n, o_1 .. o_n) an argument
+    # combination of sides (3^n of them), its weights (w_1 .. w_n, o_1 .. o_n) an argument, smooth
+    # in the state for fixed weights, for the integrators that locate the crossings of |delta_i| = B_i
     forced: tuple[Matrix, Matrix] | None = None
     weights: tuple[sp.Symbol, ...] = ()
 
@@ -367,21 +364,10 @@ def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> Sta
     A[n:, n:] = -Minv * red.damping / w
     B = sp.zeros(2 * n, n)
     B[n:, :] = Minv / w**2
-    sides = []
-    if len(spec.meshes) == 1 and spec.nonlinearity is not None:
-        # the right-hand side on each side of the backlash, smooth beyond it
-        delta_s = sp.Symbol("delta", real=True)
-        for branch in spec.nonlinearity.branches(delta_s):
-            forced = full.mesh_force.xreplace({spec.nonlinearity(delta_s): branch}).xreplace(
-                {delta_s: red.mesh_coordinate, sp.Symbol("delta_dot", real=True): red.mesh_velocity}
-            )
-            side = Matrix(
-                [*xd, *(Minv * (red.force - red.mesh_column * forced - red.damping * xd - red.stiffness * x))]
-            )
-            sides.append((side, Matrix(side.jacobian(X))))
     forced_pair, weights = None, ()
-    if len(spec.meshes) > 1:
+    if len(spec.meshes) > 1 or spec.nonlinearity is not None:
         forced_pair, weights = _forced(spec, full, red, Minv, to_state)
+    if len(spec.meshes) > 1:
         slopes = [_slope(mesh, d) for mesh, d in zip(spec.meshes, red.mesh_coordinates)]
         jacobian = _assembled_jacobian(spec, red, Minv, slopes)
     else:
@@ -393,7 +379,6 @@ def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> Sta
         jacobian=jacobian,
         A_tau=Matrix(A),
         B_tau=Matrix(B),
-        sides=tuple(sides),
         mesh_forces=forces,
         forced=forced_pair,
         weights=weights,
@@ -403,9 +388,9 @@ def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> Sta
 def _forced(
     spec: ModelSpec, full: FullSystem, red: ReducedSystem, Minv: Matrix, to_state: dict
 ) -> tuple[tuple[Matrix, Matrix], tuple[sp.Symbol, ...]]:
-    """Several meshes: the right-hand side and Jacobian with each mesh's f(delta_i) replaced by
-    w_i (delta_i - o_i B_i), smooth in the state for fixed weights (w_i, o_i); a mesh without
-    backlash keeps f = delta (w_i = 1, o_i = 0 by the caller)."""
+    """The right-hand side and Jacobian with each mesh's f(delta_i) replaced by w_i (delta_i - o_i B_i),
+    smooth in the state for fixed weights (w_i, o_i); a mesh without backlash keeps f = delta (w_i = 1,
+    o_i = 0 by the caller). One mesh's Jacobian is differentiated, several meshes' assembled."""
     x, xd = Matrix(red.coordinates), Matrix(red.velocities)
     n_mesh = len(spec.meshes)
     # named as the generated C reads them, w[i] and w[n + i] (the C reserves the name w)
@@ -417,9 +402,10 @@ def _forced(
             branch = w[i] * (delta_s - o[i] * mesh.nonlinearity.half_backlash)
             force = force.xreplace({mesh.nonlinearity(delta_s): branch})
         forces.append(force.xreplace(to_state))
-    rhs = Matrix(
-        [*xd, *(Minv * (red.force - red.mesh_column * Matrix(forces) - red.damping * xd - red.stiffness * x))]
-    )
+    mesh = forces[0] if n_mesh == 1 else Matrix(forces)
+    rhs = Matrix([*xd, *(Minv * (red.force - red.mesh_column * mesh - red.damping * xd - red.stiffness * x))])
+    if n_mesh == 1:
+        return (rhs, Matrix(rhs.jacobian([*x, *xd]))), (*w, *o)
     slopes = [w[i] if mesh.nonlinearity is not None else sp.S.One for i, mesh in enumerate(spec.meshes)]
     return (rhs, _assembled_jacobian(spec, red, Minv, slopes)), (*w, *o)
 
@@ -484,8 +470,6 @@ def _check_constants(spec: ModelSpec, state: StateEquation, red: ReducedSystem) 
         "mesh force": Matrix([state.mesh_force]),
         "mesh deflection": Matrix(list(red.mesh_coordinates)),
     }
-    for i, (rhs, jac) in enumerate(state.sides):
-        matrices[f"rhs ({i})"], matrices[f"jacobian ({i})"] = rhs, jac
     if state.forced is not None:
         matrices["rhs (forced)"], matrices["jacobian (forced)"] = state.forced
     for what, matrix in matrices.items():

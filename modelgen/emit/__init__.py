@@ -140,54 +140,26 @@ def model_functions(
 
 
 def side_functions(model: DerivedModel) -> tuple[MatrixFunction, ...]:
-    """C-only: the right-hand side and Jacobian on each side of the backlash (smooth beyond it),
-    which the generated flow integrates between located crossings of |delta| = B."""
-    if model.state.forced is not None:  # several meshes: one function of the sides' weights w
-        rhs, jac = model.state.forced
-        what = "with each mesh's f(delta_i) = w_i (delta_i - o_i B_i), w = (w_1 .. w_n, o_1 .. o_n) its side"
-        return (
-            MatrixFunction(
-                "rhs_forced",
-                f"dX/dt {what}",
-                ("X", "u", "p", "w"),
-                "dX",
-                sp.ImmutableMatrix(rhs),
-                internal=True,
-            ),
-            MatrixFunction(
-                "jacobian_forced",
-                f"d(dX/dt)/dX {what}",
-                ("X", "u", "p", "w"),
-                "J",
-                sp.ImmutableMatrix(jac),
-                internal=True,
-            ),
-        )
-    if model.spec.nonlinearity is None:
+    """C-only: the right-hand side and Jacobian with each mesh's backlash forced to the side its
+    weights w name (smooth beyond it), one function for every side: the located kernels and the flow
+    integrate it between located crossings of |delta_i| = B_i, each lane with its own weights."""
+    if model.state.forced is None:  # no backlash
         return ()
-    out = []
-    for side, (rhs, jac) in zip(model.spec.nonlinearity.SIDES, model.state.sides):
-        out.append(
-            MatrixFunction(
-                f"rhs_{side}",
-                f"dX/dt with f(delta) of the {side} side",
-                ("X", "u", "p"),
-                "dX",
-                sp.ImmutableMatrix(rhs),
-                internal=True,
-            )
-        )
-        out.append(
-            MatrixFunction(
-                f"jacobian_{side}",
-                f"d(dX/dt)/dX with f(delta) of the {side} side",
-                ("X", "u", "p"),
-                "J",
-                sp.ImmutableMatrix(jac),
-                internal=True,
-            )
-        )
-    return tuple(out)
+    rhs, jac = model.state.forced
+    what = "with each mesh's f(delta_i) = w_i (delta_i - o_i B_i), w = (w_1 .. w_n, o_1 .. o_n) its side"
+    return (
+        MatrixFunction(
+            "rhs_forced", f"dX/dt {what}", ("X", "u", "p", "w"), "dX", sp.ImmutableMatrix(rhs), internal=True
+        ),
+        MatrixFunction(
+            "jacobian_forced",
+            f"d(dX/dt)/dX {what}",
+            ("X", "u", "p", "w"),
+            "J",
+            sp.ImmutableMatrix(jac),
+            internal=True,
+        ),
+    )
 
 
 def input_hash(model: DerivedModel, document: str, model_file: str = "") -> str:

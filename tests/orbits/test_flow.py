@@ -91,8 +91,8 @@ def test_flow_refuses_bad_arguments():
     ],
 )
 def test_each_sides_generated_rhs_is_the_models_on_that_side(side, overrides, load, X0):
-    # the flow integrates the per-side functions (rhs_above/gap/below), the sweep kernel the
-    # piecewise rhs: where the orbit stays on one side the two runs agree to rounding
+    # the flow integrates the right-hand side forced to each side's weights (rhs_forced), the sweep
+    # kernel the piecewise rhs: where the orbit stays on one side the two runs agree to rounding
     m = modelgen.load_model(model="spur", overrides=overrides)
     X = modelgen.run(m, 1.3, load, transient_periods=200, record_periods=1, initial_state=X0).final_state
     F = flow(m, 1.3, load, X, periods=3)
