@@ -8,7 +8,7 @@ load at the start and the end. Issue 24's goals: the full reproduction <= 2 min,
 With --maps, one of the full run's maps with lanes and speed by speed (the lanes' gain on the
 reproduction's largest stage, measured in one run).
 
-Asserts nothing. Run: python benchmarks/reproduce.py [--full] [--maps] [--workers N]
+Asserts nothing. Run: python benchmarks/reproduce.py [--full] [--maps] [--workers N] [--keep DIR]
 """
 
 from __future__ import annotations
@@ -27,7 +27,9 @@ from modelgen.models.facegear.reproduce.runs import reproduce  # noqa: E402
 from timing import two_process_scaling  # noqa: E402 (benchmarks/timing.py, beside this script)
 
 
-def timed(quick: bool, workers: int | None) -> None:
+def timed(quick: bool, workers: int | None, keep: Path | None = None) -> None:
+    """One reproduction, stage by stage; its files kept in keep/quick or keep/full if given (to diff
+    the report against another commit's)."""
     stages: list[tuple[str, float]] = []
     t0 = time.perf_counter()
     load = os.getloadavg()[0]
@@ -35,8 +37,9 @@ def timed(quick: bool, workers: int | None) -> None:
     def log(message: str) -> None:
         stages.append((message, time.perf_counter()))
 
-    with tempfile.TemporaryDirectory() as out:
-        reproduce(Path(out), quick=quick, workers=workers, log=log)
+    with tempfile.TemporaryDirectory() as scratch:
+        out = Path(scratch) if keep is None else keep / ("quick" if quick else "full")
+        reproduce(out, quick=quick, workers=workers, log=log)
     end = time.perf_counter()
     total = end - t0
     print(
@@ -96,15 +99,18 @@ def main() -> None:
         "--maps", action="store_true", help="also one full map with lanes and without (about 3 min)"
     )
     ap.add_argument("--workers", type=int, default=None)
+    ap.add_argument(
+        "--keep", type=Path, default=None, help="keep the reports and figures in KEEP/quick, KEEP/full"
+    )
     args = ap.parse_args()
     print(
         f"this machine: two processes do {two_process_scaling():.2f}x the work of one (2.00 on two whole cores)"
     )
-    timed(True, args.workers)
+    timed(True, args.workers, args.keep)
     if args.maps:
         maps(args.workers)
     if args.full:
-        timed(False, args.workers)
+        timed(False, args.workers, args.keep)
 
 
 if __name__ == "__main__":
