@@ -276,6 +276,7 @@ C_TEMPLATES = (
     "variational.c.j2",
     "lanes.c.j2",
     "lanes_series.c.j2",
+    "split_trials.c.j2",
 ) + tuple(
     f"meshes_{t}" for t in ("step.c.j2", "crossings.c.j2", "rk4.c.j2", "variational.c.j2", "lanes.c.j2")
 )  # a model of several meshes includes the meshes_ variants
