@@ -143,11 +143,6 @@ class Backlash:
         B = self.half_backlash
         return sp.Piecewise((delta - B, delta > B), (delta + B, delta < -B), (0, True))
 
-    def branches(self, delta: sp.Expr) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-        """f(delta) on each side, in the order of SIDES: each a smooth function beyond its side."""
-        B = self.half_backlash
-        return (delta - B, sp.Integer(0), delta + B)
-
 
 @dataclass(frozen=True)
 class Mesh:
