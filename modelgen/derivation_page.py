@@ -259,7 +259,20 @@ def _state_equation(p: Printer) -> list[str]:
     ]
     for s, e in zip(st.state, st.rhs):
         out.append(p.display(f"\\frac{{d}}{{dt}}{p.tex(s)}", e, mesh=True, mass=True))
-    return out
+    return out + _forced_paragraph(st)
+
+
+def _forced_paragraph(st) -> list[str]:
+    """What the located kernels integrate between crossings: the right-hand side with each backlash
+    forced to a side by its weights (one mesh's and several meshes' alike)."""
+    if st.forced is None:
+        return []
+    return [
+        "For the kernels that locate each contact's entry and exit, the right-hand side is also "
+        "generated with each mesh's $f(\\delta_i)$ replaced by $w_i(\\delta_i - o_i B_i)$: $w_i = 1$, "
+        "$o_i = \\pm 1$ in contact above or below, $w_i = 0$ in the gap; one function for every "
+        "combination of sides, the weights $(w_i, o_i)$ its argument, smooth in the state between crossings.\n"
+    ]
 
 
 def _state_matrices(p: Printer) -> list[str]:
@@ -493,14 +506,7 @@ def _m_state(p: Printer) -> list[str]:
         out += ["Entry by entry:\n"] + [
             p.display(f"\\frac{{d}}{{dt}}{p.tex(s)}", e, mesh=True) for s, e in zip(st.state, st.rhs)
         ]
-    if st.forced is not None:
-        out.append(
-            "For the kernels that locate each contact's entry and exit, the right-hand side is also "
-            "generated with each mesh's $f(\\delta_i)$ replaced by $w_i(\\delta_i - o_i B_i)$: $w_i = 1$, "
-            "$o_i = \\pm 1$ in contact above or below, $w_i = 0$ in the gap; one function for every "
-            "combination of sides, the weights $(w_i, o_i)$ its argument, smooth in the state between crossings.\n"
-        )
-    return out
+    return out + _forced_paragraph(st)
 
 
 def _m_linearisation(p: Printer) -> list[str]:

@@ -219,3 +219,15 @@ def test_the_kernels_prose_comes_from_their_records():
             assert f"  {a.name} " in prose
         for code, _ in kernel.return_codes:
             assert f"returns {code}: " in prose
+
+
+@pytest.mark.parametrize("name", ["spur", "facegear", "facegear8"])
+def test_every_located_kernel_takes_the_one_forced_right_hand_side(name):
+    """One mesh as several: the located steps, the flow and the located lanes integrate the
+    right-hand side forced to a side by its weights (NAME_rhs_forced), with no function per side and
+    no blending of sides in the lanes."""
+    source = (generated_dir() / name / f"{name}.c").read_text()
+    assert f"static void {name}_rhs_forced_c(" in source and f"{name}_rhs_forced_c_lanes(" in source
+    assert f"{name}_jacobian_forced_c(" in source
+    assert not re.search(rf"\b{name}_(rhs|jacobian)_(above|gap|below)", source)
+    assert "side_k" not in source
