@@ -346,15 +346,12 @@ def _kept_reason(
 
 def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> StateEquation:
     """Stage 4: X = (x, x') (eq 27); X' = A X + B (F - NF) (eqs 26, 28)."""
-    x, xd = Matrix(red.coordinates), Matrix(red.velocities)
     to_state = {}
     for (delta_s, delta_dot_s), d, dd in zip(full.mesh_symbols, red.mesh_coordinates, red.mesh_velocities):
         to_state[delta_s], to_state[delta_dot_s] = d, dd
     forces = tuple(force.xreplace(to_state) for force in full.mesh_forces)
-    mesh = forces[0] if len(forces) == 1 else Matrix(forces)
     Minv = _inverse(spec, red.mass, "the reduced mass matrix (eq 20)")
-    acc = Minv * (red.force - red.mesh_column * mesh - red.damping * xd - red.stiffness * x)
-    rhs = Matrix([*xd, *acc])
+    rhs = _state_rhs(red, Minv, forces)
     X = (*red.coordinates, *red.velocities)
     n = len(red.coordinates)
     w = spec.nondimensional_frequency
@@ -385,6 +382,16 @@ def state_equation(spec: ModelSpec, full: FullSystem, red: ReducedSystem) -> Sta
     )
 
 
+def _state_rhs(red: ReducedSystem, Minv: Matrix, forces) -> Matrix:
+    """X' = (x', M^-1 (F - N P - C x' - K x)) for the meshes' forces P (eqs 26-28): one mesh's
+    force multiplies its column itself, several meshes' are a column."""
+    x, xd = Matrix(red.coordinates), Matrix(red.velocities)
+    mesh = forces[0] if len(forces) == 1 else Matrix(forces)
+    return Matrix(
+        [*xd, *(Minv * (red.force - red.mesh_column * mesh - red.damping * xd - red.stiffness * x))]
+    )
+
+
 def _forced(
     spec: ModelSpec, full: FullSystem, red: ReducedSystem, Minv: Matrix, to_state: dict
 ) -> tuple[tuple[Matrix, Matrix], tuple[sp.Symbol, ...]]:
@@ -402,8 +409,7 @@ def _forced(
             branch = w[i] * (delta_s - o[i] * mesh.nonlinearity.half_backlash)
             force = force.xreplace({mesh.nonlinearity(delta_s): branch})
         forces.append(force.xreplace(to_state))
-    mesh = forces[0] if n_mesh == 1 else Matrix(forces)
-    rhs = Matrix([*xd, *(Minv * (red.force - red.mesh_column * mesh - red.damping * xd - red.stiffness * x))])
+    rhs = _state_rhs(red, Minv, forces)
     if n_mesh == 1:
         return (rhs, Matrix(rhs.jacobian([*x, *xd]))), (*w, *o)
     slopes = [w[i] if mesh.nonlinearity is not None else sp.S.One for i, mesh in enumerate(spec.meshes)]

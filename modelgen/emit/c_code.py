@@ -351,8 +351,8 @@ def c_context(
                 plans[fn.name], names, printer, common, fn.matrix.shape[0]
             )
     sides = list(spec.nonlinearity.SIDES) if spec.nonlinearity and not several else []
-    # the located lane kernel also takes the right-hand side forced to each lane's sides
-    located = ("rhs_forced",) if several or sides else ()
+    # with a backlash, the located lane kernel also takes the right-hand side forced to each lane's sides
+    located = ("rhs_forced",) if model.state.forced is not None else ()
     lane_functions = [_lanes(lane_bodies[n]) for n in LANE_FUNCTIONS + located]
     return dict(
         name=spec.name,
