@@ -111,11 +111,13 @@ def run_chains(
     progress=None,
 ) -> dict[tuple[str, int], RunResult]:
     """Run what is not done: every chain's speeds in order, each from its predecessor's final state;
-    independent ones `lanes` neighbours per task where lanes > 1. The plan's limits reach every run,
-    in whichever worker it runs (they change no result, so a sweep resumed with other limits uses
-    the speeds already stored)."""
+    independent ones `lanes` neighbours per task where lanes > 1, and an up and a down chain side by
+    side as two lanes of one task where lanes > 1 (their speeds share one step count: `lane_choice`).
+    The plan's limits reach every run, in whichever worker it runs (they change no result, so a
+    sweep resumed with other limits uses the speeds already stored)."""
     results = dict(done)
     cursor, carried = _resume_points(chains, done, X0)
+    paired = lanes > 1 and set(chains) == {"up", "down"}
 
     def task(name: str, i: int, state) -> Task:
         p = points[i]
@@ -129,39 +131,56 @@ def run_chains(
             return []
         return [task(name, order[cursor[name]], carried[name])]
 
-    in_flight = {}
-    # independent speeds: slowest (lowest speed, most steps per period) first, for balance; with
-    # lanes, W neighbouring speeds per task
-    for name in chains:
+    def submit(ran: Task | tuple[Task, ...]) -> None:
+        if isinstance(ran, tuple):
+            in_flight[executor.submit(_run_batch, (ran, plan))] = ran
+        else:
+            in_flight[executor.submit(_run_task, (ran, plan))] = ran
+
+    def submit_pair() -> None:  # each chain's next speed, two lanes of one call (or the one left)
+        pair = tuple(t for name in chains for t in pending_tasks(name))
+        if pair:
+            submit(pair if len(pair) > 1 else pair[0])
+
+    in_flight: dict = {}
+    if paired:
+        submit_pair()
+    for name in () if paired else chains:
         pending = pending_tasks(name)
+        # independent speeds: slowest (lowest speed, most steps per period) first, for balance;
+        # with lanes, W neighbouring speeds per task
         if lanes > 1 and name == "independent":
             by_index = {t.index: t for t in pending}
             series = any(t.series_stride is not None for t in pending)
             for indices, steps in lane_batches(points, lanes, plan, equal_steps=series):
                 batch = tuple(by_index[i] for i in indices if i in by_index)
                 if series and len(batch) == 1:  # a speed whose step count no neighbour shares
-                    in_flight[executor.submit(_run_task, (batch[0], plan))] = batch[0]
+                    submit(batch[0])
                 elif batch:
                     in_flight[executor.submit(_run_batch, (batch, replace(plan, steps=steps)))] = batch
             continue
         for t in pending:
-            in_flight[executor.submit(_run_task, (t, plan))] = t
+            submit(t)
     while in_flight:
         for future in executor.wait(list(in_flight)):
             ran = in_flight.pop(future)
             batch = ran if isinstance(ran, tuple) else (ran,)
             found = future.result()
-            for one, result in zip(batch, found if isinstance(ran, tuple) else [found]):
+            found = found if isinstance(ran, tuple) else [found]
+            for one, result in zip(batch, found):
                 results[(one.chain, one.index)] = result
                 if partial is not None:
                     partial.save(one, result)
+                if one.chain == "independent":
+                    continue
+                if not result.diverged:
+                    carried[one.chain] = result.final_state
+                cursor[one.chain] += 1
             if progress:
                 progress(len(batch))
-            if isinstance(ran, tuple) or ran.chain == "independent":
-                continue
-            if not found.diverged:
-                carried[ran.chain] = found.final_state
-            cursor[ran.chain] += 1
-            for nxt in pending_tasks(ran.chain):
-                in_flight[executor.submit(_run_task, (nxt, plan))] = nxt
+            if paired:
+                submit_pair()
+            elif not isinstance(ran, tuple) and ran.chain != "independent":
+                for nxt in pending_tasks(ran.chain):
+                    submit(nxt)
     return results

@@ -105,18 +105,25 @@ def initial_state_of(model: Model, state) -> np.ndarray:
     return check_state("initial_state", state, model.state_names)
 
 
-def lane_choice(model: Model, lanes: bool | None, direction: str, plan: RunPlan) -> int:
-    """The lane width the sweep's independent speeds run with (1: one by one). Lanes serve RK4 runs
-    (plain or located, with series or without); None chooses them wherever they serve."""
-    serves = direction == "independent" and plan.method == "rk4"
+def lane_choice(model: Model, lanes: bool | None, direction: str, plan: RunPlan, points=()) -> int:
+    """The lanes a sweep's kernel calls hold (1: one run a call): W independent speeds, or an up
+    and a down chain side by side (2) where every speed of the sweep takes one step count, so that
+    each chain keeps its own runs bit for bit. Lanes serve RK4 runs (plain or located, with series
+    or without); None chooses them wherever they serve."""
+    if direction == "both":
+        serves = plan.method == "rk4" and len({plan.steps_at(p) for p in points}) == 1
+    else:
+        serves = direction == "independent" and plan.method == "rk4"
     if lanes and not serves:
         raise ParameterError(
-            "lanes=True is refused here: lanes run independent speeds (direction='independent') with the "
-            "RK4 kernels (method='rk4')"
+            "lanes=True is refused here: lanes run independent speeds (direction='independent'), or an up "
+            "and a down chain side by side (direction='both') whose speeds all take one step count, with "
+            "the RK4 kernels (method='rk4')"
         )
     if lanes is False or not serves:
         return 1
-    return lane_width(model)
+    width = lane_width(model)
+    return min(width, 2) if direction == "both" else width
 
 
 def series_outputs(model: Model, series: Sequence[str], samples_per_period: int) -> tuple[str, ...]:

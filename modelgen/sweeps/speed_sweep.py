@@ -83,9 +83,10 @@ def sweep(
     lanes : bool, optional
         Independent speeds W neighbours at a time through the lane kernel (`modelgen.lanes`),
         each batch with the largest step count of its speeds (with series: only neighbours of one
-        step count, so every speed keeps its own); None (default) wherever it serves (direction
-        'independent', RK4 plain or located), False speed by speed. The width used is the
-        Dataset's attribute `lanes`.
+        step count, so every speed keeps its own); with direction 'both' and one step count at
+        every speed, the up and the down chain as two lanes of one call (each chain's runs bit for
+        bit its own). None (default) wherever it serves (RK4, plain or located), False speed by
+        speed. The lanes a call holds are the Dataset's attribute `lanes`.
     series, samples_per_period :
         Outputs to keep as time series (state names, "mesh_deflection", "mesh_force"), about
         `samples_per_period` samples per mesh period.
@@ -175,7 +176,7 @@ def sweep_points(
         direction,
         outputs,
         int(samples_per_period) if outputs else 0,
-        lane_choice(model, lanes, direction, plan),
+        lane_choice(model, lanes, direction, plan, points),
     )
     _log.info(
         "sweep: %d speeds %s, %s, %s",

@@ -371,3 +371,41 @@ def test_sweep_points_refuses_points_of_two_loads_or_models_and_repeated_speeds(
     ):
         with pytest.raises(ParameterError, match=words):
             sweep_points(points, plan, workers=1)
+
+
+def test_an_up_and_a_down_chain_of_one_step_count_run_as_two_lanes_each_its_own_numbers(tmp_path):
+    # 5000-7500 rpm the unmodified drive takes 800 steps a period at every speed (the series' rule):
+    # its two chains run side by side, two lanes of one call per speed, located crossings and all
+    from modelgen.errors import Interrupted
+    from modelgen.lanes import lane_width
+
+    unmodified = modelgen.load_model(case="unmodified", backend="c")
+    speeds = np.linspace(5600.0, 6800.0, 5)
+    run = dict(transient_periods=60, record_periods=4, direction="both", locate_impacts=True, workers=1)
+    paired = sweep(unmodified, speeds, 600.0, **run)
+    alone = sweep(unmodified, speeds, 600.0, lanes=False, **run)
+    assert paired.attrs["lanes"] == min(2, lane_width(unmodified)) and alone.attrs["lanes"] == 1
+    assert int(paired["separation_periods"].sum()) > 0  # the runs impact: split steps were taken
+    xr.testing.assert_equal(paired, alone)
+    # stopped after its first pair, it resumes from its store with the same numbers
+    path, seen = tmp_path / "z.nc", []
+
+    def stop(count):
+        seen.append(count)
+        raise KeyboardInterrupt
+
+    with pytest.raises(Interrupted, match="2 of 10 speeds are saved"):
+        sweep(unmodified, speeds, 600.0, store=path, progress=stop, **run)
+    assert seen == [2]
+    xr.testing.assert_equal(sweep(unmodified, speeds, 600.0, store=path, **run), alone)
+
+
+def test_chains_whose_speeds_take_several_step_counts_run_speed_by_speed(model):
+    # case 1's step count follows the speed (160-211 steps a period over 5000-7500 rpm)
+    speeds = np.linspace(5000.0, 7500.0, 3)
+    ds = sweep(model, speeds, 600.0, transient_periods=5, record_periods=2, direction="both", workers=1)
+    assert ds.attrs["lanes"] == 1 and len(np.unique(ds["steps_per_period"].values)) > 1
+    with pytest.raises(
+        ParameterError, match=r"lanes=True is refused here: .* whose speeds all take one step"
+    ):
+        sweep(model, speeds, 600.0, transient_periods=5, record_periods=2, direction="both", lanes=True)

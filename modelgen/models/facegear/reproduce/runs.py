@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 import time
+from concurrent.futures import ThreadPoolExecutor
 from collections.abc import Callable
 from pathlib import Path
 
@@ -102,7 +103,8 @@ def reproduce(
     for case in (1, 2, 3):
         log(f"sweep 100..10000 rpm, case {case}, 600 N m")
         cases[case] = sweep(load_model(case=case), grids.full_rpm, 600.0, **common)
-    findings = {case: _zoom_findings(case, grids, where, log) for case in ZOOM_CASES}
+    zooms = _zoom_sweeps(grids, where, log)
+    findings = {case: _zoom_findings(case, zooms[case], grids, where, log) for case in ZOOM_CASES}
 
     log("figures 6-15 and the Campbell diagrams")
     figures = {}
@@ -185,24 +187,45 @@ def _marks() -> tuple[tuple[float, str], ...]:
     return tuple((c.rpm, f"{c.rpm:g}") for c in CLAIMED_SPEEDS)
 
 
-def _zoom_findings(case, grids: Grids, where: dict, log) -> ZoomFindings:
-    """Up and down sweeps 5000-7500 rpm at 600 N m, the dynamic factor and Campbell crossings,
-    period doublings, chaos confirmed by the Lyapunov exponent, coexisting-attractor searches at
-    the paper's speeds and where the sweeps disagree, and the period-1 branch's continuation."""
-    model = load_model(case=case)
+def _zoom_sweeps(grids: Grids, where: dict, log) -> dict:
+    """Up and down sweeps 5000-7500 rpm at 600 N m of every zoom case, the cases side by side.
+
+    Each case's up and down chain run as two lanes of one kernel call per speed (their speeds
+    share one step count: `sweep`'s lanes), so one case keeps one core busy; with two or more local
+    workers (or a cluster) the cases run at once, in threads (the kernels release the GIL), the
+    workers split between them. The numbers are each chain's own either way."""
     log(
-        f"up and down sweeps {ZOOM_RPM[0]:.0f}..{ZOOM_RPM[1]:.0f} rpm ({len(grids.zoom_rpm)} speeds), {_label(case)}, 600 N m"
+        f"up and down sweeps {ZOOM_RPM[0]:.0f}..{ZOOM_RPM[1]:.0f} rpm ({len(grids.zoom_rpm)} speeds), "
+        f"{' and '.join(_label(case) for case in ZOOM_CASES)}, 600 N m"
     )
-    zoom = sweep(
-        model,
-        grids.zoom_rpm,
-        600.0,
-        direction="both",
-        transient_periods=grids.transient,
-        record_periods=grids.record,
-        locate_impacts=True,
-        **where,
-    )
+    cores = where["workers"] or os.cpu_count() or 1
+    at_once = where["scheduler"] is not None or cores >= len(ZOOM_CASES)
+    share = dict(where, workers=where["workers"] if where["scheduler"] else max(1, cores // len(ZOOM_CASES)))
+
+    def zoom(case) -> xr.Dataset:
+        return sweep(
+            load_model(case=case),
+            grids.zoom_rpm,
+            600.0,
+            direction="both",
+            transient_periods=grids.transient,
+            record_periods=grids.record,
+            locate_impacts=True,
+            **(share if at_once else where),
+        )
+
+    if not at_once:
+        return {case: zoom(case) for case in ZOOM_CASES}
+    with ThreadPoolExecutor(len(ZOOM_CASES), thread_name_prefix="modelgen-zoom") as pool:
+        return dict(zip(ZOOM_CASES, pool.map(zoom, ZOOM_CASES)))
+
+
+def _zoom_findings(case, zoom: xr.Dataset, grids: Grids, where: dict, log) -> ZoomFindings:
+    """From a case's up and down sweeps 5000-7500 rpm at 600 N m (`_zoom_sweeps`): the dynamic
+    factor and Campbell crossings, period doublings, chaos confirmed by the Lyapunov exponent,
+    coexisting-attractor searches at the paper's speeds and where the sweeps disagree, and the
+    period-1 branch's continuation."""
+    model = load_model(case=case)
     log(f"dynamic factor and Campbell crossings, {_label(case)}")
     df = dynamic_factor_map(model, grids.df_rpm, 600.0)
     found = modes(model)
