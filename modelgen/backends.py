@@ -132,6 +132,20 @@ class CBackend:
         cfn(*(a.ctypes.data for a in args), out.ctypes.data)
         return out.reshape(shape) if shape[1] > 1 else out
 
+    def rows(self, name: str, *args: np.ndarray) -> np.ndarray:
+        """The function at each row: a 2-D argument gives one row to each call, a 1-D one the same
+        vector to all. The C function called once a row, as `__call__` calls it (the same numbers),
+        without its per-call conversions: the analyses evaluate it at thousands of rows."""
+        cfn, shape = self._functions[name]
+        args, count = _row_arguments(args)
+        out = np.empty((count, shape[0] * shape[1]))
+        bases = [a.ctypes.data for a in args]
+        strides = [a.strides[0] if a.ndim == 2 else 0 for a in args]
+        at, stride = out.ctypes.data, out.strides[0]
+        for r in range(count):
+            cfn(*(b + r * s for b, s in zip(bases, strides)), at + r * stride)
+        return out.reshape(count, *shape) if shape[1] > 1 else out
+
 
 class CasadiBackend:
     """Calls the serialised CasADi Functions of the generated model."""
@@ -152,3 +166,17 @@ class CasadiBackend:
         fn, shape = self._functions[name]
         out = np.asarray(fn(*args)).reshape(-1)
         return out.reshape(shape) if shape[1] > 1 else out
+
+    def rows(self, name: str, *args: np.ndarray) -> np.ndarray:
+        """The function at each row, as `CBackend.rows`: one call a row."""
+        args, count = _row_arguments(args)
+        return np.array([self(name, *(a[r] if a.ndim == 2 else a for a in args)) for r in range(count)])
+
+
+def _row_arguments(args) -> tuple[list[np.ndarray], int]:
+    """The arguments as C-contiguous float arrays and the row count their 2-D ones share."""
+    args = [np.ascontiguousarray(a, dtype=float) for a in args]
+    counts = {len(a) for a in args if a.ndim == 2}
+    if len(counts) > 1:
+        raise ValueError(f"rows: the 2-D arguments hold {sorted(counts)} rows: give them one row count")
+    return args, counts.pop() if counts else 1

@@ -29,7 +29,7 @@ import xarray as xr
 
 from modelgen.orbits.floquet import linear_rk4_period
 from modelgen.drive_names import drive_aliases
-from modelgen.analysis.resonance import contact_state, contact_system
+from modelgen.analysis.resonance import contact_state, contact_system, contact_systems
 from modelgen.errors import ModelgenError, ParameterError
 from modelgen.limits import DEFAULT_LIMITS, Limits, check_array, check_items, check_steps, count_text
 from modelgen.runtime import Model
@@ -157,35 +157,37 @@ def _force_rows(
     so a difference per coordinate (every mesh kept in contact) gives it exactly; only the
     coordinates some force depends on (found at a few rows) are differenced at every row.
     (G, d): the deflections' coefficients at each row (`_deflection_rows`)."""
-    n = len(model.state_names)
+    n, rows = len(model.state_names), len(U)
     meshes = G.shape[1]
     B = np.ravel(model.backend("half_backlash", p)).astype(float)
+    U = np.ascontiguousarray(U, dtype=float)
 
     def force(X, u):
         return np.ravel(model.backend("mesh_force", X, u, p)).astype(float)
 
-    def steps(r):
-        h = np.full(n, np.inf)
-        for m in range(meshes):  # how far each delta may move, in contact; the tightest mesh decides
-            room = 0.25 * abs(float(G[r, m] @ X_contact + d[r, m]) - B[m]) or 1.0
-            c = G[r, m]
-            h = np.minimum(h, np.where(c != 0, room / np.where(c != 0, np.abs(c), 1.0), np.inf))
-        return np.where(np.isfinite(h), h, 1.0)
-
+    # how far each coordinate may move at each row, in contact: the tightest mesh decides
+    room = 0.25 * np.abs(
+        np.array([[G[r, m] @ X_contact for m in range(meshes)] for r in range(rows)]) + d - B
+    )
+    room = np.where(room != 0, room, 1.0)
+    reach = np.min(np.where(G != 0, room[..., None] / np.where(G != 0, np.abs(G), 1.0), np.inf), axis=1)
+    H = np.where(np.isfinite(reach), reach, 1.0)  # (rows, states)
     used = np.zeros(n, dtype=bool)
-    for r in range(0, len(U), max(1, len(U) // 4)):
-        u, h = U[r], steps(r)
+    for r in range(0, rows, max(1, rows // 4)):
+        u, h = U[r], H[r]
         F0 = force(X_contact, u)
         used |= np.array([np.any(force(X_contact + h[i] * e, u) != F0) for i, e in enumerate(np.eye(n))])
-    offsets, slopes = np.zeros((len(U), meshes)), np.zeros((len(U), meshes, n))
-    for r, u in enumerate(U):
-        h, F0 = steps(r), force(X_contact, u)
-        for i in np.nonzero(used)[0]:
-            X = X_contact.copy()
-            X[i] += h[i]
-            slopes[r, :, i] = (force(X, u) - F0) / h[i]
+    offsets, slopes = np.zeros((rows, meshes)), np.zeros((rows, meshes, n))
+    F0 = model.backend.rows("mesh_force", X_contact, U, p).reshape(rows, meshes)
+    for i in np.nonzero(used)[0]:
+        X = np.repeat(X_contact[None, :], rows, axis=0)
+        X[:, i] += H[:, i]
+        slopes[:, :, i] = (model.backend.rows("mesh_force", X, U, p).reshape(rows, meshes) - F0) / H[
+            :, i, None
+        ]
+    for r in range(rows):
         for m in range(meshes):
-            offsets[r, m] = F0[m] - slopes[r, m] @ X_contact
+            offsets[r, m] = F0[r, m] - slopes[r, m] @ X_contact
     return offsets, slopes
 
 
@@ -204,9 +206,7 @@ def _periodic_steady_state(
     flow does: its multiplier 1 is no instability, and the periodic solution is the one without it."""
     n = len(model.state_names)
     table = np.zeros((len(U), n + 1, n + 1))  # the affine system as a linear one in (X, 1)
-    for r, u in enumerate(U):
-        A, b = contact_system(model, u, p, X_contact)
-        table[r, :n, :n], table[r, :n, n] = A, b
+    table[:, :n, :n], table[:, :n, n] = contact_systems(model, U, p, X_contact)
     Y = _batch_rk4(table, omega, steps, np.broadcast_to(np.eye(n + 1), (len(omega), n + 1, n + 1)).copy())
     Phi, g = Y[:, :n, :n], Y[:, :n, n]
     neutral = model.neutral_directions()

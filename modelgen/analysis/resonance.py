@@ -73,12 +73,29 @@ def contact_system(
 ) -> tuple[np.ndarray, np.ndarray]:
     """(A, b) of X' = A X + b in mesh contact (delta > B) at inputs u: the rhs there is affine.
     X: a state to take them at (default: contact_state); used only if the mesh is in contact there."""
+    A, b = contact_systems(model, np.asarray(u, dtype=float)[None, :], p, X)
+    return A[0], b[0]
+
+
+def contact_systems(
+    model: Model, U: np.ndarray, p: np.ndarray, X: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """`contact_system` at each row of U: A (rows, n, n) and b (rows, n), the backend evaluated a
+    row at a time without its per-call conversions (`rows`): the dynamic factor takes thousands."""
+    U = np.ascontiguousarray(U, dtype=float)
+    rows, n = len(U), len(model.state_names)
     B = np.ravel(model.backend("half_backlash", p))
-    if X is None or not np.all(np.ravel(model.backend("mesh_deflection", X, u, p)) > 1.5 * B):
-        X = contact_state(model, u, p)
-    A = np.atleast_2d(model.backend("jacobian", X, u, p))
-    b = np.ravel(model.backend("rhs", X, u, p)) - A @ X
-    return A, b
+    at = np.empty((rows, n))
+    inside = np.zeros(rows, dtype=bool)
+    if X is not None:
+        deflections = model.backend.rows("mesh_deflection", X, U, p).reshape(rows, -1)
+        inside = np.all(deflections > 1.5 * B, axis=1)
+        at[inside] = X
+    for r in np.nonzero(~inside)[0]:
+        at[r] = contact_state(model, U[r], p)
+    A = model.backend.rows("jacobian", at, U, p).reshape(rows, n, n)
+    f = model.backend.rows("rhs", at, U, p).reshape(rows, n)
+    return A, np.array([f[r] - A[r] @ at[r] for r in range(rows)]).reshape(rows, n)
 
 
 def modes(model: Model) -> tuple[Mode, ...]:
