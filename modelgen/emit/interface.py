@@ -214,7 +214,7 @@ def _flow(model: str, sizes: Sizes) -> KernelInterface:
         _scalar("steps", "long", "RK4 steps per mesh period"),
         _scalar("n_periods", "long", "mesh periods"),
         _out("X_final", "the state at the end", n),
-        _out("Phi", "d X_final / d X0, row-major", n * n),
+        replace(_out("Phi", "d X_final / d X0, row-major (NULL: the state alone)", n * n), optional=True),
         _out(
             "counts",
             "the number of split steps" if sizes.n_meshes == 1 else "the crossings located, per mesh",

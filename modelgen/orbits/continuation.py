@@ -79,9 +79,10 @@ class _Problem:
         self.model, self.load, self.period, self.plan, self.xs, self.ss = model, load, period, plan, xs, ss
         self.steps = plan.steps
 
-    def flow(self, speed: float, X: np.ndarray, periods: int | None = None):
+    def flow(self, speed: float, X: np.ndarray, periods: int | None = None, monodromy: bool = True):
         """The flow over `periods` (default: the branch's period) at this speed and the load."""
-        return flow_at(self.model.at(speed, self.load), X, self.plan, periods=periods or self.period)
+        point = self.model.at(speed, self.load)
+        return flow_at(point, X, self.plan, periods=periods or self.period, monodromy=monodromy)
 
     def unscale(self, y: np.ndarray) -> tuple[np.ndarray, float]:
         return y[:-1] * self.xs, float(y[-1] * self.ss)
@@ -93,8 +94,8 @@ class _Problem:
             raise ModelgenError(f"continuation reached a speed {s:g} <= 0")
         F = self.flow(s, X)
         ds = 1e-6 * s
-        plus = self.flow(s + ds, X).state
-        minus = self.flow(s - ds, X).state
+        plus = self.flow(s + ds, X, monodromy=False).state  # the speed's derivative: the state alone
+        minus = self.flow(s - ds, X, monodromy=False).state
         G = (F.state - X) / self.xs
         n = len(X)
         J = np.empty((n, n + 1))
@@ -399,7 +400,7 @@ def _retraces(points: list, y: np.ndarray, tol: float = 1e-4) -> bool:
 
 def _halved(problem: _Problem, X: np.ndarray, speed: float) -> bool:
     """Whether a period-2n orbit has become the period-n one (its two section points met)."""
-    half = problem.flow(speed, X, problem.period // 2).state
+    half = problem.flow(speed, X, problem.period // 2, monodromy=False).state
     return bool(np.max(np.abs(half - X) / problem.xs) < 1e-5)
 
 
@@ -493,7 +494,13 @@ def switch_at_period_doubling(
                         orbit = shoot_at(point, guess, plan, period=2 * event.period)
                     except ModelgenError:
                         continue
-                    half = flow_at(point, orbit.state, replace(plan, steps=orbit.steps), periods=event.period)
+                    half = flow_at(
+                        point,
+                        orbit.state,
+                        replace(plan, steps=orbit.steps),
+                        periods=event.period,
+                        monodromy=False,
+                    )
                     if (
                         np.max(np.abs(half.state - orbit.state) / scale) > 1e-4
                     ):  # its two section points differ
@@ -645,7 +652,7 @@ def _on_branch(model: Model, branch: Branch, orbit: PeriodicOrbit, plan: RunPlan
     point, at = model.at(orbit.speed, orbit.load), replace(plan, steps=orbit.steps)
     sections = [orbit.state]
     for _ in range(orbit.period - 1):
-        sections.append(flow_at(point, sections[-1], at).state)
+        sections.append(flow_at(point, sections[-1], at, monodromy=False).state)
     return any(
         np.max(np.abs(state - x) / scale) < tol
         for state in _through(branch.speed, branch.states, orbit.speed)
@@ -669,5 +676,5 @@ def section_deflections(
         for j in range(branch.period):
             out[k, j] = float(np.ravel(model.backend("mesh_deflection", X, u0, p))[0])
             if j + 1 < branch.period:
-                X = flow_at(point, X, plan).state
+                X = flow_at(point, X, plan, monodromy=False).state
     return out

@@ -13,7 +13,7 @@ forward sensitivities: the independent check of the C, and the path where no com
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import casadi
@@ -34,7 +34,7 @@ class Flow:
     """X(n T) from X(0), and d X(n T) / d X(0); T the mesh period."""
 
     state: np.ndarray
-    monodromy: np.ndarray
+    monodromy: np.ndarray | None  # None: asked for the state alone (`flow_at(..., monodromy=False)`)
     steps: int  # RK4 steps per mesh period (before splitting)
     split_steps: int  # steps split at a backlash boundary
 
@@ -50,6 +50,7 @@ def flow(
     steps: int | None = None,
     method: str | None = None,
     limits: Limits = DEFAULT_LIMITS,
+    monodromy: bool = True,
 ) -> Flow:
     """The state after `periods` mesh periods from X0, and the derivative of that map.
 
@@ -67,6 +68,9 @@ def flow(
         The generated C (default where it is built) or CVODES with forward sensitivities.
     limits : Limits
         The steps the flow may take.
+    monodromy : bool
+        False: the state alone (`monodromy` None), by the same steps, at about a ninth of the cost
+        (no variational equation).
 
     Returns
     -------
@@ -84,7 +88,7 @@ def flow(
     ((2, 2), True)
     """
     plan = RunPlan(method=method, steps=None if steps is None else flow_steps(steps), limits=limits)
-    return flow_at(model.at(speed, load), X0, plan, periods=periods)
+    return flow_at(model.at(speed, load), X0, plan, periods=periods, monodromy=monodromy)
 
 
 def flow_steps(steps) -> int:
@@ -95,7 +99,7 @@ def flow_steps(steps) -> int:
     return steps
 
 
-def flow_at(point: OperatingPoint, X0, plan: RunPlan, *, periods: int = 1) -> Flow:
+def flow_at(point: OperatingPoint, X0, plan: RunPlan, *, periods: int = 1, monodromy: bool = True) -> Flow:
     """`flow` at an operating point (`Model.at`): the plan's method, steps per mesh period (None:
     the step rule at the point) and limits; its periods and bound do not apply.
 
@@ -109,6 +113,9 @@ def flow_at(point: OperatingPoint, X0, plan: RunPlan, *, periods: int = 1) -> Fl
         The method, the steps and the limits.
     periods : int
         Mesh periods to integrate.
+    monodromy : bool
+        False: the state alone (`monodromy` None), by the same steps, without the variational
+        equation (the generated C's flow; CVODES drops its sensitivities).
 
     Returns
     -------
@@ -135,9 +142,11 @@ def flow_at(point: OperatingPoint, X0, plan: RunPlan, *, periods: int = 1) -> Fl
     omega = 2.0 * np.pi * point.mesh_frequency
     p = point.parameters
     if plan.method == "cvodes":
-        return _flow_cvodes(model, X0, p, omega, int(periods), steps)
+        found = _flow_cvodes(model, X0, p, omega, int(periods), steps)
+        return found if monodromy else replace(found, monodromy=None)
     coef, H = input_coefficients(model)
-    X, Phi, counts = np.empty(n), np.empty((n, n)), np.zeros(model.generated.n_meshes, dtype=np.int64)
+    X, counts = np.empty(n), np.zeros(model.generated.n_meshes, dtype=np.int64)
+    Phi = np.empty((n, n)) if monodromy else None
     code = model.backend.kernels["flow"](
         X0=X0,
         coef=coef,
@@ -153,7 +162,7 @@ def flow_at(point: OperatingPoint, X0, plan: RunPlan, *, periods: int = 1) -> Fl
     if code:
         raise ModelgenError(f"the flow became non-finite at speed {point.speed:g} from the given state")
     neutral = model.neutral_directions()
-    if neutral.shape[1]:  # a free rotation: Phi R = R; deflated to Phi - R R^T, its multiplier 1 -> 0
+    if neutral.shape[1] and Phi is not None:  # a free rotation: Phi R = R; deflated to Phi - R R^T, 1 -> 0
         Phi = Phi - neutral @ neutral.T
     return Flow(X, Phi, steps, int(counts.sum()))
 

@@ -18,8 +18,8 @@ def fd_monodromy(model, rpm, torque, X, *, steps=None, eps=1e-6):
     for i in range(len(X)):
         e = np.zeros(len(X))
         e[i] = eps * scale[i]
-        plus = flow(model, rpm, torque, X + e, steps=steps).state
-        minus = flow(model, rpm, torque, X - e, steps=steps).state
+        plus = flow(model, rpm, torque, X + e, steps=steps, monodromy=False).state
+        minus = flow(model, rpm, torque, X - e, steps=steps, monodromy=False).state
         columns.append((plus - minus) / (2 * e[i]))
     return np.stack(columns, axis=1), scale
 
@@ -154,3 +154,19 @@ def test_the_point_forms_of_the_orbit_family_equal_the_keyword_forms():
     assert np.array_equal(one.speed, other.speed) and np.array_equal(one.states, other.states)
     with pytest.raises(ParameterError, match="steps = 1 is refused: a mesh period needs at least 2 steps"):
         flow(m, 1.3, 0.1, [1.1, 0.0], steps=1)
+
+
+@pytest.mark.parametrize(
+    "kwargs, speed, load",
+    [(dict(case="unmodified"), 6600.0, 600.0), (dict(model="planetary3"), 10000.0, 50.0)],
+)
+def test_the_state_alone_is_the_flows_state_bit_for_bit(kwargs, speed, load):
+    # without the variational equation the state takes the same steps and the same split steps
+    model = modelgen.load_model(**kwargs)
+    start = modelgen.run(model, speed, load, transient_periods=100, record_periods=1, locate_impacts=True)
+    whole = flow(model, speed, load, start.final_state, periods=2)
+    alone = flow(model, speed, load, start.final_state, periods=2, monodromy=False)
+    assert whole.split_steps > 0 and alone.split_steps == whole.split_steps
+    assert np.array_equal(alone.state, whole.state) and alone.monodromy is None
+    via_cvodes = flow(model, speed, load, start.final_state, method="cvodes", monodromy=False)
+    assert via_cvodes.monodromy is None and np.all(np.isfinite(via_cvodes.state))
