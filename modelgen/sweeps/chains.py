@@ -2,8 +2,9 @@
 
 `run_chains` runs what is not done yet through an `Executor` (`modelgen.execute`): a continued
 chain's speed starts from its predecessor's final state; independent speeds run one task each, or
-W neighbours at a time through the lane kernel. A worker receives its task (or batch) and the
-sweep's `RunPlan`, nothing else.
+W neighbours at a time through the lane kernel; an up and a down chain whose speeds take one step
+count run side by side, each chain's next speed a lane of one task. A worker receives its task (or
+batch) and the sweep's `RunPlan`, nothing else.
 """
 
 from __future__ import annotations
@@ -145,22 +146,19 @@ def run_chains(
     in_flight: dict = {}
     if paired:
         submit_pair()
-    for name in () if paired else chains:
-        pending = pending_tasks(name)
-        # independent speeds: slowest (lowest speed, most steps per period) first, for balance;
-        # with lanes, W neighbouring speeds per task
-        if lanes > 1 and name == "independent":
-            by_index = {t.index: t for t in pending}
-            series = any(t.series_stride is not None for t in pending)
-            for indices, steps in lane_batches(points, lanes, plan, equal_steps=series):
-                batch = tuple(by_index[i] for i in indices if i in by_index)
-                if series and len(batch) == 1:  # a speed whose step count no neighbour shares
-                    submit(batch[0])
-                elif batch:
-                    in_flight[executor.submit(_run_batch, (batch, replace(plan, steps=steps)))] = batch
-            continue
-        for t in pending:
-            submit(t)
+    elif lanes > 1 and "independent" in chains:  # W neighbouring speeds per task, the slowest first
+        pending = {t.index: t for t in pending_tasks("independent")}
+        series = any(t.series_stride is not None for t in pending.values())
+        for indices, steps in lane_batches(points, lanes, plan, equal_steps=series):
+            batch = tuple(pending[i] for i in indices if i in pending)
+            if series and len(batch) == 1:  # a speed whose step count no neighbour shares
+                submit(batch[0])
+            elif batch:
+                in_flight[executor.submit(_run_batch, (batch, replace(plan, steps=steps)))] = batch
+    else:  # each chain's first speed, or every independent speed (ascending: the slowest first)
+        for name in chains:
+            for t in pending_tasks(name):
+                submit(t)
     while in_flight:
         for future in executor.wait(list(in_flight)):
             ran = in_flight.pop(future)
