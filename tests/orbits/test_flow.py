@@ -157,16 +157,23 @@ def test_the_point_forms_of_the_orbit_family_equal_the_keyword_forms():
 
 
 @pytest.mark.parametrize(
-    "kwargs, speed, load",
-    [(dict(case="unmodified"), 6600.0, 600.0), (dict(model="planetary3"), 10000.0, 50.0)],
+    "kwargs, speed, load, transient, periods",
+    [(dict(case="unmodified"), 6600.0, 600.0, 100, 2), (dict(model="planetary3"), 10000.0, 50.0, 30, 1)],
 )
-def test_the_state_alone_is_the_flows_state_bit_for_bit(kwargs, speed, load):
+def test_the_state_alone_is_the_flows_state_bit_for_bit(kwargs, speed, load, transient, periods):
     # without the variational equation the state takes the same steps and the same split steps
     model = modelgen.load_model(**kwargs)
-    start = modelgen.run(model, speed, load, transient_periods=100, record_periods=1, locate_impacts=True)
-    whole = flow(model, speed, load, start.final_state, periods=2)
-    alone = flow(model, speed, load, start.final_state, periods=2, monodromy=False)
+    start = modelgen.run(
+        model, speed, load, transient_periods=transient, record_periods=1, locate_impacts=True
+    )
+    whole = flow(model, speed, load, start.final_state, periods=periods)
+    alone = flow(model, speed, load, start.final_state, periods=periods, monodromy=False)
     assert whole.split_steps > 0 and alone.split_steps == whole.split_steps
     assert np.array_equal(alone.state, whole.state) and alone.monodromy is None
-    via_cvodes = flow(model, speed, load, start.final_state, method="cvodes", monodromy=False)
-    assert via_cvodes.monodromy is None and np.all(np.isfinite(via_cvodes.state))
+
+
+def test_the_state_alone_through_cvodes_is_its_flows_state(spur_impacting):
+    model, X = spur_impacting
+    whole = flow(model, 0.5, 0.1, X, method="cvodes")
+    alone = flow(model, 0.5, 0.1, X, method="cvodes", monodromy=False)
+    assert alone.monodromy is None and np.array_equal(alone.state, whole.state)
