@@ -5,8 +5,14 @@ from __future__ import annotations
 
 import os
 import tempfile
+from pathlib import Path
 
 import pytest
+
+try:
+    import fcntl
+except ImportError:  # not on Windows: there each worker that asks reproduces on its own
+    fcntl = None
 
 
 def _session_cache() -> str:
@@ -33,6 +39,29 @@ def pytest_xdist_auto_num_workers(config) -> int:
     or a child process, so a third worker fills the gaps: measured on the 2-core VM, 251 s with
     two workers against 237 s with three."""
     return min(4, (os.cpu_count() or 1) + 1)
+
+
+def quick_reproduction() -> Path:
+    """The folder of one `modelgen reproduce --quick` per test run: MODELGEN_REPRODUCE_QUICK's (the
+    one `.ci/run`'s docs build wrote), or run once by the first of the run's pytest-xdist workers to
+    ask (the docs site's build and the reproduction's own test), the others waiting on its lock, so
+    the README's test command reproduces once, not twice at once on two cores."""
+    given = os.environ.get("MODELGEN_REPRODUCE_QUICK")
+    if given:
+        assert (Path(given) / "report.md").exists(), f"MODELGEN_REPRODUCE_QUICK={given} holds no report.md"
+        return Path(given)
+    run = os.environ.get("PYTEST_XDIST_TESTRUNUID") or f"solo-{os.getpid()}"
+    folder = Path(tempfile.gettempdir()) / f"modelgen-test-reproduce-{run}"
+    with open(f"{folder}.lock", "w") as lock:
+        if fcntl is not None:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+        if not (folder / "report.md").exists():
+            from modelgen.cli import main
+
+            draft = Path(tempfile.mkdtemp(prefix=f"{folder.name}-", dir=folder.parent))
+            assert main(["reproduce", "--quick", "--out", str(draft)]) == 0
+            draft.rename(folder)  # whole or not at all: a worker that finds it finds every file
+    return folder
 
 
 def long_checks() -> bool:

@@ -16,6 +16,8 @@ from urllib.parse import unquote, urlsplit
 
 import pytest
 
+from tests.conftest import quick_reproduction
+
 ROOT = Path(__file__).resolve().parents[2]
 pytestmark = [pytest.mark.browser, pytest.mark.xdist_group("site")]
 REQUIRED = os.environ.get("MODELGEN_BROWSER") == "1"  # .ci/run: a missing browser fails, never skips
@@ -45,10 +47,12 @@ def site(tmp_path_factory) -> Path:
     except ImportError:
         _need("the docs extra (pip install -e '.[docs]')", False)
     out = tmp_path_factory.mktemp("site") / "html"
+    # the run's one quick reproduction (tests/conftest.py), which the build then reuses
+    shutil.copytree(quick_reproduction(), ROOT / "docs" / "_generated" / "reproduce", dirs_exist_ok=True)
     build = subprocess.run(
         [sys.executable, "-m", "sphinx", *SPHINX_BUILD, str(out)],
         cwd=ROOT,
-        env=dict(os.environ, MPLBACKEND="Agg"),
+        env=dict(os.environ, MPLBACKEND="Agg", MODELGEN_DOCS_REUSE="1"),
         capture_output=True,
         text=True,
     )

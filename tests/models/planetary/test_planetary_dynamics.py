@@ -11,6 +11,9 @@ import pytest
 import modelgen
 from modelgen.analysis import impact_class
 
+# one worker computes the module's sweep once (pytest-xdist would give each worker its own)
+pytestmark = pytest.mark.xdist_group("planetary4-sweep")
+
 SPEEDS = np.array([16000.0, 16250.0, 16500.0, 16750.0, 17000.0, 17250.0])  # sun rpm
 
 
@@ -21,8 +24,17 @@ def planetary4():
 
 @pytest.fixture(scope="module")
 def sweep(planetary4):
+    # its chains speed by speed: as two lanes of one call (one step count here) they would compile
+    # planetary4's lane library, 20 s of the suite (the long check's; planetary3's lanes are CI's)
     return modelgen.sweep(
-        planetary4, SPEEDS, 50.0, transient_periods=300, record_periods=100, direction="both", workers=2
+        planetary4,
+        SPEEDS,
+        50.0,
+        transient_periods=300,
+        record_periods=100,
+        direction="both",
+        workers=2,
+        lanes=False,
     )
 
 

@@ -2,11 +2,10 @@
 report as before the session that moved the reproduction into the face gear's wing (issue 22); the
 figures' own choices (Fig 14's title and colours)."""
 
-import os
 import re
 from pathlib import Path
 
-from modelgen.cli import main
+from tests.conftest import quick_reproduction
 
 # report.md of `modelgen reproduce --quick` at the session's start (commit f68375c), its time and
 # load elided: the tables of every claim, the unloading ratio and the calibration, number for number
@@ -38,19 +37,8 @@ def _verdicts(report: str) -> list[str]:
     return [line.rsplit(" | ", 1)[-1] for line in claims.splitlines() if line.startswith("| ")]
 
 
-def _quick_reproduction(tmp_path: Path) -> Path:
-    """The folder of a `modelgen reproduce --quick`: run here, or (MODELGEN_REPRODUCE_QUICK, set by
-    .ci/run) the one the docs build of this same checkout has just written, so CI runs it once."""
-    given = os.environ.get("MODELGEN_REPRODUCE_QUICK")
-    if given:
-        assert (Path(given) / "report.md").exists(), f"MODELGEN_REPRODUCE_QUICK={given} holds no report.md"
-        return Path(given)
-    assert main(["reproduce", "--quick", "--out", str(tmp_path)]) == 0
-    return tmp_path
-
-
-def test_reproduce_quick_writes_every_figure_and_the_report(tmp_path, capsys):
-    tmp_path = _quick_reproduction(tmp_path)
+def test_reproduce_quick_writes_every_figure_and_the_report():
+    tmp_path = quick_reproduction()  # the CLI's `reproduce --quick`, once per test run
     report = (tmp_path / "report.md").read_text()
     if _same_cpu_kind():
         assert _untimed(report) == QUICK_REPORT.read_text(), (
