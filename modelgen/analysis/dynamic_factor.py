@@ -182,9 +182,8 @@ def _force_rows(
     for i in np.nonzero(used)[0]:
         X = np.repeat(X_contact[None, :], rows, axis=0)
         X[:, i] += H[:, i]
-        slopes[:, :, i] = (model.backend.rows("mesh_force", X, U, p).reshape(rows, meshes) - F0) / H[
-            :, i, None
-        ]
+        moved = model.backend.rows("mesh_force", X, U, p).reshape(rows, meshes)
+        slopes[:, :, i] = (moved - F0) / H[:, i, None]
     for r in range(rows):
         for m in range(meshes):
             offsets[r, m] = F0[r, m] - slopes[r, m] @ X_contact

@@ -9,9 +9,10 @@ It draws with pyplot and leaves the backend to its caller (the command line sets
 
 from __future__ import annotations
 
+import functools
 import os
+import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
 from collections.abc import Callable
 from pathlib import Path
 
@@ -198,11 +199,8 @@ def _zoom_sweeps(grids: Grids, where: dict, log) -> dict:
         f"up and down sweeps {ZOOM_RPM[0]:.0f}..{ZOOM_RPM[1]:.0f} rpm ({len(grids.zoom_rpm)} speeds), "
         f"{' and '.join(_label(case) for case in ZOOM_CASES)}, 600 N m"
     )
-    cores = where["workers"] or os.cpu_count() or 1
-    at_once = where["scheduler"] is not None or cores >= len(ZOOM_CASES)
-    share = dict(where, workers=where["workers"] if where["scheduler"] else max(1, cores // len(ZOOM_CASES)))
 
-    def zoom(case) -> xr.Dataset:
+    def zoom(case, workers: dict) -> xr.Dataset:
         return sweep(
             load_model(case=case),
             grids.zoom_rpm,
@@ -211,13 +209,38 @@ def _zoom_sweeps(grids: Grids, where: dict, log) -> dict:
             transient_periods=grids.transient,
             record_periods=grids.record,
             locate_impacts=True,
-            **(share if at_once else where),
+            **workers,
         )
 
-    if not at_once:
-        return {case: zoom(case) for case in ZOOM_CASES}
-    with ThreadPoolExecutor(len(ZOOM_CASES), thread_name_prefix="modelgen-zoom") as pool:
-        return dict(zip(ZOOM_CASES, pool.map(zoom, ZOOM_CASES)))
+    cores = where["workers"] or os.cpu_count() or 1
+    if where["scheduler"] is None and cores < len(ZOOM_CASES):  # one worker: one case after the other
+        return {case: zoom(case, where) for case in ZOOM_CASES}
+    share = where if where["scheduler"] else dict(where, workers=cores // len(ZOOM_CASES))
+    return _at_once({case: functools.partial(zoom, case, share) for case in ZOOM_CASES})
+
+
+def _at_once(calls: dict) -> dict:
+    """Each call in a thread of its own, their results by key; the first exception is raised here.
+    The threads are daemons, so Ctrl-C ends the reproduction at once instead of waiting for them
+    (it leaves nothing half-written: every file is written whole or not at all)."""
+    results, errors = {}, []
+
+    def one(key, call) -> None:
+        try:
+            results[key] = call()
+        except BaseException as exc:  # noqa: BLE001 (raised in the caller's thread below)
+            errors.append(exc)
+
+    threads = [
+        threading.Thread(target=one, args=item, daemon=True, name="modelgen-zoom") for item in calls.items()
+    ]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    if errors:
+        raise errors[0]
+    return results
 
 
 def _zoom_findings(case, zoom: xr.Dataset, grids: Grids, where: dict, log) -> ZoomFindings:

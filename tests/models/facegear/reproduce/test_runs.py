@@ -120,3 +120,17 @@ def test_fig14_titles_the_case_and_gives_each_attractor_one_colour(unmodified, m
         f"{reproduce.motion_name(motion)} (5 of 6 starts)",
         f"{reproduce.motion_name(motion)} (1 of 6 starts)",
     ]
+
+
+def test_the_zoom_cases_run_at_once_and_a_failure_in_one_is_raised():
+    import pytest
+
+    from modelgen.models.facegear.reproduce.runs import _at_once
+
+    assert _at_once({2: lambda: "two", "unmodified": lambda: "one"}) == {2: "two", "unmodified": "one"}
+
+    def broken():
+        raise ValueError("case 2 failed")
+
+    with pytest.raises(ValueError, match="case 2 failed"):
+        _at_once({2: broken, "unmodified": lambda: "one"})
