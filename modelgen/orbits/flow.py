@@ -137,6 +137,8 @@ def flow_at(point: OperatingPoint, X0, plan: RunPlan, *, periods: int = 1, monod
     if X0.shape != (n,) or not np.all(np.isfinite(X0)):
         raise ParameterError(f"the state must be {n} finite numbers ordered {', '.join(model.state_names)}")
     check_integer("periods", periods, 1)
+    if not isinstance(monodromy, (bool, np.bool_)):
+        raise ParameterError(f"monodromy = {monodromy!r} is refused: it must be True or False")
     steps = plan.steps_at(point)
     check_steps(steps * int(periods), f"a flow over {periods} mesh periods of {steps} steps", plan.limits)
     omega = 2.0 * np.pi * point.mesh_frequency

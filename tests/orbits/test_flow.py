@@ -154,6 +154,8 @@ def test_the_point_forms_of_the_orbit_family_equal_the_keyword_forms():
     assert np.array_equal(one.speed, other.speed) and np.array_equal(one.states, other.states)
     with pytest.raises(ParameterError, match="steps = 1 is refused: a mesh period needs at least 2 steps"):
         flow(m, 1.3, 0.1, [1.1, 0.0], steps=1)
+    with pytest.raises(ParameterError, match="monodromy = 'no' is refused: it must be True or False"):
+        flow(m, 1.3, 0.1, [1.1, 0.0], monodromy="no")
 
 
 @pytest.mark.parametrize(
