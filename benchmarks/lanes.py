@@ -21,7 +21,7 @@ import os
 import numpy as np
 
 import modelgen
-from timing import best, two_process_scaling  # benchmarks/timing.py, beside this script
+from timing import bare_lanes, best, two_process_scaling  # benchmarks/timing.py, beside this script
 from modelgen import build
 from modelgen.lanes import lane_width, run_lanes
 from modelgen.simulate import stage_table, steps_per_period
@@ -50,7 +50,7 @@ def main() -> None:
     )
     args = ap.parse_args()
     model = modelgen.load_model(case="unmodified", backend="c")
-    width, lanes_kernel = model.backend.lane_kernel()
+    width = model.backend.lane_kernel()[0]
     scalar_kernel = model.backend.kernels["run_rk4"]
     speeds = np.linspace(2000.0, 9000.0, args.runs)
     steps, periods, n = args.steps, args.periods, len(model.state_names)
@@ -88,33 +88,7 @@ def main() -> None:
                 stride=1,
             )
 
-    P = np.ascontiguousarray(np.repeat(p[:, None], width, axis=1))
-
-    def lanes():
-        X_final, poincare, stats = np.empty((n, width)), np.empty((1, n, width)), np.empty((8, width))
-        counts, codes = np.zeros((3, width), dtype=np.int64), np.zeros(width, dtype=np.int64)
-        for first in range(0, len(speeds), width):
-            group = speeds[first : first + width]
-            group = np.concatenate([group, np.repeat(group[-1:], width - len(group))])
-            h = np.array([1.0 / (model.mesh_frequency(s) * steps) for s in group])
-            lanes_kernel(
-                X0=np.zeros((n, width)),
-                u_table=table,
-                p=P,
-                h=h,
-                lanes=width,
-                steps=steps,
-                n_transient=periods - 1,
-                n_record=1,
-                bound=1e3,
-                X_final=X_final,
-                poincare=poincare,
-                stats=stats,
-                counts=counts,
-                codes=codes,
-                series=None,
-                stride=1,
-            )
+    lanes = bare_lanes(model, speeds, steps, periods)
 
     trajectory_steps = len(speeds) * steps * periods
     t_scalar, t_lanes = best(scalar), best(lanes)

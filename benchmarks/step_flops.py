@@ -14,14 +14,13 @@ import argparse
 import re
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 import modelgen
 from modelgen.resources import generated_dir
-from modelgen.runtime.point import stage_table
+from timing import bare_lanes, best  # benchmarks/timing.py, beside this script
 
 OPERATORS = re.compile(r"(?<![eE])[-+*/]")  # a binary or unary arithmetic operator (not an exponent's sign)
 
@@ -74,24 +73,10 @@ def main() -> None:
     )
 
     model = modelgen.load_model(case="unmodified", backend="c")
-    width, kernel = model.backend.lane_kernel()
+    width = model.backend.lane_kernel()[0]
     speeds = np.linspace(2000.0, 9000.0, args.runs)
-    table = stage_table(model, args.steps)
-    P = np.ascontiguousarray(np.tile(model.parameter_vector(600.0)[:, None], (1, width)))
-    steps = [1.0 / (model.at(s, 600.0).mesh_frequency * args.steps) for s in speeds]
-    h_lanes = [np.array(steps[k : k + width]) for k in range(0, args.runs, width)]
-    best = float("inf")
-    for _ in range(5):
-        t = time.perf_counter()
-        for h in h_lanes:
-            kernel(
-                X0=np.zeros((n, width)), u_table=table, p=P, h=h, lanes=width, steps=args.steps,
-                n_transient=args.periods - 1, n_record=1, bound=1e3, X_final=np.zeros((n, width)),
-                poincare=np.zeros((1, n, width)), stats=np.zeros((8, width)), counts=np.zeros((3, width), dtype=np.int64),
-                codes=np.zeros(width, dtype=np.int64), series=None, stride=1,
-            )  # fmt: skip
-        best = min(best, time.perf_counter() - t)
-    ns = best / (args.runs * args.steps * args.periods) * 1e9
+    fastest = best(bare_lanes(model, speeds, args.steps, args.periods), repeat=5)
+    ns = fastest / (args.runs * args.steps * args.periods) * 1e9
     gflops = plain / ns
     print(
         f"  measured: {ns:.2f} ns a trajectory-step ({width} lanes, best of 5): {gflops:.1f} GFlop/s on one core"
