@@ -351,6 +351,9 @@ def c_context(
                 plans[fn.name], names, printer, common, fn.matrix.shape[0]
             )
     sides = list(spec.nonlinearity.SIDES) if spec.nonlinearity and not several else []
+    # the split steps evaluate the deflection on a step's dense output, with the inputs only if it reads them
+    deflection = fast.get("mesh_deflection")
+    deflection_reads_inputs = deflection is not None and "u" not in deflection["unused"]
     # with a backlash, the located lane kernel also takes the right-hand side forced to each lane's sides
     located = ("rhs_forced",) if model.state.forced is not None else ()
     lane_functions = [_lanes(lane_bodies[n]) for n in LANE_FUNCTIONS + located]
@@ -379,6 +382,7 @@ def c_context(
             for fn in functions
         ],
         sides=sides,
+        deflection_reads_inputs=deflection_reads_inputs,
         n_meshes=len(spec.meshes),
         dead_zone=several,
         meshes=[
