@@ -16,7 +16,8 @@ again with a warning naming it; one from another sweep is refused by name; a str
 alone with a warning. Local worker processes die with the sweep (even under SIGKILL), and Ctrl-C
 stops it with one message saying what is saved and how to resume.
 
-speed_sweep    sweep_points (and sweep): the speeds of a drive, independent or chained, resumable
+speed_sweep    sweep_points (and sweep): the speeds of a drive, independent or chained, resumable;
+               sweep_loads: independent sweeps at several loads run as one
 state_sweep    sweep_states_at (and sweep_states): one speed from many initial states
 variant_sweep  sweep_variants_at (and sweep_variants): up/down sweeps of a model's variants, a lane each
 checks         the points and arguments every sweep checks first, SweepSettings, lanes, series
@@ -33,7 +34,7 @@ from __future__ import annotations
 from modelgen.execute import scheduler_address
 from modelgen.sweeps.checks import DIRECTIONS, SweepSettings
 from modelgen.sweeps.dataset import FIGURES
-from modelgen.sweeps.speed_sweep import sweep, sweep_points
+from modelgen.sweeps.speed_sweep import sweep, sweep_loads, sweep_points
 from modelgen.sweeps.state_sweep import sweep_states, sweep_states_at
 from modelgen.sweeps.store import sweep_fingerprint
 from modelgen.sweeps.variant_sweep import sweep_variants, sweep_variants_at
@@ -45,6 +46,7 @@ __all__ = [
     "scheduler_address",
     "sweep",
     "sweep_fingerprint",
+    "sweep_loads",
     "sweep_points",
     "sweep_states",
     "sweep_states_at",

@@ -9,7 +9,6 @@ batch) and the sweep's `RunPlan`, nothing else.
 
 from __future__ import annotations
 
-import itertools
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
@@ -54,12 +53,13 @@ def _run_batch(model: Model, tasks: tuple[Task, ...], plan: RunPlan) -> list[Run
 def lane_batches(
     points: Sequence[OperatingPoint], width: int, plan: RunPlan, equal_steps: bool = False
 ) -> list[tuple[list[int], int]]:
-    """The independent speeds (ascending) cut into fixed batches of up to `width` neighbours, each
-    with its step count: fixed by index, so that a resumed sweep runs every speed with the same
-    steps. Without `equal_steps`, batches of `width` take the largest step count of their speeds
-    (so that each still meets the step rule); with it (a sweep that keeps series), a batch holds
-    neighbours of one step count only, so that every speed runs with its own count, and its series
-    and figures equal a speed-by-speed sweep's bit for bit."""
+    """The independent points cut into fixed batches of up to `width`, each with its step count:
+    fixed by index, so that a resumed sweep runs every speed with the same steps. Without
+    `equal_steps`, batches of `width` neighbours take the largest step count of their speeds (so
+    that each still meets the step rule); with it (a sweep that keeps series, or several sweeps run
+    as one), a batch holds points of one step count only, wherever they are in `points` (in the
+    order of their first, so the slowest first), so that every point runs with its own count and
+    equals a speed-by-speed run bit for bit."""
     steps = [plan.steps_at(p) for p in points]
     out = []
     if not equal_steps:
@@ -67,9 +67,11 @@ def lane_batches(
             indices = list(range(first, min(first + width, len(points))))
             out.append((indices, max(steps[i] for i in indices)))
         return out
-    for count, run in itertools.groupby(range(len(points)), key=steps.__getitem__):
-        run = list(run)  # neighbours of one step count, cut into batches of up to `width`
-        out += [(run[k : k + width], count) for k in range(0, len(run), width)]
+    groups: dict[int, list[int]] = {}
+    for i, count in enumerate(steps):
+        groups.setdefault(count, []).append(i)  # a dict keeps the order of each count's first point
+    for count, group in groups.items():
+        out += [(group[k : k + width], count) for k in range(0, len(group), width)]
     return out
 
 
@@ -110,12 +112,14 @@ def run_chains(
     executor: Executor,
     partial=None,
     progress=None,
+    own_steps: bool = False,
 ) -> dict[tuple[str, int], RunResult]:
     """Run what is not done: every chain's speeds in order, each from its predecessor's final state;
     independent ones `lanes` neighbours per task where lanes > 1, and an up and a down chain side by
     side as two lanes of one task where lanes > 1 (their speeds share one step count: `lane_choice`).
     The plan's limits reach every run, in whichever worker it runs (they change no result, so a
-    sweep resumed with other limits uses the speeds already stored)."""
+    sweep resumed with other limits uses the speeds already stored). With `own_steps`, every
+    independent point runs with its own step count even without series (`lane_batches`)."""
     results = dict(done)
     cursor, carried = _resume_points(chains, done, X0)
     paired = lanes > 1 and set(chains) == {"up", "down"}
@@ -148,10 +152,10 @@ def run_chains(
         submit_pair()
     elif lanes > 1 and "independent" in chains:  # W neighbouring speeds per task, the slowest first
         pending = {t.index: t for t in pending_tasks("independent")}
-        series = any(t.series_stride is not None for t in pending.values())
+        series = own_steps or any(t.series_stride is not None for t in pending.values())
         for indices, steps in lane_batches(points, lanes, plan, equal_steps=series):
             batch = tuple(pending[i] for i in indices if i in pending)
-            if series and len(batch) == 1:  # a speed whose step count no neighbour shares
+            if series and len(batch) == 1:  # a point whose step count no other shares
                 submit(batch[0])
             elif batch:
                 in_flight[executor.submit(_run_batch, (batch, replace(plan, steps=steps)))] = batch

@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from modelgen.drive_names import drive_aliases
-from modelgen.errors import Interrupted
+from modelgen.errors import Interrupted, ParameterError
 from modelgen.execute import Executor
 from modelgen.limits import DEFAULT_LIMITS, Limits
 from modelgen.runtime import Model
@@ -22,6 +22,7 @@ from modelgen.runtime.point import OperatingPoint
 from modelgen.simulate import DIVERGENCE_BOUND, RunResult
 from modelgen.sweeps.chains import chain_orders, run_chains
 from modelgen.sweeps.checks import SweepSettings, check_sweep, lane_choice, series_outputs, speed_points
+from modelgen.value_rules import check_loads
 from modelgen.sweeps.dataset import build_dataset
 from modelgen.sweeps.store import (
     PartialStore,
@@ -227,6 +228,100 @@ def sweep_points(
         if partial is not None:
             partial.unlock()  # however the sweep ends (the store's lock: one writer at a time)
     return dataset
+
+
+@drive_aliases
+def sweep_loads(
+    model: Model,
+    speed: Sequence[float],
+    loads: Sequence[float],
+    *,
+    transient_periods: int = 300,
+    record_periods: int = 100,
+    initial_state=None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    method: str | None = None,
+    locate_impacts: bool = False,
+    bound: float = DIVERGENCE_BOUND,
+    series: Sequence[str] = (),
+    samples_per_period: int = 32,
+    progress: Callable[[int], object] | None = None,
+    limits: Limits = DEFAULT_LIMITS,
+    lanes: bool | None = None,
+) -> tuple[xr.Dataset, ...]:
+    """Independent sweeps of one model over the same speeds at several loads, run as one: a speed
+    takes one step count at every load, so its runs fill a lane-kernel call together where one
+    sweep's neighbours would not (the reproduction's two loads: 78 % of the lanes busy, against
+    54 % load by load). Every run takes its own speed's step count (as a sweep that keeps series),
+    so each Dataset equals `sweep(model, speed, load, ...)`'s at the same settings bit for bit.
+
+    Parameters
+    ----------
+    loads : sequence of float
+        The loads (distinct), one Dataset each, in this order.
+    model, speed, and the rest :
+        As for `sweep` with direction 'independent'. There is no store: a sweep that must resume
+        after it is stopped runs alone (`sweep(..., store=PATH)`).
+
+    Returns
+    -------
+    tuple of xarray.Dataset
+        One per load, as `sweep` returns it.
+    """
+    plan = RunPlan(transient_periods, record_periods, method, locate_impacts, bound, limits=limits)
+    chosen = check_loads("loads", loads, max(int(np.size(loads)), 1), per="sweep")
+    if np.ndim(loads) != 1 or len(np.unique(chosen)) != len(chosen):
+        raise ParameterError(
+            f"loads = {loads!r} is refused: give a sequence of distinct loads, one Dataset each"
+        )
+    sets = []
+    for load in chosen:
+        points, X0 = check_sweep(
+            speed_points(model, speed, float(load), limits),
+            plan,
+            "independent",
+            initial_state,
+            workers,
+            scheduler,
+        )
+        sets.append(points)
+    plan = plan.resolved(model)
+    outputs = series_outputs(model, series, samples_per_period)
+    every = [p for points in sets for p in points]
+    width = lane_choice(model, lanes, "independent", plan, every)
+    sample = int(samples_per_period) if outputs else 0
+    settings = [SweepSettings(points[0].load, "independent", outputs, sample, width) for points in sets]
+    _log.info("sweep: %d speeds at %d loads as one, %d lanes per kernel call", len(sets[0]), len(sets), width)
+
+    def stride_of(point: OperatingPoint) -> int | None:
+        return max(1, plan.steps_at(point) // sample) if sample else None
+
+    try:
+        with Executor(model, workers, scheduler) as executor:
+            results = run_chains(
+                every,
+                X0,
+                chain_orders("independent", len(every)),
+                {},
+                plan,
+                width,
+                stride_of,
+                executor,
+                progress=progress,
+                own_steps=True,
+            )
+    except KeyboardInterrupt:
+        raise _interrupted(None, len(every), None) from None
+    n, datasets = len(sets[0]), []
+    for k, (points, mine) in enumerate(zip(sets, settings)):
+        found = {("independent", i): results[("independent", k * n + i)] for i in range(n)}
+        speeds = np.array([p.speed for p in points])
+        fingerprint = sweep_fingerprint(model, speeds, X0, mine.entries(plan))
+        datasets.append(
+            build_dataset(points, X0, chain_orders("independent", n), found, plan, mine, fingerprint)
+        )
+    return tuple(datasets)
 
 
 def _interrupted(partial: PartialStore | None, total: int, store_path: Path | None) -> Interrupted:

@@ -409,3 +409,41 @@ def test_chains_whose_speeds_take_several_step_counts_run_speed_by_speed(model):
         ParameterError, match=r"lanes=True is refused here: .* whose speeds all take one step"
     ):
         sweep(model, speeds, 600.0, transient_periods=5, record_periods=2, direction="both", lanes=True)
+
+
+def test_sweeps_at_several_loads_run_as_one_and_each_equals_its_own_sweep():
+    # a speed's step count is the same at every load, so its runs at both loads share a lane call
+    from modelgen.lanes import lane_width
+    from modelgen.sweeps import sweep_loads
+
+    unmodified = modelgen.load_model(case="unmodified", backend="c")
+    speeds = np.array([1000.0, 1001.0, 1010.0, 2000.0, 5600.0, 9000.0])  # 1054, 1053, 1043, 800 steps
+    run = dict(transient_periods=30, record_periods=4, workers=1)
+    for series in ((), ("delta",)):
+        light, heavy = sweep_loads(unmodified, speeds, [10.0, 600.0], series=series, **run)
+        for ds, load in ((light, 10.0), (heavy, 600.0)):
+            alone = sweep(unmodified, speeds, load, lanes=False, series=series, **run)
+            assert ds.attrs["load"] == load and ds.attrs["lanes"] == lane_width(unmodified)
+            xr.testing.assert_identical(ds.drop_attrs(), alone.drop_attrs())
+    xr.testing.assert_identical(heavy, sweep(unmodified, speeds, 600.0, series=("delta",), **run))
+    for loads, words in (
+        (600.0, "give a sequence of distinct loads"),
+        ([600.0, 600.0], "give a sequence of distinct loads"),
+        (["a"], "loads"),
+    ):
+        with pytest.raises(ParameterError, match=words):
+            sweep_loads(unmodified, speeds, loads, **run)
+
+
+def test_lane_batches_group_points_of_one_step_count_wherever_they_are():
+    from modelgen.sweeps.chains import lane_batches
+
+    unmodified = modelgen.load_model(case="unmodified", backend="c")
+    plan = modelgen.RunPlan(transient_periods=10, record_periods=2).resolved(unmodified)
+    speeds = [1100.0, 1100.5, 5600.0, 6000.0]  # two step counts (958 and 800), 2 + 2 speeds
+    points = [unmodified.at(s, load) for load in (10.0, 600.0) for s in speeds]
+    steps = [plan.steps_at(p) for p in points]
+    batches = lane_batches(points, 4, plan, equal_steps=True)
+    assert sorted(i for b, _ in batches for i in b) == list(range(8))
+    assert all(steps[i] == count for b, count in batches for i in b) and len(batches) == len(set(steps)) == 2
+    assert batches[0][0] == [0, 1, 4, 5]  # the first count's points at both loads, one call

@@ -48,7 +48,7 @@ from modelgen.orbits.shooting import shoot
 from modelgen.plots import bifurcation_map, campbell_diagram, map_with_dynamic_factor, save_figure
 from modelgen.runtime import load_model
 from modelgen.simulate import run
-from modelgen.sweeps import sweep
+from modelgen.sweeps import sweep, sweep_loads
 from modelgen.value_rules import check_workers
 
 
@@ -98,8 +98,7 @@ def reproduce(
         **where,
     )
     log(f"sweeps 100..10000 rpm ({len(grids.full_rpm)} speeds), unmodified, 10 and 600 N m")
-    light = sweep(unmodified, grids.full_rpm, 10.0, **common)
-    heavy = sweep(unmodified, grids.full_rpm, 600.0, **common)
+    light, heavy = sweep_loads(unmodified, grids.full_rpm, (10.0, 600.0), **common)  # lanes of one call
     cases = {}
     for case in (1, 2, 3):
         log(f"sweep 100..10000 rpm, case {case}, 600 N m")
