@@ -6,9 +6,10 @@ load at the start and the end. Issue 24's goals: the full reproduction <= 2 min,
 2 cores.
 
 With --maps, one of the full run's maps with lanes and speed by speed (the lanes' gain on the
-reproduction's largest stage, measured in one run).
+reproduction's largest stage, measured in one run). With --loads, the unmodified drive's 10 and
+600 N m maps (991 speeds, 200 + 10 periods) as two sweeps against `sweep_loads`, in turn.
 
-Asserts nothing. Run: python benchmarks/reproduce.py [--full] [--maps] [--workers N] [--keep DIR]
+Asserts nothing. Run: python benchmarks/reproduce.py [--full] [--maps] [--loads] [--workers N] [--keep DIR]
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ import matplotlib
 matplotlib.use("Agg")
 
 from modelgen.models.facegear.reproduce.runs import reproduce  # noqa: E402
-from timing import two_process_scaling  # noqa: E402 (benchmarks/timing.py, beside this script)
+from timing import paired, two_process_scaling  # noqa: E402 (benchmarks/timing.py, beside this script)
 
 
 def timed(quick: bool, workers: int | None, keep: Path | None = None) -> None:
@@ -90,6 +91,32 @@ def maps(workers: int | None) -> None:
     )
 
 
+def loads(workers: int | None) -> None:
+    """The unmodified drive's maps at 10 and 600 N m (the full grid's 991 speeds, 200 + 10 periods,
+    the delta series kept) as two sweeps and as one `sweep_loads`, calls in turn, and equal."""
+    from modelgen.models.facegear.reproduce.findings import Grids
+    from modelgen.runtime import load_model
+    from modelgen.sweeps import sweep, sweep_loads
+
+    model, speeds = load_model(case="unmodified"), Grids.paper().full_rpm
+    common = dict(transient_periods=200, record_periods=10, series=("delta",), workers=workers)
+    out = {}
+
+    def apart():
+        out["apart"] = tuple(sweep(model, speeds, load, **common) for load in (10.0, 600.0))
+
+    def together():
+        out["together"] = sweep_loads(model, speeds, (10.0, 600.0), **common)
+
+    t_apart, t_together, ratio = paired(apart, together, 3)
+    same = all(a.identical(b) for a, b in zip(out["apart"], out["together"]))
+    print(
+        f"== the two loads' maps (991 speeds x 210 periods, series kept), {os.cpu_count()} cores: two sweeps "
+        f"{t_apart:.1f} s, sweep_loads {t_together:.1f} s: {ratio:.2f}x (median of 3 in turn); the Datasets "
+        f"identical: {same}"
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument(
@@ -97,6 +124,9 @@ def main() -> None:
     )
     ap.add_argument(
         "--maps", action="store_true", help="also one full map with lanes and without (about 3 min)"
+    )
+    ap.add_argument(
+        "--loads", action="store_true", help="also the two loads' maps apart and as one (about 1 min)"
     )
     ap.add_argument("--workers", type=int, default=None)
     ap.add_argument(
@@ -109,6 +139,8 @@ def main() -> None:
     timed(True, args.workers, args.keep)
     if args.maps:
         maps(args.workers)
+    if args.loads:
+        loads(args.workers)
     if args.full:
         timed(False, args.workers, args.keep)
 

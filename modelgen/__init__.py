@@ -28,6 +28,7 @@ _LAZY = {  # name -> the module that defines it
     "RunResult": "modelgen.simulate",
     "run": "modelgen.simulate",
     "sweep": "modelgen.sweeps",
+    "sweep_loads": "modelgen.sweeps",
     "sweep_states": "modelgen.sweeps",
     "sweep_variants": "modelgen.sweeps",
     "PeriodicOrbit": "modelgen.orbits.shooting",

@@ -201,10 +201,7 @@ def sweep_points(
     chains = chain_orders(direction, len(points))
     partial = PartialStore(store_path, fingerprint, arguments) if store_path is not None else None
 
-    def stride_of(point: OperatingPoint) -> int | None:
-        samples = settings.samples_per_period
-        return max(1, plan.steps_at(point) // samples) if samples else None
-
+    stride_of = _series_stride(plan, settings.samples_per_period)
     try:
         with Executor(
             model, workers, scheduler
@@ -268,6 +265,17 @@ def sweep_loads(
     -------
     tuple of xarray.Dataset
         One per load, as `sweep` returns it.
+
+    Examples
+    --------
+    >>> import modelgen
+    >>> spur = modelgen.load_model(model="spur")
+    >>> light, heavy = modelgen.sweep_loads(
+    ...     spur, [0.8, 0.9, 1.3], [0.1, 0.2], transient_periods=200, record_periods=4, workers=1)
+    >>> light.identical(modelgen.sweep(spur, [0.8, 0.9, 1.3], 0.1, transient_periods=200, record_periods=4, workers=1))
+    True
+    >>> float(heavy.attrs["load"]), light["separation_periods"].values.tolist()
+    (0.2, [0, 4, 0])
     """
     plan = RunPlan(transient_periods, record_periods, method, locate_impacts, bound, limits=limits)
     chosen = check_loads("loads", loads, max(int(np.size(loads)), 1), per="sweep")
@@ -294,9 +302,7 @@ def sweep_loads(
     settings = [SweepSettings(points[0].load, "independent", outputs, sample, width) for points in sets]
     _log.info("sweep: %d speeds at %d loads as one, %d lanes per kernel call", len(sets[0]), len(sets), width)
 
-    def stride_of(point: OperatingPoint) -> int | None:
-        return max(1, plan.steps_at(point) // sample) if sample else None
-
+    stride_of = _series_stride(plan, sample)
     try:
         with Executor(model, workers, scheduler) as executor:
             results = run_chains(
@@ -312,7 +318,9 @@ def sweep_loads(
                 own_steps=True,
             )
     except KeyboardInterrupt:
-        raise _interrupted(None, len(every), None) from None
+        raise Interrupted(
+            "sweep_loads interrupted: nothing is saved (a sweep that must resume runs alone, with a store)"
+        ) from None
     n, datasets = len(sets[0]), []
     for k, (points, mine) in enumerate(zip(sets, settings)):
         found = {("independent", i): results[("independent", k * n + i)] for i in range(n)}
@@ -322,6 +330,15 @@ def sweep_loads(
             build_dataset(points, X0, chain_orders("independent", n), found, plan, mine, fingerprint)
         )
     return tuple(datasets)
+
+
+def _series_stride(plan: RunPlan, samples: int) -> Callable[[OperatingPoint], int | None]:
+    """A point's series stride: every stride-th step kept, about `samples` a mesh period (None: none)."""
+
+    def stride_of(point: OperatingPoint) -> int | None:
+        return max(1, plan.steps_at(point) // samples) if samples else None
+
+    return stride_of
 
 
 def _interrupted(partial: PartialStore | None, total: int, store_path: Path | None) -> Interrupted:
