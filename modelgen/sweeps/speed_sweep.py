@@ -257,9 +257,11 @@ def sweep_loads(
     ----------
     loads : sequence of float
         The loads (distinct), one Dataset each, in this order.
-    model, speed, and the rest :
-        As for `sweep` with direction 'independent'. There is no store: a sweep that must resume
-        after it is stopped runs alone (`sweep(..., store=PATH)`).
+    model, speed, transient_periods, record_periods, initial_state, workers, scheduler, method :
+        As for `sweep` with direction 'independent'.
+    locate_impacts, bound, series, samples_per_period, progress, limits, lanes :
+        As for `sweep`. There is no store: a sweep that must resume after it is stopped runs alone
+        (`sweep(..., store=PATH)`).
 
     Returns
     -------
