@@ -270,6 +270,7 @@ def interface_comment(interface: KernelInterface) -> str:
 # the templates the C source is rendered from (model.c.j2 includes the others) and the header's
 C_TEMPLATES = (
     "model.c.j2",
+    "series.c.j2",
     "step.c.j2",
     "crossings.c.j2",
     "rk4.c.j2",
